@@ -1,0 +1,36 @@
+# Two commands on a fresh machine: `make demo` and `make test`.
+# The venv is (re)built only when the pinned dependencies or the package metadata change.
+PYTHON ?= python3
+VENV   := .venv
+STAMP  := $(VENV)/.installed
+PY     := $(VENV)/bin/python
+export AMENT_PREFIX_PATH := $(CURDIR)/$(VENV)
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export PYTHONDONTWRITEBYTECODE :=
+
+.PHONY: demo test bench pushes venv clean
+
+venv: $(STAMP)
+
+$(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -c constraints.txt -r requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	@# setup.cfg puts executables in lib/footstep_planner (for `ros2 run`); expose the CLI too
+	ln -sf ../lib/footstep_planner/footstep-planner $(VENV)/bin/footstep-planner
+	@touch $(STAMP)
+
+demo: $(STAMP)
+	$(VENV)/bin/footstep-planner demo --out out/demo
+
+test: $(STAMP)
+	$(PY) -m pytest -q
+
+bench: $(STAMP)
+	$(VENV)/bin/footstep-planner bench
+
+pushes: $(STAMP)
+	$(VENV)/bin/footstep-planner pushes
+
+clean:
+	rm -rf $(VENV) build install log out *.egg-info

@@ -1,0 +1,61 @@
+"""``footstep-planner``: the command-line tool (where ROS users would type ros2 bag/launch).
+
+Each sub-command lives in its own module, imported only when it runs, so ``--help`` is
+fast and one broken feature cannot take the others down. A module provides
+``add_arguments(parser)`` and ``run(args) -> int`` (the exit code).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+# name -> (module, one-line help)
+COMMANDS = {
+    'demo': ('footstep_planner.demo', "the paper's push-recovery experiment on the mock robot"),
+    'pushes': ('footstep_planner.push_benchmark',
+               'largest recovered push per direction vs the capturability bound'),
+    'bench': ('footstep_planner.bench', 'timing benchmarks (median, p99, ratios)'),
+    'replay': ('footstep_planner.bags.replay_cli', 'run the planner over a recorded bag'),
+    'record': ('footstep_planner.bags.record_cli', 'record live topics to a rosbag2 MCAP bag'),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog='footstep-planner',
+        description='Online foot placement for humanoid push recovery '
+                    '(singular LQ preview regulation + DIRECT).')
+    sub = parser.add_subparsers(dest='command', metavar='COMMAND')
+    for name, (module_name, help_text) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        p.set_defaults(_module=module_name)
+        try:
+            module = importlib.import_module(module_name)
+        except ImportError as exc:
+            p.set_defaults(_import_error=exc)
+            continue
+        module.add_arguments(p)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, 'command', None):
+        parser.print_help()
+        return 0
+    if getattr(args, '_import_error', None) is not None:
+        print(f'footstep-planner {args.command}: not available: {args._import_error}',
+              file=sys.stderr)
+        return 2
+    module = importlib.import_module(args._module)
+    try:
+        return int(module.run(args) or 0)
+    except KeyboardInterrupt:
+        print('interrupted', file=sys.stderr)
+        return 130
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,138 @@
+"""Our own data types: plain dataclasses of numpy arrays in SI units.
+
+They cross every boundary (planner, whole body, nodes, bags); ROS messages never do
+(``msg_adapters`` converts). World frame: the planner's fixed frame (``odom`` by default),
+x forward, y left, z up (REP-103). Soles: ``l_sole`` / ``r_sole`` (REP-120).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+SIDES = ('left', 'right')
+
+
+@dataclass(frozen=True)
+class Footstep:
+    """One planned landing: ``side`` 'left'/'right', sole position ``x``, ``y`` (m, world),
+    landing time ``t_land_s`` (s, same clock as the planner state)."""
+
+    side: str
+    x: float
+    y: float
+    t_land_s: float
+
+
+@dataclass
+class RecoveryPlan:
+    """What the footstep optimizer decides (paper section IV).
+
+    Arrays have N samples spaced ``dt_s``; sample k is at time ``t0_s + k dt_s``.
+    ``zmp_ref``, ``com`` (m) and ``com_vel`` (m/s) are (N, 2) world x, y;
+    ``left_sole`` / ``right_sole`` (N, 3) sole positions (m) including swing height;
+    ``left_contact`` / ``right_contact`` (N,) bool. ``cost`` is the peak COM-to-foot
+    relative acceleration (m/s^2) plus penalties; ``evaluations`` counts cost evaluations.
+    """
+
+    t0_s: float
+    dt_s: float
+    com_height_m: float
+    footsteps: tuple
+    zmp_ref: np.ndarray
+    com: np.ndarray
+    com_vel: np.ndarray
+    left_sole: np.ndarray
+    right_sole: np.ndarray
+    left_contact: np.ndarray
+    right_contact: np.ndarray
+    cost: float
+    evaluations: int
+    feasible: bool
+    reason: str = ''
+    params: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def n_samples(self) -> int:
+        return int(self.zmp_ref.shape[0])
+
+    @property
+    def times_s(self) -> np.ndarray:
+        return self.t0_s + self.dt_s * np.arange(self.n_samples)
+
+
+@dataclass
+class JointPlan:
+    """Whole-body joint trajectory for the 12 leg joints (paper section III-B).
+
+    ``positions`` (M, 12) rad and ``velocities`` (M, 12) rad/s at ``t0_s + k dt_s``, columns
+    in ``joint_names`` order. ``zmp_multilink`` (M, 2) m is the multi-link model's ZMP of the
+    trajectory, ``zmp_error_m`` its worst distance from the planned ZMP, ``ilc_iterations``
+    the ZMP-correction iterations run and ``converged`` whether the tolerance was met.
+    """
+
+    t0_s: float
+    dt_s: float
+    joint_names: tuple
+    positions: np.ndarray
+    velocities: np.ndarray
+    zmp_multilink: np.ndarray
+    zmp_error_m: float
+    ilc_iterations: int
+    converged: bool
+    feasible: bool
+    reason: str = ''
+
+    @property
+    def n_frames(self) -> int:
+        return int(self.positions.shape[0])
+
+
+@dataclass
+class ComState:
+    """COM estimate (from ``nav_msgs/Odometry``, child frame ``com``): position (3,) m,
+    velocity (3,) m/s, world frame, at ``stamp_s``."""
+
+    stamp_s: float
+    position: np.ndarray
+    velocity: np.ndarray
+
+
+@dataclass
+class ZmpSample:
+    """Measured ZMP (3,) m in the world frame at ``stamp_s``."""
+
+    stamp_s: float
+    position: np.ndarray
+
+
+@dataclass
+class WrenchSample:
+    """Force (3,) N and torque (3,) N m in ``frame_id`` at ``stamp_s``."""
+
+    stamp_s: float
+    frame_id: str
+    force: np.ndarray
+    torque: np.ndarray
+
+
+@dataclass
+class JointStateSample:
+    """Joint positions (rad) and velocities (rad/s) by name at ``stamp_s``."""
+
+    stamp_s: float
+    names: tuple
+    positions: np.ndarray
+    velocities: np.ndarray
+
+
+@dataclass
+class ImuSample:
+    """Orientation quaternion (x, y, z, w), angular velocity (3,) rad/s, linear
+    acceleration (3,) m/s^2, in ``frame_id`` at ``stamp_s``."""
+
+    stamp_s: float
+    frame_id: str
+    orientation_xyzw: np.ndarray
+    angular_velocity: np.ndarray
+    linear_acceleration: np.ndarray

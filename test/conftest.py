@@ -1,0 +1,8 @@
+"""Shared test set-up: each test run gets its own ROS domain, discovery stays on localhost."""
+import os
+import random
+
+# Before any rclpy import: this run must not see, or be seen by, any other run on the machine.
+os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 200)))
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '1')
