@@ -78,7 +78,15 @@ def residual_kernel(p0, xi0, pref, rho):
     return p0 - xi0 + acc
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
+@numba.njit(cache=True, nogil=True)
+def residual_rows_kernel(p0, xi0, prefs, rho, out):
+    """``residual_kernel`` for every row of ``prefs`` (M, N) into ``out`` (M,)."""
+    for m in range(prefs.shape[0]):
+        out[m] = residual_kernel(p0, xi0, prefs[m], rho)
+    return out
+
+
+@numba.njit(cache=True, fastmath={'contract'}, nogil=True)
 def com_kernel(x0, xdot0, pref, a, lam, mu, residual_tol, x_out, xdot_out):
     """COM position/velocity (m, m/s) of eq. 28 for every sample, stably.
 
@@ -89,23 +97,31 @@ def com_kernel(x0, xdot0, pref, a, lam, mu, residual_tol, x_out, xdot_out):
     """
     n = pref.shape[0]
     rho = 1.0 / lam
-    c = lam - 1.0
+    rc = rho * (lam - 1.0)
+    cm = 1.0 - mu
     xi = pref[n - 1]
-    for k in range(n - 1, -1, -1):
-        xi = rho * (xi + c * pref[k])
+    eta = x0 - xdot0 / a
+    # the two recurrences are independent chains: run them in one loop so they overlap
+    for j in range(n):
+        k = n - 1 - j
+        xi = rho * xi + rc * pref[k]
         x_out[k] = xi  # bounded divergent component, combined below
-    xi0 = x0 + xdot0 / a
-    r = x_out[0] - xi0
+        xdot_out[j] = eta
+        eta = mu * eta + cm * pref[j]
+    r = x_out[0] - (x0 + xdot0 / a)
     if abs(r) <= residual_tol:
         r = 0.0
-    eta = x0 - xdot0 / a
-    growth = 1.0
-    for k in range(n):
-        xi_k = x_out[k] - r * growth
-        x_out[k] = 0.5 * (xi_k + eta)
-        xdot_out[k] = 0.5 * a * (xi_k - eta)
-        eta = mu * eta + (1.0 - mu) * pref[k]
-        growth *= lam
+    if r != 0.0:  # the divergence eq. 28 really has when eq. 30 is violated
+        growth = r
+        for k in range(n):
+            x_out[k] -= growth
+            growth *= lam
+    half_a = 0.5 * a
+    for k in range(n):  # independent per sample: vectorises
+        xi_k = x_out[k]
+        eta_k = xdot_out[k]
+        x_out[k] = 0.5 * (xi_k + eta_k)
+        xdot_out[k] = half_a * (xi_k - eta_k)
     return r
 
 
@@ -232,11 +248,9 @@ class SingularLQ:
         xdot0 = _check_finite_scalar('xdot0', xdot0)
         ref = _check_reference('zmp_ref', zmp_ref)
         xi0 = x0 + xdot0 / self.omega
-        q = ref.copy()
-        q[..., 0] = p0
-        weights = self.rho ** np.arange(1, q.shape[-1], dtype=np.float64)
-        res = p0 - xi0 + np.diff(q, axis=-1) @ weights
-        return float(res) if ref.ndim == 1 else res
+        if ref.ndim == 1:
+            return float(residual_kernel(p0, xi0, ref, self.rho))
+        return residual_rows_kernel(p0, xi0, ref, self.rho, np.empty(ref.shape[0]))
 
     def divergent_component(self, x0, xdot0) -> float:
         """xi = x + xdot / omega (m), the quantity eq. 30 constrains."""

@@ -1,0 +1,60 @@
+"""The footstep-planner command line: help, sub-commands, bench JSON, the Makefile's set-up."""
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from footstep_planner.cli import COMMANDS, build_parser, main
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def run_cli(*args, timeout=300):
+    return subprocess.run([sys.executable, '-m', 'footstep_planner', *args],
+                          capture_output=True, text=True, timeout=timeout, cwd=REPO)
+
+
+def test_help_lists_every_subcommand():
+    out = run_cli('--help')
+    assert out.returncode == 0
+    for name in COMMANDS:
+        assert name in out.stdout
+
+
+def test_no_command_prints_help_and_succeeds(capsys):
+    assert main([]) == 0
+    assert 'usage' in capsys.readouterr().out
+
+
+def test_unknown_command_is_a_usage_error():
+    out = run_cli('fly')
+    assert out.returncode == 2 and 'invalid choice' in out.stderr
+
+
+def test_bench_core_json_has_median_and_p99():
+    out = run_cli('bench', '--only', 'core', '--quick', '--json')
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    com = data['com_generation_n300_us']
+    assert 0 < com['median'] <= com['p99']
+    assert data['com_generation_ratio_vs_forward'] > 0
+    assert data['residual_1000_candidates_us']['runs'] >= 50
+
+
+def test_every_subcommand_parses_its_help():
+    parser = build_parser()
+    for name in COMMANDS:
+        try:
+            parser.parse_args([name, '--help'])
+        except SystemExit as exc:
+            assert exc.code == 0, name
+
+
+def test_make_does_not_reinstall_when_nothing_changed():
+    make = shutil.which('make')
+    assert make, 'make is needed for the two README commands'
+    if not (REPO / '.venv' / '.installed').exists():
+        return  # the suite runs outside `make test`; nothing to check against
+    out = subprocess.run([make, '-q', 'venv'], cwd=REPO, capture_output=True, text=True)
+    assert out.returncode == 0, 'make would reinstall the venv although nothing changed'
