@@ -8,3 +8,52 @@ footstep_planner:
     com_height_m: 0.62
     gravity_mps2: 9.80665
     discretization: exact      # 'euler' = paper's eq. 5; 'exact' = zero-order hold (NOTES.md)
+    # --- foot placement optimizer (paper section IV-V; footstep_planner/planner_params.py)
+    planner:
+      horizon_samples: 300
+      output_horizon_s: 5.0
+      direct_max_evaluations: 175
+      direct_max_iterations: 8
+      direct_epsilon: 0.0001
+      step_duration_s: 0.3
+      first_step_time_min_s: 0.15
+      first_step_time_max_s: 0.5
+      first_step_time_min_swinging_s: 0.05
+      first_foot_deadband_m: 0.005
+      zero_step_margin_m: 0.03
+      search_margin_fraction: 0.25
+      penalty_offset_mps2: 1000.0
+      penalty_gain_mps2_per_m: 10000.0
+    # --- kinematic limits and robot geometry (sole/hip sizes are assumptions)
+    limits:
+      step_length_max_m: 0.4
+      step_width_max_m: 0.45
+      min_inner_distance_m: 0.03
+      nominal_width_m: 0.18
+      sole_length_m: 0.22
+      sole_width_m: 0.12
+      thigh_length_m: 0.3
+      shank_length_m: 0.3
+      leg_reach_ratio: 0.95
+      hip_below_com_m: 0.1
+      hip_offset_y_m: 0.09
+      ankle_height_m: 0.08
+    # --- cycloid swing foot
+    swing:
+      step_height_m: 0.05
+    # --- replanning trigger (paper section V)
+    trigger:
+      body_shift_m: 0.03
+      plan_tolerance_m: 0.03
+      settle_time_s: 0.5
+    # --- whole-body joint trajectories (paper III-B; footstep_planner/whole_body.py)
+    whole_body:
+      zmp_tolerance_m: 0.005       # ZMP correction stops within this of the planned ZMP
+      max_iterations: 5            # cap on ZMP-correction iterations (then: not converged)
+      ilc_gain: 0.8                # share of the multi-link ZMP error fed back per iteration
+      body_height_m: 0.609         # waist height, designed in advance (standing posture)
+      floor_height_m: 0.0
+      window_s: 0.2                # first window, published in the trigger tick
+      horizon_s: 5.0               # whole joint trajectory, streamed over the next ticks
+      chunk_frames: 100            # frames per incremental piece (WholeBodyJob.step)
+      com_alignment_passes: 4      # Newton steps matching the first frame's COM to the state

@@ -1,0 +1,132 @@
+"""A recording of the push-recovery demo made offline, without DDS, at full rate.
+
+The demo's pair of processes in one loop on a simulated clock: the bridge's ``BridgeCore``
+with the mock robot publishes the five planner inputs every millisecond, the planner's
+``PlannerRuntime`` ticks on them, and its joint trajectories go back to the bridge. Every
+message is written to a rosbag2 bag as a recorder would log it: inputs at the bridge tick
+(the planner receives them before its tick), planner outputs at the tick that produced them.
+
+It gives the benchmark and the tests a long, realistic recording (60 s takes about as long
+to make as it plays), and the decisions taken "live" in it, to check that a replay of the
+bag takes exactly the same ones: same code, same inputs, same clock.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+import msg_adapters as ma
+from footstep_planner.bags.replay import absolute
+from footstep_planner.bags.writer import BagWriter
+
+#: epoch of the simulated clock: a recent date, so stamps look like a real recording's
+T0_NS = 1_765_000_000_000_000_000
+PERIOD_NS = 1_000_000
+
+
+def _bridge(params_path=None):
+    import hrp3l_description as hrp
+    from footstep_planner.bridge_core import BridgeCore
+    from footstep_planner.bridge_params import driver_kwargs, load_bridge_params
+    from footstep_planner.drivers import make_driver
+    values = load_bridge_params(params_path)
+    driver = make_driver(values['driver'], **driver_kwargs(values))
+    return BridgeCore(driver, values, hrp.joint_limits()), values['frame_id']
+
+
+def record_offline_demo(path, duration_s: float = 5.0, push_time_s: float = 0.5,
+                        force_n=(597.0, 0.0, 0.0), planner_params: dict | None = None,
+                        progress=None) -> dict:
+    """Write the bag at ``path``; returns the decisions taken, as ``ReplaySummary.replans``
+    lists them (``t_s``, ``cost``, ``steps``...), and the message count.
+
+    ``duration_s`` of simulated time (s); the push (``force_n``, N, world frame) starts at
+    ``push_time_s`` with the bridge's configured duration and profile.
+    """
+    from footstep_planner.bags.replay import _plan_record
+    from footstep_planner.config import load_param_file
+    from footstep_planner.runtime import PlannerRuntime
+
+    core, frame = _bridge()
+    runtime = PlannerRuntime(planner_params if planner_params is not None
+                             else load_param_file())
+    runtime.warm_up()
+    driver = core.driver
+    n_ticks = int(round(duration_s * 1e9 / PERIOD_NS))
+    push_tick = int(round(push_time_s * 1e9 / PERIOD_NS))
+    decisions, outputs = [], 0
+    with BagWriter(path, overwrite=Path(path).is_dir()) as writer:
+        core.arm(T0_NS * 1e-9)
+        for k in range(n_ticks):
+            t_ns = T0_NS + k * PERIOD_NS
+            now_s = t_ns * 1e-9
+            if k == push_tick:
+                force = ma.wrench_sample_to_msg(_wrench(now_s, frame, force_n))
+                writer.write_message('/external_force', force, t_ns)
+                core.push(np.asarray(force_n, dtype=np.float64))
+            core.tick(now_s)
+            for topic, role, msg, sample in _sensor_messages(driver, now_s, frame):
+                writer.write_message(topic, msg, t_ns)
+                if role is not None:
+                    runtime.on_input(role, sample, now_s)
+            result = runtime.tick(now_s)
+            for topic, msg in result.outputs:
+                writer.write_message(absolute(topic), msg, t_ns)
+                outputs += 1
+                if topic == 'joint_trajectory':
+                    core.on_trajectory(msg, now_s)
+            if result.replanned:
+                decisions.append(_plan_record(now_s, result.plan))
+            if progress is not None and k % 1000 == 0:
+                progress(k / n_ticks)
+        count = writer.message_count
+    return {'replans': decisions, 'messages': count, 'outputs': outputs,
+            'fallen': bool(getattr(driver, 'fallen', False))}
+
+
+def _wrench(now_s, frame, force_n):
+    from footstep_planner.types import WrenchSample
+    return WrenchSample(now_s, frame, np.asarray(force_n, dtype=np.float64), np.zeros(3))
+
+
+def _sensor_messages(driver, now_s: float, frame: str):
+    """(topic, planner role or None, message, our sample) the bridge publishes this tick;
+    the sample is converted back from the message, as the planner's subscription does."""
+    joints = driver.read_joints()
+    left, right = driver.read_wrenches()
+    imu = driver.read_imu()
+    for sample in (joints, left, right, imu):
+        sample.stamp_s = now_s
+    com, zmp = driver.read_estimate()
+    com.stamp_s = zmp.stamp_s = now_s
+    msgs = [('/joint_states', 'joint_states', ma.joint_state_sample_to_msg(joints),
+             ma.joint_state_to_sample),
+            ('/lfsensor', 'lfsensor', ma.wrench_sample_to_msg(left), ma.wrench_to_sample),
+            ('/rfsensor', 'rfsensor', ma.wrench_sample_to_msg(right), ma.wrench_to_sample),
+            ('/imu', None, ma.imu_sample_to_msg(imu), None),
+            ('/com_state', 'com_state', ma.com_state_to_odometry(com, frame),
+             ma.odometry_to_com_state),
+            ('/zmp', 'zmp', ma.zmp_to_point(zmp, frame), ma.point_to_zmp)]
+    for topic, role, msg, convert in msgs:
+        yield topic, role, msg, (convert(msg) if convert is not None else None)
+
+
+def steps_close(a: list, b: list, position_tol_m: float = 1e-3,
+                time_tol_s: float = 1e-3) -> bool:
+    """Whether two decision lists take the same steps (count, sides, positions within
+    ``position_tol_m``, landing and replan times within ``time_tol_s``)."""
+    if len(a) != len(b):
+        return False
+    for pa, pb in zip(a, b):
+        if abs(pa['t_s'] - pb['t_s']) > time_tol_s:
+            return False
+        sa, sb = pa.get('steps', []), pb.get('steps', [])
+        if len(sa) != len(sb):
+            return False
+        for x, y in zip(sa, sb):
+            if x['side'] != y['side'] or math.hypot(x['x'] - y['x'], x['y'] - y['y']) > \
+                    position_tol_m or abs(x['t_land_s'] - y['t_land_s']) > time_tol_s:
+                return False
+    return True

@@ -1,0 +1,290 @@
+"""Read rosbag2 MCAP bags: a bag directory (``metadata.yaml`` + one or more ``.mcap`` files,
+split bags in order) or a bare ``.mcap``, as ``ros2 bag record`` writes them.
+
+Messages come out as serialised CDR bytes in log-time order; :meth:`BagReader.decode` turns
+one into the rclpy message with ``rclpy.serialization``, the exact decoder the live node's
+subscriptions use, so a replay sees what the node would have seen. Damaged files give up
+everything readable; :attr:`BagReader.damage` says where the damage starts and why (see
+:mod:`mcap_scan`). Supported: profile ``ros2``, schemas ``ros2msg``/``ros2idl`` (decoding
+uses the installed type of that name either way), message encoding ``cdr``.
+"""
+from __future__ import annotations
+
+import heapq
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+import yaml
+
+from footstep_planner.bags import typesupport
+from footstep_planner.bags.mcap_scan import Damage, load_chunk, open_buffer, scan_file
+from footstep_planner.bags.writer import qos_to_dict
+from footstep_planner.exceptions import BagError
+
+SCHEMA_ENCODINGS = ('ros2msg', 'ros2idl')
+
+
+class DecodeError(BagError):
+    """A message's bytes do not deserialise as its type (or the type is unknown)."""
+
+
+@dataclass
+class TopicInfo:
+    """One topic of a bag. ``message_count`` counts messages that can be read (from the
+    files, not from ``metadata.yaml``); ``problem`` says why they cannot be decoded, if so."""
+
+    name: str
+    type_name: str
+    serialization_format: str
+    offered_qos_profiles: list
+    message_count: int
+    definition: str
+    definition_encoding: str
+    type_hash: str
+    problem: str = ''
+
+
+class RawMessage(NamedTuple):
+    """One message as stored: topic, ``pkg/msg/Type``, log and publish time (ns), CDR bytes."""
+
+    topic: str
+    type_name: str
+    log_time_ns: int
+    publish_time_ns: int
+    data: bytes
+
+
+def _natural_key(path: Path):
+    return [int(t) if t.isdigit() else t for t in re.split(r'(\d+)', path.name)]
+
+
+def _parse_qos(value) -> list:
+    """offered_qos_profiles as found in metadata.yaml (v9 list, older YAML text) or MCAP
+    channel metadata (YAML text), as v9 dicts; [] if unreadable (it is only a hint)."""
+    try:
+        items = yaml.safe_load(value) if isinstance(value, str) else value
+        return [qos_to_dict(p) for p in items or []]
+    except Exception:  # malformed QoS text never stops reading the messages
+        return []
+
+
+class BagReader:
+    """An open bag. Scanning happens here (one pass per file); iterate :meth:`messages`."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.damage: list = []
+        self.metadata: dict | None = None
+        self.files = self._resolve_files()
+        self._scans = [scan_file(f) for f in self.files]
+        for scan in self._scans:
+            self.damage.extend(scan.damage)
+        self._channels = {}            # (file index, channel id) -> (topic, type, problem)
+        self.topics = self._collect_topics()
+        self.messages_read = 0
+
+    # -- locating the files ---------------------------------------------------------------
+    def _resolve_files(self) -> list:
+        if not self.path.exists():
+            raise BagError(f'{self.path}: no such bag (directory or .mcap file)')
+        if self.path.is_file():
+            if self.path.suffix == '.db3':
+                raise BagError(f'{self.path}: sqlite3 bags are not supported, only MCAP '
+                               '(ros2 bag convert can turn it into one)')
+            return [self.path]
+        meta_path = self.path / 'metadata.yaml'
+        if meta_path.is_file():
+            try:
+                info = yaml.safe_load(meta_path.read_text(encoding='utf-8'))
+                self.metadata = info['rosbag2_bagfile_information']
+                if not isinstance(self.metadata, dict):
+                    raise ValueError('rosbag2_bagfile_information is not a mapping')
+                storage = self.metadata.get('storage_identifier', 'mcap')
+                names = [str(n) for n in self.metadata.get('relative_file_paths') or []]
+            except Exception as exc:  # a broken metadata.yaml: fall back to the files
+                self.damage.append(Damage(str(meta_path), 0, f'unreadable: {exc}'))
+                self.metadata, storage, names = None, 'mcap', []
+            if storage != 'mcap':
+                raise BagError(f'{self.path}: storage {storage!r} is not supported, only '
+                               'mcap')
+            if self.metadata is not None and self.metadata.get('compression_mode') == 'file':
+                raise BagError(f'{self.path}: file-compressed bags are not supported '
+                               '(ros2 bag decompress it first)')
+            files = []
+            for name in names:
+                candidate = self.path / name
+                if candidate.is_file():
+                    files.append(candidate)
+                else:
+                    self.damage.append(Damage(str(candidate), 0, 'listed in metadata.yaml '
+                                              'but missing'))
+            if files:
+                return files
+        files = sorted(self.path.glob('*.mcap'), key=_natural_key)
+        if not files:
+            raise BagError(f'{self.path}: not a bag (no metadata.yaml and no .mcap file)')
+        return files
+
+    # -- topics ---------------------------------------------------------------------------
+    def _collect_topics(self) -> dict:
+        meta_topics = {}
+        entries = (self.metadata or {}).get('topics_with_message_count')
+        for entry in entries if isinstance(entries, list) else []:
+            tm = entry.get('topic_metadata', {}) if isinstance(entry, dict) else {}
+            if isinstance(tm, dict) and tm.get('name'):
+                meta_topics[tm['name']] = tm
+        topics: dict = {}
+        for index, scan in enumerate(self._scans):
+            if scan.profile and scan.profile != 'ros2':
+                self.damage.append(Damage(scan.path, 8, f'profile {scan.profile!r}, not ros2;'
+                                          ' decoding may fail'))
+            for channel_id, channel in scan.channels.items():
+                schema = scan.schemas.get(channel.schema_id)
+                meta = meta_topics.get(channel.topic, {})
+                type_name = schema.name if schema else str(meta.get('type', ''))
+                problem = ''
+                if schema is None:
+                    problem = 'no schema for this channel'
+                elif schema.encoding not in SCHEMA_ENCODINGS:
+                    problem = f'schema encoding {schema.encoding!r} is not supported'
+                elif channel.message_encoding != 'cdr':
+                    problem = f'message encoding {channel.message_encoding!r} is not cdr'
+                try:
+                    type_name = typesupport.normalize_type_name(type_name)
+                except typesupport.UnknownTypeError:
+                    problem = problem or f'schema name {type_name!r} is not a ROS type'
+                self._channels[(index, channel_id)] = (channel.topic, type_name, problem)
+                info = topics.get(channel.topic)
+                if info is None:
+                    qos = meta.get('offered_qos_profiles',
+                                   channel.metadata.get('offered_qos_profiles', ''))
+                    info = TopicInfo(
+                        channel.topic, type_name, 'cdr', _parse_qos(qos), 0,
+                        schema.data.decode('utf-8', 'replace') if schema else '',
+                        schema.encoding if schema else '',
+                        str(meta.get('type_description_hash')
+                            or channel.metadata.get('topic_type_hash', '')), problem)
+                    topics[channel.topic] = info
+                info.message_count += scan.counts.get(channel_id, 0)
+            orphans = sum(n for cid, n in scan.counts.items() if cid not in scan.channels)
+            if orphans:
+                self.damage.append(Damage(scan.path, 0, f'{orphans} messages on channels '
+                                          'that are not defined (their record is damaged)'))
+        for name, tm in meta_topics.items():  # declared topics that had no channel (0 msgs)
+            if name not in topics:
+                topics[name] = TopicInfo(name, str(tm.get('type', '')),
+                                         str(tm.get('serialization_format', 'cdr')),
+                                         _parse_qos(tm.get('offered_qos_profiles', '')), 0,
+                                         '', '', str(tm.get('type_description_hash', '')))
+        return dict(sorted(topics.items()))
+
+    # -- summary properties ---------------------------------------------------------------
+    @property
+    def complete(self) -> bool:
+        """True if every file was read to its footer without damage."""
+        return not self.damage and all(s.complete for s in self._scans)
+
+    @property
+    def message_count(self) -> int:
+        """Readable messages in the bag."""
+        return sum(t.message_count for t in self.topics.values())
+
+    def time_range_ns(self) -> tuple:
+        """(first, last) log time of the readable messages; (0, 0) if none."""
+        starts, ends = [], []
+        for scan in self._scans:
+            starts += [c.start_ns for c in scan.chunks] + [m[0] for m in scan.loose]
+            ends += [c.end_ns for c in scan.chunks] + [m[0] for m in scan.loose]
+        return (min(starts), max(ends)) if starts else (0, 0)
+
+    def describe_topics(self) -> str:
+        """One line per topic: name, type, readable messages (and any problem)."""
+        if not self.topics:
+            return '  (no topics)'
+        width = max(len(n) for n in self.topics)
+        return '\n'.join(f'  {t.name:<{width}}  {t.type_name or "?"}  ({t.message_count} msgs)'
+                         + (f'  [{t.problem}]' if t.problem else '')
+                         for t in self.topics.values())
+
+    def describe_damage(self) -> str:
+        """Where the damage starts in each file, one line each ('' if none)."""
+        return '\n'.join(f'  {d}' for d in self.damage)
+
+    # -- messages -------------------------------------------------------------------------
+    def messages(self, topics=None):
+        """RawMessage of every readable message (of ``topics`` if given), in log-time order;
+        ties in file order. Chunks are loaded lazily and merged, so memory holds only the
+        chunks that overlap in time."""
+        wanted = None if topics is None else set(topics)
+        runs = []   # (start ns, file index, chunk index, ref) of every readable chunk
+        for index, scan in enumerate(self._scans):
+            runs += [(c.start_ns, index, k, c) for k, c in enumerate(scan.chunks)]
+            if scan.loose:
+                loose = sorted(scan.loose, key=lambda m: m[0])
+                runs.append((loose[0][0], index, -1, loose))
+        runs.sort(key=lambda r: r[:3])
+        buffers = {}
+        try:
+            yield from self._merge(runs, buffers, wanted)
+        finally:
+            for buf in buffers.values():
+                buf.close()
+
+    def _merge(self, runs, buffers, wanted):
+        heap, next_run, channels = [], 0, self._channels
+        while True:
+            while next_run < len(runs) and (not heap or runs[next_run][0] <= heap[0][0]):
+                _, index, k, ref = runs[next_run]
+                next_run += 1
+                if k < 0:
+                    items = ref
+                else:
+                    if index not in buffers:
+                        buffers[index] = open_buffer(self.files[index])
+                    items = load_chunk(buffers[index], ref)
+                out = []
+                for log_ns, pub_ns, channel_id, _, data in items:
+                    topic, type_name, _ = channels.get((index, channel_id), (None, '', ''))
+                    if topic is not None and (wanted is None or topic in wanted):
+                        out.append(RawMessage(topic, type_name, log_ns, pub_ns, data))
+                if out:
+                    heapq.heappush(heap, (out[0].log_time_ns, index, k, 0, out))
+            if not heap:
+                return
+            _, index, k, pos, out = heapq.heappop(heap)
+            # stream this run while it stays ahead of every other run and unloaded chunk
+            limit = heap[0][0] if heap else None
+            if next_run < len(runs) and (limit is None or runs[next_run][0] < limit):
+                limit = runs[next_run][0]
+            n = len(out)
+            while pos < n and (limit is None or out[pos].log_time_ns <= limit):
+                self.messages_read += 1
+                yield out[pos]
+                pos += 1
+            if pos < n:
+                heapq.heappush(heap, (out[pos].log_time_ns, index, k, pos, out))
+
+    def decode(self, message: RawMessage):
+        """The rclpy message of one RawMessage; DecodeError if its type is unknown here or
+        its bytes are not a valid CDR encoding of that type."""
+        from rclpy.serialization import deserialize_message
+        try:
+            cls = typesupport.message_class(message.type_name)
+        except typesupport.UnknownTypeError as exc:
+            raise DecodeError(str(exc)) from None
+        try:
+            return deserialize_message(message.data, cls)
+        except Exception as exc:  # rclpy raises assorted types for malformed CDR
+            raise DecodeError(f'{message.topic} at {message.log_time_ns} ns does not decode '
+                              f'as {message.type_name}: {exc}') from None
+
+    def close(self) -> None:
+        """Nothing stays open between iterations; kept for the context-manager protocol."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

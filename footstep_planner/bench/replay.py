@@ -1,0 +1,71 @@
+"""Bench section ``replay``: offline replay throughput as a multiple of real time.
+
+The recording is the demo at full rate (1 kHz bridge, five planner inputs plus the IMU every
+millisecond, the planner's own outputs), made offline by
+:func:`footstep_planner.bags.offline_demo.record_offline_demo`: 60 s (10 s with --quick).
+It is replayed through the real planner runtime as ``footstep-planner replay`` does,
+output bag included; the factor is recorded duration / wall time of the replay loop
+(warm-up excluded, as the node pays it before going active). Target: >= 20x.
+
+Same-run baselines, so the figure can be read on a noisy shared machine: the factor of
+reading the bag alone, and of reading + ``rclpy`` deserialising the planner inputs (the
+floor any replay through the node's own message types pays); the replay's ratio to the
+latter says how much the planner, the adapters and the output bag add.
+"""
+from __future__ import annotations
+
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+TARGET_FACTOR = 20.0
+INPUT_TOPICS = ('/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_states')
+
+
+def _baselines(bag: Path, duration_s: float) -> dict:
+    from footstep_planner.bags.reader import BagReader
+    reader = BagReader(bag)
+    t0 = time.perf_counter()
+    n = sum(1 for _ in reader.messages())
+    read_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    decoded = 0
+    for message in reader.messages(topics=INPUT_TOPICS):
+        reader.decode(message)
+        decoded += 1
+    decode_s = time.perf_counter() - t0
+    return {'messages': n, 'inputs': decoded, 'read_only_factor': duration_s / read_s,
+            'read_decode_factor': duration_s / decode_s,
+            'decode_us_per_input': decode_s / max(decoded, 1) * 1e6}
+
+
+def run(quick: bool = False) -> dict:
+    from footstep_planner.bags.offline_demo import record_offline_demo, steps_close
+    from footstep_planner.bags.replay import replay_bag
+    from footstep_planner.config import load_param_file
+    duration_s = 10.0 if quick else 60.0
+    runs = 1 if quick else 3
+    params = load_param_file()
+    with tempfile.TemporaryDirectory(prefix='bench_replay_') as tmp:
+        bag = Path(tmp) / 'demo'
+        t0 = time.perf_counter()
+        recorded = record_offline_demo(bag, duration_s=duration_s, planner_params=params)
+        make_s = time.perf_counter() - t0
+        base = _baselines(bag, duration_s)
+        factors, same = [], True
+        for i in range(runs):
+            summary = replay_bag(bag, Path(tmp) / f'out{i}', params=params)
+            factors.append(summary.duration_s / summary.wall_time_s)
+            same = same and steps_close(recorded['replans'], summary.replans, 0.0, 0.0)
+    median = statistics.median(factors)
+    return {'replay_realtime_factor': {
+        'median': median, 'min': min(factors), 'max': max(factors), 'runs': runs,
+        'target': TARGET_FACTOR, 'meets_target': median >= TARGET_FACTOR,
+        'recording_s': duration_s, 'messages': base['messages'],
+        'replans': len(recorded['replans']), 'same_decisions_as_recorded': same,
+        'read_only_factor': base['read_only_factor'],
+        'read_decode_factor': base['read_decode_factor'],
+        'decode_us_per_input': base['decode_us_per_input'],
+        'ratio_to_read_decode': median / base['read_decode_factor'],
+        'recording_made_in_s': make_s}}

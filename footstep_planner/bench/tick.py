@@ -1,0 +1,74 @@
+"""Benchmarks of the planner node's tick (the same PlannerRuntime the node runs).
+
+Steady tick: inputs fresh, no trigger (target median <= 50 us). Trigger tick: a pushed
+state, replan + first whole-body window + JointTrajectory message (target p99 <= 1 ms).
+Baseline in the same run: the replan alone, so the ratio shows what the tick adds.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from footstep_planner.bench.stats import summarize_us
+from footstep_planner.runtime import PlannerRuntime
+from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
+
+
+def standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),
+                    com_vel_xy=(0.0, 0.0)) -> None:
+    """Feed one sample of every input: a standing robot, or a pushed one."""
+    import hrp3l_description as hrp
+    weight = hrp.TOTAL_MASS_KG * 9.80665
+    runtime.on_input('com_state', ComState(now_s, np.array([*com_xy, 0.62]),
+                                           np.array([*com_vel_xy, 0.0])), now_s)
+    runtime.on_input('zmp', ZmpSample(now_s, np.zeros(3)), now_s)
+    for role, frame in (('lfsensor', 'lfsensor'), ('rfsensor', 'rfsensor')):
+        runtime.on_input(role, WrenchSample(now_s, frame, np.array([0.0, 0.0, weight / 2]),
+                                            np.zeros(3)), now_s)
+    runtime.on_input('joint_states', JointStateSample(now_s, hrp.JOINT_NAMES,
+                                                      hrp.standing_leg_angles(),
+                                                      np.zeros(12)), now_s)
+
+
+def run(quick: bool = False) -> dict:
+    runtime = PlannerRuntime()
+    runtime.warm_up()
+    period = runtime.params['node.tick_period_s']
+    n_steady = 500 if quick else 20000
+    t = 1.0
+    standing_inputs(runtime, t)
+    steady = np.empty(n_steady)
+    for i in range(n_steady):
+        t += period
+        standing_inputs(runtime, t)
+        steady[i] = runtime.tick(t).duration_s
+    rng = np.random.default_rng(7)
+    n_trig = 30 if quick else 1000
+    trigger, replan_only = np.empty(n_trig), np.empty(n_trig)
+    for i in range(n_trig):
+        speed = rng.uniform(0.2, 0.7)
+        ang = rng.uniform(0, 2 * np.pi)
+        vel = (speed * np.cos(ang), speed * np.sin(ang))
+        com = (0.035 * np.cos(ang), 0.035 * np.sin(ang))  # just past the 0.03 m trigger
+        runtime.reset()
+        t += 1.0
+        standing_inputs(runtime, t, com, vel)
+        res = runtime.tick(t)
+        if not res.replanned:
+            raise RuntimeError('the pushed state did not trigger a replan')
+        trigger[i] = res.duration_s
+        state = runtime.planner_state(t)
+        runtime._reset_planner()
+        t0 = time.perf_counter()
+        runtime.planner.replan(state)
+        replan_only[i] = time.perf_counter() - t0
+    return {
+        'tick_steady_us': summarize_us(steady),
+        'tick_trigger_us': summarize_us(trigger),
+        'tick_trigger_replan_only_us': summarize_us(replan_only),
+        'tick_trigger_ratio_vs_replan': float(np.median(trigger) / np.median(replan_only)),
+        'tick_targets_met': bool(np.median(steady) <= 50e-6 and
+                                 np.percentile(trigger, 99) <= 1e-3),
+    }
+

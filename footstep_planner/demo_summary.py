@@ -1,0 +1,52 @@
+"""The demo's verdict and figures, computed from its bag (what really went over DDS)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from footstep_planner.recovery_report import plot_recovery, read_recording, recovered
+
+
+def _num(values: dict, key: str, default=math.nan) -> float:
+    try:
+        return float(values[key])
+    except (KeyError, TypeError, ValueError):
+        return default
+
+
+def summarize(bag, timing: dict, out_dir, args) -> dict:
+    """Summary dict (the ``--json`` output of the demo) and the PNG plots."""
+    rec = read_recording(bag, t_zero_s=timing['t_zero_s'])
+    steps = list(rec.footsteps)
+    # the soles the robot ends on: the last step of each side, else where it stood
+    initial = rec.initial_soles_xy
+    final = dict(zip(('left', 'right'), initial))
+    for st in steps:
+        final[st.side] = (st.x, st.y)
+    ok = recovered(rec, list(final.values()))
+    centre = np.mean(np.array(list(final.values())), axis=0)
+    final_err = (float(np.linalg.norm(rec.com[-1, :2] - centre)) if rec.com_t.size
+                 else math.nan)
+    plots = plot_recovery(rec, out_dir, initial)
+    diag = rec.planner_diagnostics
+    triggers = sorted(set(t for t in rec.trajectory_stamps_s if t > -1e3))
+    return {
+        'recovered': ok,
+        'push_time_s': timing['t_push_s'] - timing['t_zero_s'],
+        'trigger_time_s': triggers[0] if triggers else None,
+        'replans': int(_num(diag, 'replans', 0)),
+        'replan_latency_us': _num(diag, 'replan_latency_us'),
+        'steps': [{'side': s.side, 'x': s.x, 'y': s.y,
+                   't_land_s': s.t_land_s - timing['t_zero_s']} for s in steps],
+        'tick_us': {'p50': _num(diag, 'tick_p50_us'), 'p99': _num(diag, 'tick_p99_us'),
+                    'max': _num(diag, 'tick_max_us')},
+        'period_us': {'p50': _num(diag, 'period_p50_us'), 'p99': _num(diag, 'period_p99_us'),
+                      'max': _num(diag, 'period_max_us')},
+        'overruns': int(_num(diag, 'overruns', 0)),
+        'final_com_error_m': final_err,
+        'bag': str(bag),
+        'plots': plots,
+        'decode_errors': rec.decode_errors,
+    }
+

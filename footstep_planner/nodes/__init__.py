@@ -1,0 +1,1 @@
+"""ROS 2 nodes: thin shells (parameters, QoS, timers, diagnostics) over the pure modules."""

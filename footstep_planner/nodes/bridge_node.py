@@ -1,0 +1,187 @@
+"""``hrp3l_bridge``: the hardware bridge between the planner and a motor driver.
+
+A thin shell over :class:`footstep_planner.bridge_core.BridgeCore` (all decisions live
+there and are unit-tested without ROS); this file only does parameters, QoS, timers,
+services and message conversion (``msg_adapters``).
+
+Subscribes: ``joint_trajectory`` (trajectory_msgs/JointTrajectory, RELIABLE depth 1) and
+``external_force`` (geometry_msgs/WrenchStamped: ``wrench.force`` is the push force in N in
+the ``frame_id`` world frame — its peak for ``push.profile: half_sine`` — and the push lasts
+``push.duration_s`` (a parameter: the message has no duration field); header.frame_id must
+be empty or ``frame_id``). Publishes with sensor-data QoS: ``joint_states``,
+``lfsensor``/``rfsensor``, ``imu``, and for the robot's state estimator ``com_state``
+(nav_msgs/Odometry, child frame ``com``) and ``zmp``; ``/diagnostics`` every
+``diagnostics_period_s``. Services: ``~/enable`` (std_srvs/SetBool: true arms, false
+disarms) and ``~/emergency_stop`` (std_srvs/Trigger: freeze, latched until disarm + arm).
+"""
+from __future__ import annotations
+
+import gc
+import sys
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PointStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from sensor_msgs.msg import Imu, JointState
+from std_srvs.srv import SetBool, Trigger
+from trajectory_msgs.msg import JointTrajectory
+
+import hrp3l_description as hrp
+import msg_adapters as ma
+from footstep_planner.bridge_core import BridgeCore
+from footstep_planner.bridge_params import (BRIDGE_PARAMS, NODE_NAME, RUNTIME_MUTABLE,
+                                            driver_kwargs)
+from footstep_planner.drivers import DriverError, make_driver
+from footstep_planner.exceptions import ConfigurationError
+from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
+
+
+class Hrp3lBridgeNode(Node):
+    """Driver <-> ROS at ``rate_hz``, under the bridge's safety state machine."""
+
+    def __init__(self):
+        super().__init__(NODE_NAME)
+        values = declare_from_specs(self, BRIDGE_PARAMS)
+        self.frame_id = values['frame_id']
+        driver = make_driver(values['driver'], **driver_kwargs(values))
+        self.core = BridgeCore(driver, values, hrp.joint_limits())
+        self.add_on_set_parameters_callback(validating_callback(BRIDGE_PARAMS, self._apply))
+
+        reliable = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(JointTrajectory, 'joint_trajectory', self._on_trajectory,
+                                 reliable)
+        self.create_subscription(WrenchStamped, 'external_force', self._on_force,
+                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        sensor = qos_profile_sensor_data
+        self._pub_joints = self.create_publisher(JointState, 'joint_states', sensor)
+        self._pub_left = self.create_publisher(WrenchStamped, 'lfsensor', sensor)
+        self._pub_right = self.create_publisher(WrenchStamped, 'rfsensor', sensor)
+        self._pub_imu = self.create_publisher(Imu, 'imu', sensor)
+        self._pub_com = self.create_publisher(Odometry, 'com_state', sensor)
+        self._pub_zmp = self.create_publisher(PointStamped, 'zmp', sensor)
+        self._pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_service(SetBool, '~/enable', self._on_enable)
+        self.create_service(Trigger, '~/emergency_stop', self._on_estop)
+
+        self._clock = self.get_clock()
+        self.create_timer(1.0 / values['rate_hz'], self._on_tick)
+        self.create_timer(values['diagnostics_period_s'], self._on_diagnostics)
+        gc.collect()
+        gc.freeze()  # start-up objects are never scanned again: shorter collector pauses
+        self.get_logger().info(f"bridge ready: driver '{values['driver']}', "
+                               f"{values['rate_hz']:.0f} Hz, servos off until ~/enable")
+
+    def _now_s(self) -> float:
+        return self._clock.now().nanoseconds * 1e-9
+
+    # --- parameters -----------------------------------------------------------------------
+    def _apply(self, changes: dict) -> None:
+        fixed = [n for n in changes if n not in RUNTIME_MUTABLE
+                 and changes[n] != self.core.params.get(n)]
+        if fixed:
+            raise ConfigurationError(f"{', '.join(fixed)}: read-only while the bridge runs "
+                                     f"(changeable: {', '.join(RUNTIME_MUTABLE)})")
+        self.core.params.update(changes)
+        if 'watchdog_timeout_s' in changes:
+            self.core.safety.watchdog_timeout_s = changes['watchdog_timeout_s']
+
+    # --- inputs ---------------------------------------------------------------------------
+    def _on_trajectory(self, msg: JointTrajectory) -> None:
+        ok, reason = self.core.on_trajectory(msg, self._now_s())
+        if not ok:
+            self.get_logger().warning(f'joint_trajectory not followed: {reason}')
+
+    def _on_force(self, msg: WrenchStamped) -> None:
+        try:
+            sample = ma.wrench_to_sample(msg)
+        except ma.AdapterError as exc:
+            self.get_logger().warning(f'external_force refused: {exc}')
+            return
+        if sample.frame_id not in ('', self.frame_id):
+            self.get_logger().warning(f"external_force refused: frame '{sample.frame_id}' is "
+                                      f"not the world frame '{self.frame_id}'")
+            return
+        ok, message = self.core.push(sample.force)
+        log = self.get_logger().info if ok else self.get_logger().warning
+        log(f'{message}: F = {sample.force.round(1).tolist()} N for '
+            f"{self.core.params['push.duration_s']} s ({self.core.params['push.profile']})")
+
+    def _on_enable(self, request, response):
+        if request.data:
+            response.success, response.message = self.core.arm(self._now_s())
+        else:
+            response.success, response.message = self.core.disarm()
+        self.get_logger().info(f'~/enable {request.data}: {response.message}')
+        return response
+
+    def _on_estop(self, _request, response):
+        response.success, response.message = self.core.emergency_stop()
+        self.get_logger().warning(response.message)
+        return response
+
+    # --- the control period ---------------------------------------------------------------
+    def _on_tick(self) -> None:
+        t0 = time.perf_counter()
+        now = self._now_s()
+        core = self.core
+        core.tick(now, measure=False)
+        driver = core.driver
+        joints = driver.read_joints()
+        joints.stamp_s = now
+        left, right = driver.read_wrenches()
+        left.stamp_s = right.stamp_s = now
+        imu = driver.read_imu()
+        imu.stamp_s = now
+        try:
+            self._pub_joints.publish(ma.joint_state_sample_to_msg(joints))
+            self._pub_left.publish(ma.wrench_sample_to_msg(left))
+            self._pub_right.publish(ma.wrench_sample_to_msg(right))
+            self._pub_imu.publish(ma.imu_sample_to_msg(imu))
+            estimate = driver.read_estimate()
+            if estimate is not None:
+                com, zmp = estimate
+                com.stamp_s = zmp.stamp_s = now
+                self._pub_com.publish(ma.com_state_to_odometry(com, self.frame_id))
+                self._pub_zmp.publish(ma.zmp_to_point(zmp, self.frame_id))
+        except ma.AdapterError as exc:  # a diverged simulation: report, never crash
+            core.driver_error = f'state not published: {exc}'
+        core.stats.record(t0, time.perf_counter() - t0)
+
+    def _on_diagnostics(self) -> None:
+        now = self._now_s()
+        self._pub_diag.publish(ma.diagnostics_to_msg(now, self.core.diagnostics(now),
+                                                     hardware_id='hrp3l'))
+
+    def destroy_node(self):
+        try:
+            self.core.driver.close()  # servos off whatever happens
+        finally:
+            super().destroy_node()
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    status = 0
+    try:
+        node = Hrp3lBridgeNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ConfigurationError, DriverError) as exc:
+        print(f'{NODE_NAME}: {exc}', file=sys.stderr)
+        status = 1
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,166 @@
+"""What a recorded push recovery shows: time series from a bag, a verdict, and plots.
+
+Reads a bag written by ``footstep-planner record`` (or ``ros2 bag record``) through the
+bag reader and ``msg_adapters``, so the figures come from what was really on the wire.
+Plots follow the paper's Fig. 3 (push force) and Fig. 4 (planned and measured COM and
+ZMP), plus a top view of soles and steps.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import msg_adapters as ma
+from footstep_planner.bags.reader import BagReader
+
+TOPICS = ('/com_state', '/zmp', '/external_force', '/planned_com', '/planned_zmp',
+          '/planned_footsteps', '/joint_trajectory', '/diagnostics', '/joint_states')
+
+
+@dataclass
+class Recording:
+    """Time series (s, m, N) of one recording; times relative to ``t_zero_s`` (epoch s)."""
+
+    t_zero_s: float
+    com_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    com: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    com_vel: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    zmp_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    zmp: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    force_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    force: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    planned_com: list = field(default_factory=list)     # [(times (n,), xyz (n, 3))]
+    planned_zmp: list = field(default_factory=list)
+    footsteps: tuple = ()                                # Footsteps of the last plan
+    trajectory_stamps_s: list = field(default_factory=list)
+    planner_diagnostics: dict = field(default_factory=dict)  # the last values, by key
+    initial_soles_xy: tuple = ()   # (left, right) before anything moved, from FK
+    decode_errors: int = 0
+
+
+def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
+    """Load the topics of a push-recovery recording; ``t_zero_s`` defaults to the first
+    message's log time."""
+    reader = BagReader(bag_path)
+    start_ns, _ = reader.time_range_ns()
+    rec = Recording(t_zero_s=start_ns * 1e-9 if t_zero_s is None else t_zero_s)
+    com_t, com, vel, zmp_t, zmp, f_t, force = [], [], [], [], [], [], []
+    first_joints = None
+    for raw in reader.messages(TOPICS):
+        try:
+            msg = reader.decode(raw)
+        except Exception:
+            rec.decode_errors += 1
+            continue
+        t = raw.log_time_ns * 1e-9 - rec.t_zero_s
+        topic = raw.topic
+        try:
+            if topic == '/com_state':
+                s = ma.odometry_to_com_state(msg)
+                com_t.append(t), com.append(s.position), vel.append(s.velocity)
+            elif topic == '/joint_states':
+                if first_joints is None:
+                    first_joints = ma.joint_state_to_sample(msg)
+            elif topic == '/zmp':
+                zmp_t.append(t), zmp.append(ma.point_to_zmp(msg).position)
+            elif topic == '/external_force':
+                f_t.append(t), force.append(ma.wrench_to_sample(msg).force)
+            elif topic in ('/planned_com', '/planned_zmp'):
+                times, xyz = ma.path_to_arrays(msg)
+                target = rec.planned_com if topic == '/planned_com' else rec.planned_zmp
+                target.append((times - rec.t_zero_s, xyz))
+            elif topic == '/planned_footsteps':
+                rec.footsteps = ma.path_to_footsteps(msg)
+            elif topic == '/joint_trajectory':
+                rec.trajectory_stamps_s.append(ma.time_to_s(msg.header.stamp) - rec.t_zero_s)
+            elif topic == '/diagnostics':
+                _, statuses = ma.diagnostics_from_msg(msg)
+                for name, _level, _message, values in statuses:
+                    if name.startswith('footstep_planner'):
+                        rec.planner_diagnostics = values
+        except ma.AdapterError:
+            rec.decode_errors += 1
+    rec.com_t, rec.com, rec.com_vel = np.array(com_t), np.array(com), np.array(vel)
+    rec.zmp_t, rec.zmp = np.array(zmp_t), np.array(zmp)
+    rec.force_t, rec.force = np.array(f_t), np.array(force)
+    if first_joints is not None and com:
+        import hrp3l_description as hrp
+        from footstep_planner.sole_estimator import SoleEstimator
+        left, right = SoleEstimator().soles_xy(first_joints, com[0])
+        rec.initial_soles_xy = (tuple(left), tuple(right))
+    return rec
+
+
+def recovered(rec: Recording, final_soles_xy, tolerance_m: float = 0.02,
+              rest_speed_mps: float = 0.05, settle_s: float = 0.5) -> bool:
+    """COM within ``tolerance_m`` of the final support centre and at rest over the last
+    ``settle_s`` of the recording."""
+    if rec.com_t.size == 0:
+        return False
+    tail = rec.com_t >= rec.com_t[-1] - settle_s
+    centre = np.mean(np.asarray(final_soles_xy, dtype=float), axis=0)
+    dist = np.linalg.norm(rec.com[tail, :2] - centre, axis=1)
+    speed = np.linalg.norm(rec.com_vel[tail, :2], axis=1)
+    return bool(np.all(dist <= tolerance_m) and np.all(speed <= rest_speed_mps))
+
+
+def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None) -> list:
+    """Write push_force.png, com_zmp.png and top_view.png into ``out_dir``; return paths."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    from footstep_planner.lipm_sim import sole_corners
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = []
+
+    fig, ax = plt.subplots(figsize=(7, 3))
+    if rec.force_t.size:
+        ax.plot(rec.force_t, np.linalg.norm(rec.force, axis=1), 'k-')
+    ax.set(xlabel='time [s]', ylabel='push force [N]', title='External force (cf. Fig. 3)')
+    ax.grid(True)
+    paths.append(out_dir / 'push_force.png')
+    fig.tight_layout(), fig.savefig(paths[-1], dpi=110), plt.close(fig)
+
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for i, (ax, axis) in enumerate(zip(axes, 'xy')):
+        if rec.com_t.size:
+            ax.plot(rec.com_t, rec.com[:, i], 'b-', label='COM measured')
+        if rec.zmp_t.size:
+            ax.plot(rec.zmp_t, rec.zmp[:, i], 'r-', lw=0.8, label='ZMP measured')
+        for j, (t, xyz) in enumerate(rec.planned_com):
+            ax.plot(t, xyz[:, i], 'b--', lw=1, label='COM planned' if j == 0 else None)
+        for j, (t, xyz) in enumerate(rec.planned_zmp):
+            ax.plot(t, xyz[:, i], 'r--', lw=1, label='ZMP planned' if j == 0 else None)
+        for j, t in enumerate(sorted(set(rec.trajectory_stamps_s))):
+            ax.axvline(t, color='g', lw=0.8, label='replan' if j == 0 else None)
+        ax.set_ylabel(f'{axis} [m]')
+        ax.grid(True)
+    axes[0].legend(loc='best', fontsize=8)
+    axes[0].set_title('COM and ZMP, planned vs measured (cf. Fig. 4)')
+    axes[1].set_xlabel('time [s]')
+    paths.append(out_dir / 'com_zmp.png')
+    fig.tight_layout(), fig.savefig(paths[-1], dpi=110), plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for xy in (initial_soles_xy or ()):
+        c = sole_corners(xy)
+        ax.fill(c[:, 0], c[:, 1], color='0.8', ec='k', label=None)
+    for k, step in enumerate(rec.footsteps):
+        c = sole_corners((step.x, step.y))
+        ax.fill(c[:, 0], c[:, 1], fc='none', ec='g' if step.side == 'left' else 'm')
+        ax.text(step.x, step.y, f'{k + 1}', ha='center', va='center')
+    if rec.com_t.size:
+        ax.plot(rec.com[:, 0], rec.com[:, 1], 'b-', label='COM')
+    if rec.zmp_t.size:
+        ax.plot(rec.zmp[:, 0], rec.zmp[:, 1], 'r-', lw=0.5, label='ZMP')
+    ax.set(xlabel='x [m]', ylabel='y [m]', title='Top view: soles (grey), steps, COM')
+    ax.set_aspect('equal')
+    ax.grid(True)
+    ax.legend(loc='best', fontsize=8)
+    paths.append(out_dir / 'top_view.png')
+    fig.tight_layout(), fig.savefig(paths[-1], dpi=110), plt.close(fig)
+    return [str(p) for p in paths]

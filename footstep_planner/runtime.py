@@ -1,0 +1,351 @@
+"""The planner node's 1 ms tick, free of rclpy: the node, the bag replay and the benchmarks
+all call this same code, so a figure measured offline is the figure of the live node.
+
+Each ``tick(now_s)``:
+
+1. checks that every input is present and fresh (older than ``node.input_timeout_s`` stops
+   replanning with a diagnostic error);
+2. builds the planner state and asks the trigger (paper V: the body moved 0.03 m, or the
+   measured state left the running plan);
+3. on a trigger runs the DIRECT replan and the first window of the whole-body trajectory
+   and returns it for publication in that same tick;
+4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
+   trajectory and streams it in overlapping windows (a 1000-point JointTrajectory takes
+   ~6 ms to build and ~2 ms to publish from Python, far more than one tick);
+5. hands out the planned paths one per tick after a replan, and diagnostics at 1 Hz.
+
+Ticks allocate little: the outputs list and the tick-duration ring buffer are reused, the
+trajectory messages come from a pool, and nothing logs.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import msg_adapters as ma
+from footstep_planner.config import ParamSpec, resolve
+from footstep_planner.exceptions import InputError
+from footstep_planner.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.sole_estimator import SoleEstimator
+from footstep_planner.tick_stats import TickStats
+from footstep_planner.whole_body import WholeBodyGenerator
+
+INPUT_ROLES = ('com_state', 'zmp', 'lfsensor', 'rfsensor', 'joint_states')
+#: role -> default topic name (relative, remappable in the node)
+INPUT_TOPICS = {role: role for role in INPUT_ROLES}
+OUTPUT_TOPICS = ('joint_trajectory', 'planned_com', 'planned_zmp', 'planned_footsteps',
+                 'planned_footstep_markers', '/diagnostics')
+
+RUNTIME_PARAMS = (
+    ParamSpec('node.tick_period_s', 0.001, 'control period of the tick (s)',
+              min=0.0002, max=0.02),
+    ParamSpec('node.input_timeout_s', 0.05,
+              'an input older than this stops replanning with an error (s)', min=0.002, max=5.0),
+    ParamSpec('node.frame_id', 'odom', 'fixed frame of inputs and plans (REP-105)'),
+    ParamSpec('node.window_frames', 40,
+              'frames of the first joint-trajectory window, published in the trigger tick',
+              min=2, max=400),
+    ParamSpec('node.window_period_s', 0.1,
+              'a new overlapping window of the 5 s trajectory is sent this often (s)',
+              min=0.01, max=1.0),
+    ParamSpec('node.work_budget_s', 0.0003,
+              'time a non-trigger tick may spend on the rest of the whole body (s)',
+              min=0.00005, max=0.01),
+    ParamSpec('node.path_stride', 4, 'plan samples per pose in the planned paths',
+              min=1, max=100),
+    ParamSpec('node.contact_force_n', 60.0,
+              'vertical force (N) above which a foot counts as in contact', min=1.0, max=2000.0),
+    ParamSpec('node.diagnostics_period_s', 1.0, 'period of /diagnostics (s)',
+              min=0.1, max=10.0),
+    ParamSpec('node.stats_window_ticks', 2000, 'ticks kept for the p50/p99/max statistics',
+              min=100, max=100000),
+)
+
+
+def all_param_specs() -> tuple:
+    """Every parameter the planner node declares: model, optimizer, whole body, node."""
+    from footstep_planner.planner_params import PLANNER_PARAMS
+    from footstep_planner.whole_body import WHOLE_BODY_PARAMS
+    names = set()
+    out = []
+    for spec in tuple(PLANNER_PARAMS) + tuple(WHOLE_BODY_PARAMS) + RUNTIME_PARAMS:
+        if spec.name not in names:  # the model parameters are shared by several modules
+            names.add(spec.name)
+            out.append(spec)
+    return tuple(out)
+
+
+@dataclass
+class TickResult:
+    """What one tick produced. Reused from tick to tick: consume it before the next one."""
+
+    outputs: list = field(default_factory=list)   # (topic, ros message) to publish now
+    replanned: bool = False
+    plan: object = None                           # the RecoveryPlan of this tick's replan
+    events: list = field(default_factory=list)    # short strings, for replay summaries
+    duration_s: float = 0.0
+
+
+class PlannerRuntime:
+    """Latest inputs -> trigger -> replan -> whole body -> messages, one tick at a time.
+
+    Args:
+        params: flat dotted parameters (``config.load_param_file``); every module's specs
+            validate their own section.
+    """
+
+    def __init__(self, params: dict | None = None, joint_names=None):
+        params = dict(params or {})
+        self.params = resolve(RUNTIME_PARAMS, params, strict_prefixes=('node.',))
+        p = self.params
+        self.planner = FootPlacementPlanner(params)
+        self.whole_body = WholeBodyGenerator(params)
+        self.joint_names = tuple(joint_names or self.whole_body.joint_names)
+        self.frame_id = p['node.frame_id']
+        self.dt_s = self.planner.lq.dt_s
+        self._builder = ma.TrajectoryBuilder(max_points=max(p['node.window_frames'],
+                                                            self._stream_frames()), n_buffers=3)
+        self.latest = {role: None for role in INPUT_ROLES}  # our types, newest
+        self.received_s = {role: -math.inf for role in INPUT_ROLES}
+        self.rejected = {role: 0 for role in INPUT_ROLES}
+        self.last_rejection = ''
+        # work per tick and start-to-start periods (the executor's and the OS's jitter)
+        self.stats = TickStats(p['node.stats_window_ticks'], p['node.tick_period_s'])
+        self.replans = 0
+        self.replan_latency_s = 0.0
+        self.replan_latencies_s: list = []
+        self.trigger_times_s: list = []
+        self.plan = None
+        self.joint_plan = None          # the full corrected trajectory, once computed
+        self._window_plan = None        # the first window, until the full one is ready
+        self._job = None
+        self._next_window_s = math.inf
+        self._pending = []              # deferred visualisation messages, one per tick
+        self._next_diag_s = -math.inf
+        self._soles = None              # world (x, y) of l_sole, r_sole
+        self._inputs_ok = False
+        self._input_problem = 'waiting for inputs'
+        self._result = TickResult()
+        self._overruns_reported = 0
+        self._sole_estimator = SoleEstimator()
+
+    def _stream_frames(self) -> int:
+        return int(round(2 * self.params['node.window_period_s'] / self.dt_s)) + 1
+
+    # ------------------------------------------------------------- start-up
+    def warm_up(self) -> None:
+        """Compile and exercise every hot path once (numba), before the node goes active."""
+        self.planner.warm_up()
+        self.whole_body.warm_up()
+        state = PlannerState(zmp=(0.0, 0.0), com=(0.05, 0.0), com_vel=(0.3, 0.1),
+                             left_sole=(0.0, 0.09), right_sole=(0.0, -0.09), time_s=1.0)
+        plan = self.planner.replan(state)
+        window = self.whole_body.first_window(plan, self.params['node.window_frames'])
+        self._builder.build(window, 0, window.n_frames, stamp_s=plan.t0_s)
+        job = self.whole_body.job(plan)
+        while not job.step(0.01):
+            pass
+        ma.plan_to_com_path(plan, self.frame_id, stride=self.params['node.path_stride'])
+        self._reset_planner()
+
+    # ---------------------------------------------------------------- inputs
+    def on_input(self, role: str, sample, now_s: float) -> bool:
+        """Store the latest sample of an input (our types, from msg_adapters).
+
+        Returns False (and counts a rejection) for a sample that is inconsistent with the
+        robot: unknown joint names, a wrench with a non-finite value.
+        """
+        if role not in self.latest:
+            raise KeyError(f'unknown input role {role!r}; expected one of {INPUT_ROLES}')
+        if role == 'joint_states':
+            missing = set(self.joint_names) - set(sample.names)
+            if missing:
+                return self.reject(role, f'joint_states lacks joints {sorted(missing)}')
+        self.latest[role] = sample
+        self.received_s[role] = now_s
+        return True
+
+    def _reset_planner(self) -> None:
+        self.planner.trigger.reset()
+        self.planner.last_plan = None
+
+    def reset(self) -> None:
+        """Forget the running plan (the robot stands again); inputs and counters stay."""
+        self._reset_planner()
+        self.plan = self.joint_plan = self._window_plan = self._job = None
+        self._pending = []
+        self._next_window_s = math.inf
+        self._soles = None
+
+    def adopt_inputs(self, other: 'PlannerRuntime') -> None:
+        """Carry the latest inputs and counters over from the runtime this one replaces."""
+        self.latest, self.received_s = dict(other.latest), dict(other.received_s)
+        self.rejected = dict(other.rejected)
+        self._soles = other._soles
+
+    def reject(self, role: str, reason: str) -> bool:
+        """Count an input that could not be used (the node calls this on AdapterError)."""
+        self.rejected[role] = self.rejected.get(role, 0) + 1
+        self.last_rejection = f'{role}: {reason}'
+        return False
+
+    def _check_inputs(self, now_s: float) -> bool:
+        timeout = self.params['node.input_timeout_s']
+        for role in INPUT_ROLES:
+            if self.latest[role] is None:
+                self._input_problem = f'no {role} received yet'
+                return False
+            if now_s - self.received_s[role] > timeout:
+                self._input_problem = (f'{role} is stale: {now_s - self.received_s[role]:.3f} s '
+                                       f'old > {timeout} s')
+                return False
+        self._input_problem = ''
+        return True
+
+    def _contact(self, role: str) -> bool:
+        return float(self.latest[role].force[2]) > self.params['node.contact_force_n']
+
+    def planner_state(self, now_s: float) -> PlannerState:
+        com = self.latest['com_state']
+        zmp = self.latest['zmp'].position
+        if self._soles is None:
+            self._soles = self._sole_estimator.soles_xy(self.latest['joint_states'],
+                                                        com.position)
+        if self.plan is not None:  # the soles are where the running plan put them
+            k = min(max(int((now_s - self.plan.t0_s) / self.plan.dt_s), 0),
+                    self.plan.n_samples - 1)
+            left, right = self.plan.left_sole[k, :2], self.plan.right_sole[k, :2]
+        else:
+            left, right = self._soles
+        return PlannerState(zmp=(float(zmp[0]), float(zmp[1])),
+                            com=(float(com.position[0]), float(com.position[1])),
+                            com_vel=(float(com.velocity[0]), float(com.velocity[1])),
+                            left_sole=(float(left[0]), float(left[1])),
+                            right_sole=(float(right[0]), float(right[1])), time_s=now_s,
+                            left_contact=self._contact('lfsensor'),
+                            right_contact=self._contact('rfsensor'))
+
+    # ------------------------------------------------------------------ tick
+    def tick(self, now_s: float) -> TickResult:
+        t_start = time.perf_counter()
+        res = self._result
+        res.outputs.clear()
+        res.events.clear()
+        res.replanned = False
+        res.plan = None
+        self._inputs_ok = self._check_inputs(now_s)
+        triggered = False
+        if self._inputs_ok:
+            try:
+                state = self.planner_state(now_s)
+                triggered = self.planner.should_replan(state)
+            except InputError as exc:  # non-finite state: nothing reaches the motors
+                self.reject('com_state', str(exc))
+                self._inputs_ok = False
+        if triggered:
+            self._replan(state, now_s, res, t_start)
+        else:
+            self._background(now_s, res, t_start)
+        if now_s >= self._next_diag_s:
+            self._next_diag_s = now_s + self.params['node.diagnostics_period_s']
+            res.outputs.append(('/diagnostics', self.diagnostics_msg(now_s)))
+        res.duration_s = time.perf_counter() - t_start
+        self.stats.record(t_start, res.duration_s)
+        return res
+
+    def _replan(self, state, now_s, res, t_start) -> None:
+        plan = self.planner.replan(state)
+        window = self.whole_body.first_window(plan, self.params['node.window_frames'])
+        if window.feasible:
+            res.outputs.append(('joint_trajectory', self._builder.build(
+                window, 0, window.n_frames, stamp_s=plan.t0_s)))
+        self.replan_latency_s = time.perf_counter() - t_start
+        self.replan_latencies_s.append(self.replan_latency_s)
+        self.trigger_times_s.append(now_s)
+        self.replans += 1
+        self.plan, self._window_plan, self.joint_plan = plan, window, None
+        self._job = self.whole_body.job(plan)
+        self._next_window_s = plan.t0_s + self.params['node.window_period_s']
+        stride = self.params['node.path_stride']
+        fid = self.frame_id
+        self._pending = [
+            lambda: ('planned_footsteps', ma.footsteps_to_path(plan, fid)),
+            lambda: ('planned_footstep_markers', ma.footsteps_to_markers(plan, fid, now_s)),
+            lambda: ('planned_com', ma.plan_to_com_path(plan, fid, stride=stride)),
+            lambda: ('planned_zmp', ma.plan_to_zmp_path(plan, fid, stride=stride)),
+        ]
+        res.replanned, res.plan = True, plan
+        res.events.append(f'replan t={now_s:.3f}s cost={plan.cost:.3f} '
+                          f'steps={len(plan.footsteps)} feasible={plan.feasible}')
+
+    def _background(self, now_s, res, t_start) -> None:
+        budget = self.params['node.work_budget_s']
+        if self._job is not None:
+            if self._job.step(budget):
+                full = self._job.result
+                self._job = None
+                if full.feasible:
+                    self.joint_plan = full
+                else:
+                    res.events.append(f'whole body infeasible: {full.reason}')
+        elif self._pending:
+            res.outputs.append(self._pending.pop()())
+        if now_s >= self._next_window_s and self.plan is not None:
+            self._stream_window(now_s, res)
+
+    def _stream_window(self, now_s, res) -> None:
+        source = self.joint_plan if self.joint_plan is not None else None
+        self._next_window_s = now_s + self.params['node.window_period_s']
+        if source is None:
+            return  # the first window still runs; the full one is not ready yet
+        first = int((now_s - source.t0_s) / source.dt_s)
+        if first >= source.n_frames - 1:
+            self._next_window_s = math.inf  # the end was sent; the bridge holds it
+            return
+        stop = min(first + self._stream_frames(), source.n_frames)
+        res.outputs.append(('joint_trajectory',
+                            self._builder.build(source, first, stop, stamp_s=source.t0_s)))
+
+    # ----------------------------------------------------------- diagnostics
+    def diagnostics(self, now_s: float) -> dict:
+        """Figures of the last statistics window, as plain data."""
+        ages = {role: (now_s - t if math.isfinite(t) else -1.0)
+                for role, t in self.received_s.items()}
+        summary = self.stats.summary_us()
+        return {'tick_us': summary['work'], 'period_us': summary['period'],
+                'overruns': self.stats.overruns, 'late_periods': self.stats.late_periods,
+                'ticks': self.stats.ticks, 'replans': self.replans,
+                'replan_latency_us': self.replan_latency_s * 1e6,
+                'rejected_inputs': dict(self.rejected), 'last_rejection': self.last_rejection,
+                'input_age_s': ages, 'inputs_ok': self._inputs_ok,
+                'input_problem': self._input_problem,
+                'plan_feasible': None if self.plan is None else bool(self.plan.feasible)}
+
+    def diagnostics_msg(self, now_s: float):
+        d = self.diagnostics(now_s)
+        tick = d['tick_us']
+        values = {'tick_p50_us': f"{tick['p50']:.1f}", 'tick_p99_us': f"{tick['p99']:.1f}",
+                  'tick_max_us': f"{tick['max']:.1f}", 'overruns': str(d['overruns']),
+                  'ticks': str(d['ticks']), 'replans': str(d['replans']),
+                  'replan_latency_us': f"{d['replan_latency_us']:.1f}",
+                  'rejected_inputs': str(sum(d['rejected_inputs'].values())),
+                  'last_rejection': d['last_rejection']}
+        values.update({f'input_age_{r}_s': f'{a:.4f}' for r, a in d['input_age_s'].items()})
+        per = d['period_us']
+        values.update({'period_p50_us': f"{per['p50']:.1f}", 'period_p99_us': f"{per['p99']:.1f}",
+                       'period_max_us': f"{per['max']:.1f}", 'late_periods': str(d['late_periods'])})
+        if not d['inputs_ok']:
+            level, message = ma.ERROR, f"not replanning: {d['input_problem']}"
+        elif d['plan_feasible'] is False:
+            level, message = ma.WARN, 'last plan infeasible: ' + self.plan.reason
+        elif d['overruns'] > self._overruns_reported:
+            level, message = ma.WARN, (f"{d['overruns'] - self._overruns_reported} tick "
+                                       f"overruns since the last report")
+        else:
+            level, message = ma.OK, 'ok'
+        self._overruns_reported = d['overruns']
+        return ma.diagnostics_to_msg(now_s, [('footstep_planner: tick', level, message,
+                                              values)])

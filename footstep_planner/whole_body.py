@@ -1,0 +1,393 @@
+"""RecoveryPlan -> JointPlan: whole-body joint trajectories for HRP3L-JSK (paper III-B).
+
+Per frame: the waist follows the COM (height and orientation designed in advance: upright,
+at ``whole_body.body_height_m``), the soles follow the plan's swing trajectories (flat),
+both legs by closed-form IK; the multi-link ZMP is corrected iteratively (``zmp_correction``)
+until it is within ``whole_body.zmp_tolerance_m`` of the plan. Every position and velocity
+is checked against the URDF limits; a frame outside them makes the JointPlan infeasible
+with the joint and the time named.
+
+For the 1 ms tick the work is split (ARCHITECTURE.md, "stream it"):
+
+* ``first_window(plan)``: the first ``window_s`` (0.2 s, 40 frames) corrected, one call;
+* ``job(plan)``: the whole horizon (5 s) as a ``WholeBodyJob`` whose ``step(budget_s)``
+  does pieces of at most ``chunk_frames`` frames until the budget is spent, so a node can
+  spread it over ticks; ``full(plan)`` runs the same to completion in one call.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numba
+import numpy as np
+
+import hrp3l_description as hrp
+from footstep_planner import zmp_correction as zc
+from footstep_planner.config import ParamSpec, resolve
+from footstep_planner.exceptions import InputError
+from footstep_planner.kinematics import RobotKinematics
+from footstep_planner.leg_ik import STATUS_TEXT
+from footstep_planner.posture import leg_parameters, pose_frames
+from footstep_planner.singular_lq import SingularLQ
+from footstep_planner.types import JointPlan, RecoveryPlan
+
+WHOLE_BODY_PARAMS = (
+    ParamSpec('whole_body.zmp_tolerance_m', 0.005,
+              'ZMP correction stops when the multi-link ZMP is this close to the plan (m)',
+              min=1e-5, max=0.1),
+    ParamSpec('whole_body.max_iterations', 5, 'cap on ZMP-correction iterations', min=0, max=50),
+    ParamSpec('whole_body.ilc_gain', 0.8, 'share of the ZMP error fed back per iteration',
+              min=0.05, max=1.5),
+    ParamSpec('whole_body.body_height_m', round(hrp.standing_waist_height_m(), 4),
+              'waist height above the floor, designed in advance (m); 0.7436 = standing '
+              'posture with the COM at 0.62 m', min=0.4, max=0.78),
+    ParamSpec('whole_body.floor_height_m', 0.0, 'height of the floor the ZMP lies on (m)',
+              min=-1.0, max=1.0),
+    ParamSpec('whole_body.window_s', 0.2, 'first window, published in the trigger tick (s)',
+              min=0.01, max=1.0),
+    ParamSpec('whole_body.horizon_s', 5.0, 'length of the full joint trajectory (s)',
+              min=0.1, max=20.0),
+    ParamSpec('whole_body.com_alignment_passes', 4,
+              'Newton steps putting the first frame\'s multi-link COM on the measured COM',
+              min=0, max=20),
+    ParamSpec('whole_body.chunk_frames', 100,
+              'frames per incremental step of the full trajectory', min=5, max=2000),
+)
+STRICT_PREFIXES = ('whole_body.',)
+
+
+def _check_plan(plan: RecoveryPlan) -> int:
+    if not isinstance(plan, RecoveryPlan):
+        raise InputError(f'expected a RecoveryPlan, got {type(plan).__name__}')
+    n = plan.n_samples
+    if not (plan.dt_s > 0.0 and math.isfinite(plan.dt_s)) or not math.isfinite(plan.t0_s):
+        raise InputError(f'plan dt_s/t0_s must be finite, dt_s > 0: {plan.dt_s}, {plan.t0_s}')
+    if not (plan.com_height_m > 0.0 and math.isfinite(plan.com_height_m)):
+        raise InputError(f'plan com_height_m must be finite and > 0: {plan.com_height_m}')
+    if n < 3:
+        raise InputError(f'plan needs at least 3 samples, has {n}')
+    for name, cols in (('zmp_ref', 2), ('com', 2), ('com_vel', 2), ('left_sole', 3),
+                       ('right_sole', 3)):
+        arr = np.asarray(getattr(plan, name))
+        if arr.shape != (n, cols):
+            raise InputError(f'plan.{name} must have shape ({n}, {cols}), got {arr.shape}')
+        if not np.all(np.isfinite(arr)):
+            raise InputError(f'plan.{name} contains non-finite values')
+    return n
+
+
+class _Problem:
+    """The compiled kernels' inputs for one plan (extended by two held samples)."""
+
+    def __init__(self, gen: 'WholeBodyGenerator', plan: RecoveryPlan, n_fill: int, work=None):
+        n = plan.n_samples
+        ext = n + 2
+        self.n = n
+        self.work = work if work is not None else zc.allocate_work(ext)
+        pref, offset = self.work[0], self.work[3]
+        pref[:, :n] = plan.zmp_ref.T
+        pref[:, n:] = pref[:, n - 1:n]
+        self.pplan = pref.copy()
+        offset[:, :] = gen.standing_offset[:, None]
+        fill = min(ext, n_fill + 2)
+        eye = gen.eye(ext)
+        z = np.full(ext, gen.params['whole_body.body_height_m'])
+        soles = []
+        for sole in (plan.left_sole, plan.right_sole):
+            p = np.empty((ext, 3))
+            m = min(fill, n)
+            p[:m] = sole[:m]
+            p[m:fill] = sole[n - 1] if m == n else sole[m - 1]
+            soles.append(p)
+        # the waist follows the COM with the offset that puts the first frame's multi-link
+        # COM on the measured COM (posture.py: why not COM tracking on every frame). A
+        # waist leading the COM so that the COM velocity matched too was tried: the
+        # corrected ZMP error doubled.
+        self.trajectory = (z, eye, soles[0], eye, soles[1], eye, gen.ones(ext))
+        self.x0 = np.ascontiguousarray(plan.com[0], dtype=np.float64)
+        self.xdot0 = np.ascontiguousarray(plan.com_vel[0], dtype=np.float64)
+        lq = gen.lq(plan.dt_s, plan.com_height_m)
+        self.lq = (lq.omega, lq.lam, lq.mu)
+        com, base_p, q, status = self.work[1], self.work[4], self.work[5], self.work[6]
+        com[:, 0] = self.x0
+        pose_frames(0, 1, com, offset, self.trajectory, gen.legs,
+                    gen.params['whole_body.com_alignment_passes'], gen.com_ik[1],
+                    gen.kin.arrays, gen._scratch, base_p, q, status)
+        offset[:, 1:] = offset[:, :1]
+
+
+class WholeBodyGenerator:
+    """Whole-body trajectories from recovery plans. ``params``: ``whole_body.*`` values
+    (defaults from WHOLE_BODY_PARAMS); ``model``: a Pinocchio model (default HRP3L-JSK);
+    ``gravity_mps2`` as the planner uses. Call ``warm_up()`` before the first tick."""
+
+    def __init__(self, params: dict | None = None, model=None, gravity_mps2: float = 9.80665):
+        self.params = resolve(WHOLE_BODY_PARAMS, params, STRICT_PREFIXES)
+        self.model = model if model is not None else hrp.load_model()
+        self.kin = RobotKinematics(self.model)
+        self.gravity_mps2 = float(gravity_mps2)
+        self.joint_names = self.kin.joint_names
+        self.lower, self.upper, self.velocity_limit = hrp.joint_limits(self.model)
+        self.legs = leg_parameters()
+        self._scratch = self.kin.scratch()
+        self._lq_cache = {}
+        self._eye = np.zeros((0, 3, 3))
+        self._ones = np.zeros(0)
+        self._window_work = {}
+        self.standing_offset = self._standing_offset()
+        self.com_ik = (0, self._com_gain())  # per-frame COM passes: none (see posture.py)
+
+    # ------------------------------------------------------------- helpers
+    def _standing_offset(self) -> np.ndarray:
+        import pinocchio as pin
+        data = self.model.createData()
+        q = hrp.standing_configuration()
+        return q[:2] - pin.centerOfMass(self.model, data, q)[:2]
+
+    def _com_gain(self) -> float:
+        """1 / (dCOM/dwaist) with the soles fixed, at the standing posture: the legs' mass
+        moves less than the waist, so a COM error needs a larger waist step."""
+        from footstep_planner.kinematics import frame_com
+        from footstep_planner.leg_ik import LegIK
+        q0 = hrp.standing_configuration()
+        soles = (np.array([0.0, hrp.HIP_OFFSET_Y_M, 0.0]), np.array([0.0, -hrp.HIP_OFFSET_Y_M, 0.0]))
+        coms = []
+        for dx in (-1e-4, 1e-4):
+            waist = q0[:3] + np.array([dx, 0.0, 0.0])
+            q = np.concatenate([LegIK(side).solve(waist, np.eye(3), sole, np.eye(3))[0][0]
+                                for side, sole in zip(('left', 'right'), soles)])
+            c = np.empty(3)
+            frame_com(waist, np.eye(3), q, self.kin.arrays, self._scratch, c)
+            coms.append(c[0])
+        return float(2e-4 / (coms[1] - coms[0]))
+
+    def ones(self, n: int) -> np.ndarray:
+        if self._ones.shape[0] < n:
+            self._ones = np.ones(n)
+        return self._ones[:n]
+
+    def eye(self, n: int) -> np.ndarray:
+        if self._eye.shape[0] < n:
+            self._eye = np.ascontiguousarray(np.broadcast_to(np.eye(3), (n, 3, 3)))
+        return self._eye[:n]
+
+    def lq(self, dt_s: float, com_height_m: float) -> SingularLQ:
+        key = (dt_s, com_height_m)
+        if key not in self._lq_cache:
+            self._lq_cache[key] = SingularLQ(dt_s, com_height_m, self.gravity_mps2, 'euler')
+        return self._lq_cache[key]
+
+    def _frames(self, plan, seconds: float, n_frames) -> int:
+        m = n_frames if n_frames is not None else int(round(seconds / plan.dt_s))
+        if int(m) != m or m < 1:
+            raise InputError(f'n_frames must be a positive integer, got {n_frames!r}')
+        return min(int(m), plan.n_samples)
+
+    def _kernel_args(self, prob: _Problem):
+        return (prob.lq, prob.trajectory, self.legs, self.com_ik, self.kin.arrays,
+                self._scratch, prob.work)
+
+    # -------------------------------------------------------------- public
+    def first_window(self, plan: RecoveryPlan, n_frames: int | None = None) -> JointPlan:
+        """The first ``n_frames`` (default ``window_s`` worth) corrected, in one call."""
+        _check_plan(plan)
+        m = self._frames(plan, self.params['whole_body.window_s'], n_frames)
+        ext = plan.n_samples + 2
+        if ext not in self._window_work:  # reused: no allocation in the trigger tick
+            self._window_work[ext] = zc.allocate_work(ext)
+        prob = _Problem(self, plan, m, self._window_work[ext])
+        return self._solve(plan, prob, m)
+
+    def full(self, plan: RecoveryPlan) -> JointPlan:
+        """The whole horizon (``horizon_s``, at most the plan) corrected, in one call."""
+        _check_plan(plan)
+        m = self._frames(plan, self.params['whole_body.horizon_s'], None)
+        return self._solve(plan, _Problem(self, plan, m), m)
+
+    def job(self, plan: RecoveryPlan) -> 'WholeBodyJob':
+        """The whole horizon as a resumable job (``step(budget_s)`` until it returns True)."""
+        _check_plan(plan)
+        return WholeBodyJob(self, plan, self._frames(plan, self.params['whole_body.horizon_s'],
+                                                     None))
+
+    def warm_up(self) -> None:
+        """Compile and touch every kernel (seconds the first time, cached on disk after)."""
+        plan = standing_plan(n_samples=300)
+        self.first_window(plan)
+        self.full(plan)
+        job = self.job(plan)
+        while not job.step(1.0):
+            pass
+
+    # ------------------------------------------------------------ internals
+    def _solve(self, plan, prob: _Problem, m: int) -> JointPlan:
+        p = self.params
+        history = np.empty(p['whole_body.max_iterations'] + 1)
+        lq, traj, legs, com_ik, arrays, scratch, work = self._kernel_args(prob)
+        its, stop = zc.correct(m, p['whole_body.max_iterations'], p['whole_body.zmp_tolerance_m'],
+                               p['whole_body.ilc_gain'], prob.x0, prob.xdot0, prob.pplan, lq,
+                               traj, legs, com_ik, arrays, scratch, work, plan.dt_s, self.gravity_mps2,
+                               p['whole_body.floor_height_m'], self.kin.total_mass_kg, history)
+        return self._result(plan, prob, m, int(its), int(stop), float(history[its]))
+
+    def _result(self, plan, prob: _Problem, m: int, its: int, stop: int, err: float) -> JointPlan:
+        q_all, status, zmp = prob.work[5], prob.work[6], prob.work[9]
+        q = q_all[:m].copy()
+        vel = np.empty_like(q)
+        bad_k, bad_j, kind = limits_kernel(q_all, m, plan.dt_s, self.lower, self.upper,
+                                           self.velocity_limit, vel)
+        converged = stop == zc.STOP_CONVERGED
+        tol = self.params['whole_body.zmp_tolerance_m']
+        feasible, reason = True, ''
+        if stop == zc.STOP_IK_FAILED:
+            bad = np.flatnonzero(np.any(status[:m + 2] != 0, axis=1))[0]
+            leg = 0 if status[bad, 0] != 0 else 1
+            feasible = False
+            reason = (f'{("left", "right")[leg]} leg unreachable at t={plan.t0_s + bad * plan.dt_s:.3f} s '
+                      f'(frame {bad}): {STATUS_TEXT[int(status[bad, leg])]}')
+        elif stop == zc.STOP_FLOOR_PULL:
+            h = prob.work[8]
+            fz = np.diff(h[:m + 1, 2]) / plan.dt_s + self.kin.total_mass_kg * self.gravity_mps2
+            bad = int(np.argmin(fz))
+            feasible = False
+            reason = (f'the motion needs the floor to pull at t={plan.t0_s + bad * plan.dt_s:.3f} s '
+                      f'(frame {bad}): normal force {fz[bad]:.0f} N')
+        elif kind != _LIMIT_OK:
+            feasible = False
+            t = plan.t0_s + bad_k * plan.dt_s
+            name = self.joint_names[bad_j]
+            if kind == _LIMIT_VELOCITY:
+                reason = (f'joint {name} at t={t:.3f} s: velocity {vel[bad_k, bad_j]:.3f} rad/s '
+                          f'beyond the limit {self.velocity_limit[bad_j]:.3f} rad/s')
+            else:
+                low = kind == _LIMIT_LOWER
+                lim = self.lower[bad_j] if low else self.upper[bad_j]
+                reason = (f'joint {name} at t={t:.3f} s: position {q[bad_k, bad_j]:.4f} rad '
+                          f'beyond its {"lower" if low else "upper"} limit {lim:.4f} rad')
+        elif not converged:
+            reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, '
+                      f'error {err * 1e3:.2f} mm > {tol * 1e3:.2f} mm')
+        return JointPlan(t0_s=plan.t0_s, dt_s=plan.dt_s, joint_names=self.joint_names,
+                         positions=q, velocities=vel, zmp_multilink=zmp[:, :m].T.copy(),
+                         zmp_error_m=err, ilc_iterations=its, converged=converged,
+                         feasible=feasible, reason=reason)
+
+
+_LIMIT_OK, _LIMIT_LOWER, _LIMIT_UPPER, _LIMIT_VELOCITY = 0, 1, 2, 3
+
+
+@numba.njit(cache=True, nogil=True)
+def limits_kernel(q_all, m, dt_s, lower, upper, vlim, vel):
+    """Velocities (central differences; forward at frame 0) of frames < m into ``vel`` and
+    the first frame/joint outside the URDF limits: ``(k, j, kind)``, kind 0 = none."""
+    n_j = q_all.shape[1]
+    found_k, found_j, found = -1, -1, _LIMIT_OK
+    for k in range(m):
+        for j in range(n_j):
+            if k == 0:
+                v = (q_all[1, j] - q_all[0, j]) / dt_s
+            else:
+                v = (q_all[k + 1, j] - q_all[k - 1, j]) / (2.0 * dt_s)
+            vel[k, j] = v
+            if found == _LIMIT_OK:
+                if q_all[k, j] < lower[j]:
+                    found_k, found_j, found = k, j, _LIMIT_LOWER
+                elif q_all[k, j] > upper[j]:
+                    found_k, found_j, found = k, j, _LIMIT_UPPER
+                elif abs(v) > vlim[j]:
+                    found_k, found_j, found = k, j, _LIMIT_VELOCITY
+    return found_k, found_j, found
+
+
+class WholeBodyJob:
+    """The full-horizon correction in pieces: ``step(budget_s)`` returns True when done;
+    then ``result`` is the JointPlan. One piece is the COM regeneration (~10 us), one
+    chunk of ``chunk_frames`` frames (posture + momentum + ZMP), or the error check."""
+
+    def __init__(self, gen: WholeBodyGenerator, plan: RecoveryPlan, m: int):
+        self._gen, self._plan, self._m = gen, plan, m
+        self._prob = None
+        self.result: JointPlan | None = None
+        self.iterations = 0
+        self._cursor = -1        # -1: regenerate the COM next; else next frame to evaluate
+        self._fails = 0
+        self._fz = math.inf
+        self.pieces = 0
+        self._slowest_s = 0.0
+
+    @property
+    def done(self) -> bool:
+        return self.result is not None
+
+    def step(self, budget_s: float = 2.5e-4) -> bool:
+        """Work for at most about ``budget_s``: always one piece, then more only while the
+        slowest piece seen so far still fits. True when finished (``result`` is set)."""
+        clock = time.perf_counter
+        t_start = clock()
+        while self.result is None:
+            t0 = clock()
+            self._piece()
+            t1 = clock()
+            self.pieces += 1
+            self._slowest_s = max(self._slowest_s, t1 - t0)
+            if t1 - t_start + self._slowest_s > budget_s:
+                break
+        return self.result is not None
+
+    def run(self) -> JointPlan:
+        while not self.step(1.0):
+            pass
+        return self.result
+
+    def _piece(self) -> None:
+        gen, plan, m = self._gen, self._plan, self._m
+        p = gen.params
+        if self._prob is None:
+            self._prob = _Problem(gen, plan, m)
+            return
+        lq, traj, legs, com_ik, arrays, scratch, work = gen._kernel_args(self._prob)
+        if self._cursor < 0:
+            zc.regenerate_com(work[0], self._prob.x0, self._prob.xdot0, *lq, work[1], work[2])
+            self._cursor, self._fails, self._fz = 0, 0, math.inf
+            return
+        if self._cursor < m:
+            stop = min(m, self._cursor + p['whole_body.chunk_frames'])
+            fails, fz = zc.evaluate(self._cursor, stop, traj, legs, com_ik, arrays, scratch, work,
+                                    plan.dt_s, gen.gravity_mps2, p['whole_body.floor_height_m'],
+                                    gen.kin.total_mass_kg)
+            self._fails += fails
+            self._fz = min(self._fz, fz)
+            self._cursor = stop
+            return
+        err = zc.zmp_error(self._prob.pplan, work, m)
+        stop = None
+        if self._fails:
+            stop = zc.STOP_IK_FAILED
+        elif self._fz <= 1e-3 * gen.kin.total_mass_kg * gen.gravity_mps2:
+            stop = zc.STOP_FLOOR_PULL
+        elif err <= p['whole_body.zmp_tolerance_m']:
+            stop = zc.STOP_CONVERGED
+        elif self.iterations >= p['whole_body.max_iterations']:
+            stop = zc.STOP_ITERATION_CAP
+        if stop is not None:
+            self.result = gen._result(plan, self._prob, m, self.iterations, stop, err)
+            return
+        zc.apply_correction(self._prob.pplan, work, m, p['whole_body.ilc_gain'])
+        self.iterations += 1
+        self._cursor = -1
+
+
+def standing_plan(n_samples: int = 1000, dt_s: float = 0.005, t0_s: float = 0.0) -> RecoveryPlan:
+    """A plan that stands still in the nominal posture (warm-up, tests, benchmarks)."""
+    n = int(n_samples)
+    y = hrp.HIP_OFFSET_Y_M
+    zeros2 = np.zeros((n, 2))
+    left = np.tile([0.0, y, 0.0], (n, 1))
+    right = np.tile([0.0, -y, 0.0], (n, 1))
+    ones = np.ones(n, dtype=bool)
+    return RecoveryPlan(t0_s=t0_s, dt_s=dt_s, com_height_m=hrp.NOMINAL_COM_HEIGHT_M,
+                        footsteps=(), zmp_ref=zeros2.copy(), com=zeros2.copy(),
+                        com_vel=zeros2.copy(), left_sole=left, right_sole=right,
+                        left_contact=ones, right_contact=ones.copy(), cost=0.0, evaluations=0,
+                        feasible=True)

@@ -1,0 +1,155 @@
+"""Iterative ZMP correction, LIPM -> multi-link model (paper III-B, Fig. 1).
+
+Each iteration: the COM is regenerated from the reference ZMP by the singular-LQ recurrence
+(eq. 28, stable form ``com_kernel``), the waist follows it, the legs follow the soles (IK),
+and the multi-link ZMP is computed from the momentum (``multilink_zmp``). Its error
+against the planned ZMP is fed back into the reference, ``pref_k -= gain * e_k``, until
+``max_k |e_k| <= tolerance_m`` (converged) or ``max_iterations`` corrections (not), or
+until an iteration makes the error grow (then the best iteration is kept).
+
+Delay: the regulator makes the LIPM's ZMP follow the reference one sample late (eq. 21),
+and the two forward differences (joint velocity, momentum rate) put the multi-link ZMP of
+sample k at frames k+1, k+2: three samples in all, known exactly because R -> 0 (in the
+paper's words, "exactly three sampling"). ``zmp[k]`` is indexed at the sample it belongs
+to, so the error e_k corrects ``pref_k`` with the delay compensated.
+
+Nondivergence: the initial COM state is fixed (the measured one), so every corrected
+reference must satisfy eq. 30 again or the COM would diverge as ``lam^k``. The residual r
+is removed by shifting the whole reference by -r: eq. 30 weights sum to one, and a constant
+is the smallest max-norm change that does it. The ZMP correction runs on the paper's
+Euler discretisation, for which a point mass reproduces the reference exactly.
+
+Work arrays (N samples, window M <= N - 2 frames checked):
+``work = (pref (2,N), com (2,N), comdot (2,N), offset (2,N), base_p (N,3), q (N,12),
+status (N,2), com_ml (N,3), h (N,6), zmp (2,N))``.
+"""
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from footstep_planner.kinematics import trajectory_momentum
+from footstep_planner.multilink_zmp import zmp_from_momentum
+from footstep_planner.posture import pose_frames
+from footstep_planner.singular_lq import com_kernel, residual_kernel
+
+STOP_CONVERGED = 0
+STOP_ITERATION_CAP = 1
+STOP_IK_FAILED = 2
+STOP_FLOOR_PULL = 3
+STOP_DIVERGED = 4
+STOP_TEXT = {STOP_CONVERGED: 'converged', STOP_ITERATION_CAP: 'iteration cap reached',
+             STOP_IK_FAILED: 'leg IK failed', STOP_FLOOR_PULL: 'normal force <= 0',
+             STOP_DIVERGED: 'error grew (kept the best iteration)'}
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot):
+    """COM (2,N) m and velocity (2,N) m/s from ``pref`` (2,N) by eq. 28, after removing the
+    eq. 30 residual from ``pref`` (shifted in place). Returns the largest shift (m)."""
+    biggest = 0.0
+    for ax in range(2):
+        xi0 = x0[ax] + xdot0[ax] / a
+        r = residual_kernel(pref[ax, 0], xi0, pref[ax], 1.0 / lam)
+        for k in range(pref.shape[1]):
+            pref[ax, k] -= r
+        biggest = max(biggest, abs(r))
+        com_kernel(x0[ax], xdot0[ax], pref[ax], a, lam, mu, 1e-9, com[ax], comdot[ax])
+    return biggest
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def evaluate(start, stop, trajectory, legs, com_ik, arrays, scratch, work, dt_s, gravity_mps2,
+             floor_z_m, total_mass_kg):
+    """Posture, momentum and multi-link ZMP of frames start..stop-1 (posture up to stop+1).
+
+    Frames ``start - 2, start - 1`` must already be posed if start > 0 (chunked use).
+    ``com_ik = (passes, gain)`` of ``posture.pose_frames``. Returns ``(ik_failures, min
+    normal force N)``.
+    """
+    pref, com, comdot, offset, base_p, q, status, com_ml, h, zmp = work
+    waist_R = trajectory[1]
+    p0 = start + 2 if start > 0 else 0
+    fails = pose_frames(p0, stop + 2, com, offset, trajectory, legs, com_ik[0], com_ik[1],
+                        arrays, scratch, base_p, q, status)
+    m0 = start + 1 if start > 0 else 0
+    trajectory_momentum(base_p, waist_R, q, dt_s, m0, stop + 1, arrays, scratch, com_ml, h)
+    fz = zmp_from_momentum(com_ml, h, dt_s, start, stop, total_mass_kg, gravity_mps2,
+                           floor_z_m, zmp)
+    return fails, fz
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def zmp_error(pplan, work, m_frames):
+    """Largest horizontal distance (m) of the multi-link ZMP from ``pplan`` over frames < M."""
+    zmp = work[9]
+    worst = 0.0
+    for k in range(m_frames):
+        worst = max(worst, math.hypot(zmp[0, k] - pplan[0, k], zmp[1, k] - pplan[1, k]))
+    return worst
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def apply_correction(pplan, work, m_frames, gain):
+    """Feed the ZMP error back into the reference (frames < M, delay-aligned); when the
+    window reaches the end, the two held samples after it follow the last one."""
+    pref, zmp = work[0], work[9]
+    n = pref.shape[1]
+    for k in range(m_frames):
+        pref[0, k] -= gain * (zmp[0, k] - pplan[0, k])
+        pref[1, k] -= gain * (zmp[1, k] - pplan[1, k])
+    if m_frames + 2 >= n:
+        for k in range(m_frames, n):
+            pref[0, k] = pref[0, m_frames - 1]
+            pref[1, k] = pref[1, m_frames - 1]
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, trajectory,
+            legs, com_ik, arrays, scratch, work, dt_s, gravity_mps2, floor_z_m, total_mass_kg,
+            history):
+    """The whole Fig. 1 loop over the first M frames, in one compiled call.
+
+    ``lq = (a, lam, mu)`` of the Euler singular-LQ model. ``history`` (>= max_iterations + 1,)
+    receives the ZMP error (m) of every evaluation. When an iteration makes the error grow
+    (the plan asks for more than the linearised loop can give) the best reference is
+    restored and re-evaluated. Returns ``(corrections, stop code)``: the work arrays hold the
+    posture and ZMP after that many corrections.
+    """
+    a, lam, mu = lq
+    pref, com, comdot = work[0], work[1], work[2]
+    best_pref = np.empty_like(pref)
+    it = 0
+    while True:
+        regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot)
+        fails, fz = evaluate(0, m_frames, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
+                             gravity_mps2, floor_z_m, total_mass_kg)
+        history[it] = zmp_error(pplan, work, m_frames)
+        if fails > 0:
+            return it, STOP_IK_FAILED
+        if fz <= 1e-3 * total_mass_kg * gravity_mps2:
+            return it, STOP_FLOOR_PULL
+        if history[it] <= tolerance_m:
+            return it, STOP_CONVERGED
+        if it > 0 and history[it] > history[it - 1]:
+            pref[:, :] = best_pref
+            regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot)
+            evaluate(0, m_frames, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
+                     gravity_mps2, floor_z_m, total_mass_kg)
+            history[it - 1] = zmp_error(pplan, work, m_frames)
+            return it - 1, STOP_DIVERGED
+        if it >= max_iterations:
+            return it, STOP_ITERATION_CAP
+        best_pref[:, :] = pref
+        apply_correction(pplan, work, m_frames, gain)
+        it += 1
+
+
+def allocate_work(n_samples: int, n_joints: int = 12) -> tuple:
+    """Work arrays for ``correct``/``evaluate`` of up to ``n_samples`` samples."""
+    n = int(n_samples)
+    return (np.empty((2, n)), np.empty((2, n)), np.empty((2, n)), np.zeros((2, n)),
+            np.zeros((n, 3)), np.zeros((n, n_joints)), np.zeros((n, 2), dtype=np.int64),
+            np.zeros((n, 3)), np.zeros((n, 6)), np.zeros((2, n)))

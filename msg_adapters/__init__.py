@@ -1,0 +1,33 @@
+"""msg_adapters: the only code that knows ROS message types.
+
+Converts measurements (Odometry, PointStamped, WrenchStamped, JointState, Imu) into
+``footstep_planner.types`` and back, plans into JointTrajectory / Path / MarkerArray, and
+node health into DiagnosticArray. Everything raises :class:`AdapterError` (an
+``InputError``) on non-finite or inconsistent data. No ``rclpy.init`` is needed.
+"""
+from msg_adapters.diagnostics import (ERROR, OK, STALE, WARN, diagnostics_from_msg,
+                                      diagnostics_to_msg, format_value, worst_level)
+from msg_adapters.errors import AdapterError
+from msg_adapters.inputs import (com_state_to_odometry, imu_sample_to_msg, imu_to_sample,
+                                 joint_state_sample_to_msg, joint_state_to_sample,
+                                 odometry_to_com_state, point_to_zmp, wrench_sample_to_msg,
+                                 wrench_to_sample, zmp_to_point)
+from msg_adapters.markers import footsteps_to_markers
+from msg_adapters.paths import (SOLE_FRAMES, footsteps_to_path, path_to_arrays,
+                                path_to_footsteps, plan_to_com_path, plan_to_zmp_path)
+from msg_adapters.robot_state import RobotStateMessages
+from msg_adapters.stamps import duration_to_s, s_to_duration, s_to_time, time_to_s
+from msg_adapters.trajectory import (TrajectoryArrays, TrajectoryBuilder,
+                                     joint_plan_to_trajectory, trajectory_to_arrays)
+
+__all__ = [
+    'AdapterError', 'OK', 'WARN', 'ERROR', 'STALE',
+    'diagnostics_to_msg', 'diagnostics_from_msg', 'format_value', 'worst_level',
+    'odometry_to_com_state', 'com_state_to_odometry', 'point_to_zmp', 'zmp_to_point',
+    'wrench_to_sample', 'wrench_sample_to_msg', 'joint_state_to_sample',
+    'joint_state_sample_to_msg', 'imu_to_sample', 'imu_sample_to_msg',
+    'footsteps_to_markers', 'SOLE_FRAMES', 'footsteps_to_path', 'path_to_footsteps',
+    'path_to_arrays', 'plan_to_com_path', 'plan_to_zmp_path',
+    'RobotStateMessages', 'time_to_s', 's_to_time', 'duration_to_s', 's_to_duration',
+    'TrajectoryArrays', 'TrajectoryBuilder', 'joint_plan_to_trajectory', 'trajectory_to_arrays',
+]

@@ -1,0 +1,48 @@
+"""The one error type of the message adapters.
+
+A message that is non-finite, malformed or inconsistent with what the receiver expects
+raises :class:`AdapterError`. It subclasses ``footstep_planner.exceptions.InputError`` (a
+``ValueError``), so a node can catch every bad-input case with one ``except`` and count it,
+while the message says exactly which field was wrong and why.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from footstep_planner.exceptions import InputError
+
+
+class AdapterError(InputError):
+    """A ROS message (or one of our types bound for a message) cannot be converted."""
+
+
+def require_finite(what: str, values) -> np.ndarray:
+    """``values`` as a float64 array, or AdapterError naming ``what`` if any entry is NaN/Inf.
+
+    Returns a new array (never a view of message storage), so callers may keep it.
+    """
+    arr = np.array(values, dtype=np.float64)
+    if not np.all(np.isfinite(arr)):
+        bad = np.flatnonzero(~np.isfinite(arr.ravel()))
+        raise AdapterError(f'{what}: non-finite value(s) at flat index {bad[:5].tolist()}')
+    return arr
+
+
+def require_finite_scalar(what: str, value) -> float:
+    """``value`` as a float, or AdapterError if it is NaN/Inf or not a number."""
+    try:
+        out = float(value)
+    except (TypeError, ValueError) as exc:
+        raise AdapterError(f'{what}: not a number ({value!r})') from exc
+    if not math.isfinite(out):
+        raise AdapterError(f'{what}: non-finite value {out}')
+    return out
+
+
+def require_shape(what: str, arr: np.ndarray, shape: tuple) -> np.ndarray:
+    """AdapterError unless ``arr.shape`` matches ``shape`` (None entries match any size)."""
+    if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
+        raise AdapterError(f'{what}: expected shape {shape}, got {arr.shape}')
+    return arr

@@ -1,0 +1,184 @@
+"""Measurements: ROS messages <-> our sample types (``footstep_planner.types``).
+
+Forward direction (planner side) validates: every number finite, arrays of consistent
+length, the expected frame where the convention fixes one (COM odometry has
+``child_frame_id: com``). The reverse direction (mock robot, bridge, bag tests) builds the
+message from our types and refuses non-finite values too, so garbage never goes on the wire.
+Units are SI throughout: m, m/s, rad, rad/s, N, N m, m/s^2, s.
+"""
+from __future__ import annotations
+
+import numpy as np
+from geometry_msgs.msg import PointStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Imu, JointState
+
+from footstep_planner.types import (ComState, ImuSample, JointStateSample, WrenchSample,
+                                    ZmpSample)
+from msg_adapters.errors import AdapterError, require_finite, require_shape
+from msg_adapters.stamps import fill_stamp, time_to_s
+
+COM_CHILD_FRAME = 'com'
+
+
+def _xyz(v) -> tuple:
+    return (v.x, v.y, v.z)
+
+
+def _set_xyz(v, arr) -> None:
+    v.x, v.y, v.z = float(arr[0]), float(arr[1]), float(arr[2])
+
+
+def _vec3(what: str, values) -> np.ndarray:
+    return require_shape(what, require_finite(what, values), (3,))
+
+
+# --- COM state: nav_msgs/Odometry -------------------------------------------------------
+
+def odometry_to_com_state(msg: Odometry, frame_id: str | None = None) -> ComState:
+    """COM position (m) and linear velocity (m/s) from an Odometry with child frame ``com``.
+
+    The twist is read as expressed in the header frame (the world), because the estimator
+    reports the COM velocity there; ``frame_id``, when given, must match the header.
+    """
+    if msg.child_frame_id != COM_CHILD_FRAME:
+        raise AdapterError(f"com_state: child_frame_id is '{msg.child_frame_id}', "
+                           f"expected '{COM_CHILD_FRAME}'")
+    if frame_id is not None and msg.header.frame_id != frame_id:
+        raise AdapterError(f"com_state: header.frame_id is '{msg.header.frame_id}', "
+                           f"expected '{frame_id}'")
+    position = _vec3('com_state.pose.position', _xyz(msg.pose.pose.position))
+    velocity = _vec3('com_state.twist.linear', _xyz(msg.twist.twist.linear))
+    return ComState(stamp_s=time_to_s(msg.header.stamp), position=position, velocity=velocity)
+
+
+def com_state_to_odometry(s: ComState, frame_id: str = 'odom') -> Odometry:
+    """Odometry (child frame ``com``) carrying the COM position and velocity of ``s``."""
+    position = _vec3('ComState.position', s.position)
+    velocity = _vec3('ComState.velocity', s.velocity)
+    msg = Odometry()
+    fill_stamp(msg.header.stamp, s.stamp_s)
+    msg.header.frame_id = frame_id
+    msg.child_frame_id = COM_CHILD_FRAME
+    _set_xyz(msg.pose.pose.position, position)
+    msg.pose.pose.orientation.w = 1.0
+    _set_xyz(msg.twist.twist.linear, velocity)
+    return msg
+
+
+# --- ZMP: geometry_msgs/PointStamped ----------------------------------------------------
+
+def point_to_zmp(msg: PointStamped) -> ZmpSample:
+    """Measured ZMP (m, header frame) from a PointStamped."""
+    return ZmpSample(stamp_s=time_to_s(msg.header.stamp),
+                     position=_vec3('zmp.point', _xyz(msg.point)))
+
+
+def zmp_to_point(s: ZmpSample, frame_id: str = 'odom') -> PointStamped:
+    """PointStamped of a ZMP sample in ``frame_id``."""
+    position = _vec3('ZmpSample.position', s.position)
+    msg = PointStamped()
+    fill_stamp(msg.header.stamp, s.stamp_s)
+    msg.header.frame_id = frame_id
+    _set_xyz(msg.point, position)
+    return msg
+
+
+# --- force sensors: geometry_msgs/WrenchStamped -----------------------------------------
+
+def wrench_to_sample(msg: WrenchStamped) -> WrenchSample:
+    """Force (N) and torque (N m) in the sensor's frame (``header.frame_id``)."""
+    return WrenchSample(stamp_s=time_to_s(msg.header.stamp), frame_id=msg.header.frame_id,
+                        force=_vec3('wrench.force', _xyz(msg.wrench.force)),
+                        torque=_vec3('wrench.torque', _xyz(msg.wrench.torque)))
+
+
+def wrench_sample_to_msg(s: WrenchSample) -> WrenchStamped:
+    """WrenchStamped of a force-sensor sample (frame ``s.frame_id``)."""
+    force = _vec3('WrenchSample.force', s.force)
+    torque = _vec3('WrenchSample.torque', s.torque)
+    msg = WrenchStamped()
+    fill_stamp(msg.header.stamp, s.stamp_s)
+    msg.header.frame_id = s.frame_id
+    _set_xyz(msg.wrench.force, force)
+    _set_xyz(msg.wrench.torque, torque)
+    return msg
+
+
+# --- joints: sensor_msgs/JointState -----------------------------------------------------
+
+def joint_state_to_sample(msg: JointState, require_velocity: bool = True) -> JointStateSample:
+    """Joint positions (rad) and velocities (rad/s) by name.
+
+    ``velocity`` may be empty only with ``require_velocity=False`` (then it reads as zeros,
+    which the caller asked for knowingly); ``effort`` is ignored. Duplicate names are refused
+    because a by-name lookup would silently pick one of them.
+    """
+    names = tuple(msg.name)
+    n = len(names)
+    if len(set(names)) != n:
+        raise AdapterError(f'joint_states: duplicate joint names in {list(names)}')
+    if len(msg.position) != n:
+        raise AdapterError(f'joint_states: {n} names but {len(msg.position)} positions')
+    positions = require_finite('joint_states.position', msg.position)
+    if len(msg.velocity) == 0 and not require_velocity:
+        velocities = np.zeros(n)
+    elif len(msg.velocity) != n:
+        raise AdapterError(f'joint_states: {n} names but {len(msg.velocity)} velocities')
+    else:
+        velocities = require_finite('joint_states.velocity', msg.velocity)
+    return JointStateSample(stamp_s=time_to_s(msg.header.stamp), names=names,
+                            positions=positions.reshape(n), velocities=velocities.reshape(n))
+
+
+def joint_state_sample_to_msg(s: JointStateSample) -> JointState:
+    """JointState with names, positions and velocities (no effort) of ``s``."""
+    n = len(s.names)
+    positions = require_shape('JointStateSample.positions',
+                              require_finite('JointStateSample.positions', s.positions), (n,))
+    velocities = require_shape('JointStateSample.velocities',
+                               require_finite('JointStateSample.velocities', s.velocities), (n,))
+    msg = JointState()
+    fill_stamp(msg.header.stamp, s.stamp_s)
+    msg.name = list(s.names)
+    msg.position = positions.tolist()
+    msg.velocity = velocities.tolist()
+    return msg
+
+
+# --- IMU: sensor_msgs/Imu ---------------------------------------------------------------
+
+def imu_to_sample(msg: Imu) -> ImuSample:
+    """Orientation (unit quaternion x, y, z, w), angular velocity (rad/s), acceleration (m/s^2).
+
+    REP-145: ``orientation_covariance[0] == -1`` means "no orientation estimate"; the
+    quaternion is then returned as given (identity by convention) and the caller must not use
+    it. Otherwise a quaternion far from unit norm is refused.
+    """
+    quat = require_finite('imu.orientation', (msg.orientation.x, msg.orientation.y,
+                                              msg.orientation.z, msg.orientation.w))
+    has_orientation = msg.orientation_covariance[0] != -1.0
+    norm = float(np.linalg.norm(quat))
+    if has_orientation and abs(norm - 1.0) > 1e-3:
+        raise AdapterError(f'imu.orientation: quaternion norm {norm:.6g}, expected 1')
+    return ImuSample(stamp_s=time_to_s(msg.header.stamp), frame_id=msg.header.frame_id,
+                     orientation_xyzw=quat,
+                     angular_velocity=_vec3('imu.angular_velocity', _xyz(msg.angular_velocity)),
+                     linear_acceleration=_vec3('imu.linear_acceleration',
+                                               _xyz(msg.linear_acceleration)))
+
+
+def imu_sample_to_msg(s: ImuSample) -> Imu:
+    """Imu message of ``s``; covariances left at zero ("unknown", REP-145)."""
+    quat = require_shape('ImuSample.orientation_xyzw',
+                         require_finite('ImuSample.orientation_xyzw', s.orientation_xyzw), (4,))
+    gyro = _vec3('ImuSample.angular_velocity', s.angular_velocity)
+    acc = _vec3('ImuSample.linear_acceleration', s.linear_acceleration)
+    msg = Imu()
+    fill_stamp(msg.header.stamp, s.stamp_s)
+    msg.header.frame_id = s.frame_id
+    o = msg.orientation
+    o.x, o.y, o.z, o.w = (float(v) for v in quat)
+    _set_xyz(msg.angular_velocity, gyro)
+    _set_xyz(msg.linear_acceleration, acc)
+    return msg

@@ -1,0 +1,115 @@
+"""Preallocated state messages for a publisher running at the control rate.
+
+Building a fresh ``Odometry`` or ``Imu`` costs 15-30 us in rclpy (covariance arrays, nested
+sub-messages); at 1 kHz with six topics that alone would eat a tenth of the period.
+:class:`RobotStateMessages` builds each message once and rewrites its fields in place from
+our sample types (rclpy serialises on ``publish``, so reuse after publishing is safe).
+Every value is checked finite first: a diverged simulation raises AdapterError instead of
+publishing NaN. Units as in :mod:`msg_adapters.inputs`.
+"""
+from __future__ import annotations
+
+import array
+import math
+
+import numpy as np
+from geometry_msgs.msg import PointStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Imu, JointState
+
+from msg_adapters.errors import AdapterError
+from msg_adapters.inputs import COM_CHILD_FRAME
+from msg_adapters.stamps import fill_stamp
+
+
+def _finite(what: str, *arrays_) -> None:
+    for a in arrays_:
+        if not np.isfinite(a).all():
+            raise AdapterError(f'{what}: non-finite value(s) {np.asarray(a).tolist()}')
+
+
+def _set3(vec, a) -> None:
+    vec.x = float(a[0])
+    vec.y = float(a[1])
+    vec.z = float(a[2])
+
+
+def _doubles(a) -> array.array:
+    out = array.array('d')
+    out.frombytes(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+    return out
+
+
+class RobotStateMessages:
+    """One reusable message per state topic; each method refills and returns it."""
+
+    def __init__(self, joint_names, frame_id: str = 'odom'):
+        self.frame_id = frame_id
+        self._joints = JointState()
+        self._joints.name = list(joint_names)
+        self._n = len(self._joints.name)
+        self._wrenches = {}
+        self._imu = Imu()
+        self._odom = Odometry()
+        self._odom.header.frame_id = frame_id
+        self._odom.child_frame_id = COM_CHILD_FRAME
+        self._odom.pose.pose.orientation.w = 1.0
+        self._zmp = PointStamped()
+        self._zmp.header.frame_id = frame_id
+
+    def joint_state(self, s) -> JointState:
+        """JointState of a JointStateSample whose names are this object's, in order."""
+        if tuple(s.names) != tuple(self._joints.name):
+            raise AdapterError('joint_state: names differ from the preallocated message')
+        _finite('joint_state', s.positions, s.velocities)
+        if len(s.positions) != self._n or len(s.velocities) != self._n:
+            raise AdapterError(f'joint_state: expected {self._n} positions and velocities')
+        msg = self._joints
+        fill_stamp(msg.header.stamp, s.stamp_s)
+        msg.position = _doubles(s.positions)
+        msg.velocity = _doubles(s.velocities)
+        return msg
+
+    def wrench(self, s) -> WrenchStamped:
+        """WrenchStamped of a WrenchSample (one reusable message per sensor frame)."""
+        _finite(f'wrench {s.frame_id}', s.force, s.torque)
+        msg = self._wrenches.get(s.frame_id)
+        if msg is None:
+            msg = self._wrenches[s.frame_id] = WrenchStamped()
+            msg.header.frame_id = s.frame_id
+        fill_stamp(msg.header.stamp, s.stamp_s)
+        _set3(msg.wrench.force, s.force)
+        _set3(msg.wrench.torque, s.torque)
+        return msg
+
+    def imu(self, s) -> Imu:
+        """Imu of an ImuSample (covariances zero: unknown)."""
+        _finite('imu', s.orientation_xyzw, s.angular_velocity, s.linear_acceleration)
+        msg = self._imu
+        fill_stamp(msg.header.stamp, s.stamp_s)
+        msg.header.frame_id = s.frame_id
+        o = msg.orientation
+        q = s.orientation_xyzw
+        o.x, o.y, o.z, o.w = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+        _set3(msg.angular_velocity, s.angular_velocity)
+        _set3(msg.linear_acceleration, s.linear_acceleration)
+        return msg
+
+    def com_state(self, s) -> Odometry:
+        """Odometry (child frame ``com``) of a ComState, in ``frame_id``."""
+        _finite('com_state', s.position, s.velocity)
+        msg = self._odom
+        fill_stamp(msg.header.stamp, s.stamp_s)
+        _set3(msg.pose.pose.position, s.position)
+        _set3(msg.twist.twist.linear, s.velocity)
+        return msg
+
+    def zmp(self, s) -> PointStamped:
+        """PointStamped of a ZmpSample, in ``frame_id``."""
+        _finite('zmp', s.position)
+        if not math.isfinite(s.stamp_s):
+            raise AdapterError('zmp: non-finite stamp')
+        msg = self._zmp
+        fill_stamp(msg.header.stamp, s.stamp_s)
+        _set3(msg.point, s.position)
+        return msg

@@ -1,0 +1,265 @@
+"""Joint trajectories: ``JointPlan`` -> ``trajectory_msgs/JointTrajectory`` and back, validated.
+
+Outgoing messages obey ros2_control's JointTrajectoryController (JTC) rules so they can drive
+one directly: every joint named once, ``time_from_start`` strictly increasing, positions and
+velocities of the right length, zero velocity at the last point (JTC's
+``allow_nonzero_velocity_at_trajectory_end: false``), and ``header.stamp`` either 0 ("start
+when received") or an absolute start time. A streamed window of a longer plan therefore ends
+at rest; the next window replaces it before that last segment is reached.
+
+Incoming messages are checked the way JTC's ``validate_trajectory_msg`` does, plus NaN/Inf and
+position/velocity limits, and any failure raises :class:`AdapterError` with the reason.
+
+Speed: constructing ``JointTrajectoryPoint`` objects dominates (~2.5 us each, rclpy 7.1.6).
+:class:`TrajectoryBuilder` keeps a pool of messages and rewrites them in place (~40 us for
+40 points x 12 joints instead of ~140 us); :func:`joint_plan_to_trajectory` builds fresh ones.
+"""
+from __future__ import annotations
+
+import array
+from dataclasses import dataclass
+
+import numpy as np
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from footstep_planner.types import JointPlan
+from msg_adapters.errors import AdapterError
+from msg_adapters.stamps import fill_stamp, time_to_s
+
+# JTC compares the last velocity against float epsilon, not zero.
+END_VELOCITY_TOLERANCE = float(np.finfo(np.float32).eps)
+_NS_PER_S = 1_000_000_000
+
+
+@dataclass(frozen=True)
+class TrajectoryArrays:
+    """A validated trajectory with columns in the receiver's joint order.
+
+    ``start_s``: header stamp (s), 0.0 meaning "start on receipt" (JTC convention).
+    ``times_s`` (n,) time_from_start (s), strictly increasing, >= 0.
+    ``positions`` (n, J) rad; ``velocities`` (n, J) rad/s, or None when the message carried
+    none (then interpolate linearly). ``order`` (J,): message column of each expected joint.
+    """
+
+    start_s: float
+    times_s: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray | None
+    order: np.ndarray
+
+
+# --- outgoing ----------------------------------------------------------------------------
+
+def _window(plan: JointPlan, start: int, stop: int | None, stamp_s: float):
+    """Checked slice bounds, time_from_start split into (sec, nanosec) lists, and data."""
+    n_frames = plan.n_frames
+    n_joints = len(plan.joint_names)
+    if plan.positions.shape != (n_frames, n_joints) or plan.velocities.shape != (n_frames,
+                                                                                 n_joints):
+        raise AdapterError(f'JointPlan: positions {plan.positions.shape} / velocities '
+                           f'{plan.velocities.shape} do not match {n_joints} joint names')
+    if len(set(plan.joint_names)) != n_joints or n_joints == 0:
+        raise AdapterError(f'JointPlan: joint names empty or duplicated: {plan.joint_names}')
+    stop = n_frames if stop is None else int(stop)
+    start = int(start)
+    if not 0 <= start < stop <= n_frames:
+        raise AdapterError(f'JointPlan window [{start}, {stop}) outside 0..{n_frames} frames')
+    if not (np.isfinite(plan.dt_s) and plan.dt_s > 0.0 and np.isfinite(plan.t0_s)
+            and np.isfinite(stamp_s)):
+        raise AdapterError(f'JointPlan: bad timing t0_s={plan.t0_s} dt_s={plan.dt_s} '
+                           f'stamp_s={stamp_s}')
+    positions = plan.positions[start:stop]
+    velocities = np.array(plan.velocities[start:stop], dtype=np.float64)  # copy: end is zeroed
+    if not (np.isfinite(positions).all() and np.isfinite(velocities).all()):
+        raise AdapterError(f'JointPlan: non-finite positions or velocities in frames '
+                           f'[{start}, {stop})')
+    velocities[-1] = 0.0
+    frames = np.arange(start, stop)
+    if stamp_s == 0.0:
+        # "start on receipt": the window's first frame is "now"
+        tfs_ns = (frames - start) * round(plan.dt_s * 1e9)
+    else:
+        tfs_ns = np.round((plan.t0_s - stamp_s) * 1e9 + frames * (plan.dt_s * 1e9))
+        if tfs_ns[0] < 0:
+            raise AdapterError(f'JointPlan window starts {-tfs_ns[0] * 1e-9:.6f} s before '
+                               f'stamp_s={stamp_s}')
+    tfs_ns = np.asarray(tfs_ns, dtype=np.int64)
+    sec, nsec = np.divmod(tfs_ns, _NS_PER_S)
+    pos_flat = array.array('d')
+    pos_flat.frombytes(np.ascontiguousarray(positions, dtype=np.float64).tobytes())
+    vel_flat = array.array('d')
+    vel_flat.frombytes(velocities.tobytes())
+    return n_joints, stop - start, sec.tolist(), nsec.tolist(), pos_flat, vel_flat
+
+
+def _fill(msg: JointTrajectory, points: list, plan: JointPlan, window, stamp_s: float) -> None:
+    n_joints, n, sec, nsec, pos_flat, vel_flat = window
+    fill_stamp(msg.header.stamp, stamp_s)
+    msg.joint_names = list(plan.joint_names)
+    for i in range(n):
+        pt = points[i]
+        lo = i * n_joints
+        pt.positions = pos_flat[lo:lo + n_joints]   # array slices: one C copy, no per-float work
+        pt.velocities = vel_flat[lo:lo + n_joints]
+        d = pt.time_from_start
+        d.sec = sec[i]
+        d.nanosec = nsec[i]
+    msg.points = points if len(points) == n else points[:n]
+
+
+def joint_plan_to_trajectory(plan: JointPlan, start: int = 0, stop: int | None = None,
+                             stamp_s: float = 0.0) -> JointTrajectory:
+    """A new JointTrajectory of frames ``[start, stop)`` of ``plan``.
+
+    ``stamp_s == 0``: header stamp 0 and ``time_from_start`` counted from frame ``start``
+    (publish it at that frame's time). Otherwise the stamp is ``stamp_s`` (s, e.g. the plan's
+    ``t0_s``) and ``time_from_start = t0_s + k dt_s - stamp_s`` (must be >= 0).
+    The last point's velocities are set to zero (JTC rule).
+    """
+    window = _window(plan, start, stop, stamp_s)
+    msg = JointTrajectory()
+    _fill(msg, [JointTrajectoryPoint() for _ in range(window[1])], plan, window, stamp_s)
+    return msg
+
+
+class TrajectoryBuilder:
+    """Builds JointTrajectory messages into a pool of preallocated messages.
+
+    The message returned by :meth:`build` is overwritten ``n_buffers`` calls later: publish
+    (rclpy serialises synchronously) or copy it before then. Windows longer than
+    ``max_points`` are refused, so the hot path never allocates points.
+    """
+
+    def __init__(self, max_points: int, n_buffers: int = 2):
+        if max_points < 1 or n_buffers < 1:
+            raise AdapterError('TrajectoryBuilder: max_points and n_buffers must be >= 1')
+        self.max_points = int(max_points)
+        self._msgs = [JointTrajectory() for _ in range(n_buffers)]
+        self._points = [[JointTrajectoryPoint() for _ in range(self.max_points)]
+                        for _ in range(n_buffers)]
+        self._next = 0
+
+    def build(self, plan: JointPlan, start: int = 0, stop: int | None = None,
+              stamp_s: float = 0.0) -> JointTrajectory:
+        """Same contract as :func:`joint_plan_to_trajectory`, reusing pooled messages."""
+        window = _window(plan, start, stop, stamp_s)
+        if window[1] > self.max_points:
+            raise AdapterError(f'TrajectoryBuilder: {window[1]} points > max_points '
+                               f'{self.max_points}')
+        k = self._next
+        self._next = (k + 1) % len(self._msgs)
+        msg = self._msgs[k]
+        _fill(msg, self._points[k], plan, window, stamp_s)
+        return msg
+
+
+# --- incoming ----------------------------------------------------------------------------
+
+def _duration_ns(d) -> int:
+    return d.sec * _NS_PER_S + d.nanosec
+
+
+def _stack(points, field: str, n_joints: int) -> np.ndarray:
+    try:
+        raw = b''.join([getattr(p, field).tobytes() for p in points])
+        flat = np.frombuffer(raw, dtype=np.float64)
+    except AttributeError:  # plain lists (a message built without rclpy's array fields)
+        flat = np.array([v for p in points for v in getattr(p, field)], dtype=np.float64)
+    return flat.reshape(len(points), n_joints)
+
+
+def _check_names(names: list, expected: tuple) -> np.ndarray:
+    if not names:
+        raise AdapterError('empty joint_names')
+    index = {}
+    for i, name in enumerate(names):
+        if name in index:
+            raise AdapterError(f"duplicate joint name '{name}'")
+        index[name] = i
+    unknown = [n for n in names if n not in expected]
+    if unknown:
+        raise AdapterError(f"incoming joint(s) {unknown} do not match the controller's joints")
+    missing = [n for n in expected if n not in index]
+    if missing:
+        raise AdapterError(f'joint(s) {missing} missing from the trajectory (partial goals '
+                           'are not allowed)')
+    return np.array([index[n] for n in expected], dtype=np.intp)
+
+
+def trajectory_to_arrays(msg: JointTrajectory, expected_names, position_limits=None,
+                         velocity_limits=None, now_s: float | None = None,
+                         allow_nonzero_end_velocity: bool = False) -> TrajectoryArrays:
+    """Validate ``msg`` like JointTrajectoryController and return it in our joint order.
+
+    ``expected_names`` (J,) the receiver's joints; ``position_limits`` (J, 2) rad lower and
+    upper; ``velocity_limits`` (J,) rad/s absolute; ``now_s`` (s, receiver clock) enables
+    the stale-end check for non-zero stamps. Raises AdapterError naming the first problem.
+    """
+    expected = tuple(expected_names)
+    n_joints = len(expected)
+    order = _check_names(list(msg.joint_names), expected)
+    points = msg.points
+    if len(points) == 0:
+        raise AdapterError('empty trajectory (no points)')
+    start_s = time_to_s(msg.header.stamp)
+    times_ns = [_duration_ns(p.time_from_start) for p in points]
+    if start_s != 0.0 and now_s is not None and start_s + times_ns[-1] * 1e-9 < now_s:
+        raise AdapterError(f'trajectory with non-zero start time {start_s:.6f} s ends in the '
+                           f'past ({start_s + times_ns[-1] * 1e-9:.6f} s < now {now_s:.6f} s)')
+    if times_ns[0] < 0:
+        raise AdapterError(f'negative time_from_start {times_ns[0] * 1e-9} s at point 0')
+    for i in range(1, len(times_ns)):
+        if times_ns[i] <= times_ns[i - 1]:
+            raise AdapterError(f'time between points {i - 1} and {i} is not strictly increasing '
+                               f'({times_ns[i - 1] * 1e-9:.9f} s, {times_ns[i] * 1e-9:.9f} s)')
+    n_vel = len(points[0].velocities)
+    for i, p in enumerate(points):
+        if len(p.positions) != n_joints:
+            raise AdapterError(f'mismatch between joint_names ({n_joints}) and positions '
+                               f'({len(p.positions)}) at point #{i}')
+        if len(p.velocities) != n_vel or n_vel not in (0, n_joints):
+            raise AdapterError(f'mismatch between joint_names ({n_joints}) and velocities '
+                               f'({len(p.velocities)}) at point #{i}')
+        if len(p.accelerations) not in (0, n_joints):
+            raise AdapterError(f'mismatch between joint_names ({n_joints}) and accelerations '
+                               f'({len(p.accelerations)}) at point #{i}')
+        if len(p.effort) != 0:
+            raise AdapterError('trajectories with effort fields are not supported')
+    positions = _stack(points, 'positions', n_joints)[:, order]
+    velocities = _stack(points, 'velocities', n_joints)[:, order] if n_vel else None
+    _check_values('positions', positions, expected)
+    if velocities is not None:
+        _check_values('velocities', velocities, expected)
+    for i, p in enumerate(points):
+        if len(p.accelerations) and not np.isfinite(np.asarray(p.accelerations)).all():
+            raise AdapterError(f'non-finite accelerations at point #{i}')
+    if position_limits is not None:
+        lim = np.asarray(position_limits, dtype=np.float64).reshape(n_joints, 2)
+        bad = (positions < lim[:, 0]) | (positions > lim[:, 1])
+        if bad.any():
+            k, j = np.argwhere(bad)[0]
+            raise AdapterError(f"position {positions[k, j]:.6g} rad of joint '{expected[j]}' "
+                               f'at point #{k} outside [{lim[j, 0]:.6g}, {lim[j, 1]:.6g}]')
+    if velocity_limits is not None and velocities is not None:
+        vmax = np.asarray(velocity_limits, dtype=np.float64).reshape(n_joints)
+        bad = np.abs(velocities) > vmax
+        if bad.any():
+            k, j = np.argwhere(bad)[0]
+            raise AdapterError(f"velocity {velocities[k, j]:.6g} rad/s of joint '{expected[j]}' "
+                               f'at point #{k} exceeds the limit {vmax[j]:.6g}')
+    if velocities is not None and not allow_nonzero_end_velocity:
+        end = np.abs(velocities[-1]) > END_VELOCITY_TOLERANCE
+        if end.any():
+            j = int(np.flatnonzero(end)[0])
+            raise AdapterError(f"velocity of the last point of joint '{expected[j]}' is not "
+                               f'zero: {velocities[-1, j]:.15g}')
+    return TrajectoryArrays(start_s=start_s, times_s=np.array(times_ns, dtype=np.float64) * 1e-9,
+                            positions=positions, velocities=velocities, order=order)
+
+
+def _check_values(field: str, values: np.ndarray, names: tuple) -> None:
+    finite = np.isfinite(values)
+    if not finite.all():
+        k, j = np.argwhere(~finite)[0]
+        raise AdapterError(f"non-finite {field} ({values[k, j]}) of joint '{names[j]}' at "
+                           f'point #{k}')

@@ -1,0 +1,187 @@
+"""BagReader on bags written by rosbag2 itself (../shared/bags, read-only) and on generated
+ones: topics, counts and order agree with independent readers (the mcap library, rosbags);
+unknown schemas, undecodable messages and broken bag directories are reported, not raised."""
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from mcap.reader import make_reader
+from mcap.writer import Writer
+from nav_msgs.msg import Odometry
+from rosbags.rosbag2 import Reader as RosbagsReader
+from rclpy.serialization import serialize_message
+from std_msgs.msg import String
+
+from footstep_planner.bags.reader import BagReader, DecodeError
+from footstep_planner.bags.writer import BagWriter
+from footstep_planner.exceptions import BagError
+
+SHARED = Path('/work/shared/bags')
+T0_NS = 1_650_000_000_000_000_000
+
+
+def _library_messages(paths):
+    out = []
+    for path in paths:
+        with open(path, 'rb') as fh:
+            out += [(c.topic, m.log_time, bytes(m.data))
+                    for _, c, m in make_reader(fh).iter_messages(log_time_order=True)]
+    return out
+
+
+@pytest.mark.parametrize('name', ['talker', 'cdr_test'])
+def test_rosbag2_bags_match_metadata_and_the_mcap_library(name):
+    bag = SHARED / name
+    reader = BagReader(bag)
+    info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert reader.complete and reader.damage == []
+    expected = {t['topic_metadata']['name']: (t['topic_metadata']['type'], t['message_count'])
+                for t in info['topics_with_message_count']}
+    assert {n: (t.type_name, t.message_count) for n, t in reader.topics.items()} == expected
+    got = [(m.topic, m.log_time_ns, bytes(m.data)) for m in reader.messages()]
+    assert got == _library_messages(reader.files)
+    assert len(got) == info['message_count'] == reader.messages_read
+    first, last = reader.time_range_ns()
+    assert first == info['starting_time']['nanoseconds_since_epoch']
+    assert last - first == info['duration']['nanoseconds']
+
+
+def test_talker_decodes_with_rclpy_and_bare_file_reads_the_same():
+    reader = BagReader(SHARED / 'talker')
+    texts = [reader.decode(m).data for m in reader.messages(topics=['/topic'])]
+    assert texts == [f'Hello, world! {i}' for i in range(10)]
+    bare = BagReader(SHARED / 'talker' / 'talker.mcap')
+    assert [m[:4] for m in bare.messages()] == [m[:4] for m in reader.messages()]
+    assert bare.topics['/rosout'].offered_qos_profiles[0]['reliability'] == 'reliable'
+    assert 'rcl_interfaces/msg/Log' in reader.describe_topics()
+
+
+def test_types_not_installed_are_listed_but_do_not_decode():
+    reader = BagReader(SHARED / 'cdr_test')
+    assert reader.topics['/test_topic'].definition.startswith('bool bool_value')
+    message = next(reader.messages(topics=['/test_topic']))
+    with pytest.raises(DecodeError, match='not installed'):
+        reader.decode(message)
+
+
+def _write_bag(path, times_by_topic, **kwargs):
+    with BagWriter(path, **kwargs) as writer:
+        events = sorted((t, topic) for topic, times in times_by_topic.items() for t in times)
+        for t, topic in events:
+            writer.write_message(topic, String(data=f'{topic}@{t}'), T0_NS + t)
+
+
+@settings(max_examples=15, deadline=None)
+@given(times=st.lists(st.integers(0, 10**9), min_size=1, max_size=80),
+       max_file_bytes=st.sampled_from([None, 600, 3000]))
+def test_split_bags_come_out_in_log_time_order(tmp_path_factory, times, max_file_bytes):
+    bag = tmp_path_factory.mktemp('r') / 'bag'
+    _write_bag(bag, {'/a': times[::2], '/b': times[1::2]}, max_file_bytes=max_file_bytes,
+               chunk_bytes=256)
+    reader = BagReader(bag)
+    got = [(m.log_time_ns, reader.decode(m).data) for m in reader.messages()]
+    assert [t for t, _ in got] == sorted(T0_NS + t for t in times)
+    with RosbagsReader(bag) as other:
+        assert sorted(ts for _, ts, _ in other.messages()) == [t for t, _ in got]
+    assert reader.complete
+
+
+def test_overlapping_chunks_are_merged_in_time_order(tmp_path):
+    """Two channels written with interleaved, out-of-order times into small chunks: the
+    chunks overlap in time, as with a recorder's late-arriving messages."""
+    path = tmp_path / 'mixed.mcap'
+    times = [(5, 'a'), (1, 'b'), (9, 'a'), (2, 'b'), (7, 'b'), (3, 'a'), (8, 'a'), (4, 'b')]
+    with open(path, 'wb') as fh:
+        writer = Writer(fh, chunk_size=60)
+        writer.start(profile='ros2', library='test')
+        schema = writer.register_schema('std_msgs/msg/String', 'ros2msg', b'string data\n')
+        ids = {c: writer.register_channel(f'/{c}', 'cdr', schema) for c in 'ab'}
+        for t, c in times:
+            writer.add_message(ids[c], T0_NS + t, serialize_message(String(data=c)), T0_NS + t)
+        writer.finish()
+    reader = BagReader(path)
+    chunks = reader._scans[0].chunks
+    assert len(chunks) > 2 and any(a.end_ns > b.start_ns for a, b in zip(chunks, chunks[1:]))
+    got = [(m.log_time_ns - T0_NS, m.topic) for m in reader.messages()]
+    assert got == sorted((t, f'/{c}') for t, c in times)
+
+
+def test_unknown_schema_and_undecodable_message_are_reported(tmp_path):
+    path = tmp_path / 'odd.mcap'
+    with open(path, 'wb') as fh:
+        writer = Writer(fh)
+        writer.start(profile='ros2', library='test')
+        js = writer.register_schema('Thing', 'jsonschema', b'{}')
+        odom = writer.register_schema('nav_msgs/msg/Odometry', 'ros2msg', b'')
+        c_json = writer.register_channel('/json', 'json', js)
+        c_odom = writer.register_channel('/com_state', 'cdr', odom)
+        writer.add_message(c_json, T0_NS, b'{}', T0_NS)
+        writer.add_message(c_odom, T0_NS + 1, serialize_message(Odometry()), T0_NS + 1)
+        writer.add_message(c_odom, T0_NS + 2, b'\x00\x01\x00\x00\xff\xff', T0_NS + 2)
+        writer.finish()
+    reader = BagReader(path)
+    assert 'jsonschema' in reader.topics['/json'].problem
+    assert reader.topics['/com_state'].problem == ''
+    good, bad = list(reader.messages(topics=['/com_state']))
+    assert reader.decode(good).child_frame_id == ''
+    with pytest.raises(DecodeError, match='does not decode as nav_msgs/msg/Odometry'):
+        reader.decode(bad)
+
+
+def test_bag_directory_problems(tmp_path):
+    with pytest.raises(BagError, match='no such bag'):
+        BagReader(tmp_path / 'missing')
+    (tmp_path / 'empty').mkdir()
+    with pytest.raises(BagError, match='not a bag'):
+        BagReader(tmp_path / 'empty')
+    (tmp_path / 'old.db3').write_bytes(b'SQLite format 3\0')
+    with pytest.raises(BagError, match='sqlite3'):
+        BagReader(tmp_path / 'old.db3')
+    # metadata.yaml lost: the .mcap files alone are read, in numeric order
+    bag = tmp_path / 'bag'
+    _write_bag(bag, {'/a': list(range(0, 3000, 10))}, max_file_bytes=1000, chunk_bytes=300)
+    n_files = len(list(bag.glob('*.mcap')))
+    assert n_files > 10  # bag_10 must sort after bag_9
+    (bag / 'metadata.yaml').unlink()
+    reader = BagReader(bag)
+    assert [m.log_time_ns - T0_NS for m in reader.messages()] == list(range(0, 3000, 10))
+    # a file listed in metadata.yaml that is gone is damage, the rest is read
+    bag2 = tmp_path / 'bag2'
+    _write_bag(bag2, {'/a': list(range(0, 3000, 10))}, max_file_bytes=1000, chunk_bytes=300)
+    (bag2 / 'bag2_1.mcap').unlink()
+    reader = BagReader(bag2)
+    assert any('missing' in d.reason for d in reader.damage) and not reader.complete
+    assert 0 < reader.message_count < 300
+    # an unreadable metadata.yaml falls back to the files
+    shutil.copytree(bag2, tmp_path / 'bag3')
+    (tmp_path / 'bag3' / 'metadata.yaml').write_text('{{{ not yaml')
+    reader = BagReader(tmp_path / 'bag3')
+    assert any('unreadable' in d.reason for d in reader.damage)
+    assert reader.message_count == BagReader(bag2).message_count
+
+
+_YAML_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.text(max_size=8),
+    lambda children: st.lists(children, max_size=3)
+    | st.dictionaries(st.sampled_from(['name', 'type', 'topic_metadata', 'message_count',
+                                       'offered_qos_profiles', 'path', 'bag_0.mcap']),
+                      children, max_size=3), max_leaves=10)
+
+
+@settings(max_examples=60, deadline=None)
+@given(fields=st.dictionaries(st.sampled_from(
+    ['version', 'storage_identifier', 'relative_file_paths', 'topics_with_message_count',
+     'compression_mode', 'files', 'starting_time']), _YAML_VALUES, max_size=5))
+def test_any_metadata_yaml_gives_a_reader_or_a_bag_error(tmp_path_factory, fields):
+    bag = tmp_path_factory.mktemp('meta') / 'bag'
+    _write_bag(bag, {'/a': [1, 2, 3]})
+    (bag / 'metadata.yaml').write_text(yaml.safe_dump({'rosbag2_bagfile_information': fields}))
+    try:
+        reader = BagReader(bag)
+    except BagError:
+        return
+    assert [m.log_time_ns - T0_NS for m in reader.messages()] in ([1, 2, 3], [])
+    reader.describe_topics()

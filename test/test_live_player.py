@@ -1,0 +1,74 @@
+"""``footstep-planner replay --live`` over real DDS: a separate player process publishes a
+bag with /clock on this run's isolated domain; a subscriber here checks what arrives."""
+import json
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import rclpy
+from nav_msgs.msg import Odometry
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from footstep_planner.bags.live_player import _qos_for
+from footstep_planner.bags.writer import BagWriter
+
+REPO = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.ros
+T0_NS = 1_700_000_000_000_000_000
+N = 100  # 0.5 s of bag at 200 Hz
+
+
+def _bag(path):
+    with BagWriter(path) as writer:
+        for i in range(N):
+            msg = Odometry()
+            msg.child_frame_id = 'com'
+            msg.pose.pose.position.x = float(i)
+            writer.write_message('/com_state', msg, T0_NS + 5_000_000 * i)
+    return path
+
+
+def test_live_play_publishes_remapped_topics_and_clock(tmp_path):
+    bag = _bag(tmp_path / 'bag')
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('live_player_test', context=context)
+    got, clocks = [], []
+    reliable = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    node.create_subscription(Odometry, '/robot/com_state',
+                             lambda m: got.append(m.pose.pose.position.x), reliable)
+    node.create_subscription(Clock, '/clock',
+                             lambda m: clocks.append(m.clock.sec * 10**9 + m.clock.nanosec),
+                             reliable)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    try:
+        out = subprocess.run([sys.executable, '-m', 'footstep_planner', 'replay', str(bag),
+                              '--live', '--rate', '2', '--delay', '2',
+                              '--remap', '/com_state:=/robot/com_state', '--json'],
+                             cwd=REPO, capture_output=True, text=True, timeout=120)
+        time.sleep(0.3)
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    assert result['published'] == {'/robot/com_state': N}
+    assert got == [float(i) for i in range(len(got))] and len(got) == N
+    assert clocks == sorted(clocks) and clocks[0] == T0_NS
+    assert T0_NS + 5_000_000 * (N - 1) - 10_000_000 <= clocks[-1] <= T0_NS + 5_000_000 * N
+
+
+def test_publisher_qos_follows_the_recording():
+    qos = _qos_for([{'reliability': 'best_effort', 'durability': 'transient_local',
+                     'depth': 0}])
+    assert qos.reliability == ReliabilityPolicy.BEST_EFFORT and qos.depth == 10
+    assert _qos_for([]).reliability == ReliabilityPolicy.RELIABLE

@@ -1,0 +1,44 @@
+"""Plan assembly: world frame, clock, held tail, COM from the core."""
+import numpy as np
+
+from footstep_planner.plan_builder import build_zero_step_plan
+from footstep_planner.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.singular_lq import SingularLQ
+from footstep_planner.support import zero_step_target
+
+
+def test_step_plan_is_shifted_back_to_the_world_and_held():
+    planner = FootPlacementPlanner()
+    st = PlannerState(zmp=(5.0, 5.0), com=(5.03, 5.0), com_vel=(0.6, 0.0),
+                      left_sole=(5.0, 5.09), right_sole=(5.0, 4.91), time_s=7.5)
+    plan = planner.replan(st)
+    n = planner.n_samples
+    assert np.all(plan.zmp_ref[n:] == plan.zmp_ref[-1])
+    np.testing.assert_allclose(plan.times_s[:3], [7.5, 7.505, 7.51])
+    for s in plan.footsteps:
+        k = int(round((s.t_land_s - plan.t0_s) / plan.dt_s))
+        sole = plan.left_sole if s.side == 'left' else plan.right_sole
+        np.testing.assert_allclose(sole[k], [s.x, s.y, 0.0], atol=1e-12)
+    # the COM is the core's eq. 28 COM for the returned reference
+    lq = SingularLQ(discretization='exact')
+    x, v = lq.com_trajectory(5.03, 0.6, plan.zmp_ref[:, 0])
+    np.testing.assert_allclose(plan.com[:, 0], x, atol=1e-9)
+    np.testing.assert_allclose(plan.com_vel[:, 0], v, atol=1e-9)
+
+
+def test_zero_step_plan_shifts_the_zmp_and_returns_to_the_centre():
+    lq = SingularLQ(discretization='exact')
+    vel0 = (0.08, -0.03)
+    k_return = 299
+    target = tuple(zero_step_target(0.0, vel0[i] / lq.omega, lq.rho, 0.0, lq.rho ** k_return)
+                   for i in range(2))
+    plan = build_zero_step_plan(lq, 1.0, 1000, (0.0, 0.0), target, (0.0, 0.0), k_return,
+                                (0, 0.09), (0, -0.09), (0.0, 0.0), vel0, 'why')
+    assert plan.footsteps == () and plan.reason == 'why' and plan.n_samples == 1000
+    assert np.all(plan.left_sole[:, 2] == 0.0) and plan.params.size == 0
+    np.testing.assert_allclose(plan.zmp_ref[2], target)
+    np.testing.assert_allclose(plan.zmp_ref[k_return:], 0.0)
+    for axis in range(2):   # eq. 30 holds, so the COM comes back to the centre and rests
+        assert abs(lq.nondivergence_residual(0.0, 0.0, vel0[axis], plan.zmp_ref[:, axis])) < 1e-12
+    np.testing.assert_allclose(plan.com[-1], 0.0, atol=1e-6)
+    assert np.isfinite(plan.cost)

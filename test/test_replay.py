@@ -1,0 +1,357 @@
+"""Replay engine and ``footstep-planner replay``: inputs in log-time order on a simulated
+clock, outputs in a finished bag, deterministic, clear failures on bags it cannot use.
+
+Most tests drive the engine with a small scripted runtime (same interface as
+PlannerRuntime) so they check the replay machinery itself; the last ones run the real
+planner over the demo's own recording."""
+import argparse
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import PointStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rosbags.rosbag2 import Reader as RosbagsReader
+from sensor_msgs.msg import JointState
+
+import msg_adapters as ma
+from footstep_planner.bags import replay as replay_mod
+from footstep_planner.bags import replay_cli
+from footstep_planner.bags.reader import BagReader
+from footstep_planner.bags.replay import (MissingInputsError, ReplayEngine, parse_remaps,
+                                          replay_bag)
+from footstep_planner.bags.writer import BagWriter
+from footstep_planner.exceptions import BagError
+from footstep_planner.types import (ComState, Footstep, JointStateSample, RecoveryPlan,
+                                    WrenchSample, ZmpSample)
+
+REPO = Path(__file__).resolve().parents[1]
+T0_NS = 1_700_000_000_000_000_000
+INPUTS = {'com_state': (Odometry, ma.odometry_to_com_state),
+          'zmp': (PointStamped, ma.point_to_zmp),
+          'lfsensor': (WrenchStamped, ma.wrench_to_sample),
+          'rfsensor': (WrenchStamped, ma.wrench_to_sample),
+          'joint_states': (JointState, ma.joint_state_to_sample)}
+INPUT_TOPICS = {role: role for role in INPUTS}
+JOINTS = ('hip', 'knee')
+
+
+def _input_messages(k: int, push_k: int):
+    """The five inputs at sample k (1 ms apart); the COM runs off after push_k."""
+    t_s = (T0_NS + 1_000_000 * k) * 1e-9
+    x = 0.0 if k < push_k else 0.0005 * (k - push_k)
+    com = ComState(t_s, np.array([x, 0.0, 0.8]), np.array([0.5 if k >= push_k else 0, 0, 0]))
+    wrench = WrenchSample(t_s, 'l_sole', np.array([0.0, 0.0, 300.0]), np.zeros(3))
+    joints = JointStateSample(t_s, JOINTS, np.array([0.1, 0.2]), np.zeros(2))
+    return [('/com_state', ma.com_state_to_odometry(com)),
+            ('/zmp', ma.zmp_to_point(ZmpSample(t_s, np.array([x / 2, 0.0, 0.0])))),
+            ('/lfsensor', ma.wrench_sample_to_msg(wrench)),
+            ('/rfsensor', ma.wrench_sample_to_msg(wrench)),
+            ('/joint_states', ma.joint_state_sample_to_msg(joints))]
+
+
+def make_input_bag(path, n_ms=400, push_k=200, rename=None, extra=None, **writer_kwargs):
+    rename = rename or {}
+    with BagWriter(path, **writer_kwargs) as writer:
+        for k in range(n_ms):
+            for j, (topic, msg) in enumerate(_input_messages(k, push_k)):
+                # the recorder receives the five inputs a few us apart, in a fixed order
+                writer.write_message(rename.get(topic, topic), msg,
+                                     T0_NS + 1_000_000 * k + 7_000 * j + 3_000)
+            if extra is not None:
+                extra(writer, k)
+    return Path(path)
+
+
+class ScriptedRuntime:
+    """Replans once when the COM passes 0.03 m; diagnostics every 100 ms of bag time."""
+
+    def __init__(self):
+        self.seen, self.ticks, self.rejections = [], [], []
+        self.latest, self.last_rejection, self.done, self.next_diag = {}, '', False, 0.0
+
+    def on_input(self, role, sample, now_s):
+        self.seen.append((role, now_s))
+        self.latest[role] = sample
+        return True
+
+    def reject(self, role, reason):
+        self.rejections.append((role, reason))
+        return False
+
+    def tick(self, now_s):
+        self.ticks.append(now_s)
+        res = SimpleNamespace(outputs=[], replanned=False, plan=None, events=[])
+        com = self.latest.get('com_state')
+        if com is not None and com.position[0] > 0.03 and not self.done:
+            self.done = True
+            step = Footstep('right', float(com.position[0]) + 0.2, -0.1, now_s + 0.4)
+            plan = RecoveryPlan(now_s, 0.005, 0.8, (step,), *([np.zeros((1, 2))] * 3),
+                                *([np.zeros((1, 3))] * 2), *([np.ones(1, bool)] * 2),
+                                cost=float(com.position[0]) * 10, evaluations=7,
+                                feasible=True)
+            res.outputs.append(('planned_footsteps', ma.footsteps_to_path(plan)))
+            res.replanned, res.plan = True, plan
+            res.events += [f'replan t={now_s:.3f}s', 'whole body started']
+        if now_s >= self.next_diag:
+            self.next_diag = now_s + 0.1
+            res.outputs.append(('/diagnostics', ma.diagnostics_to_msg(
+                now_s, [('fake', ma.OK, 'ok', {'inputs': str(len(self.seen))})])))
+        return res
+
+
+@pytest.fixture(scope='module')
+def input_bag(tmp_path_factory):
+    return make_input_bag(tmp_path_factory.mktemp('in') / 'rec')
+
+
+def _replay(bag, out, runtime=None, **kwargs):
+    runtime = runtime or ScriptedRuntime()
+    summary = replay_bag(bag, out, runtime=runtime, inputs=INPUTS,
+                         input_topics=INPUT_TOPICS, **kwargs)
+    return summary, runtime
+
+
+def _decoded(bag):
+    reader = BagReader(bag)
+    return [(m.topic, m.log_time_ns, str(reader.decode(m))) for m in reader.messages()]
+
+
+def test_inputs_reach_the_runtime_in_log_time_order_on_the_bag_clock(input_bag, tmp_path):
+    summary, rt = _replay(input_bag, tmp_path / 'out')
+    times = [t for _, t in rt.seen]
+    assert len(rt.seen) == 5 * 400 and times == sorted(times)
+    assert times[0] == pytest.approx((T0_NS + 3_000) * 1e-9)
+    # one tick per ms of bag time, from the first message to one after the last
+    assert summary.ticks == len(rt.ticks) == 400 + 1
+    assert np.allclose(np.diff(rt.ticks), 1e-3, atol=1e-6)
+    # the inputs logged before a tick's instant are delivered before it
+    assert rt.ticks[1] == pytest.approx(rt.seen[5][1], abs=1e-6)  # same ns, input first
+    assert summary.messages_read == {t: 400 for t in
+                                     ['/com_state', '/zmp', '/lfsensor', '/rfsensor',
+                                      '/joint_states']}
+    # COM passes 0.03 m 61 samples after the push (k = 261); the tick at that sample's
+    # log time runs after it (ticks start at the first message, 3 us after T0) and replans
+    (trigger,) = summary.triggers_s
+    assert trigger == pytest.approx((T0_NS + 261_003_000) * 1e-9, abs=1e-6)
+    (plan,) = summary.replans
+    assert plan['cost'] == pytest.approx(0.305) and plan['steps'][0]['side'] == 'right'
+    assert summary.events == ['t=0.261s whole body started']
+    assert summary.ok and summary.damage == [] and summary.rejected == {}
+
+
+def test_output_bag_has_inputs_and_outputs_and_ros_tools_read_it(input_bag, tmp_path):
+    summary, _ = _replay(input_bag, tmp_path / 'out')
+    assert summary.published == {'/planned_footsteps': 1, '/diagnostics': 5}
+    with RosbagsReader(tmp_path / 'out') as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts == {'/com_state': 400, '/zmp': 400, '/lfsensor': 400, '/rfsensor': 400,
+                      '/joint_states': 400, '/planned_footsteps': 1, '/diagnostics': 5}
+    out = BagReader(tmp_path / 'out')
+    path_msg = next(m for m in out.messages(topics=['/planned_footsteps']))
+    assert path_msg.log_time_ns == round(summary.triggers_s[0] * 1e9 / 1e3) * 1000
+    (step,) = ma.path_to_footsteps(out.decode(path_msg))
+    assert step.side == 'right' and step.x == pytest.approx(0.2305)
+
+
+def test_replaying_twice_gives_identical_outputs(input_bag, tmp_path):
+    a, _ = _replay(input_bag, tmp_path / 'a')
+    b, _ = _replay(input_bag, tmp_path / 'b')
+    assert _decoded(tmp_path / 'a') == _decoded(tmp_path / 'b')
+    strip = ('out', 'wall_time_s')
+    assert {k: v for k, v in a.to_dict().items() if k not in strip + ('realtime_factor',)} == \
+        {k: v for k, v in b.to_dict().items() if k not in strip + ('realtime_factor',)}
+
+
+def test_remap_maps_recorded_names_to_inputs(tmp_path):
+    bag = make_input_bag(tmp_path / 'ns', n_ms=50, rename={'/com_state': '/robot/odom'})
+    with pytest.raises(MissingInputsError) as info:
+        _replay(bag, tmp_path / 'out')
+    text = str(info.value)
+    assert '/robot/odom' in text and 'nav_msgs/msg/Odometry' in text
+    assert '/com_state  nav_msgs/msg/Odometry   <- missing' in text
+    assert not (tmp_path / 'out').exists()  # nothing written for an unusable bag
+    summary, _ = _replay(bag, tmp_path / 'out', remap=parse_remaps(['/robot/odom:=com_state']))
+    assert summary.messages_read['/robot/odom'] == 50
+    assert '/com_state' in BagReader(tmp_path / 'out').topics
+    with pytest.raises(BagError, match='FROM:=TO'):
+        parse_remaps(['/a=/b'])
+
+
+def test_wrong_type_on_an_input_topic_is_named(tmp_path):
+    from std_msgs.msg import String
+
+    def extra(writer, k):
+        writer.write_message('/zmp_text', String(data='x'), T0_NS + 1_000_000 * k)
+    bag = make_input_bag(tmp_path / 'bag', n_ms=5, rename={'/zmp': '/zmp_raw'}, extra=extra)
+    with pytest.raises(MissingInputsError, match='/zmp_text is std_msgs/msg/String, the zmp'):
+        _replay(bag, tmp_path / 'out', remap={'/zmp_text': '/zmp'})
+
+
+def test_input_topic_with_an_unknown_schema_is_refused(tmp_path):
+    from mcap.writer import Writer
+    path = tmp_path / 'odd.mcap'
+    with open(path, 'wb') as fh:
+        writer = Writer(fh)
+        writer.start(profile='ros2', library='test')
+        ids = {}
+        for role, (cls, _) in INPUTS.items():
+            encoding = 'protobuf' if role == 'zmp' else 'ros2msg'
+            schema = writer.register_schema(f'{cls.__module__.split(".")[0]}/msg/'
+                                            f'{cls.__name__}', encoding, b'')
+            ids[role] = writer.register_channel(f'/{role}', 'cdr', schema)
+        for role, cid in ids.items():
+            writer.add_message(cid, T0_NS, b'\x00\x01\x00\x00', T0_NS)
+        writer.finish()
+    with pytest.raises(MissingInputsError, match=r"/zmp \(zmp\) cannot be decoded: schema "
+                                                 r"encoding 'protobuf'"):
+        _replay(path, tmp_path / 'out')
+
+
+def test_rejected_and_undecodable_inputs_are_counted(tmp_path):
+    def extra(writer, k):
+        if k == 10:  # an estimator glitch: COM odometry in the wrong child frame
+            bad = ma.com_state_to_odometry(ComState(1.0, np.zeros(3), np.zeros(3)))
+            bad.child_frame_id = 'base_link'
+            writer.write_message('/com_state', bad, T0_NS + 1_000_000 * k + 500_000)
+        if k == 20:
+            writer.write('/zmp', b'\x00\x01\x00\x00\x01', T0_NS + 1_000_000 * k + 500_000)
+    bag = make_input_bag(tmp_path / 'bag', n_ms=30, extra=extra)
+    summary, rt = _replay(bag, tmp_path / 'out')
+    assert summary.rejected == {'com_state': 1, 'zmp': 1} and summary.undecodable == 1
+    assert "child_frame_id is 'base_link'" in summary.rejection_reasons[0]
+    assert 'undecodable' in summary.rejection_reasons[1]
+    assert [r for r, _ in rt.rejections] == ['com_state', 'zmp']
+    assert not summary.ok  # a message that does not decode makes the replay exit non-zero
+
+
+class InterruptedRuntime(ScriptedRuntime):
+    """Ctrl-C arrives during the 300th tick."""
+
+    def tick(self, now_s):
+        if len(self.ticks) == 299:
+            raise KeyboardInterrupt
+        return super().tick(now_s)
+
+
+def test_interrupted_replay_still_finishes_the_output_bag(input_bag, tmp_path):
+    summary, rt = _replay(input_bag, tmp_path / 'out', runtime=InterruptedRuntime())
+    assert summary.interrupted and not summary.ok
+    assert 0 < len(rt.seen) < 2000
+    with RosbagsReader(tmp_path / 'out') as reader:  # metadata.yaml and summary written
+        assert reader.message_count == len(rt.seen) + sum(summary.published.values())
+
+
+def test_rate_paces_bag_time_against_the_wall_clock(input_bag, tmp_path, monkeypatch):
+    class FakeClock:  # wall time advances only by sleeping: the replay itself takes 0 s
+        now, slept = 100.0, []
+
+        def perf_counter(self):
+            return self.now
+
+        def sleep(self, s):
+            self.slept.append(s)
+            self.now += s
+    clock = FakeClock()
+    monkeypatch.setattr(replay_mod, 'time', clock)
+    summary, _ = _replay(input_bag, tmp_path / 'out', rate=4.0)
+    # ticks 0..400 ms after the first message at 4x: the last one waits until 0.1 s
+    assert clock.now - 100.0 == pytest.approx(0.400 / 4, abs=1e-6)
+    assert len(clock.slept) == summary.ticks - 1  # every tick but the first waited
+
+
+@pytest.fixture(scope='module')
+def chunked_bag(tmp_path_factory):
+    return make_input_bag(tmp_path_factory.mktemp('chunked') / 'rec', chunk_bytes=20_000)
+
+
+@pytest.mark.parametrize('cut_fraction', [0.3, 0.6])
+def test_damaged_bag_replays_what_it_can_and_exits_3(chunked_bag, tmp_path, monkeypatch,
+                                                     capsys, cut_fraction):
+    damaged = tmp_path / 'cut'
+    damaged.mkdir()
+    data = (chunked_bag / 'rec_0.mcap').read_bytes()
+    (damaged / 'rec_0.mcap').write_bytes(data[:int(len(data) * cut_fraction)])
+    monkeypatch.setattr(replay_mod, 'node_inputs', lambda: (INPUTS, INPUT_TOPICS))
+    monkeypatch.setattr(replay_mod, 'planner_runtime', lambda params: (ScriptedRuntime(), 1e-3))
+    code = replay_cli.run(_args(str(damaged), '--json', '--out', str(tmp_path / 'out')))
+    out = json.loads(capsys.readouterr().out)
+    assert code == 3 and not out['ok']
+    assert 0 < out['messages_total'] < 2000
+    assert 'without a footer' in out['damage'][0] or 'past the end' in out['damage'][0]
+    assert BagReader(tmp_path / 'out').complete
+
+
+def test_flipped_byte_loses_one_chunk_and_is_reported(chunked_bag, tmp_path, monkeypatch,
+                                                      capsys):
+    from mcap.reader import make_reader
+    path = chunked_bag / 'rec_0.mcap'
+    with open(path, 'rb') as fh:
+        chunk = sorted(make_reader(fh).get_summary().chunk_indexes,
+                       key=lambda c: c.chunk_start_offset)[2]
+    data = bytearray(path.read_bytes())
+    data[chunk.chunk_start_offset + chunk.chunk_length - 10] ^= 0x40
+    damaged = tmp_path / 'flip'
+    damaged.mkdir()
+    (damaged / 'rec_0.mcap').write_bytes(bytes(data))
+    monkeypatch.setattr(replay_mod, 'node_inputs', lambda: (INPUTS, INPUT_TOPICS))
+    monkeypatch.setattr(replay_mod, 'planner_runtime', lambda params: (ScriptedRuntime(), 1e-3))
+    code = replay_cli.run(_args(str(damaged), '--out', str(tmp_path / 'out')))
+    text = capsys.readouterr().out
+    assert code == 3
+    assert f'damage starts in {damaged / "rec_0.mcap"} at byte {chunk.chunk_start_offset}' \
+        in text
+    assert 'DAMAGED BAG: read ' in text
+
+
+def _args(*argv):
+    parser = argparse.ArgumentParser()
+    replay_cli.add_arguments(parser)
+    return parser.parse_args(argv)
+
+
+def test_text_summary_and_progress_bar(input_bag, tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(replay_mod, 'node_inputs', lambda: (INPUTS, INPUT_TOPICS))
+    monkeypatch.setattr(replay_mod, 'planner_runtime', lambda params: (ScriptedRuntime(), 1e-3))
+    code = replay_cli.run(_args(str(input_bag), '--progress', '--out', str(tmp_path / 'o')))
+    captured = capsys.readouterr()
+    assert code == 0
+    assert 'messages read: 2000' in captured.out and 'triggers: 1 at 0.261 s' in captured.out
+    assert 'replan at 0.261 s: cost 0.305; steps: right (0.231, -0.100) m' in captured.out
+    assert 'rejected inputs: 0' in captured.out
+    assert captured.err.rstrip().endswith('100%')
+    bar = io.StringIO()
+    progress = replay_cli.ProgressBar(bar, width=10)
+    for f in (0.0, 0.5, 0.5, 1.0):
+        progress(f)
+    assert bar.getvalue() == '\r[..........]   0%\r[#####.....]  50%\r[##########] 100%\n'
+
+
+def test_engine_refuses_bad_rate_and_period(input_bag):
+    reader = BagReader(input_bag)
+    with pytest.raises(BagError, match='rate'):
+        ReplayEngine(reader, ScriptedRuntime(), inputs=INPUTS, input_topics=INPUT_TOPICS,
+                     rate=0.0)
+    with pytest.raises(BagError, match='period'):
+        ReplayEngine(reader, ScriptedRuntime(), inputs=INPUTS, input_topics=INPUT_TOPICS,
+                     tick_period_s=0.0)
+
+
+@pytest.mark.parametrize('bag', ['talker', 'cdr_test'])
+def test_rosbag2_bags_without_inputs_exit_2_listing_topics(bag):
+    out = subprocess.run([sys.executable, '-m', 'footstep_planner', 'replay',
+                          f'/work/shared/bags/{bag}'], capture_output=True, text=True,
+                         cwd=REPO, timeout=120)
+    assert out.returncode == 2, out.stderr
+    assert 'Traceback' not in out.stderr
+    assert 'lacks planner inputs' in out.stderr
+    expected = {'talker': ['/topic', 'std_msgs/msg/String', '/rosout'],
+                'cdr_test': ['/test_topic', 'test_msgs/msg/BasicTypes', '/array_topic']}[bag]
+    for word in expected + ['/com_state', 'nav_msgs/msg/Odometry', '/joint_states',
+                            'sensor_msgs/msg/JointState', 'geometry_msgs/msg/WrenchStamped']:
+        assert word in out.stderr

@@ -1,0 +1,72 @@
+"""Replanning trigger: 0.03 m body shift, then only when the state leaves the plan."""
+import numpy as np
+import pytest
+
+from footstep_planner.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.trigger import ReplanTrigger
+
+W = 0.18
+
+
+def _state(com, vel=(0.0, 0.0), t=0.0):
+    return PlannerState(zmp=(0, 0), com=com, com_vel=vel, left_sole=(0, W / 2),
+                        right_sole=(0, -W / 2), time_s=t)
+
+
+@pytest.mark.parametrize('direction', [(1, 0), (0, 1), (-0.6, 0.8), (0.6, -0.8)])
+def test_fires_past_three_centimetres_and_not_before(direction):
+    planner = FootPlacementPlanner()
+    assert not planner.should_replan(_state((0.0, 0.0)))       # sets the origin
+    u = np.asarray(direction, float)
+    for d in (0.0, 0.01, 0.029, 0.0299):
+        assert not planner.should_replan(_state(tuple(d * u), t=d))
+    assert planner.should_replan(_state(tuple(0.0301 * u), t=0.1))
+
+
+def test_parameterised_shift():
+    planner = FootPlacementPlanner({'trigger.body_shift_m': 0.05})
+    planner.should_replan(_state((1.0, 2.0)))
+    assert not planner.should_replan(_state((1.045, 2.0)))
+    assert planner.should_replan(_state((1.051, 2.0)))
+
+
+def test_following_the_plan_does_not_replan_but_leaving_it_does():
+    planner = FootPlacementPlanner()
+    planner.should_replan(_state((0.0, 0.0)))
+    plan = planner.replan(_state((0.031, 0.0), (0.5, 0.0), t=1.0))
+    assert plan.footsteps
+    # exactly on the plan at every sample: never replans, even though the COM moved far
+    for k in range(0, plan.n_samples, 7):
+        t = plan.t0_s + k * plan.dt_s
+        if not planner.trigger.running(t):
+            break
+        assert not planner.should_replan(_state(tuple(plan.com[k]), tuple(plan.com_vel[k]), t))
+    # a DCM error beyond the tolerance triggers; within it does not
+    k = 30
+    t = plan.t0_s + k * plan.dt_s
+    tol = planner.params['trigger.plan_tolerance_m']
+    w = planner.omega
+    off = np.array([0.0, 0.9 * tol * w])   # velocity error -> DCM error of 0.9 tol
+    assert not planner.should_replan(_state(tuple(plan.com[k]), tuple(plan.com_vel[k] + off), t))
+    assert planner.should_replan(_state(tuple(plan.com[k]),
+                                        tuple(plan.com_vel[k] + off / 0.9 * 1.1), t))
+
+
+def test_after_the_plan_the_origin_is_where_it_ended():
+    trig = ReplanTrigger(0.03, 0.03, 0.5, 4.0)
+    planner = FootPlacementPlanner()
+    plan = planner.replan(_state((0.0, 0.0), (0.6, 0.0), t=0.0))
+    trig.observe((0.0, 0.0), (0.0, 0.0), 0.0)
+    trig.plan_started(plan)
+    end = plan.footsteps[-1].t_land_s + 0.5 + 0.01
+    final = plan.com[-1]
+    assert not trig.observe((final[0] + 0.02, final[1]), (0, 0), end)
+    assert trig.plan is None and trig.origin == pytest.approx(tuple(final))
+    assert trig.observe((final[0] + 0.031, final[1]), (0, 0), end + 0.01)
+
+
+def test_reset_forgets_the_plan():
+    trig = ReplanTrigger(0.03, 0.03, 0.5, 4.0)
+    trig.reset((0.5, 0.0))
+    assert trig.observe((0.54, 0.0), (0, 0), 0.0)
+    assert not trig.observe((0.52, 0.0), (0, 0), 0.0)
