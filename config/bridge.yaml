@@ -5,6 +5,7 @@ hrp3l_bridge:
   ros__parameters:
     driver: mock                # mock = simulated HRP3L-JSK; hrp3l = real robot (needs its SDK)
     rate_hz: 1000.0             # control rate: interpolation, driver cycle, state topics
+    state_divider: 1            # state topics every n-th tick (1 = at rate_hz)
     watchdog_timeout_s: 0.5     # no valid joint_trajectory for this long -> hold (from the last message)
     max_trajectory_points: 10000
     frame_id: odom              # world frame of com_state, zmp and external_force

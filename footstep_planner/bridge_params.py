@@ -18,6 +18,8 @@ BRIDGE_PARAMS = (
               'robot; needs its SDK)', choices=('mock', 'hrp3l')),
     ParamSpec('rate_hz', 1000.0, 'control rate: interpolation, driver cycle, state topics (Hz)',
               min=10.0, max=2000.0),
+    ParamSpec('state_divider', 1, 'publish the state topics every n-th tick (1 = at rate_hz); '
+              'the control loop itself always runs at rate_hz', min=1, max=100),
     ParamSpec('watchdog_timeout_s', 0.5, 'hold the posture when no valid joint_trajectory '
               'arrived for this long, counted from the last message (s)', min=0.005, max=60.0),
     ParamSpec('max_trajectory_points', 10000, 'longest joint_trajectory accepted (points)',

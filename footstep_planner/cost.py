@@ -14,11 +14,15 @@ feasible steps and an infeasible push still yields the least-bad plan:
 ``evaluate`` is the compiled hot path. It computes eq. 28's COM exactly as the core's
 ``com_kernel`` does (divergent component backward from the final ZMP, convergent one
 forward), but segment by segment: for a step-function ZMP the backward recurrence within
-a segment of constant q is ``xi_k - q = rho^(k_end - k) (xi_k_end - q)``, read from a
-table, so COM, swing and cost are one fused pass with no arrays. After the third landing
-the COM moves on a straight line to the final ZMP with decaying acceleration, so only
-that landing and the last sample are examined. ``reference_cost`` is the plain version
-(arrays, ``SingularLQ.com_trajectory``, every sample); the tests hold the two equal.
+a segment of constant q is ``xi_k - q = rho^(k_end - k) (xi_k_end - q)`` and the forward
+one ``eta_k - q = mu^(k - k0) (eta_k0 - q)``, both read from tables, as is the cycloid's
+phase (swing.py), so each sample is independent of the previous one: the per-sample loop
+has no carried dependency and vectorises (SIMD). numba cannot vectorise a max reduction,
+so the loop stores the per-sample squares into the problem's scratch area and a second,
+4-way unrolled pass takes the maxima. After the third landing the COM moves on a straight
+line to the final ZMP with decaying acceleration, so only that landing and the last
+sample are examined. ``reference_cost`` is the plain version (arrays,
+``SingularLQ.com_trajectory``, every sample); the tests hold the two equal to 1e-9.
 """
 from __future__ import annotations
 
@@ -35,7 +39,7 @@ from footstep_planner.swing import sole_trajectories
 TWO_PI = 2.0 * math.pi
 # fused multiply-add and no signed-zero care: a few ulp, no reordering of the recurrences
 FAST = {'contract', 'nsz'}
-# the per-sample loop: also no NaN/inf (all inputs finite) so the max reductions vectorise
+# the per-sample loop: also no NaN/inf (all inputs finite), so LLVM may vectorise it
 VECTOR = {'contract', 'nsz', 'nnan', 'ninf', 'reassoc'}
 
 
@@ -58,11 +62,7 @@ def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy
     o_rev = pb.HEADER + 2 * (n + 1) + n - m    # rho^(m - j) at o_rev + j
     o_mu = pb.HEADER + n + 1
     o_trig = pb.HEADER + 3 * (n + 1) + m * (m - 1)
-    # views with a forward index: no negative-index wraparound in the loop
-    rev = prob[o_rev:o_rev + m]
-    mus = prob[o_mu:o_mu + m]
-    cos_row = prob[o_trig:o_trig + m]
-    sin_row = prob[o_trig + m:o_trig + 2 * m]
+    o_sin = o_trig + m
     # acceleration units: a_k = w2 (x_k - q) = kx rho^(m-j) + fx_e mu^j (eq. 28 per segment)
     half_w2 = 0.5 * w2
     inv_w2 = 1.0 / w2
@@ -75,39 +75,52 @@ def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy
     # pass 1, element-wise (SIMD): squared accelerations and reach per sample into the
     # scratch area; numba cannot vectorise a max reduction, so pass 2 does it with four
     # independent running maxima
-    o_scr = pb.HEADER + 3 * (n + 1) + n * (n + 1)
-    acc_buf = prob[o_scr:o_scr + m]
-    reach_buf = prob[o_scr + n:o_scr + n + m]
-    for j in range(m):
-        r = rev[j]
-        g = mus[j]
+    o_acc = pb.HEADER + 3 * (n + 1) + n * (n + 1)
+    o_reach = o_acc + n
+    # unsigned indices: no negative-index wraparound test, so the loop vectorises
+    u_rev, u_mu = np.uint64(o_rev), np.uint64(o_mu)
+    u_cos, u_sin = np.uint64(o_trig), np.uint64(o_sin)
+    u_acc, u_reach = np.uint64(o_acc), np.uint64(o_reach)
+    for j in range(np.uint64(m)):
+        r = prob[u_rev + j]
+        g = prob[u_mu + j]
         acx = kx * r + fx_e * g           # COM acceleration of the LIPM (m/s^2)
         acy = ky * r + fy_e * g
         a2 = acx * acx + acy * acy
-        s = sin_row[j]
+        s = prob[u_sin + j]
         bx = acx - ax0 * s                # swing foot relative to the COM
         by = acy - ay0 * s
-        bz = az0 * cos_row[j]
+        bz = az0 * prob[u_cos + j]
         b2 = bx * bx + by * by + bz * bz
-        acc_buf[j] = a2 if a2 > b2 else b2
+        prob[u_acc + j] = a2 if a2 > b2 else b2
         hx = rx + acx * inv_w2            # hip over the stance ankle (m)
         hy = ry + acy * inv_w2
-        reach_buf[j] = hx * hx + hy * hy
+        prob[u_reach + j] = hx * hx + hy * hy
     a0 = a1 = a2_ = a3 = acc2
     h0 = h1 = h2 = h3 = reach2
-    m4 = m - m % 4
-    for j in range(0, m4, 4):
-        a0 = max(a0, acc_buf[j])
-        a1 = max(a1, acc_buf[j + 1])
-        a2_ = max(a2_, acc_buf[j + 2])
-        a3 = max(a3, acc_buf[j + 3])
-        h0 = max(h0, reach_buf[j])
-        h1 = max(h1, reach_buf[j + 1])
-        h2 = max(h2, reach_buf[j + 2])
-        h3 = max(h3, reach_buf[j + 3])
-    for j in range(m4, m):
-        a0 = max(a0, acc_buf[j])
-        h0 = max(h0, reach_buf[j])
+    m4 = np.uint64(m - m % 4)
+    for j in range(np.uint64(0), m4, np.uint64(4)):
+        v0 = prob[u_acc + j]
+        v1 = prob[u_acc + j + np.uint64(1)]
+        v2 = prob[u_acc + j + np.uint64(2)]
+        v3 = prob[u_acc + j + np.uint64(3)]
+        a0 = a0 if a0 > v0 else v0
+        a1 = a1 if a1 > v1 else v1
+        a2_ = a2_ if a2_ > v2 else v2
+        a3 = a3 if a3 > v3 else v3
+        u0 = prob[u_reach + j]
+        u1 = prob[u_reach + j + np.uint64(1)]
+        u2 = prob[u_reach + j + np.uint64(2)]
+        u3 = prob[u_reach + j + np.uint64(3)]
+        h0 = h0 if h0 > u0 else u0
+        h1 = h1 if h1 > u1 else u1
+        h2 = h2 if h2 > u2 else u2
+        h3 = h3 if h3 > u3 else u3
+    for j in range(m4, np.uint64(m)):
+        v0 = prob[u_acc + j]
+        u0 = prob[u_reach + j]
+        a0 = a0 if a0 > v0 else v0
+        h0 = h0 if h0 > u0 else u0
     a_max = max(max(a0, a1), max(a2_, a3))
     h_max = max(max(h0, h1), max(h2, h3))
     g = prob[o_mu + m]

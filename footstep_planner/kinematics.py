@@ -73,6 +73,29 @@ class RobotKinematics:
                 np.empty((n, 3)))
 
 
+@numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
+def _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s):
+    """Joint j's frame from its parent's: ``R = R_parent R_place R_axis(q)`` with
+    ``(c, s) = (cos q, sin q)``, ``origin = origin_parent + R_parent p_place``."""
+    for i in range(3):
+        if flat:  # joint placed without rotation (every joint of HRP3L-JSK)
+            m0, m1, m2 = rot[pj, i, 0], rot[pj, i, 1], rot[pj, i, 2]
+        else:
+            pr = place_R[j - 1]
+            m0 = rot[pj, i, 0] * pr[0, 0] + rot[pj, i, 1] * pr[1, 0] + rot[pj, i, 2] * pr[2, 0]
+            m1 = rot[pj, i, 0] * pr[0, 1] + rot[pj, i, 1] * pr[1, 1] + rot[pj, i, 2] * pr[2, 1]
+            m2 = rot[pj, i, 0] * pr[0, 2] + rot[pj, i, 1] * pr[1, 2] + rot[pj, i, 2] * pr[2, 2]
+        if ax == 0:
+            rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0, m1 * c + m2 * s, -m1 * s + m2 * c
+        elif ax == 1:
+            rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0 * c - m2 * s, m1, m0 * s + m2 * c
+        else:
+            rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0 * c + m1 * s, -m0 * s + m1 * c, m2
+        pp = place_p[j - 1]
+        org[j, i] = (org[pj, i] + rot[pj, i, 0] * pp[0] + rot[pj, i, 1] * pp[1]
+                     + rot[pj, i, 2] * pp[2])
+
+
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com, out_h):
     """COM (3,) m and centroidal momentum ``[P, L]`` (6,) of one frame into the outputs.
@@ -95,29 +118,7 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
         c, s = math.cos(q[j - 1]), math.sin(q[j - 1])
         ax = axis[j - 1]
         flat = flat_place[j - 1]
-        # rotation of the joint frame: R_parent * R_place * R_axis(q)
-        for i in range(3):
-            if flat:  # joint placed without rotation (every joint of HRP3L-JSK)
-                m0, m1, m2 = rot[pj, i, 0], rot[pj, i, 1], rot[pj, i, 2]
-            else:
-                if flat:
-                    m0, m1, m2 = rot[pj, i, 0], rot[pj, i, 1], rot[pj, i, 2]
-                else:
-                    m0 = (rot[pj, i, 0] * place_R[j - 1, 0, 0] + rot[pj, i, 1] * place_R[j - 1, 1, 0]
-                          + rot[pj, i, 2] * place_R[j - 1, 2, 0])
-                    m1 = (rot[pj, i, 0] * place_R[j - 1, 0, 1] + rot[pj, i, 1] * place_R[j - 1, 1, 1]
-                          + rot[pj, i, 2] * place_R[j - 1, 2, 1])
-                    m2 = (rot[pj, i, 0] * place_R[j - 1, 0, 2] + rot[pj, i, 1] * place_R[j - 1, 1, 2]
-                          + rot[pj, i, 2] * place_R[j - 1, 2, 2])
-            if ax == 0:
-                rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0, m1 * c + m2 * s, -m1 * s + m2 * c
-            elif ax == 1:
-                rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0 * c - m2 * s, m1, m0 * s + m2 * c
-            else:
-                rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0 * c + m1 * s, -m0 * s + m1 * c, m2
-            org[j, i] = org[pj, i] + (rot[pj, i, 0] * place_p[j - 1, 0]
-                                      + rot[pj, i, 1] * place_p[j - 1, 1]
-                                      + rot[pj, i, 2] * place_p[j - 1, 2])
+        _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s)
         dx, dy, dz = org[j, 0] - org[pj, 0], org[j, 1] - org[pj, 1], org[j, 2] - org[pj, 2]
         vorg[j, 0] = vorg[pj, 0] + w[pj, 1] * dz - w[pj, 2] * dy
         vorg[j, 1] = vorg[pj, 1] + w[pj, 2] * dx - w[pj, 0] * dz
@@ -166,7 +167,8 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def rotation_rate(r0, r1, dt_s, out):
-    """World angular velocity (rad/s) taking ``r0`` to ``r1`` in ``dt_s``: ``r0 log(r0^T r1)/dt``."""
+    """World angular velocity (rad/s) taking ``r0`` to ``r1`` in ``dt_s``:
+    ``r0 log(r0^T r1) / dt``."""
     m00 = r0[0, 0] * r1[0, 0] + r0[1, 0] * r1[1, 0] + r0[2, 0] * r1[2, 0]
     m11 = r0[0, 1] * r1[0, 1] + r0[1, 1] * r1[1, 1] + r0[2, 1] * r1[2, 1]
     m22 = r0[0, 2] * r1[0, 2] + r0[1, 2] * r1[1, 2] + r0[2, 2] * r1[2, 2]
@@ -248,25 +250,7 @@ def frame_com(base_p, base_R, q, arrays, scratch, out_com):
             c, s = math.cos(q[j - 1]), math.sin(q[j - 1])
             ax = axis[j - 1]
             flat = flat_place[j - 1]
-            for i in range(3):
-                if flat:
-                    m0, m1, m2 = rot[pj, i, 0], rot[pj, i, 1], rot[pj, i, 2]
-                else:
-                    m0 = (rot[pj, i, 0] * place_R[j - 1, 0, 0] + rot[pj, i, 1] * place_R[j - 1, 1, 0]
-                          + rot[pj, i, 2] * place_R[j - 1, 2, 0])
-                    m1 = (rot[pj, i, 0] * place_R[j - 1, 0, 1] + rot[pj, i, 1] * place_R[j - 1, 1, 1]
-                          + rot[pj, i, 2] * place_R[j - 1, 2, 1])
-                    m2 = (rot[pj, i, 0] * place_R[j - 1, 0, 2] + rot[pj, i, 1] * place_R[j - 1, 1, 2]
-                          + rot[pj, i, 2] * place_R[j - 1, 2, 2])
-                if ax == 0:
-                    rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0, m1 * c + m2 * s, -m1 * s + m2 * c
-                elif ax == 1:
-                    rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0 * c - m2 * s, m1, m0 * s + m2 * c
-                else:
-                    rot[j, i, 0], rot[j, i, 1], rot[j, i, 2] = m0 * c + m1 * s, -m0 * s + m1 * c, m2
-                org[j, i] = org[pj, i] + (rot[pj, i, 0] * place_p[j - 1, 0]
-                                          + rot[pj, i, 1] * place_p[j - 1, 1]
-                                          + rot[pj, i, 2] * place_p[j - 1, 2])
+            _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s)
             total += mass[j]
         m = mass[j]
         cx += m * (org[j, 0] + rot[j, 0, 0] * com_local[j, 0] + rot[j, 0, 1] * com_local[j, 1]

@@ -7,8 +7,9 @@ solution closed form (the classic position/orientation decoupling of such legs):
 
 * ``r = R_sole^T (hip - ankle)`` is the hip seen from the foot; its length C fixes the knee
   ``cos k = (C^2 - A^2 - B^2) / (2 A B)`` (k >= 0, the knee bends forward);
-* ankle roll ``atan(r_y / r_z)`` (within +-90 deg) and pitch ``atan2(-A sin k, A cos k + B) - atan2(r_x,
-  sign(r_z) sqrt(r_y^2 + r_z^2))`` point the leg plane at the hip;
+* ankle roll ``atan(r_y / r_z)`` (within +-90 deg) and pitch
+  ``atan2(-A sin k, A cos k + B) - atan2(r_x, sign(r_z) sqrt(r_y^2 + r_z^2))`` point the
+  leg plane at the hip;
 * the hip yaw, roll, pitch are the Z-X-Y Euler angles of
   ``R_body^T R_sole Rx(-roll_a) Ry(-(k + pitch_a))``.
 
@@ -148,7 +149,8 @@ class LegIK:
         sign = 1.0 if side == 'left' else -1.0
         self.hip_offset_m = (np.array([0.0, sign * hrp.HIP_OFFSET_Y_M, hrp.HIP_OFFSET_Z_M])
                              if hip_offset_m is None else np.asarray(hip_offset_m, float))
-        self.thigh_m, self.shank_m, self.ankle_h_m = float(thigh_m), float(shank_m), float(ankle_h_m)
+        self.thigh_m, self.shank_m = float(thigh_m), float(shank_m)
+        self.ankle_h_m = float(ankle_h_m)
         self.joint_names = hrp.LEFT_LEG_JOINTS if side == 'left' else hrp.RIGHT_LEG_JOINTS
 
     def solve(self, waist_pos, waist_rot, sole_pos, sole_rot, raise_on_unreachable=True):

@@ -23,11 +23,11 @@ from footstep_planner.config import load_param_file
 from footstep_planner.cost import evaluate_parts
 from footstep_planner.direct import DirectWorkspace
 from footstep_planner.exceptions import InputError
-from footstep_planner.plan_builder import build_step_plan, build_zero_step_plan
+from footstep_planner.plan_builder import (build_step_plan, build_zero_step_plan,
+                                           inside_double_support, zero_step_target)
 from footstep_planner.planner_params import PLANNER_PARAMS, resolve_planner_params
 from footstep_planner.singular_lq import SingularLQ
 from footstep_planner.steps import first_foot, search_box
-from footstep_planner.support import inside_double_support, zero_step_target
 from footstep_planner.trigger import ReplanTrigger
 from footstep_planner.types import RecoveryPlan
 
@@ -81,8 +81,10 @@ class PlannerState:
             if math.hypot(vals[name][0] - ref[0], vals[name][1] - ref[1]) > MAX_SPAN_M:
                 raise InputError(f'PlannerState.{name} is more than {MAX_SPAN_M} m from '
                                  'the COM: not a plausible measurement')
-        return PlannerState(time_s=t, left_contact=bool(self.left_contact),
-                            right_contact=bool(self.right_contact), **vals)
+        out = PlannerState(time_s=t, left_contact=bool(self.left_contact),
+                           right_contact=bool(self.right_contact), **vals)
+        object.__setattr__(out, '_checked', True)   # prepare() need not check it again
+        return out
 
 
 class FootPlacementPlanner:
@@ -100,12 +102,14 @@ class FootPlacementPlanner:
                              gravity_mps2=p['gravity_mps2'], discretization=p['discretization'])
         self.omega = self.lq.omega
         self.n_samples = int(p['planner.horizon_samples'])
+        # samples t0 .. t0 + output_horizon_s inclusive (1001 at 5 ms for 5 s)
         self.n_out = max(self.n_samples, int(math.ceil(p['planner.output_horizon_s']
-                                                       / p['dt_s'] - 1e-9)))
+                                                       / p['dt_s'] - 1e-9)) + 1)
         self.problem = pb.new_problem(p, self.lq.omega, self.lq.lam, self.lq.mu)
         self.max_evaluations = int(p['planner.direct_max_evaluations'])
         self.max_iterations = int(p['planner.direct_max_iterations'])
         self.epsilon = float(p['planner.direct_epsilon'])
+        self.polish = int(p['planner.direct_polish_divisions'])
         self.workspace = DirectWorkspace(3, self.max_evaluations)
         self.trigger = ReplanTrigger(p['trigger.body_shift_m'], p['trigger.plan_tolerance_m'],
                                      p['trigger.settle_time_s'], self.omega)
@@ -124,9 +128,10 @@ class FootPlacementPlanner:
 
     # ------------------------------------------------------------------ search
     def prepare(self, state: PlannerState):
-        """Fill the problem array for ``state``; returns (validated state, first foot,
-        local-frame origin, search box lo, hi), or None when a zero-step plan suffices."""
-        s = state.validated()
+        """Fill the problem array for a step plan from ``state``; returns (validated state,
+        first foot 'left'/'right', local-frame origin = stance sole (m), search box lo, hi
+        in that frame: x1 m, y1 m, t1 s after the state's time)."""
+        s = state if getattr(state, '_checked', False) else state.validated()
         p = self.params
         w = self.omega
         xi = (s.com[0] + s.com_vel[0] / w, s.com[1] + s.com_vel[1] / w)
@@ -153,7 +158,8 @@ class FootPlacementPlanner:
     def optimize(self, lo, hi):
         """DIRECT on the prepared problem: (z_best, cost, evaluations)."""
         z, f, count, _ = self.workspace.minimize_placement(
-            self.problem, lo, hi, self.max_iterations, self.epsilon, self.max_evaluations)
+            self.problem, lo, hi, self.max_iterations, self.epsilon, self.max_evaluations,
+            self.polish)
         return z, f, count
 
     def _zero_step(self, s: PlannerState):
@@ -194,7 +200,8 @@ class FootPlacementPlanner:
             if not feasible:
                 parts = []
                 if v_step > 0.0:
-                    parts.append(f'step length/width limits exceeded by {v_step:.3f} m')
+                    parts.append(f'step length/width/first-landing-time limits exceeded by '
+                                 f'{v_step:.3f} (m, s)')
                 if v_reach > 0.0:
                     parts.append(f'leg reach exceeded by {v_reach:.3f} m')
                 reason = 'no candidate within the limits (least-bad plan): ' + '; '.join(parts)

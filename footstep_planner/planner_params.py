@@ -25,6 +25,9 @@ OPTIMIZER_PARAMS = (
               'DIRECT budget: iterations per replan (paper: 8)', min=1, max=1000),
     ParamSpec('planner.direct_epsilon', 1e-4,
               "DIRECT's epsilon of potential optimality (Jones 1993)", min=0.0, max=1.0),
+    ParamSpec('planner.direct_polish_divisions', 0,
+              'after the iterations, divide the best rectangle this many more times '
+              '(<= 2 x 3 evaluations each, within the evaluation budget)', min=0, max=50),
     ParamSpec('planner.step_duration_s', 0.3,
               'single-support time of the second and third recovery steps (s)',
               min=0.1, max=1.0),

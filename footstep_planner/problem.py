@@ -4,6 +4,8 @@ A numba kernel cannot take a Python object cheaply, so everything the cost needs
 replan (measured state, model constants, limits and power tables) lives in one flat float64
 array, filled once per replan and preallocated by the planner. The index names below are
 the only place the layout is defined. Lengths in m, times in s, accelerations in m/s^2.
+The evaluation writes per-sample values into the scratch area at the end, so a problem
+array belongs to one planner (one thread) at a time.
 """
 from __future__ import annotations
 
@@ -73,7 +75,8 @@ def new_problem(params: dict, omega: float, lam: float, mu: float) -> np.ndarray
     prob[W_MAX] = params['limits.step_width_max_m']
     reach = params['limits.leg_reach_ratio'] * (params['limits.thigh_length_m']
                                                 + params['limits.shank_length_m'])
-    h_leg = params['com_height_m'] - params['limits.hip_below_com_m'] - params['limits.ankle_height_m']
+    h_leg = (params['com_height_m'] - params['limits.hip_below_com_m']
+             - params['limits.ankle_height_m'])
     prob[REACH] = reach
     prob[HLEG2] = h_leg * h_leg
     prob[REACH_H2] = reach * reach - h_leg * h_leg

@@ -45,9 +45,6 @@ RUNTIME_PARAMS = (
     ParamSpec('node.input_timeout_s', 0.05,
               'an input older than this stops replanning with an error (s)', min=0.002, max=5.0),
     ParamSpec('node.frame_id', 'odom', 'fixed frame of inputs and plans (REP-105)'),
-    ParamSpec('node.window_frames', 40,
-              'frames of the first joint-trajectory window, published in the trigger tick',
-              min=2, max=400),
     ParamSpec('node.window_period_s', 0.1,
               'a new overlapping window of the 5 s trajectory is sent this often (s)',
               min=0.01, max=1.0),
@@ -106,8 +103,9 @@ class PlannerRuntime:
         self.joint_names = tuple(joint_names or self.whole_body.joint_names)
         self.frame_id = p['node.frame_id']
         self.dt_s = self.planner.lq.dt_s
-        self._builder = ma.TrajectoryBuilder(max_points=max(p['node.window_frames'],
-                                                            self._stream_frames()), n_buffers=3)
+        first = int(round(self.whole_body.params['whole_body.window_s'] / self.dt_s)) + 1
+        self._builder = ma.TrajectoryBuilder(max_points=max(first, self._stream_frames()),
+                                             n_buffers=3)
         self.latest = {role: None for role in INPUT_ROLES}  # our types, newest
         self.received_s = {role: -math.inf for role in INPUT_ROLES}
         self.rejected = {role: 0 for role in INPUT_ROLES}
@@ -115,6 +113,7 @@ class PlannerRuntime:
         # work per tick and start-to-start periods (the executor's and the OS's jitter)
         self.stats = TickStats(p['node.stats_window_ticks'], p['node.tick_period_s'])
         self.replans = 0
+        self.late_whole_body = 0        # times the full trajectory was forced at a deadline
         self.replan_latency_s = 0.0
         self.replan_latencies_s: list = []
         self.trigger_times_s: list = []
@@ -143,7 +142,7 @@ class PlannerRuntime:
         state = PlannerState(zmp=(0.0, 0.0), com=(0.05, 0.0), com_vel=(0.3, 0.1),
                              left_sole=(0.0, 0.09), right_sole=(0.0, -0.09), time_s=1.0)
         plan = self.planner.replan(state)
-        window = self.whole_body.first_window(plan, self.params['node.window_frames'])
+        window = self.whole_body.first_window(plan)
         self._builder.build(window, 0, window.n_frames, stamp_s=plan.t0_s)
         job = self.whole_body.job(plan)
         while not job.step(0.01):
@@ -258,7 +257,7 @@ class PlannerRuntime:
 
     def _replan(self, state, now_s, res, t_start) -> None:
         plan = self.planner.replan(state)
-        window = self.whole_body.first_window(plan, self.params['node.window_frames'])
+        window = self.whole_body.first_window(plan)
         if window.feasible:
             res.outputs.append(('joint_trajectory', self._builder.build(
                 window, 0, window.n_frames, stamp_s=plan.t0_s)))
@@ -297,10 +296,21 @@ class PlannerRuntime:
             self._stream_window(now_s, res)
 
     def _stream_window(self, now_s, res) -> None:
-        source = self.joint_plan if self.joint_plan is not None else None
         self._next_window_s = now_s + self.params['node.window_period_s']
+        if self.joint_plan is None and self._job is not None:
+            # deadline: the first window runs out before the next period; finishing the
+            # whole body now overruns this tick but keeps the robot moving
+            self.late_whole_body += 1
+            while not self._job.step(1.0):
+                pass
+            full, self._job = self._job.result, None
+            if full.feasible:
+                self.joint_plan = full
+            else:
+                res.events.append(f'whole body infeasible: {full.reason}')
+        source = self.joint_plan
         if source is None:
-            return  # the first window still runs; the full one is not ready yet
+            return  # nothing feasible to send: the bridge holds the last point
         first = int((now_s - source.t0_s) / source.dt_s)
         if first >= source.n_frames - 1:
             self._next_window_s = math.inf  # the end was sent; the bridge holds it
@@ -318,6 +328,7 @@ class PlannerRuntime:
         return {'tick_us': summary['work'], 'period_us': summary['period'],
                 'overruns': self.stats.overruns, 'late_periods': self.stats.late_periods,
                 'ticks': self.stats.ticks, 'replans': self.replans,
+                'late_whole_body': self.late_whole_body,
                 'replan_latency_us': self.replan_latency_s * 1e6,
                 'rejected_inputs': dict(self.rejected), 'last_rejection': self.last_rejection,
                 'input_age_s': ages, 'inputs_ok': self._inputs_ok,
@@ -330,6 +341,7 @@ class PlannerRuntime:
         values = {'tick_p50_us': f"{tick['p50']:.1f}", 'tick_p99_us': f"{tick['p99']:.1f}",
                   'tick_max_us': f"{tick['max']:.1f}", 'overruns': str(d['overruns']),
                   'ticks': str(d['ticks']), 'replans': str(d['replans']),
+                  'late_whole_body': str(d['late_whole_body']),
                   'replan_latency_us': f"{d['replan_latency_us']:.1f}",
                   'rejected_inputs': str(sum(d['rejected_inputs'].values())),
                   'last_rejection': d['last_rejection']}

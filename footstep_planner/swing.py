@@ -8,13 +8,15 @@ Over a swing of duration T from S to E (m), with phase ``tau = t / T`` and
     accelerations  (E - S) 2 pi sin(theta) / T^2  and  h (2 pi / T)^2 cos(theta) / 2
 
 so the foot leaves and lands with zero velocity. Here the trajectories are built on the
-plan's sample grid for output and for the brute-force reference cost; the compiled
-evaluation (cost.py) uses the same formulas incrementally.
+plan's sample grid (compiled, ``fill_swing``) for output and for the brute-force
+reference cost; the compiled evaluation (cost.py) reads the same formulas from tables.
+``cycloid`` is the plain vectorised form the tests check derivatives on.
 """
 from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from footstep_planner import problem as pb
@@ -38,31 +40,46 @@ def cycloid(tau, distance_m, height_m: float, duration_s: float):
     return pos, z, vel, zvel, acc, zacc
 
 
+@numba.njit(cache=True, nogil=True)
+def fill_swing(pos, acc, contact, sx, sy, ex, ey, k_start, k_end, dt_s, height_m,
+               k_from, k_to):
+    """Write one swing into rows k_from .. k_to-1 of ``pos``/``acc`` (n, 3) and ``contact``
+    (n,): the foot rests at (sx, sy) up to ``k_start``, follows the cycloid, rests at
+    (ex, ey) from ``k_end`` on; in the air (contact False) strictly between the two."""
+    length = k_end - k_start
+    t_sw = length * dt_s
+    dx, dy = ex - sx, ey - sy
+    gain = TWO_PI / (t_sw * t_sw)
+    zgain = 0.5 * height_m * (TWO_PI / t_sw) ** 2
+    for k in range(k_from, k_to):
+        contact[k] = True
+        if k <= k_start or k >= k_end:
+            x, y = (sx, sy) if k <= k_start else (ex, ey)
+            pos[k, 0], pos[k, 1], pos[k, 2] = x, y, 0.0
+            acc[k, 0], acc[k, 1], acc[k, 2] = 0.0, 0.0, 0.0
+            if k == k_start:   # lift-off sample: on the floor, vertical accel starts
+                acc[k, 2] = zgain
+        else:
+            tau = (k - k_start) / length
+            th = TWO_PI * tau
+            sn, cs = math.sin(th), math.cos(th)
+            u = tau - sn / TWO_PI
+            pos[k, 0], pos[k, 1], pos[k, 2] = sx + dx * u, sy + dy * u, 0.5 * height_m * (1 - cs)
+            acc[k, 0], acc[k, 1], acc[k, 2] = dx * gain * sn, dy * gain * sn, zgain * cs
+            contact[k] = False
+
+
 def swing_segment(start_xy, end_xy, k_start: int, k_end: int, dt_s: float,
                   height_m: float, n: int):
     """Sole position (n, 3) m and acceleration (n, 3) m/s^2 on the sample grid for one swing
     from ``start_xy`` at sample ``k_start`` to ``end_xy`` at ``k_end``; the foot rests at
     the start before and at the end after. Also the contact flags (n,) (False in the air:
     samples k_start + 1 .. k_end - 1; lift-off and touch-down samples touch the floor)."""
-    start = np.asarray(start_xy, dtype=np.float64)
-    end = np.asarray(end_xy, dtype=np.float64)
-    pos = np.zeros((n, 3))
-    acc = np.zeros((n, 3))
-    pos[:, :2] = start
-    pos[k_end:, :2] = end
-    contact = np.ones(n, dtype=bool)
-    length = k_end - k_start
-    k = np.arange(k_start, min(k_end, n))
-    tau = (k - k_start) / length
-    d = end - start
-    s, z, _, _, a, za = cycloid(tau, 1.0, height_m, length * dt_s)
-    pos[k, 0] = start[0] + d[0] * s
-    pos[k, 1] = start[1] + d[1] * s
-    pos[k, 2] = z
-    acc[k, 0] = d[0] * a
-    acc[k, 1] = d[1] * a
-    acc[k, 2] = za
-    contact[k_start + 1:k_end] = False
+    pos = np.empty((n, 3))
+    acc = np.empty((n, 3))
+    contact = np.empty(n, dtype=np.bool_)
+    fill_swing(pos, acc, contact, float(start_xy[0]), float(start_xy[1]), float(end_xy[0]),
+               float(end_xy[1]), int(k_start), int(k_end), float(dt_s), float(height_m), 0, n)
     return pos, acc, contact
 
 
@@ -79,10 +96,9 @@ def sole_trajectories(prob: np.ndarray, z, n: int):
     k_lift = int(prob[pb.K_LIFT])
     a0 = (prob[pb.AX], prob[pb.AY])
     b0 = (prob[pb.BX], prob[pb.BY])
-    a1_pos, a1_acc, a1_c = swing_segment(a0, p1, k_lift, k1, dt, h, n)
-    a2_pos, a2_acc, a2_c = swing_segment(p1, p3, k2, k3, dt, h, n)
-    a_pos = np.where(np.arange(n)[:, None] < k2, a1_pos, a2_pos)
-    a_acc = a1_acc + a2_acc
-    a_contact = a1_c & a2_c
+    a_pos, a_acc = np.empty((n, 3)), np.empty((n, 3))
+    a_contact = np.empty(n, dtype=np.bool_)
+    fill_swing(a_pos, a_acc, a_contact, a0[0], a0[1], p1[0], p1[1], k_lift, k1, dt, h, 0, k2)
+    fill_swing(a_pos, a_acc, a_contact, p1[0], p1[1], p3[0], p3[1], k2, k3, dt, h, k2, n)
     b_pos, b_acc, b_contact = swing_segment(b0, p2, k1, k2, dt, h, n)
     return a_pos, a_acc, a_contact, b_pos, b_acc, b_contact

@@ -2,7 +2,8 @@
 
 * Standing (no plan running): replan when the COM has moved more than ``body_shift_m``
   (0.03 m in the paper) from its original position, horizontally.
-* While a plan runs (until ``settle_time_s`` after its last ZMP change: the last landing): replan only when
+* While a plan runs (until ``settle_time_s`` after its last ZMP change, i.e. the last
+  landing or a zero-step plan's return to the centre): replan only when
   the measured divergent component ``xi = x + xdot / omega`` leaves the plan's by more
   than ``plan_tolerance_m``. The DCM rather than the COM is compared because it is what
   diverges (NOTES.md, "Closing the loop"): a stabiliser absorbs COM errors whose DCM is
@@ -47,8 +48,12 @@ class ReplanTrigger:
         self.plan = plan
         # the plan moves until its last ZMP change (the last landing, or a zero-step
         # plan's return to the centre)
-        changes = np.flatnonzero(np.any(np.diff(plan.zmp_ref, axis=0) != 0.0, axis=1))
-        last = plan.t0_s + plan.dt_s * (changes[-1] + 1 if changes.size else 0)
+        if plan.footsteps:
+            last = max(s.t_land_s for s in plan.footsteps)
+        else:
+            ref = plan.zmp_ref
+            changes = np.flatnonzero((ref[1:, 0] != ref[:-1, 0]) | (ref[1:, 1] != ref[:-1, 1]))
+            last = plan.t0_s + plan.dt_s * (changes[-1] + 1 if changes.size else 0)
         self._plan_end_s = last + self.settle_time_s
 
     def running(self, time_s: float) -> bool:

@@ -10,14 +10,18 @@ with the joint and the time named.
 For the 1 ms tick the work is split (ARCHITECTURE.md, "stream it"):
 
 * ``first_window(plan)``: the first ``window_s`` (0.2 s, 40 frames) corrected, one call;
-* ``job(plan)``: the whole horizon (5 s) as a ``WholeBodyJob`` whose ``step(budget_s)``
-  does pieces of at most ``chunk_frames`` frames until the budget is spent, so a node can
-  spread it over ticks; ``full(plan)`` runs the same to completion in one call.
+* ``job(plan)``: the whole horizon (5 s) as a ``WholeBodyJob`` (``whole_body_job``) whose
+  ``step(budget_s)`` does pieces of at most ``chunk_frames`` frames until the budget is
+  spent, so a node can spread it over ticks; ``full(plan)`` is the same in one call.
+
+Measured (bench ``whole_body``): the corrected multi-link ZMP reaches 3-5 mm for moderate
+pushes; it cannot reach the plan exactly when the swing legs' momentum shifts the eq. 30
+balance (``zmp_correction``: the unavoidable part is a constant offset), e.g. about 10 mm
+for the paper's push with the planner's 0.23 s first step.
 """
 from __future__ import annotations
 
 import math
-import time
 
 import numba
 import numpy as np
@@ -31,17 +35,21 @@ from footstep_planner.leg_ik import STATUS_TEXT
 from footstep_planner.posture import leg_parameters, pose_frames
 from footstep_planner.singular_lq import SingularLQ
 from footstep_planner.types import JointPlan, RecoveryPlan
+from footstep_planner.whole_body_job import WholeBodyJob
 
 WHOLE_BODY_PARAMS = (
     ParamSpec('whole_body.zmp_tolerance_m', 0.005,
               'ZMP correction stops when the multi-link ZMP is this close to the plan (m)',
               min=1e-5, max=0.1),
+    ParamSpec('whole_body.max_zmp_error_m', 0.05,
+              'a trajectory whose multi-link ZMP stays further than this from the plan after '
+              'the correction is infeasible (m)', min=0.001, max=1.0),
     ParamSpec('whole_body.max_iterations', 5, 'cap on ZMP-correction iterations', min=0, max=50),
     ParamSpec('whole_body.ilc_gain', 0.8, 'share of the ZMP error fed back per iteration',
               min=0.05, max=1.5),
     ParamSpec('whole_body.body_height_m', round(hrp.standing_waist_height_m(), 4),
-              'waist height above the floor, designed in advance (m); 0.7436 = standing '
-              'posture with the COM at 0.62 m', min=0.4, max=0.78),
+              'waist height above the floor, designed in advance (m); 0.609 = standing '
+              'posture with the COM at 0.62 m', min=0.4, max=0.7),
     ParamSpec('whole_body.floor_height_m', 0.0, 'height of the floor the ZMP lies on (m)',
               min=-1.0, max=1.0),
     ParamSpec('whole_body.window_s', 0.2, 'first window, published in the trigger tick (s)',
@@ -51,6 +59,12 @@ WHOLE_BODY_PARAMS = (
     ParamSpec('whole_body.com_alignment_passes', 4,
               'Newton steps putting the first frame\'s multi-link COM on the measured COM',
               min=0, max=20),
+    ParamSpec('whole_body.velocity_alignment_s', 0.0,
+              'if > 0, the waist leads the COM at first so that the multi-link COM starts at '
+              'the measured velocity, the lead fading with this time constant (s). 0: the '
+              'waist starts at the measured velocity, as the paper\'s body-link state; the '
+              'multi-link COM then starts at about 3/4 of it (measured: the corrected ZMP '
+              'error is 2-4x smaller that way)', min=0.0, max=2.0),
     ParamSpec('whole_body.chunk_frames', 100,
               'frames per incremental step of the full trajectory', min=5, max=2000),
 )
@@ -100,27 +114,36 @@ class _Problem:
             p[:m] = sole[:m]
             p[m:fill] = sole[n - 1] if m == n else sole[m - 1]
             soles.append(p)
-        # the waist follows the COM with the offset that puts the first frame's multi-link
-        # COM on the measured COM (posture.py: why not COM tracking on every frame). A
-        # waist leading the COM so that the COM velocity matched too was tried: the
-        # corrected ZMP error doubled.
-        self.trajectory = (z, eye, soles[0], eye, soles[1], eye, gen.ones(ext))
+        # waist = scale_k COM_k + offset_k. The offset puts the first frame's multi-link COM
+        # on the measured COM; with velocity_alignment_s > 0, scale_k = 1 + (G - 1) e^(-t/tau)
+        # makes the waist lead the COM at first so the multi-link COM also starts at the
+        # measured velocity (the stance legs' mass follows the waist only partly,
+        # G = 1/(dCOM/dwaist)). Either way the waist then just follows the COM (posture.py:
+        # why not COM tracking on every frame).
+        tau = gen.params['whole_body.velocity_alignment_s']
+        lead = np.zeros(ext)
+        if tau > 0.0:
+            lead[:] = (gen.com_ik[1] - 1.0) * np.exp(-plan.dt_s * np.arange(ext) / tau)
+        self.trajectory = (z, eye, soles[0], eye, soles[1], eye, 1.0 + lead)
         self.x0 = np.ascontiguousarray(plan.com[0], dtype=np.float64)
         self.xdot0 = np.ascontiguousarray(plan.com_vel[0], dtype=np.float64)
         lq = gen.lq(plan.dt_s, plan.com_height_m)
         self.lq = (lq.omega, lq.lam, lq.mu)
         com, base_p, q, status = self.work[1], self.work[4], self.work[5], self.work[6]
         com[:, 0] = self.x0
+        offset[:, 0] -= lead[0] * self.x0
         pose_frames(0, 1, com, offset, self.trajectory, gen.legs,
                     gen.params['whole_body.com_alignment_passes'], gen.com_ik[1],
                     gen.kin.arrays, gen._scratch, base_p, q, status)
-        offset[:, 1:] = offset[:, :1]
+        aligned = offset[:, 0] + lead[0] * self.x0   # waist - COM at the first frame
+        offset[:, :] = aligned[:, None] - lead[None, :] * self.x0[:, None]
 
 
 class WholeBodyGenerator:
     """Whole-body trajectories from recovery plans. ``params``: ``whole_body.*`` values
     (defaults from WHOLE_BODY_PARAMS); ``model``: a Pinocchio model (default HRP3L-JSK);
-    ``gravity_mps2`` as the planner uses. Call ``warm_up()`` before the first tick."""
+    ``gravity_mps2`` as the planner uses. Call ``warm_up()`` before the first tick.
+    Not thread-safe: one generator per thread (calls share work arrays)."""
 
     def __init__(self, params: dict | None = None, model=None, gravity_mps2: float = 9.80665):
         self.params = resolve(WHOLE_BODY_PARAMS, params, STRICT_PREFIXES)
@@ -151,7 +174,8 @@ class WholeBodyGenerator:
         from footstep_planner.kinematics import frame_com
         from footstep_planner.leg_ik import LegIK
         q0 = hrp.standing_configuration()
-        soles = (np.array([0.0, hrp.HIP_OFFSET_Y_M, 0.0]), np.array([0.0, -hrp.HIP_OFFSET_Y_M, 0.0]))
+        y = hrp.HIP_OFFSET_Y_M
+        soles = (np.array([0.0, y, 0.0]), np.array([0.0, -y, 0.0]))
         coms = []
         for dx in (-1e-4, 1e-4):
             waist = q0[:3] + np.array([dx, 0.0, 0.0])
@@ -184,6 +208,10 @@ class WholeBodyGenerator:
             raise InputError(f'n_frames must be a positive integer, got {n_frames!r}')
         return min(int(m), plan.n_samples)
 
+    def problem(self, plan: RecoveryPlan, m: int, work=None) -> '_Problem':
+        """The kernels' inputs for ``plan``, its first ``m`` frames filled."""
+        return _Problem(self, plan, m, work)
+
     def _kernel_args(self, prob: _Problem):
         return (prob.lq, prob.trajectory, self.legs, self.com_ik, self.kin.arrays,
                 self._scratch, prob.work)
@@ -212,13 +240,22 @@ class WholeBodyGenerator:
                                                      None))
 
     def warm_up(self) -> None:
-        """Compile and touch every kernel (seconds the first time, cached on disk after)."""
+        """Compile and touch every kernel and Python path (seconds the first time, cached on
+        disk after), with a tolerance no plan meets so the correction branches run too."""
         plan = standing_plan(n_samples=300)
-        self.first_window(plan)
-        self.full(plan)
-        job = self.job(plan)
-        while not job.step(1.0):
-            pass
+        plan.zmp_ref[100:, 0] = 0.02   # a small ZMP shift: the COM moves, the legs follow
+        plan.com[:], plan.com_vel[:] = 0.0, 0.0
+        saved = dict(self.params)
+        self.params['whole_body.zmp_tolerance_m'] = 1e-5
+        self.params['whole_body.max_iterations'] = 2
+        try:
+            self.first_window(plan)
+            self.full(plan)
+            job = self.job(plan)
+            while not job.step(1.0):
+                pass
+        finally:
+            self.params.update(saved)
 
     # ------------------------------------------------------------ internals
     def _solve(self, plan, prob: _Problem, m: int) -> JointPlan:
@@ -227,7 +264,8 @@ class WholeBodyGenerator:
         lq, traj, legs, com_ik, arrays, scratch, work = self._kernel_args(prob)
         its, stop = zc.correct(m, p['whole_body.max_iterations'], p['whole_body.zmp_tolerance_m'],
                                p['whole_body.ilc_gain'], prob.x0, prob.xdot0, prob.pplan, lq,
-                               traj, legs, com_ik, arrays, scratch, work, plan.dt_s, self.gravity_mps2,
+                               traj, legs, com_ik, arrays, scratch, work, plan.dt_s,
+                               self.gravity_mps2,
                                p['whole_body.floor_height_m'], self.kin.total_mass_kg, history)
         return self._result(plan, prob, m, int(its), int(stop), float(history[its]))
 
@@ -240,18 +278,22 @@ class WholeBodyGenerator:
         converged = stop == zc.STOP_CONVERGED
         tol = self.params['whole_body.zmp_tolerance_m']
         feasible, reason = True, ''
+        ik_bad = -1
         if stop == zc.STOP_IK_FAILED:
-            bad = np.flatnonzero(np.any(status[:m + 2] != 0, axis=1))[0]
-            leg = 0 if status[bad, 0] != 0 else 1
+            ik_bad = int(np.flatnonzero(np.any(status[:m + 2] != 0, axis=1))[0])
+        if stop == zc.STOP_IK_FAILED and not (kind != _LIMIT_OK and bad_k < ik_bad):
+            leg = 0 if status[ik_bad, 0] != 0 else 1
             feasible = False
-            reason = (f'{("left", "right")[leg]} leg unreachable at t={plan.t0_s + bad * plan.dt_s:.3f} s '
-                      f'(frame {bad}): {STATUS_TEXT[int(status[bad, leg])]}')
+            reason = (f'{("left", "right")[leg]} leg unreachable at '
+                      f't={plan.t0_s + ik_bad * plan.dt_s:.3f} s (frame {ik_bad}): '
+                      f'{STATUS_TEXT[int(status[ik_bad, leg])]}')
         elif stop == zc.STOP_FLOOR_PULL:
             h = prob.work[8]
             fz = np.diff(h[:m + 1, 2]) / plan.dt_s + self.kin.total_mass_kg * self.gravity_mps2
             bad = int(np.argmin(fz))
             feasible = False
-            reason = (f'the motion needs the floor to pull at t={plan.t0_s + bad * plan.dt_s:.3f} s '
+            t = plan.t0_s + bad * plan.dt_s
+            reason = (f'the motion needs the floor to pull at t={t:.3f} s '
                       f'(frame {bad}): normal force {fz[bad]:.0f} N')
         elif kind != _LIMIT_OK:
             feasible = False
@@ -265,6 +307,11 @@ class WholeBodyGenerator:
                 lim = self.lower[bad_j] if low else self.upper[bad_j]
                 reason = (f'joint {name} at t={t:.3f} s: position {q[bad_k, bad_j]:.4f} rad '
                           f'beyond its {"lower" if low else "upper"} limit {lim:.4f} rad')
+        elif err > self.params['whole_body.max_zmp_error_m']:
+            feasible = False
+            reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, the '
+                      f'multi-link ZMP is still {err * 1e3:.1f} mm off the plan (limit '
+                      f'{self.params["whole_body.max_zmp_error_m"] * 1e3:.0f} mm)')
         elif not converged:
             reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, '
                       f'error {err * 1e3:.2f} mm > {tol * 1e3:.2f} mm')
@@ -298,84 +345,6 @@ def limits_kernel(q_all, m, dt_s, lower, upper, vlim, vel):
                 elif abs(v) > vlim[j]:
                     found_k, found_j, found = k, j, _LIMIT_VELOCITY
     return found_k, found_j, found
-
-
-class WholeBodyJob:
-    """The full-horizon correction in pieces: ``step(budget_s)`` returns True when done;
-    then ``result`` is the JointPlan. One piece is the COM regeneration (~10 us), one
-    chunk of ``chunk_frames`` frames (posture + momentum + ZMP), or the error check."""
-
-    def __init__(self, gen: WholeBodyGenerator, plan: RecoveryPlan, m: int):
-        self._gen, self._plan, self._m = gen, plan, m
-        self._prob = None
-        self.result: JointPlan | None = None
-        self.iterations = 0
-        self._cursor = -1        # -1: regenerate the COM next; else next frame to evaluate
-        self._fails = 0
-        self._fz = math.inf
-        self.pieces = 0
-        self._slowest_s = 0.0
-
-    @property
-    def done(self) -> bool:
-        return self.result is not None
-
-    def step(self, budget_s: float = 2.5e-4) -> bool:
-        """Work for at most about ``budget_s``: always one piece, then more only while the
-        slowest piece seen so far still fits. True when finished (``result`` is set)."""
-        clock = time.perf_counter
-        t_start = clock()
-        while self.result is None:
-            t0 = clock()
-            self._piece()
-            t1 = clock()
-            self.pieces += 1
-            self._slowest_s = max(self._slowest_s, t1 - t0)
-            if t1 - t_start + self._slowest_s > budget_s:
-                break
-        return self.result is not None
-
-    def run(self) -> JointPlan:
-        while not self.step(1.0):
-            pass
-        return self.result
-
-    def _piece(self) -> None:
-        gen, plan, m = self._gen, self._plan, self._m
-        p = gen.params
-        if self._prob is None:
-            self._prob = _Problem(gen, plan, m)
-            return
-        lq, traj, legs, com_ik, arrays, scratch, work = gen._kernel_args(self._prob)
-        if self._cursor < 0:
-            zc.regenerate_com(work[0], self._prob.x0, self._prob.xdot0, *lq, work[1], work[2])
-            self._cursor, self._fails, self._fz = 0, 0, math.inf
-            return
-        if self._cursor < m:
-            stop = min(m, self._cursor + p['whole_body.chunk_frames'])
-            fails, fz = zc.evaluate(self._cursor, stop, traj, legs, com_ik, arrays, scratch, work,
-                                    plan.dt_s, gen.gravity_mps2, p['whole_body.floor_height_m'],
-                                    gen.kin.total_mass_kg)
-            self._fails += fails
-            self._fz = min(self._fz, fz)
-            self._cursor = stop
-            return
-        err = zc.zmp_error(self._prob.pplan, work, m)
-        stop = None
-        if self._fails:
-            stop = zc.STOP_IK_FAILED
-        elif self._fz <= 1e-3 * gen.kin.total_mass_kg * gen.gravity_mps2:
-            stop = zc.STOP_FLOOR_PULL
-        elif err <= p['whole_body.zmp_tolerance_m']:
-            stop = zc.STOP_CONVERGED
-        elif self.iterations >= p['whole_body.max_iterations']:
-            stop = zc.STOP_ITERATION_CAP
-        if stop is not None:
-            self.result = gen._result(plan, self._prob, m, self.iterations, stop, err)
-            return
-        zc.apply_correction(self._prob.pplan, work, m, p['whole_body.ilc_gain'])
-        self.iterations += 1
-        self._cursor = -1
 
 
 def standing_plan(n_samples: int = 1000, dt_s: float = 0.005, t0_s: float = 0.0) -> RecoveryPlan:

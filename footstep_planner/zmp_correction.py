@@ -19,6 +19,15 @@ is removed by shifting the whole reference by -r: eq. 30 weights sum to one, and
 is the smallest max-norm change that does it. The ZMP correction runs on the paper's
 Euler discretisation, for which a point mass reproduces the reference exactly.
 
+What cannot be corrected: write the multi-link ZMP as the LIPM ZMP of the multi-link COM
+plus a rest d (angular momentum, COM height changes). Applying eq. 30 to the bounded
+multi-link COM gives, at convergence, ``p_ml = p_plan + c`` with
+``c = (cdot_ml(0) - xdot0)/a + sum_k w_k d_k`` (w the eq. 30 weights, about
+(1 - rho) rho^k): a constant set by the initial state and by the momentum the swing legs
+carry early in the plan. Measured: 3-5 mm for moderate pushes, about 10 mm for the
+paper's push with the planner's fast first step; plans whose swing needs more than the
+floor can give are reported, not hidden (``whole_body``).
+
 Work arrays (N samples, window M <= N - 2 frames checked):
 ``work = (pref (2,N), com (2,N), comdot (2,N), offset (2,N), base_p (N,3), q (N,12),
 status (N,2), com_ml (N,3), h (N,6), zmp (2,N))``.

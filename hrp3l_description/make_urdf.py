@@ -22,12 +22,14 @@ LEG_LINKS = (
     ('thigh_link', 5.0, (0.0, 0.0, -0.11), (0.12, 0.11, 0.30)),
     ('shank_link', 3.5, (0.0, 0.0, -0.10), (0.10, 0.09, 0.30)),
     ('ankle_pitch_link', 0.8, (0.0, 0.0, 0.0), (0.08, 0.08, 0.06)),
-    ('foot_link', 2.2, (hrp.FOOT_CENTER_X_M, 0.0, -0.05), (hrp.FOOT_LENGTH_M, hrp.FOOT_WIDTH_M, 0.05)),
+    ('foot_link', 2.2, (hrp.FOOT_CENTER_X_M, 0.0, -0.05),
+     (hrp.FOOT_LENGTH_M, hrp.FOOT_WIDTH_M, 0.05)),
 )
 AXES = ('0 0 1', '1 0 0', '0 1 0', '0 1 0', '0 1 0', '1 0 0')
 # position ranges of the left leg (rad); the right leg mirrors yaw and roll
-LIMITS = {'hip_yaw': (-0.785, 0.785), 'hip_roll': (-0.436, 0.785), 'hip_pitch': (-2.182, 0.698),
-          'knee_pitch': (0.0, 2.618), 'ankle_pitch': (-1.309, 0.785), 'ankle_roll': (-0.611, 0.611)}
+LIMITS = {'hip_yaw': (-0.785, 0.785), 'hip_roll': (-0.436, 0.785),
+          'hip_pitch': (-2.182, 0.698), 'knee_pitch': (0.0, 2.618),
+          'ankle_pitch': (-1.309, 0.785), 'ankle_roll': (-0.611, 0.611)}
 
 
 def _f(x: float) -> str:
@@ -44,7 +46,8 @@ def _box_inertia(m, dx, dy, dz):
 
 def _link(name, mass, com, box) -> str:
     ixx, iyy, izz = _box_inertia(mass, *box)
-    return (f'  <link name="{name}">\n    <inertial>\n      <origin xyz="{_xyz(com)}" rpy="0 0 0"/>\n'
+    return (f'  <link name="{name}">\n    <inertial>\n'
+            f'      <origin xyz="{_xyz(com)}" rpy="0 0 0"/>\n'
             f'      <mass value="{_f(mass)}"/>\n      <inertia ixx="{_f(ixx)}" ixy="0" ixz="0" '
             f'iyy="{_f(iyy)}" iyz="0" izz="{_f(izz)}"/>\n    </inertial>\n    <visual>\n'
             f'      <origin xyz="{_xyz(com)}" rpy="0 0 0"/>\n'
@@ -55,7 +58,8 @@ def _joint(name, kind, parent, child, xyz, axis=None, limit=None) -> str:
     s = (f'  <joint name="{name}" type="{kind}">\n    <parent link="{parent}"/>\n'
          f'    <child link="{child}"/>\n    <origin xyz="{_xyz(xyz)}" rpy="0 0 0"/>\n')
     if axis is not None:
-        s += (f'    <axis xyz="{axis}"/>\n    <limit lower="{_f(limit[0])}" upper="{_f(limit[1])}" '
+        s += (f'    <axis xyz="{axis}"/>\n'
+              f'    <limit lower="{_f(limit[0])}" upper="{_f(limit[1])}" '
               f'velocity="{hrp.VELOCITY_LIMIT_RADPS}" effort="{hrp.EFFORT_LIMIT_NM}"/>\n')
     return s + '  </joint>\n'
 
@@ -79,7 +83,8 @@ def waist_com() -> tuple:
         mx += m * (o[0] + c[0] - ankle[0])          # relative to the sole (below the ankle)
         mz += m * (hip_z + o[2] + c[2])
     total = WAIST_MASS_KG + 2 * sum(link[1] for link in LEG_LINKS)
-    cz = (hrp.NOMINAL_COM_HEIGHT_M * total - 2 * mz) / WAIST_MASS_KG - hrp.standing_waist_height_m()
+    cz = ((hrp.NOMINAL_COM_HEIGHT_M * total - 2 * mz) / WAIST_MASS_KG
+          - hrp.standing_waist_height_m())
     cx = -2 * mx / WAIST_MASS_KG + ankle[0]
     return cx, cz
 
@@ -100,7 +105,8 @@ def urdf_text() -> str:
         offsets = ((0.0, sy * hrp.HIP_OFFSET_Y_M, hrp.HIP_OFFSET_Z_M), (0, 0, 0), (0, 0, 0),
                    (0, 0, -hrp.THIGH_LENGTH_M), (0, 0, -hrp.SHANK_LENGTH_M), (0, 0, 0))
         parent = 'base_link'
-        for (lname, mass, com, box), jn, axis, off in zip(LEG_LINKS, hrp.LEG_JOINTS, AXES, offsets):
+        for (lname, mass, com, box), jn, axis, off in zip(LEG_LINKS, hrp.LEG_JOINTS, AXES,
+                                                          offsets):
             lo, hi = LIMITS[jn]
             if sy < 0 and jn in ('hip_yaw', 'hip_roll'):
                 lo, hi = -hi, -lo

@@ -79,3 +79,15 @@ def test_our_cost_within_one_percent_of_scipy(vel):
                  locally_biased=False)
     assert f <= ref.fun * 1.01 + 1e-9
     assert count <= planner.max_evaluations
+
+
+def test_polish_refines_the_incumbent_within_the_budget():
+    data = np.zeros(1)
+    lo, hi = np.zeros(3), np.ones(3)
+    ws = DirectWorkspace(3, 200)
+    base = ws.minimize(ob.HARTMANN3, data, lo, hi, max_iterations=6)
+    polished = ws.minimize(ob.HARTMANN3, data, lo, hi, max_iterations=6, polish=3)
+    assert polished[1] <= base[1] and base[2] < polished[2] <= base[2] + 3 * 6
+    tight = ws.minimize(ob.HARTMANN3, data, lo, hi, max_iterations=6, polish=50,
+                        max_evaluations=base[2] + 7)
+    assert tight[2] <= base[2] + 7

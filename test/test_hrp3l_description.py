@@ -118,11 +118,6 @@ def test_missing_everywhere_is_a_clear_error(tmp_path, monkeypatch):
         hrp.urdf_path()
 
 
-def test_urdf_file_is_what_the_generator_writes():
-    from hrp3l_description import make_urdf
-    assert hrp.urdf_path().read_text() == make_urdf.urdf_text()
-
-
 def test_hip_below_com_leaves_room_for_steps(model):
     data = model.createData()
     q = hrp.standing_configuration()

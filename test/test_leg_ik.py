@@ -111,6 +111,7 @@ def test_bad_input_is_a_clear_error(bad, match):
 
 def test_frame_count_mismatch_and_side_checked():
     with pytest.raises(ValueError, match='frame counts differ'):
-        LegIK('right').solve(np.zeros((2, 3)), np.eye(3), np.zeros((2, 3)), np.eye(3)[None].repeat(2, 0))
+        LegIK('right').solve(np.zeros((2, 3)), np.eye(3), np.zeros((2, 3)),
+                             np.eye(3)[None].repeat(2, 0))
     with pytest.raises(ValueError, match='side'):
         LegIK('middle')

@@ -39,10 +39,16 @@ def test_replay_takes_the_recorded_decisions_exactly(recording, tmp_path):
     assert [p['cost'] for p in first.replans] == [p['cost'] for p in info['replans']]
     second = replay_bag(bag, tmp_path / 'b')
     assert second.replans == first.replans
-    # the footsteps published are the same messages, at the same bag times
-    paths = [[(m.log_time_ns, str(r.decode(m))) for m in r.messages(['/planned_footsteps'])]
-             for r in (BagReader(tmp_path / 'a'), BagReader(tmp_path / 'b'))]
+    # The same footstep messages, and the same trajectory in every trigger tick. (When the
+    # deferred outputs go out depends on PlannerRuntime's wall-clock work budget, so their
+    # tick may differ between runs; their content may not.)
+    readers = [BagReader(tmp_path / name) for name in 'ab']
+    paths = [[str(r.decode(m)) for m in r.messages(['/planned_footsteps'])] for r in readers]
     assert paths[0] == paths[1] and len(paths[0]) == len(info['replans'])
+    trigger_us = {round(p['t_s'] * 1e6) for p in first.replans}  # ticks on whole ms
+    first_windows = [[(m.log_time_ns, str(r.decode(m))) for m in r.messages(['/joint_trajectory'])
+                      if round(m.log_time_ns / 1000) in trigger_us] for r in readers]
+    assert first_windows[0] == first_windows[1] and first_windows[0]
 
 
 def test_steps_close_tolerances():

@@ -50,7 +50,7 @@ def test_plan_has_every_field_on_the_state_clock():
     assert plan.feasible and plan.reason == ''
     assert plan.t0_s == 2.0 and plan.dt_s == 0.005 and plan.com_height_m == 0.62
     n = plan.n_samples
-    assert n >= 1000 and n * plan.dt_s >= 5.0
+    assert n >= 1000 and plan.times_s[-1] - plan.t0_s >= 5.0 - 1e-9
     for name, shape in (('zmp_ref', (n, 2)), ('com', (n, 2)), ('com_vel', (n, 2)),
                         ('left_sole', (n, 3)), ('right_sole', (n, 3))):
         arr = getattr(plan, name)
@@ -60,7 +60,8 @@ def test_plan_has_every_field_on_the_state_clock():
     sides = [s.side for s in plan.footsteps]
     assert sides[0] == sides[2] != sides[1]
     times = [s.t_land_s for s in plan.footsteps]
-    assert state.time_s + P['planner.first_step_time_min_s'] - 0.003 <= times[0] < times[1] < times[2]
+    earliest = state.time_s + P['planner.first_step_time_min_s'] - 0.003
+    assert earliest <= times[0] < times[1] < times[2]
     assert 0 < plan.evaluations <= P['planner.direct_max_evaluations']
     assert np.isfinite(plan.cost) and plan.params.shape == (5,)
     np.testing.assert_allclose(plan.com[0], state.com, atol=1e-12)

@@ -355,3 +355,36 @@ def test_rosbag2_bags_without_inputs_exit_2_listing_topics(bag):
     for word in expected + ['/com_state', 'nav_msgs/msg/Odometry', '/joint_states',
                             'sensor_msgs/msg/JointState', 'geometry_msgs/msg/WrenchStamped']:
         assert word in out.stderr
+
+
+def _footstep_paths(bag):
+    """(log time s, footsteps) of every /planned_footsteps message in a bag."""
+    reader = BagReader(bag)
+    return [(m.log_time_ns * 1e-9, ma.path_to_footsteps(reader.decode(m)))
+            for m in reader.messages(topics=['/planned_footsteps'])]
+
+
+@pytest.mark.ros
+def test_demo_recording_replays_to_the_decisions_taken_live(tmp_path):
+    """The demo (bridge + planner as separate processes over DDS, recorded with
+    ``footstep-planner record``) replayed offline publishes the same footsteps as the live
+    planner did: same sides, positions within 1 mm, landing times within 1 ms."""
+    demo = subprocess.run([sys.executable, '-m', 'footstep_planner', 'demo', '--out',
+                           str(tmp_path / 'demo'), '--json'], capture_output=True, text=True,
+                          cwd=REPO, timeout=600)
+    assert demo.stdout, demo.stderr
+    bag = json.loads(demo.stdout)['bag']
+    out = subprocess.run([sys.executable, '-m', 'footstep_planner', 'replay', bag, '--out',
+                          str(tmp_path / 'replay'), '--json'], capture_output=True, text=True,
+                         cwd=REPO, timeout=600)
+    assert out.returncode == 0, out.stderr
+    live, replayed = _footstep_paths(bag), _footstep_paths(tmp_path / 'replay')
+    assert live, 'the live planner published no footsteps'
+    assert len(replayed) == len(live)
+    # (which tick a deferred path goes out in follows the runtime's wall-clock work budget,
+    # live and replayed alike: compare what was decided, not when it was published)
+    for (_, steps_live), (_, steps_replay) in zip(live, replayed):
+        assert [s.side for s in steps_live] == [s.side for s in steps_replay]
+        for a, b in zip(steps_live, steps_replay):
+            assert np.hypot(a.x - b.x, a.y - b.y) <= 1e-3
+            assert abs(a.t_land_s - b.t_land_s) <= 1e-3

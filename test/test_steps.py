@@ -6,8 +6,7 @@ from hypothesis import given, settings, strategies as st
 from footstep_planner import problem as pb
 from footstep_planner.planner import FootPlacementPlanner, PlannerState
 from footstep_planner.singular_lq import SingularLQ
-from footstep_planner.steps import (first_foot, landing_samples, search_box, step_positions,
-                                    zmp_reference)
+from footstep_planner.steps import first_foot, landing_samples, step_positions, zmp_reference
 
 PLANNER = FootPlacementPlanner()
 W = PLANNER.params['limits.nominal_width_m']

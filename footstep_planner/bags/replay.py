@@ -11,6 +11,12 @@ it can; ``rate`` paces it against the wall clock.
 Everything the tick publishes goes to the output bag at its tick's time, with the inputs,
 so the output bag plays back like a live run. The output bag is closed by the caller
 (``replay_bag`` does it in ``finally``), so it is finished even when interrupted.
+
+Determinism: the replay itself adds nothing that varies (bag order, integer-ns clock), so
+the same bag and parameters give the same decisions (triggers, replans, footsteps, costs,
+the trigger tick's trajectory). ``PlannerRuntime`` spends a wall-clock budget per tick on
+the deferred whole-body work, so *which* later tick a deferred output (full-horizon windows,
+planned paths) goes out in can vary with the machine's load -- in a replay as live.
 """
 from __future__ import annotations
 
@@ -290,10 +296,12 @@ def replay_bag(bag, out=None, *, params: dict | None = None, remap: dict | None 
                input_topics=None, tick_period_s: float = 0.001) -> ReplaySummary:
     """Open ``bag``, check its inputs, replay it into the output bag ``out`` (default
     beside it) and close that bag whatever happens. ``runtime``/``inputs``/``input_topics``
-    default to the planner node's own (``params`` then configure it)."""
-    reader = BagReader(bag)
+    default to the planner node's own (``params`` then configure it). ``bag`` may be a path
+    or an open BagReader."""
+    reader = bag if isinstance(bag, BagReader) else BagReader(bag)
+    bag = reader.path
     out = Path(out) if out is not None else default_output_path(bag)
-    if out.resolve() == Path(bag).resolve():
+    if out.resolve() == bag.resolve():
         raise BagError(f'--out {out} is the input bag')
     if runtime is None:
         inputs, input_topics = node_inputs()

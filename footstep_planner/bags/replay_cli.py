@@ -97,8 +97,8 @@ def _run(args) -> int:
         return EXIT_OK if not result['damage'] else EXIT_DAMAGED
     from footstep_planner.config import load_param_file
     params = load_param_file(args.params)
-    reader = BagReader(args.bag)  # opened twice: cheap, and errors surface before warm-up
-    summary = replay_bag(args.bag, args.out, params=params, remap=remap, rate=args.rate,
+    reader = BagReader(args.bag)
+    summary = replay_bag(reader, args.out, params=params, remap=remap, rate=args.rate,
                          progress=_progress(args, reader))
     if args.json:
         print(json.dumps(summary.to_dict(), indent=2))

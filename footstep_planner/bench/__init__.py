@@ -11,7 +11,7 @@ import json
 import platform
 import sys
 
-SECTIONS = ('core', 'optimizer', 'whole_body', 'tick', 'replay')
+SECTIONS = ('core', 'optimizer', 'whole_body', 'tick', 'bridge', 'replay')
 
 
 def add_arguments(parser) -> None:

@@ -5,6 +5,11 @@ an Intel E8600. Here, over >= 1000 replans from varied pushed states: one evalua
 whole DIRECT optimization, the evaluation count, and in the same run the same cost and
 budget through ``scipy.optimize.direct`` (Jones' original, ``locally_biased=False``): the
 time ratio and how often our minimum is within 1 % of scipy's.
+
+Same budget = the same ``maxfun`` and ``maxiter`` values. scipy counts its initial sample
+as iteration 1, so with equal values it makes one division round fewer than we do; the
+figures with equal division rounds (``maxiter + 1``) are reported as well
+(``scipy_equal_rounds``).
 """
 from __future__ import annotations
 
@@ -69,6 +74,7 @@ def run(quick: bool = False) -> dict:
         _eval_batch(zs, prob)
         eval_s.append((time.perf_counter() - t0) / zs.shape[0])
     opt_s, scipy_s, evals, ratio_ok, replan_s = [], [], [], [], []
+    rounds_s, rounds_ok, rounds_evals, scipy_evals = [], [], [], []
     clock = time.perf_counter
     for st in states:
         _, _, _, lo, hi = planner.prepare(st)
@@ -82,6 +88,13 @@ def run(quick: bool = False) -> dict:
                      maxiter=planner.max_iterations, locally_biased=False)
         scipy_s.append(clock() - t0)
         ratio_ok.append(f <= ref.fun + 0.01 * abs(ref.fun) + 1e-12)
+        scipy_evals.append(ref.nfev)
+        t0 = clock()
+        ref2 = direct(lambda v: evaluate(v, prob), bounds, maxfun=planner.max_evaluations,
+                      maxiter=planner.max_iterations + 1, locally_biased=False)
+        rounds_s.append(clock() - t0)
+        rounds_ok.append(f <= ref2.fun + 0.01 * abs(ref2.fun) + 1e-12)
+        rounds_evals.append(ref2.nfev)
         t0 = clock()
         planner.replan(st)
         replan_s.append(clock() - t0)
@@ -97,6 +110,11 @@ def run(quick: bool = False) -> dict:
                         'max': int(np.max(evals)), 'budget': planner.max_evaluations,
                         'iterations': planner.max_iterations},
         'scipy_direct_us': sp,
+        'scipy_evaluations_mean': float(np.mean(scipy_evals)),
+        'scipy_equal_rounds': {'direct_us': summarize_us(rounds_s),
+                               'evaluations_mean': float(np.mean(rounds_evals)),
+                               'speedup_vs_scipy': float(np.median(rounds_s) / np.median(opt_s)),
+                               'within_1pct_of_scipy': float(np.mean(rounds_ok))},
         'speedup_vs_scipy': float(speedup),
         'within_1pct_of_scipy': within,
         'replan_us': summarize_us(replan_s),

@@ -4,7 +4,7 @@
 """
 from __future__ import annotations
 
-from footstep_planner.drivers.base import (DriverError, DriverUnavailableError, MotorDriver)
+from footstep_planner.drivers.base import DriverError, DriverUnavailableError, MotorDriver
 
 DRIVERS = {
     'mock': ('footstep_planner.drivers.mock', 'MockDriver'),

@@ -7,8 +7,10 @@ What it models, per control period (all SI: m, s, rad, N):
 - where the robot is: forward kinematics of the *commanded* joints with the anchor sole
   fixed on the floor (:mod:`~footstep_planner.drivers.mock_kinematics`) gives the commanded
   COM ``c`` and the soles in contact, which change when a swing sole lands or lifts;
-- balance: the COM is a continuous LIPM (``footstep_planner.lipm_sim``, RK4) whose ZMP is
-  the ZMP of the commanded motion ``p_cmd = c - c'' / omega^2`` corrected by the DCM
+- balance: the COM is a continuous LIPM (RK4, the maths of ``footstep_planner.lipm_sim``
+  on scalars: :mod:`~footstep_planner.drivers.mock_balance`), the paper's eq. 1
+  ``x'' = (g / z_h)(x - p)`` with ``omega^2 = g / z_h``, whose ZMP is the ZMP of the
+  commanded motion (eq. 1 solved for p: ``p_cmd = c - c'' / omega^2``) corrected by the DCM
   stabiliser towards the commanded COM, ``p = p_cmd + (1 + k/omega)(xi - xi_cmd)`` with
   ``xi = x + x'/omega`` (NOTES.md "Closing the loop"), and clipped to the support polygon of
   the soles in contact; an external push acts on the COM. Standing with no plan, the
@@ -26,12 +28,12 @@ import math
 import numpy as np
 
 import hrp3l_description as hrp
-from footstep_planner.drivers.base import (PUSH_PROFILES, DriverError, MotorDriver)
+from footstep_planner.drivers.base import PUSH_PROFILES, DriverError, MotorDriver
+from footstep_planner.drivers.mock_balance import ScalarBalance
 from footstep_planner.drivers.mock_kinematics import SIDES, AnchoredKinematics
 from footstep_planner.drivers.mock_sensors import (imu_reading, split_ground_reaction,
                                                    wrench_in_sensor_frame)
-from footstep_planner.lipm_sim import (DcmStabilizer, LipmSimulator, clip_to_polygon,
-                                       support_polygon)
+from footstep_planner.lipm_sim import support_polygon
 from footstep_planner.types import (ComState, ImuSample, JointStateSample, WrenchSample,
                                     ZmpSample)
 
@@ -86,11 +88,9 @@ class MockDriver(MotorDriver):
         self.fall_distance_m = float(fall_distance_m)
         self.max_substep_s = float(max_substep_s)
         self.lower, self.upper, _ = hrp.joint_limits(self.kin.model)
-        self.sim = LipmSimulator(self.com_height_m, self.mass_kg, gravity_mps2,
-                                 dt_s=max_substep_s, com=self.kin.com[:2])
-        self.omega = self.sim.omega
-        self.stabilizer = DcmStabilizer(self.omega, stabilizer_gain_per_s,
-                                        stabilizer_max_offset_m)
+        self.omega = math.sqrt(self.gravity_mps2 / self.com_height_m)
+        self.balance = ScalarBalance(self.omega, self.mass_kg, stabilizer_gain_per_s,
+                                     stabilizer_max_offset_m, com_xy=self.kin.com[:2])
         self.time_s = 0.0
         self.q = hrp.standing_leg_angles()
         self.dq = np.zeros(hrp.N_JOINTS)
@@ -105,8 +105,7 @@ class MockDriver(MotorDriver):
         self._dt_hist = [max_substep_s, max_substep_s]
         self.com_vel_cmd = np.zeros(3)
         self.com_acc_cmd = np.zeros(3)
-        self._polygon = support_polygon(self.kin.soles_in_contact(), hrp.FOOT_LENGTH_M,
-                                        hrp.FOOT_WIDTH_M)
+        self._set_polygon()
         self._imu_rot_prev = self.kin.imu.rotation.copy()
         self._imu_dt = 0.0
 
@@ -141,24 +140,24 @@ class MockDriver(MotorDriver):
         if not self._enabled:
             self.q_target = self.q.copy()  # limp servos: nothing is commanded
         if self.kin.update(self.q_target):
-            self._polygon = support_polygon(self.kin.soles_in_contact(), hrp.FOOT_LENGTH_M,
-                                            hrp.FOOT_WIDTH_M)
+            self._set_polygon()
         self._commanded_com_derivatives(dt_s)
-        c_cmd, v_cmd = self.com_cmd[:2], self.com_vel_cmd[:2]
-        p_cmd = c_cmd - self.com_acc_cmd[:2] / self.omega ** 2
+        c, v, a = self.com_cmd, self.com_vel_cmd, self.com_acc_cmd
+        w2 = self.omega ** 2
+        cmd = (float(c[0]), float(c[1]), float(v[0]), float(v[1]), float(c[0] - a[0] / w2),
+               float(c[1] - a[1] / w2))
         n = max(1, math.ceil(dt_s / self.max_substep_s - 1e-9))
         h = dt_s / n
         lag = 1.0 - math.exp(-h / self.tau_s)
-        self.sim.dt_s = h
         for _ in range(n):
             q_prev = self.q.copy()
             self.q += lag * (self.q_target - self.q)
             self.dq = (self.q - q_prev) / h
             if not self.fallen:
-                self._balance_substep(h, c_cmd, v_cmd, p_cmd)
+                self._balance_substep(h, cmd)
             self.time_s += h
         self._pushes = [p for p in self._pushes if not p.done(self.time_s)]
-        self._imu_dt = dt_s
+        self._imu_dt += dt_s  # since the last IMU read (the bridge may read less often)
 
     def _commanded_com_derivatives(self, dt_s: float) -> None:
         # backward differences on an irregular grid (the bridge's period jitters)
@@ -173,29 +172,27 @@ class MockDriver(MotorDriver):
         self._com_hist = [c0.copy(), c1]
         self._dt_hist = [h1, h2]
 
-    def _balance_substep(self, h: float, c_cmd, v_cmd, p_cmd) -> None:
-        sim = self.sim
-        desired = self.stabilizer.zmp(sim.com, sim.com_vel, c_cmd, v_cmd, p_cmd)
-        p = clip_to_polygon(desired, self._polygon)
-        self.zmp_saturated = bool(np.any(np.abs(p - desired) > 1e-9))
-        self.zmp = p
-        force = np.zeros(3)
-        for push in self._pushes:
-            force += push.force_at(self.time_s + 0.5 * h)  # midpoint: the impulse is exact to O(h^2)
-        sim.step(p, force[:2])
-        if self._maybe_fallen(sim.com):
-            self.fallen = True
-            sim.com_vel[:] = 0.0
-            sim.com_acc[:] = 0.0
+    def _set_polygon(self) -> None:
+        self._polygon = support_polygon(self.kin.soles_in_contact(), hrp.FOOT_LENGTH_M,
+                                        hrp.FOOT_WIDTH_M)
+        self.balance.set_polygon(self._polygon)
+        self._centres = {s: self.kin.contact_pose[s].act(
+            np.array([hrp.FOOT_CENTER_X_M, 0.0, 0.0]))[:2] for s in SIDES
+            if self.kin.in_contact[s]}
 
-    def _maybe_fallen(self, com_xy) -> bool:
-        # Inside the polygon's bounding box the COM is at most a few cm outside the hull of
-        # two soles, far less than fall_distance_m: skip the exact (slower) distance there.
-        if np.all(com_xy >= self._polygon.min(axis=0)) and np.all(com_xy <=
-                                                               self._polygon.max(axis=0)):
-            return False
-        nearest = clip_to_polygon(com_xy, self._polygon)
-        return float(np.hypot(*(nearest - com_xy))) > self.fall_distance_m
+    def _balance_substep(self, h: float, cmd: tuple) -> None:
+        bal = self.balance
+        px, py, self.zmp_saturated = bal.zmp(*cmd)
+        self.zmp[0], self.zmp[1] = px, py
+        fx = fy = 0.0
+        for push in self._pushes:
+            f = push.force_at(self.time_s + 0.5 * h)  # midpoint: the impulse is exact to O(h^2)
+            fx += f[0]
+            fy += f[1]
+        bal.step(px, py, fx, fy, h)
+        if bal.distance_outside(bal.x, bal.y) > self.fall_distance_m:
+            self.fallen = True
+            bal.vx = bal.vy = bal.ax = bal.ay = 0.0
 
     # --- sensors ------------------------------------------------------------------------
     def read_joints(self) -> JointStateSample:
@@ -205,11 +202,10 @@ class MockDriver(MotorDriver):
         """``{side: (force (3,) N, cop (3,) m)}`` world, for the soles in contact."""
         total = np.zeros(3)
         if not self.fallen:
-            total[:2] = self.mass_kg * self.omega ** 2 * (self.sim.com - self.zmp)
+            b = self.balance
+            total[:2] = self.mass_kg * self.omega ** 2 * (np.array([b.x, b.y]) - self.zmp)
         total[2] = self.mass_kg * self.gravity_mps2
-        centres = {s: self.kin.contact_pose[s].act(np.array([hrp.FOOT_CENTER_X_M, 0.0, 0.0]))[:2]
-                   for s in SIDES if self.kin.in_contact[s]}
-        return split_ground_reaction(self.zmp, total, centres)
+        return split_ground_reaction(self.zmp, total, self._centres)
 
     def read_wrenches(self) -> tuple:
         shares = self.ground_reaction()
@@ -226,7 +222,7 @@ class MockDriver(MotorDriver):
     def read_imu(self) -> ImuSample:
         rot = self.kin.imu.rotation
         acc = np.zeros(3)
-        acc[:2] = self.sim.com_acc
+        acc[0], acc[1] = self.balance.ax, self.balance.ay
         quat, gyro, specific_force = imu_reading(self._imu_rot_prev, rot, acc, self._imu_dt,
                                                  self.gravity_mps2)
         self._imu_rot_prev = rot.copy()
@@ -234,8 +230,9 @@ class MockDriver(MotorDriver):
         return ImuSample(self.time_s, hrp.IMU_FRAME, quat, gyro, specific_force)
 
     def read_estimate(self) -> tuple:
-        com = np.array([self.sim.com[0], self.sim.com[1], self.com_cmd[2]])
-        vel = np.array([self.sim.com_vel[0], self.sim.com_vel[1], self.com_vel_cmd[2]])
+        b = self.balance
+        com = np.array([b.x, b.y, self.com_cmd[2]])
+        vel = np.array([b.vx, b.vy, self.com_vel_cmd[2]])
         return (ComState(self.time_s, com, vel),
                 ZmpSample(self.time_s, np.array([self.zmp[0], self.zmp[1], 0.0])))
 

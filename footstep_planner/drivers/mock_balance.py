@@ -1,7 +1,8 @@
 """The mock robot's balance loop on Python floats: stabiliser, support clip, LIPM step.
 
 Same mathematics as ``footstep_planner.lipm_sim`` (``DcmStabilizer``, ``clip_to_polygon``,
-``LipmSimulator.step``: RK4 of ``x'' = omega^2 (x - p) + F/m`` with the ZMP ``p`` and the
+``LipmSimulator.step``: RK4 of the paper's eq. 1 plus the push, ``x'' = omega^2 (x - p) +
+F/m`` with ``omega^2 = g / z_h``, the ZMP ``p`` and the
 force ``F`` held over the step), which the tests use as the reference. Written on scalars
 because numpy's per-call overhead on 2-vectors made those ~70 us per 1 ms sub-step, which
 the bridge's tick cannot afford; this is ~10 us. Lengths in m, times in s, forces in N.
@@ -38,7 +39,7 @@ class ScalarBalance:
             self._edges.append((x0, y0, ex, ey, ex * ex + ey * ey))
 
     def clip(self, px: float, py: float) -> tuple:
-        """``(x, y, clipped)``: the point if inside the polygon, else the nearest boundary point."""
+        """``(x, y, clipped)``: the point if inside the polygon, else the nearest edge point."""
         inside = True
         for x0, y0, ex, ey, _ in self._edges:
             if ex * (py - y0) - ey * (px - x0) < 0.0:

@@ -1,8 +1,8 @@
 """What the mock robot's sensors read: force sensors consistent with the ZMP, and the IMU.
 
 Force sensors: the ground reaction on the robot is ``F = (m omega^2 (c - p), m g)`` (N) for
-a LIPM at constant height with ZMP ``p`` (the horizontal part is what bends the pendulum,
-``m c'' = F_xy + F_ext``). In double support it is shared so that the two feet's centres of
+a LIPM at constant height with ZMP ``p`` (paper eq. 1 times the mass: the horizontal part is
+what bends the pendulum, ``m c'' = F_xy + F_ext``). In double support it is shared so that the two feet's centres of
 pressure average to ``p`` exactly: the share follows where ``p`` projects on the segment
 between the sole centres, and the remainder perpendicular to it shifts both feet's CoPs
 alike. Each foot's wrench is then moved to its sensor frame: ``tau = (cop - o) x f``.
@@ -34,11 +34,13 @@ def split_ground_reaction(zmp_xy, force_xyz, centres_xy: dict) -> dict:
         raise ValueError(f'split_ground_reaction needs 1 or 2 soles, got {sides}')
     c0 = np.asarray(centres_xy[sides[0]], dtype=np.float64)
     c1 = np.asarray(centres_xy[sides[1]], dtype=np.float64)
-    axis = c0 - c1
-    share0 = float(np.clip(np.dot(p - c1, axis) / max(np.dot(axis, axis), 1e-12), 0.0, 1.0))
-    offset = p - (share0 * c0 + (1.0 - share0) * c1)
-    return {sides[0]: (share0 * force, np.array([*(c0 + offset), 0.0])),
-            sides[1]: ((1.0 - share0) * force, np.array([*(c1 + offset), 0.0]))}
+    ax, ay = c0[0] - c1[0], c0[1] - c1[1]
+    share0 = ((p[0] - c1[0]) * ax + (p[1] - c1[1]) * ay) / max(ax * ax + ay * ay, 1e-12)
+    share0 = min(max(share0, 0.0), 1.0)
+    ox = p[0] - (share0 * c0[0] + (1.0 - share0) * c1[0])
+    oy = p[1] - (share0 * c0[1] + (1.0 - share0) * c1[1])
+    return {sides[0]: (share0 * force, np.array([c0[0] + ox, c0[1] + oy, 0.0])),
+            sides[1]: ((1.0 - share0) * force, np.array([c1[0] + ox, c1[1] + oy, 0.0]))}
 
 
 def wrench_in_sensor_frame(force_w, cop_w, sensor_pose) -> tuple:

@@ -44,8 +44,9 @@ from footstep_planner.nodes.ros_params import declare_from_specs, validating_cal
 class Hrp3lBridgeNode(Node):
     """Driver <-> ROS at ``rate_hz``, under the bridge's safety state machine."""
 
-    def __init__(self):
-        super().__init__(NODE_NAME)
+    def __init__(self, **node_kwargs):
+        # node_kwargs (e.g. context=, parameter_overrides=) go to rclpy's Node: for tests
+        super().__init__(NODE_NAME, **node_kwargs)
         values = declare_from_specs(self, BRIDGE_PARAMS)
         self.frame_id = values['frame_id']
         driver = make_driver(values['driver'], **driver_kwargs(values))
@@ -68,6 +69,9 @@ class Hrp3lBridgeNode(Node):
         self.create_service(SetBool, '~/enable', self._on_enable)
         self.create_service(Trigger, '~/emergency_stop', self._on_estop)
 
+        self._msgs = ma.RobotStateMessages(driver.joint_names, self.frame_id)
+        self._divider = values['state_divider']
+        self._tick_count = 0
         self._clock = self.get_clock()
         self.create_timer(1.0 / values['rate_hz'], self._on_tick)
         self.create_timer(values['diagnostics_period_s'], self._on_diagnostics)
@@ -130,6 +134,13 @@ class Hrp3lBridgeNode(Node):
         now = self._now_s()
         core = self.core
         core.tick(now, measure=False)
+        self._tick_count += 1
+        if self._tick_count % self._divider == 0:
+            self._publish_state(now)
+        core.stats.record(t0, time.perf_counter() - t0)
+
+    def _publish_state(self, now: float) -> None:
+        core = self.core
         driver = core.driver
         joints = driver.read_joints()
         joints.stamp_s = now
@@ -137,20 +148,20 @@ class Hrp3lBridgeNode(Node):
         left.stamp_s = right.stamp_s = now
         imu = driver.read_imu()
         imu.stamp_s = now
+        msgs = self._msgs
         try:
-            self._pub_joints.publish(ma.joint_state_sample_to_msg(joints))
-            self._pub_left.publish(ma.wrench_sample_to_msg(left))
-            self._pub_right.publish(ma.wrench_sample_to_msg(right))
-            self._pub_imu.publish(ma.imu_sample_to_msg(imu))
+            self._pub_joints.publish(msgs.joint_state(joints))
+            self._pub_left.publish(msgs.wrench(left))
+            self._pub_right.publish(msgs.wrench(right))
+            self._pub_imu.publish(msgs.imu(imu))
             estimate = driver.read_estimate()
             if estimate is not None:
                 com, zmp = estimate
                 com.stamp_s = zmp.stamp_s = now
-                self._pub_com.publish(ma.com_state_to_odometry(com, self.frame_id))
-                self._pub_zmp.publish(ma.zmp_to_point(zmp, self.frame_id))
+                self._pub_com.publish(msgs.com_state(com))
+                self._pub_zmp.publish(msgs.zmp(zmp))
         except ma.AdapterError as exc:  # a diverged simulation: report, never crash
             core.driver_error = f'state not published: {exc}'
-        core.stats.record(t0, time.perf_counter() - t0)
 
     def _on_diagnostics(self) -> None:
         now = self._now_s()

@@ -1,0 +1,156 @@
+"""Benchmarks of the whole-body generation (paper III-B; issue 4 targets).
+
+Plans come from the real planner (``FootPlacementPlanner``) after pushes simulated on the
+independent LIPM (``lipm_sim``, DCM stabiliser, trigger at 0.03 m body shift as in the
+paper): the paper's push (597 N peak half-sine 0.1 s, forward) and a set of milder pushes
+in several directions for the timings. Same-run baselines: Pinocchio forward kinematics of
+one frame (for the IK), and one Pinocchio evaluation of the multi-link ZMP of the same
+frames (for the whole-body figures).
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from footstep_planner.bench.stats import summarize_us, time_calls
+from footstep_planner.leg_ik import LegIK
+from footstep_planner.lipm_sim import DcmStabilizer, LipmSimulator
+from footstep_planner.multilink_zmp import MultiLinkZmp
+from footstep_planner.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.whole_body import WholeBodyGenerator
+
+TARGETS = {'whole_body_first_200ms_us_median': 500.0, 'whole_body_5s_ms_median': 20.0,
+           'ilc_zmp_error_mm': 5.0, 'ilc_iterations': 5}
+PAPER_PUSH = dict(direction=(1.0, 0.0), peak_n=597.0)
+
+
+def push_state(direction, peak_n, width_m, duration_s=0.1, trigger_m=0.03) -> PlannerState:
+    """The state when a standing robot pushed by a half-sine force has moved ``trigger_m``."""
+    sim = LipmSimulator(dt_s=0.001)
+    stab = DcmStabilizer(sim.omega)
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    zero = (0.0, 0.0)
+    while sim.time_s < 2.0:
+        t = sim.time_s
+        force = peak_n * math.sin(math.pi * t / duration_s) if t < duration_s else 0.0
+        zmp = stab.zmp(sim.com, sim.com_vel, zero, zero, zero)
+        sim.step(zmp, force * d)
+        if np.hypot(*sim.com) >= trigger_m:
+            break
+    return PlannerState(zmp=tuple(zmp), com=tuple(sim.com), com_vel=tuple(sim.com_vel),
+                        left_sole=(0.0, width_m / 2), right_sole=(0.0, -width_m / 2),
+                        time_s=sim.time_s)
+
+
+def _plans(planner, quick):
+    width = planner.params['limits.nominal_width_m']
+    pushes = [PAPER_PUSH] + [dict(direction=(math.cos(a), math.sin(a)), peak_n=f)
+                             for f in (300.0, 400.0)
+                             for a in np.linspace(0, 2 * math.pi, 4 if quick else 8,
+                                                  endpoint=False)]
+    return [(p, planner.replan(push_state(p['direction'], p['peak_n'], width))) for p in pushes]
+
+
+def _ik_figures(gen, quick):
+    """IK of both legs per frame (batches of 1000 frames) and Pinocchio FK of one frame."""
+    import pinocchio as pin
+    ik = LegIK('left')
+    n = 1000
+    rng = np.random.default_rng(0)
+    waist = (np.r_[0.0, 0.0, gen.params['whole_body.body_height_m']]
+             + rng.uniform(-0.05, 0.05, (n, 3)))
+    soles = np.c_[rng.uniform(-0.1, 0.1, n), 0.09 + rng.uniform(-0.05, 0.05, n), np.zeros(n)]
+    eye = np.tile(np.eye(3), (n, 1, 1))
+    batch = time_calls(lambda: ik.solve(waist, eye, soles, eye), 20 if quick else 200)
+    model, data = gen.model, gen.model.createData()
+    q = np.r_[waist[0], 0, 0, 0, 1, np.zeros(12)]
+    fk = time_calls(lambda: pin.framesForwardKinematics(model, data, q), 100 if quick else 2000)
+    return 2.0 * batch / n, fk
+
+
+def run(quick: bool = False) -> dict:
+    runs = 30 if quick else 300
+    planner = FootPlacementPlanner.from_yaml()
+    planner.warm_up()
+    gen = WholeBodyGenerator()
+    gen.warm_up()
+    plans = _plans(planner, quick)
+    ik_us, fk_s = _ik_figures(gen, quick)
+
+    first, full, steps, pin_first, pin_full = [], [], [], [], []
+    zml = MultiLinkZmp(gen.model)
+    for _, plan in plans:
+        first.append(time_calls(lambda: gen.first_window(plan), runs // 3 + 1))
+        full.append(time_calls(lambda: gen.full(plan), max(3, runs // 30)))
+        job = gen.job(plan)
+        while True:
+            t0 = time.perf_counter()
+            done = job.step(2.5e-4)
+            steps.append(time.perf_counter() - t0)
+            if done:
+                break
+    # baselines: one multi-link ZMP evaluation of the same frames through Pinocchio
+    _, plan0 = plans[0]
+    prob = gen.problem(plan0, plan0.n_samples)
+    gen._solve(plan0, prob, plan0.n_samples)
+    bp, q = prob.work[4], prob.work[5]
+    rot = np.tile(np.eye(3), (bp.shape[0], 1, 1))
+    pin_first = time_calls(lambda: zml.pinocchio_reference(bp[:42], rot[:42], q[:42], 0.005),
+                           max(3, runs // 10), warmup=1)
+    pin_full = time_calls(lambda: zml.pinocchio_reference(bp, rot, q, 0.005), 3, warmup=1)
+
+    first = np.concatenate(first)
+    full = np.concatenate(full)
+    f_s, w_s = summarize_us(full), summarize_us(first)
+    full_ms = {k: (v / 1e3 if k != 'runs' else v) for k, v in f_s.items()}
+
+    per_plan = []
+    for push, plan in plans:
+        gen.params['whole_body.max_iterations'] = 0
+        raw = gen.full(plan)
+        gen.params['whole_body.max_iterations'] = 5
+        jp = gen.full(plan)
+        per_plan.append(dict(direction=[round(c, 3) for c in push['direction']],
+                             peak_n=push['peak_n'], planner_feasible=bool(plan.feasible),
+                             steps=[(s.side, round(s.x, 3), round(s.y, 3),
+                                     round(float(s.t_land_s), 3)) for s in plan.footsteps],
+                             uncorrected_mm=raw.zmp_error_m * 1e3,
+                             corrected_mm=jp.zmp_error_m * 1e3,
+                             iterations=jp.ilc_iterations, converged=jp.converged,
+                             feasible=jp.feasible, reason=jp.reason))
+    paper = per_plan[0]
+    # the same push with the multi-link COM velocity continuous with the state (the other
+    # choice of whole_body.velocity_alignment_s): what that costs in ZMP error
+    aligned = WholeBodyGenerator({'whole_body.velocity_alignment_s': 0.1})
+    paper_aligned = aligned.full(plans[0][1])
+    errors = np.array([p['corrected_mm'] for p in per_plan if p['feasible']] or [np.nan])
+    iters = np.array([p['iterations'] for p in per_plan if p['feasible']] or [np.nan])
+    return {
+        'ik_frame_us': dict(summarize_us(ik_us), baseline_pinocchio_fk_us=summarize_us(fk_s),
+                            ratio_vs_pinocchio_fk=float(np.median(ik_us) / np.median(fk_s))),
+        'whole_body_first_200ms_us': dict(
+            w_s, baseline_one_pinocchio_zmp_evaluation_us=summarize_us(pin_first),
+            ratio_vs_one_pinocchio_evaluation=float(np.median(first) / np.median(pin_first))),
+        'whole_body_5s_ms': dict(
+            full_ms, baseline_one_pinocchio_zmp_evaluation_ms=float(np.median(pin_full) * 1e3),
+            ratio_vs_one_pinocchio_evaluation=float(np.median(full) / np.median(pin_full))),
+        'whole_body_job_step_us': dict(summarize_us(np.array(steps)), budget_us=250.0),
+        'ilc_iterations': dict(paper_push=paper['iterations'],
+                               median=float(np.nanmedian(iters)), max=float(np.nanmax(iters))),
+        'ilc_zmp_error_mm': dict(paper_push=paper['corrected_mm'],
+                                 paper_push_uncorrected=paper['uncorrected_mm'],
+                                 paper_push_converged=paper['converged'],
+                                 paper_push_feasible=paper['feasible'],
+                                 paper_push_velocity_aligned=paper_aligned.zmp_error_m * 1e3,
+                                 median=float(np.nanmedian(errors)),
+                                 p99=float(np.nanpercentile(errors, 99))),
+        'whole_body_plans': per_plan,
+        'whole_body_targets_met': {
+            'first_200ms_median_le_500us': bool(w_s['median'] <= 500.0),
+            'full_5s_median_le_20ms': bool(full_ms['median'] <= 20.0),
+            'paper_push_le_5mm_in_le_5_iterations': bool(paper['converged']
+                                                         and paper['corrected_mm'] <= 5.0
+                                                         and paper['iterations'] <= 5)},
+    }

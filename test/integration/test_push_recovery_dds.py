@@ -1,0 +1,195 @@
+"""Planner and bridge (mock robot) as separate processes over real DDS: the paper's push.
+
+One scenario, in order: both nodes come up, the test arms the bridge, kicks the robot,
+sends a malformed and a NaN trajectory while the planner's is running, lets the robot
+recover, listens to the watchdog on the silence after the plan, and stops both with
+SIGINT.
+"""
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.ros
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _start(module, params, log):
+    return subprocess.Popen([sys.executable, '-m', module, '--ros-args', '--params-file',
+                             str(REPO / 'config' / params)],
+                            stdout=open(log, 'wb'), stderr=subprocess.STDOUT,
+                            env=dict(os.environ), start_new_session=True)
+
+
+def _stop(proc, timeout_s):
+    """SIGINT; returns (exit code, seconds to exit), killing it if it hangs."""
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    try:
+        code = proc.wait(timeout_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        return None, math.inf
+    return code, time.monotonic() - t0
+
+
+@pytest.fixture(scope='module')
+def stack(tmp_path_factory):
+    logs = tmp_path_factory.mktemp('logs')
+    procs = {'bridge': _start('footstep_planner.nodes.bridge_node', 'bridge.yaml',
+                              logs / 'bridge.log'),
+             'planner': _start('footstep_planner.nodes.planner_node', 'planner.yaml',
+                               logs / 'planner.log')}
+    yield procs, logs
+    for proc in procs.values():
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+class Listener:
+    def __init__(self):
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import WrenchStamped
+        from nav_msgs.msg import Odometry, Path as PathMsg
+        from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+        from std_srvs.srv import SetBool
+        from trajectory_msgs.msg import JointTrajectory
+
+        import msg_adapters as ma
+        self.ma, self.rclpy = ma, rclpy
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node('push_recovery_test', context=self.context)
+        self.com, self.trajectories, self.diag, self.footsteps = [], [], {}, None
+        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.node.create_subscription(Odometry, '/com_state', self._on_com,
+                                      qos_profile_sensor_data)
+        self.node.create_subscription(JointTrajectory, '/joint_trajectory', self._on_traj,
+                                      QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 50)
+        self.node.create_subscription(PathMsg, '/planned_footsteps', self._on_steps, reliable)
+        self.push_pub = self.node.create_publisher(WrenchStamped, '/external_force', reliable)
+        self.traj_pub = self.node.create_publisher(JointTrajectory, '/joint_trajectory',
+                                                   QoSProfile(depth=1,
+                                                              reliability=ReliabilityPolicy.RELIABLE))
+        self.enable = self.node.create_client(SetBool, '/hrp3l_bridge/enable')
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def _on_com(self, msg):
+        s = self.ma.odometry_to_com_state(msg)
+        self.com.append((s.stamp_s, s.position[:2].copy(), s.velocity[:2].copy()))
+
+    def _on_traj(self, msg):
+        self.trajectories.append((time.time(), msg))
+
+    def _on_diag(self, msg):
+        for name, level, message, values in self.ma.diagnostics_from_msg(msg)[1]:
+            self.diag[name] = (level, message, values)
+
+    def _on_steps(self, msg):
+        self.footsteps = self.ma.path_to_footsteps(msg)
+
+    def spin(self, seconds, until=None):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.02)
+            if until is not None and until():
+                return True
+        return until() if until is not None else True
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.rclpy.shutdown(context=self.context)
+
+
+def _bad_trajectories(ma):
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+    import hrp3l_description as hrp
+    wrong = JointTrajectory()
+    wrong.joint_names = ['not_a_joint'] * 12
+    nan = JointTrajectory()
+    nan.joint_names = list(hrp.JOINT_NAMES)
+    for msg in (wrong, nan):
+        for k in range(2):
+            p = JointTrajectoryPoint()
+            p.positions = [float('nan') if msg is nan else 0.0] * 12
+            p.velocities = [0.0] * 12
+            p.time_from_start = ma.s_to_duration(0.1 * (k + 1))
+            msg.points.append(p)
+    return wrong, nan
+
+
+def _rejections(diag):
+    for name, (level, message, values) in diag.items():
+        if name.startswith('hrp3l_bridge') and 'rejected' in values:
+            return int(values['rejected'])
+    return None
+
+
+def test_push_recovery_over_dds(stack):
+    from geometry_msgs.msg import WrenchStamped
+    from std_srvs.srv import SetBool
+    procs, logs = stack
+    ear = Listener()
+    ma = ear.ma
+    try:
+        def planner_ready():
+            d = ear.diag.get('footstep_planner: tick')
+            return bool(ear.com) and d is not None and d[0] < ma.ERROR
+        for name, proc in procs.items():
+            assert proc.poll() is None, f'{name} died: {(logs / (name + ".log")).read_text()}'
+        assert ear.spin(120.0, planner_ready), (
+            'planner not ready: ' + (logs / 'planner.log').read_text()[-2000:])
+        assert ear.enable.wait_for_service(timeout_sec=10.0)
+        future = ear.enable.call_async(SetBool.Request(data=True))
+        assert ear.spin(10.0, future.done) and future.result().success
+        ear.spin(0.5)
+        origin = ear.com[-1][1].copy()
+        push = WrenchStamped()
+        push.header.frame_id = 'odom'
+        push.wrench.force.x = 597.0
+        ear.push_pub.publish(push)
+        assert ear.spin(3.0, lambda: bool(ear.trajectories)), 'no replan after the push'
+        # the trigger tick: the COM crossed 0.03 m, the replan is stamped with that tick
+        t_traj = ma.time_to_s(ear.trajectories[0][1].header.stamp)
+        crossing = next(t for t, p, _ in ear.com if np.linalg.norm(p - origin) > 0.03)
+        delay = t_traj - crossing
+        print(f'trigger tick {delay * 1e3:.2f} ms after the COM state that crossed 3 cm')
+        assert -1e-3 <= delay <= 0.002 + 0.005  # two 1 ms ticks plus DDS delivery slack
+        before = _rejections(ear.diag) or 0
+        for bad in _bad_trajectories(ma):
+            ear.traj_pub.publish(bad)
+            ear.spin(0.05)
+        ear.spin(4.0)
+        assert (_rejections(ear.diag) or 0) >= before + 2, ear.diag
+        # recovered: at rest over the support the plan ends on
+        t, pos, vel = ear.com[-1]
+        assert np.linalg.norm(vel) < 0.05, f'still moving at {vel} m/s'
+        final = {'left': None, 'right': None}
+        for step in ear.footsteps or ():
+            final[step.side] = (step.x, step.y)
+        assert all(v is not None for v in final.values()), ear.footsteps
+        centre = np.mean(np.array(list(final.values())), axis=0)
+        assert np.linalg.norm(pos - centre) < 0.02, (pos, centre)
+        # silence after the plan: the bridge's watchdog holds and says so
+        assert ear.spin(3.0, lambda: any(
+            n.startswith('hrp3l_bridge') and 'watchdog' in n and lvl > ma.OK
+            for n, (lvl, _, _) in ear.diag.items())), ear.diag
+    finally:
+        ear.close()
+    for name, proc in procs.items():
+        code, seconds = _stop(proc, 5.0)
+        assert code == 0 and seconds <= 2.0, (name, code, seconds,
+                                             (logs / (name + '.log')).read_text()[-2000:])

@@ -1,0 +1,147 @@
+"""BridgeCore: validation, following, safety and the final command guard, on the mock."""
+import math
+
+import numpy as np
+import pytest
+
+import hrp3l_description as hrp
+import msg_adapters as ma
+from footstep_planner.bridge_core import BridgeCore
+from footstep_planner.bridge_params import BRIDGE_PARAMS
+from footstep_planner.config import resolve
+from footstep_planner.drivers.mock import MockDriver
+from footstep_planner.types import JointPlan
+
+DT = 0.001
+
+
+@pytest.fixture(scope='module')
+def model():
+    return hrp.load_model()
+
+
+@pytest.fixture
+def core(model):
+    params = resolve(BRIDGE_PARAMS, {'watchdog_timeout_s': 1.0})
+    return BridgeCore(MockDriver(model=model), params, hrp.joint_limits(model))
+
+
+def plan_to(target, seconds=0.3, n=31):
+    q0 = hrp.standing_leg_angles()
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    blend = 3 * s ** 2 - 2 * s ** 3  # zero velocity at both ends
+    positions = q0 + blend * (target - q0)
+    velocities = np.gradient(positions, seconds / (n - 1), axis=0)
+    velocities[[0, -1]] = 0.0
+    return JointPlan(t0_s=0.0, dt_s=seconds / (n - 1), joint_names=hrp.JOINT_NAMES,
+                     positions=positions, velocities=velocities, zmp_multilink=np.zeros((n, 2)),
+                     zmp_error_m=0.0, ilc_iterations=0, converged=True, feasible=True)
+
+
+def knees(delta):
+    q = hrp.standing_leg_angles()
+    q[[3, 9]] += delta
+    return q
+
+
+def run(core, t0, seconds):
+    t = t0
+    for _ in range(int(round(seconds / DT))):
+        t += DT
+        core.tick(t)
+    return t
+
+
+def test_disarmed_bridge_ignores_valid_trajectories_and_keeps_servos_off(core):
+    ok, reason = core.on_trajectory(ma.joint_plan_to_trajectory(plan_to(knees(0.2))), 0.0)
+    assert not ok and 'disarmed' in reason and core.ignored == 1
+    run(core, 0.0, 0.2)
+    assert not core.driver.enabled
+    np.testing.assert_allclose(core.driver.read_joints().positions, hrp.standing_leg_angles())
+
+
+def test_a_good_trajectory_is_followed_and_held_at_its_end(core):
+    core.arm(0.0)
+    assert core.on_trajectory(ma.joint_plan_to_trajectory(plan_to(knees(0.2))), 0.0)[0]
+    run(core, 0.0, 0.15)
+    mid = core.driver.read_joints().positions[3]
+    assert hrp.standing_leg_angles()[3] < mid < knees(0.2)[3]
+    run(core, 0.15, 0.2)
+    np.testing.assert_allclose(core.driver.read_joints().positions, knees(0.2), atol=1e-3)
+    assert not core.buffer.active and core.accepted == 1
+
+
+@pytest.mark.parametrize('corrupt', ['nan', 'names', 'limit', 'times'])
+def test_rejected_trajectories_leave_the_current_one_running(core, corrupt):
+    core.arm(0.0)
+    core.on_trajectory(ma.joint_plan_to_trajectory(plan_to(knees(0.2), seconds=0.4, n=41)), 0.0)
+    t = run(core, 0.0, 0.1)
+    bad = ma.joint_plan_to_trajectory(plan_to(knees(-0.3)))
+    if corrupt == 'nan':
+        bad.points[5].positions[2] = math.nan
+    elif corrupt == 'names':
+        bad.joint_names[0] = 'l_elbow'
+    elif corrupt == 'limit':
+        bad.points[5].positions[3] = 10.0
+    else:
+        bad.points[5].time_from_start = bad.points[4].time_from_start
+    ok, reason = core.on_trajectory(bad, t)
+    assert not ok and core.rejected == 1 and core.last_rejection == reason
+    run(core, t, 0.4)
+    np.testing.assert_allclose(core.driver.read_joints().positions, knees(0.2), atol=1e-3)
+    statuses = dict((s[0], s) for s in core.diagnostics(t))
+    assert statuses['hrp3l_bridge: trajectories'][3]['rejected'] == 1
+
+
+def test_watchdog_holds_the_posture_on_silence_with_an_error(core):
+    core.safety.watchdog_timeout_s = 0.2
+    core.arm(0.0)
+    core.on_trajectory(ma.joint_plan_to_trajectory(plan_to(knees(0.3), seconds=1.0, n=101)),
+                       0.0)
+    t = run(core, 0.0, 0.25)  # timeout 0.2 s: trips mid-trajectory
+    assert core.safety.tripped and not core.buffer.active
+    frozen = core.buffer.position.copy()
+    run(core, t, 0.5)
+    np.testing.assert_array_equal(core.buffer.position, frozen)
+    assert frozen[3] < knees(0.3)[3] - 0.05  # it did not run on to the end
+    watchdog = [s for s in core.diagnostics(t + 0.5) if s[0].endswith('watchdog')][0]
+    assert watchdog[1] == ma.ERROR and 'interrupted' in watchdog[2]
+
+
+def test_idle_silence_is_only_a_warning(core):
+    core.arm(0.0)
+    run(core, 0.0, 1.1)
+    watchdog = [s for s in core.diagnostics(1.1) if s[0].endswith('watchdog')][0]
+    assert core.safety.tripped and watchdog[1] == ma.WARN
+
+
+def test_emergency_stop_freezes_and_refuses_commands_until_rearmed(core):
+    core.arm(0.0)
+    core.on_trajectory(ma.joint_plan_to_trajectory(plan_to(knees(0.3), seconds=0.4, n=41)), 0.0)
+    t = run(core, 0.0, 0.1)
+    core.emergency_stop()
+    frozen = core.buffer.position.copy()
+    assert not core.on_trajectory(ma.joint_plan_to_trajectory(plan_to(knees(0.1))), t)[0]
+    assert not core.arm(t)[0]
+    t = run(core, t, 0.2)
+    np.testing.assert_array_equal(core.buffer.position, frozen)
+    np.testing.assert_allclose(core.driver.read_joints().positions, frozen, atol=1e-6)
+    core.disarm()
+    assert not core.driver.enabled
+    assert core.arm(t)[0] and core.driver.enabled
+
+
+def test_pushes_are_bounded_and_reach_the_mock(core):
+    ok, message = core.push([5000.0, 0.0, 0.0])
+    assert not ok and 'max_force' in message
+    assert not core.push([np.nan, 0.0, 0.0])[0]
+    assert core.push([100.0, 0.0, 0.0])[0]
+    core.arm(0.0)
+    run(core, 0.0, 0.05)
+    assert core.driver.read_estimate()[0].velocity[0] > 0.0
+
+
+def test_the_tick_measures_itself(core):
+    run(core, 0.0, 0.05)
+    tick = [s for s in core.diagnostics(0.05) if s[0].endswith('tick')][0][3]
+    assert tick['ticks'] == 50 and 0.0 < tick['work_p50_us'] <= tick['work_max_us']

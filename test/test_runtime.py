@@ -1,0 +1,143 @@
+"""The planner node's tick without ROS: inputs, trigger, replan, streaming, diagnostics."""
+import math
+
+import numpy as np
+import pytest
+
+import hrp3l_description as hrp
+import msg_adapters as ma
+from footstep_planner.bench.tick import standing_inputs
+from footstep_planner.runtime import INPUT_ROLES, PlannerRuntime, all_param_specs
+from footstep_planner.types import ComState, JointStateSample
+
+
+@pytest.fixture(scope='module')
+def warm_runtime():
+    rt = PlannerRuntime()
+    rt.warm_up()
+    return rt
+
+
+@pytest.fixture
+def runtime(warm_runtime):
+    warm_runtime.reset()
+    warm_runtime.latest = {r: None for r in INPUT_ROLES}
+    warm_runtime.received_s = {r: -math.inf for r in INPUT_ROLES}
+    warm_runtime._next_diag_s = -math.inf
+    return warm_runtime
+
+
+def _diag(result):
+    msgs = [m for t, m in result.outputs if t == '/diagnostics']
+    assert msgs, 'expected a diagnostics message this tick'
+    return ma.diagnostics_from_msg(msgs[0])[1][0]
+
+
+def _push(runtime, t, com=(0.035, 0.0), vel=(0.5, 0.0)):
+    standing_inputs(runtime, t, com, vel)
+    return runtime.tick(t)
+
+
+def test_no_inputs_means_no_replan_and_an_error_diagnostic(runtime):
+    res = runtime.tick(10.0)
+    assert not res.replanned
+    name, level, message, _ = _diag(res)
+    assert level == ma.ERROR and 'no com_state' in message
+
+
+def test_standing_robot_does_not_trigger_and_publishes_only_diagnostics(runtime):
+    for k in range(50):
+        standing_inputs(runtime, 10.0 + k * 1e-3)
+        res = runtime.tick(10.0 + k * 1e-3)
+        assert not res.replanned
+        assert all(topic == '/diagnostics' for topic, _ in res.outputs)
+    assert runtime.stats.ticks >= 50
+
+
+def test_push_replans_and_sends_the_first_window_in_the_same_tick(runtime):
+    standing_inputs(runtime, 20.0)
+    runtime.tick(20.0)
+    res = _push(runtime, 20.001)
+    assert res.replanned and res.plan is not None
+    traj = [m for t, m in res.outputs if t == 'joint_trajectory']
+    assert len(traj) == 1
+    msg = traj[0]
+    assert list(msg.joint_names) == list(hrp.JOINT_NAMES)
+    assert ma.time_to_s(msg.header.stamp) == pytest.approx(20.001, abs=1e-6)
+    times = [ma.duration_to_s(p.time_from_start) for p in msg.points]
+    assert np.all(np.diff(times) > 0)
+    window_s = runtime.whole_body.params['whole_body.window_s']
+    assert abs(len(msg.points) * runtime.dt_s - window_s) <= runtime.dt_s
+    assert all(v == 0.0 for v in msg.points[-1].velocities)
+    assert runtime.replans >= 1 and runtime.replan_latency_s > 0
+
+
+def test_after_a_replan_paths_follow_on_later_ticks_and_windows_stream(runtime):
+    standing_inputs(runtime, 30.0)
+    runtime.tick(30.0)
+    res = _push(runtime, 30.001)
+    assert res.replanned
+    plan = res.plan
+    seen, windows = set(), []
+    for k in range(2, 400):
+        t = 30.0 + k * 1e-3
+        # the robot follows the plan exactly: no new trigger
+        i = min(int(round((t - plan.t0_s) / plan.dt_s)), plan.n_samples - 1)
+        standing_inputs(runtime, t, tuple(plan.com[i]), tuple(plan.com_vel[i]))
+        res = runtime.tick(t)
+        assert not res.replanned, f'replanned at {t} although the robot follows the plan'
+        for topic, msg in res.outputs:
+            seen.add(topic)
+            if topic == 'joint_trajectory':
+                windows.append((t, msg))
+    assert {'planned_com', 'planned_zmp', 'planned_footsteps',
+            'planned_footstep_markers'} <= seen
+    assert runtime.joint_plan is not None, 'the full 5 s whole body never finished'
+    assert len(windows) >= 3
+    for t, msg in windows:  # every window starts at or before the tick that sent it
+        start = ma.time_to_s(msg.header.stamp) + ma.duration_to_s(msg.points[0].time_from_start)
+        end = ma.time_to_s(msg.header.stamp) + ma.duration_to_s(msg.points[-1].time_from_start)
+        assert start <= t + 1e-9 < end
+
+
+def test_stale_input_stops_replanning(runtime):
+    standing_inputs(runtime, 40.0)
+    runtime.tick(40.0)
+    t = 40.0 + 2 * runtime.params['node.input_timeout_s']
+    runtime.on_input('com_state', ComState(t, np.array([0.05, 0.0, 0.62]),
+                                           np.array([0.6, 0.0, 0.0])), t)
+    runtime._next_diag_s = -math.inf
+    res = runtime.tick(t)
+    assert not res.replanned
+    _, level, message, _ = _diag(res)
+    assert level == ma.ERROR and 'stale' in message
+
+
+def test_wrong_joint_names_are_rejected_and_counted(runtime):
+    before = runtime.rejected['joint_states']
+    bad = JointStateSample(1.0, ('a', 'b'), np.zeros(2), np.zeros(2))
+    assert runtime.on_input('joint_states', bad, 1.0) is False
+    assert runtime.rejected['joint_states'] == before + 1
+    assert 'lacks joints' in runtime.last_rejection
+
+
+def test_non_finite_state_never_reaches_the_planner(runtime):
+    standing_inputs(runtime, 50.0)
+    runtime.on_input('com_state', ComState(50.0, np.array([np.nan, 0.0, 0.62]),
+                                           np.zeros(3)), 50.0)
+    res = runtime.tick(50.0)
+    assert not res.replanned and not any(t == 'joint_trajectory' for t, _ in res.outputs)
+
+
+def test_unknown_role_is_a_programming_error(runtime):
+    with pytest.raises(KeyError, match='unknown input role'):
+        runtime.on_input('lidar', None, 0.0)
+
+
+def test_every_parameter_is_declared_once_with_a_range_or_choices():
+    specs = all_param_specs()
+    names = [s.name for s in specs]
+    assert len(names) == len(set(names))
+    for s in specs:
+        if isinstance(s.default, (int, float)) and not isinstance(s.default, bool):
+            assert s.min is not None and s.max is not None, s.name
