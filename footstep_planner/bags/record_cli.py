@@ -99,21 +99,10 @@ class Recorder:
         return [t for t in self.wanted or () if t not in self.subscriptions]
 
 
-def _executor():
-    """rclpy's EventsExecutor where available: at 1 kHz x several topics it takes about
-    half the CPU of the SingleThreadedExecutor, which matters on the demo's two cores."""
-    try:
-        from rclpy.experimental import EventsExecutor
-        return EventsExecutor()
-    except ImportError:
-        from rclpy.executors import SingleThreadedExecutor
-        return SingleThreadedExecutor()
-
-
 def run(args) -> int:
     import rclpy
+    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
-    from rclpy.task import Future
 
     from footstep_planner.bags.writer import BagWriter
 
@@ -121,13 +110,9 @@ def run(args) -> int:
         if not args.quiet:
             print(f'[record] {text}', file=sys.stderr, flush=True)
 
-    stop = Future()
-
-    def on_signal(signum, frame):
-        if not stop.done():
-            stop.set_result(signum)
-
-    handlers = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    stop = []
+    handlers = {sig: signal.signal(sig, lambda signum, frame: stop.append(signum))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         writer = BagWriter(args.out, max_file_bytes=args.max_bag_size)
     except BagError as exc:
@@ -135,19 +120,29 @@ def run(args) -> int:
         for sig, handler in handlers.items():
             signal.signal(sig, handler)
         return 2
-    # our own handlers, not rclpy's: a signal must close the bag, not kill the context
+    # our own handlers, not rclpy's: a signal must close the bag, not kill the context.
+    # (rclpy.experimental.EventsExecutor was tried: it spun a core and ignored the stop.)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('footstep_planner_recorder')
-    executor = _executor()
+    executor = SingleThreadedExecutor()
     executor.add_node(node)
     recorder = Recorder(node, writer, args.topics, log)
+    t_start = time.monotonic()
+    next_discovery = next_flush = t_start
     log(f'recording to {args.out} ' + ('(all topics)' if not args.topics else
                                         f'({", ".join(recorder.wanted)})'))
     try:
-        recorder.discover()
-        node.create_timer(DISCOVERY_PERIOD_S, recorder.discover)
-        node.create_timer(FLUSH_PERIOD_S, writer.flush)
-        executor.spin_until_future_complete(stop, timeout_sec=args.duration)
+        while not stop:
+            now = time.monotonic()
+            if args.duration is not None and now - t_start >= args.duration:
+                break
+            if now >= next_discovery:
+                recorder.discover()
+                next_discovery = now + DISCOVERY_PERIOD_S
+            if now >= next_flush:
+                writer.flush()
+                next_flush = now + FLUSH_PERIOD_S
+            executor.spin_once(timeout_sec=0.05)
     finally:
         writer.close()
         executor.shutdown()

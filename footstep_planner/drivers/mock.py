@@ -245,4 +245,9 @@ class MockDriver(MotorDriver):
                 'left_contact': self.kin.in_contact['left'],
                 'right_contact': self.kin.in_contact['right'],
                 'anchor': self.kin.anchor, 'sim_time_s': self.time_s,
+                # where the soles are (m, world): the support a test checks recovery on
+                'left_sole_x': float(self.kin.sole['left'].translation[0]),
+                'left_sole_y': float(self.kin.sole['left'].translation[1]),
+                'right_sole_x': float(self.kin.sole['right'].translation[0]),
+                'right_sole_y': float(self.kin.sole['right'].translation[1]),
                 'active_pushes': len(self._pushes)}

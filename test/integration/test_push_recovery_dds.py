@@ -177,12 +177,12 @@ def test_push_recovery_over_dds(stack):
         # recovered: at rest over the support the plan ends on
         t, pos, vel = ear.com[-1]
         assert np.linalg.norm(vel) < 0.05, f'still moving at {vel} m/s'
-        final = {'left': None, 'right': None}
-        for step in ear.footsteps or ():
-            final[step.side] = (step.x, step.y)
-        assert all(v is not None for v in final.values()), ear.footsteps
-        centre = np.mean(np.array(list(final.values())), axis=0)
-        assert np.linalg.norm(pos - centre) < 0.02, (pos, centre)
+        drv = ear.diag['hrp3l_bridge: driver'][2]
+        assert drv['fallen'] == 'False' and drv['left_contact'] == drv['right_contact'] == 'True'
+        centre = np.array([float(drv['left_sole_x']) + float(drv['right_sole_x']),
+                           float(drv['left_sole_y']) + float(drv['right_sole_y'])]) / 2
+        assert np.linalg.norm(pos - origin) > 0.05, 'the push did not move the robot'
+        assert np.linalg.norm(pos - centre) < 0.02, (pos, centre, drv)
         # silence after the plan: the bridge's watchdog holds and says so
         assert ear.spin(3.0, lambda: any(
             n.startswith('hrp3l_bridge') and 'watchdog' in n and lvl > ma.OK
