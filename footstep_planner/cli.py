@@ -18,6 +18,7 @@ COMMANDS = {
     'bench': ('footstep_planner.bench', 'timing benchmarks (median, p99, ratios)'),
     'replay': ('footstep_planner.bags.replay_cli', 'run the planner over a recorded bag'),
     'record': ('footstep_planner.bags.record_cli', 'record live topics to a rosbag2 MCAP bag'),
+    'params': ('footstep_planner.params_cli', 'list the parameters of a node (Markdown)'),
 }
 
 
@@ -55,6 +56,8 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print('interrupted', file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. `footstep-planner params | head`
+        return 0
 
 
 if __name__ == '__main__':

@@ -99,7 +99,13 @@ def run_experiment(args, procs, bag, topics, env, start, stop, progress, out):
         progress('planner ready; recording ' + str(bag))
         recorder = start(['-m', 'footstep_planner.cli', 'record', str(bag), *topics],
                          out / 'record.log', env)
-        op.spin_for(1.0)  # let the recorder discover every topic
+        log = out / 'record.log'
+        if not op.wait(lambda: all(f'recording {t} (' in log.read_text() for t in topics),
+                       30.0, dict(procs, recorder=recorder)):
+            progress('the recorder did not subscribe to every topic within 30 s: '
+                     + log.read_text()[-500:])
+            return None
+        op.spin_for(0.2)
         t_zero = time.time()
         op.spin_for(args.push_time_s)
         t_push = time.time()

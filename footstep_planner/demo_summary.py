@@ -5,7 +5,8 @@ import math
 
 import numpy as np
 
-from footstep_planner.recovery_report import plot_recovery, read_recording, recovered
+from footstep_planner.recovery_report import (final_soles_xy, plot_recovery, read_recording,
+                                              recovered)
 
 
 def _num(values: dict, key: str, default=math.nan) -> float:
@@ -19,13 +20,11 @@ def summarize(bag, timing: dict, out_dir, args) -> dict:
     """Summary dict (the ``--json`` output of the demo) and the PNG plots."""
     rec = read_recording(bag, t_zero_s=timing['t_zero_s'])
     steps = list(rec.footsteps)
-    # the soles the robot ends on: the last step of each side, else where it stood
     initial = rec.initial_soles_xy
-    final = dict(zip(('left', 'right'), initial))
-    for st in steps:
-        final[st.side] = (st.x, st.y)
-    ok = recovered(rec, list(final.values()))
-    centre = np.mean(np.array(list(final.values())), axis=0)
+    final = final_soles_xy(rec)
+    fallen = str(rec.driver_diagnostics.get('fallen', 'false')).lower() == 'true'
+    ok = (not fallen) and None not in final and recovered(rec, final)
+    centre = np.mean(np.array(final), axis=0)
     final_err = (float(np.linalg.norm(rec.com[-1, :2] - centre)) if rec.com_t.size
                  else math.nan)
     plots = plot_recovery(rec, out_dir, initial)
@@ -33,6 +32,8 @@ def summarize(bag, timing: dict, out_dir, args) -> dict:
     triggers = sorted(set(t for t in rec.trajectory_stamps_s if t > -1e3))
     return {
         'recovered': ok,
+        'fallen': fallen,
+        'final_soles_xy': [list(map(float, xy)) for xy in final],
         'push_time_s': timing['t_push_s'] - timing['t_zero_s'],
         'trigger_time_s': triggers[0] if triggers else None,
         'replans': int(_num(diag, 'replans', 0)),

@@ -36,6 +36,7 @@ class Recording:
     footsteps: tuple = ()                                # Footsteps of the last plan
     trajectory_stamps_s: list = field(default_factory=list)
     planner_diagnostics: dict = field(default_factory=dict)  # the last values, by key
+    driver_diagnostics: dict = field(default_factory=dict)   # the bridge's driver status
     initial_soles_xy: tuple = ()   # (left, right) before anything moved, from FK
     decode_errors: int = 0
 
@@ -80,6 +81,8 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
                 for name, _level, _message, values in statuses:
                     if name.startswith('footstep_planner'):
                         rec.planner_diagnostics = values
+                    elif name.endswith(': driver'):
+                        rec.driver_diagnostics = values
         except ma.AdapterError:
             rec.decode_errors += 1
     rec.com_t, rec.com, rec.com_vel = np.array(com_t), np.array(com), np.array(vel)
@@ -91,6 +94,20 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
         left, right = SoleEstimator().soles_xy(first_joints, com[0])
         rec.initial_soles_xy = (tuple(left), tuple(right))
     return rec
+
+
+def final_soles_xy(rec: Recording):
+    """(left, right) sole positions (m) at the end: the robot's own report (the bridge's
+    driver diagnostics) when it gives them, else the last planned step of each side."""
+    d = rec.driver_diagnostics
+    try:
+        return ((float(d['left_sole_x']), float(d['left_sole_y'])),
+                (float(d['right_sole_x']), float(d['right_sole_y'])))
+    except (KeyError, ValueError):
+        final = dict(zip(('left', 'right'), rec.initial_soles_xy))
+        for step in rec.footsteps:
+            final[step.side] = (step.x, step.y)
+        return final.get('left'), final.get('right')
 
 
 def recovered(rec: Recording, final_soles_xy, tolerance_m: float = 0.02,

@@ -116,8 +116,7 @@ def test_flipped_byte_in_a_chunk_loses_only_that_chunk(tmp_path, good, data_stra
     assert {t for t, _ in found} == {t for t, _ in messages} - lost
     assert set(found) <= set(messages)
     assert len(scan.damage) == 1 and scan.damage[0].offset == index.chunk_start_offset
-    assert 'CRC' in scan.damage[0].reason or 'zstd' in scan.damage[0].reason \
-        or 'decompressed' in scan.damage[0].reason
+    assert any(word in scan.damage[0].reason for word in ('CRC', 'zstd', 'decompressed'))
 
 
 @settings(max_examples=60, deadline=None,
@@ -165,4 +164,9 @@ def test_chunk_claiming_huge_size_is_damage_not_allocation():
         mcap_scan.decompress('bz2', b'', 0)
     raw = b'records' * 10
     assert mcap_scan.decompress('', raw, len(raw)) == raw
+    import zstandard
+    frame = zstandard.compress(raw * 100)  # its header says 7000 bytes
+    with pytest.raises(ValueError, match='frame claims 7000 bytes'):
+        mcap_scan.decompress('zstd', frame, 70)
+    assert mcap_scan.decompress('zstd', frame, 7000) == raw * 100
     assert zlib.crc32(raw)  # sanity: CRC of non-empty data is what chunks carry

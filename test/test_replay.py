@@ -7,6 +7,7 @@ planner over the demo's own recording."""
 import argparse
 import io
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -174,7 +175,7 @@ def test_remap_maps_recorded_names_to_inputs(tmp_path):
         _replay(bag, tmp_path / 'out')
     text = str(info.value)
     assert '/robot/odom' in text and 'nav_msgs/msg/Odometry' in text
-    assert '/com_state  nav_msgs/msg/Odometry   <- missing' in text
+    assert re.search(r'/com_state +nav_msgs/msg/Odometry +<- missing', text)
     assert not (tmp_path / 'out').exists()  # nothing written for an unusable bag
     summary, _ = _replay(bag, tmp_path / 'out', remap=parse_remaps(['/robot/odom:=com_state']))
     assert summary.messages_read['/robot/odom'] == 50

@@ -81,6 +81,11 @@ def decompress(compression: str, data, uncompressed_size: int) -> bytes:
         out = bytes(data)
     elif compression == 'zstd':
         try:
+            # a damaged frame header can claim any size: check it before zstd allocates it
+            claimed = zstandard.frame_content_size(bytes(data[:18]))
+            if claimed > uncompressed_size:
+                raise ValueError(f'zstd frame claims {claimed} bytes, the chunk '
+                                 f'{uncompressed_size}')
             out = zstandard.ZstdDecompressor().decompress(
                 bytes(data), max_output_size=max(uncompressed_size, 1))
         except zstandard.ZstdError as exc:

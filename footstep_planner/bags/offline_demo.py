@@ -6,9 +6,9 @@ with the mock robot publishes the five planner inputs every millisecond, the pla
 message is written to a rosbag2 bag as a recorder would log it: inputs at the bridge tick
 (the planner receives them before its tick), planner outputs at the tick that produced them.
 
-It gives the benchmark and the tests a long, realistic recording (60 s takes about as long
-to make as it plays), and the decisions taken "live" in it, to check that a replay of the
-bag takes exactly the same ones: same code, same inputs, same clock.
+It gives the benchmark and the tests a long, realistic recording (60 s took 28 s to make
+here), and the decisions taken "live" in it, to check that a replay of the bag takes
+exactly the same ones: same code, same inputs, same clock.
 """
 from __future__ import annotations
 

@@ -5,7 +5,10 @@ without a full ROS install: raw (serialised) subscriptions, so messages are stor
 as they came off the wire, never decoded; each topic's type is discovered from the graph
 when its first publisher appears, and its subscription QoS adapted to what the publishers
 offer, as rosbag2 does (reliable only if every publisher is; transient-local likewise).
-Log time is the DDS receive time, publish time the sender's source timestamp.
+Log time is the DDS receive time, publish time the sender's source timestamp. Messages
+are taken by polling the subscriptions in batches rather than through an executor: at
+six 1 kHz topics that is about 17 % of a core instead of 64 % (measured here), which the
+demo's two cores need for the bridge and the planner.
 
 Ctrl-C (SIGINT) or SIGTERM stops it cleanly: the bag is flushed and closed (summary,
 metadata.yaml) before exit. The bag is also flushed every second, so a crash loses at
@@ -21,7 +24,8 @@ from footstep_planner.exceptions import BagError
 
 DISCOVERY_PERIOD_S = 0.2
 FLUSH_PERIOD_S = 1.0
-DEPTH = 100  # 1 kHz topics: room for bursts while the executor is busy
+POLL_PERIOD_S = 0.002
+DEPTH = 200  # 1 kHz topics: 0.2 s of room while the recorder writes or waits
 
 
 def add_arguments(parser) -> None:
@@ -95,13 +99,28 @@ class Recorder:
             write(name, data, log_ns, info.get('source_timestamp') or log_ns)
         return callback
 
+    def drain(self) -> int:
+        """Take every message waiting in every subscription, through the subscription's
+        own callback; returns how many. An executor would do the same one message per
+        wait-set rebuild, which at several 1 kHz topics costs most of a core; the receive
+        timestamps come from DDS either way, so polling adds no error to log times."""
+        taken = 0
+        for sub in self.subscriptions.values():
+            while True:
+                with sub.handle:
+                    item = sub.handle.take_message(sub.msg_type, True)
+                if item is None:
+                    break
+                sub.callback(*item)
+                taken += 1
+        return taken
+
     def missing(self) -> list:
         return [t for t in self.wanted or () if t not in self.subscriptions]
 
 
 def run(args) -> int:
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
 
     from footstep_planner.bags.writer import BagWriter
@@ -120,12 +139,9 @@ def run(args) -> int:
         for sig, handler in handlers.items():
             signal.signal(sig, handler)
         return 2
-    # our own handlers, not rclpy's: a signal must close the bag, not kill the context.
-    # (rclpy.experimental.EventsExecutor was tried: it spun a core and ignored the stop.)
+    # our own handlers, not rclpy's: a signal must close the bag, not kill the context
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    node = rclpy.create_node('footstep_planner_recorder')
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
+    node = rclpy.create_node('footstep_planner_recorder', start_parameter_services=False)
     recorder = Recorder(node, writer, args.topics, log)
     t_start = time.monotonic()
     next_discovery = next_flush = t_start
@@ -142,10 +158,11 @@ def run(args) -> int:
             if now >= next_flush:
                 writer.flush()
                 next_flush = now + FLUSH_PERIOD_S
-            executor.spin_once(timeout_sec=0.05)
+            if not recorder.drain():
+                time.sleep(POLL_PERIOD_S)
     finally:
+        recorder.drain()
         writer.close()
-        executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
         for sig, handler in handlers.items():

@@ -78,8 +78,11 @@ def resolve_inputs(reader: BagReader, remap: dict, input_topics: dict, input_typ
     required = list(input_topics) if required is None else list(required)
     missing = [r for r in required if r not in found.values()]
     if missing:
-        needed = '\n'.join(f'  {absolute(input_topics[r])}  {input_types[r]}'
-                           + ('   <- missing' if r in missing else '') for r in input_topics)
+        width = max(len(absolute(t)) for t in input_topics.values())
+        type_width = max(len(t) for t in input_types.values())
+        needed = '\n'.join(
+            f'  {absolute(input_topics[r]):<{width}}  {input_types[r]:<{type_width}}'
+            + ('  <- missing' if r in missing else '') for r in input_topics)
         lines = [f'{reader.path}: the bag lacks planner inputs: {", ".join(missing)}',
                  'topics in the bag:', reader.describe_topics(),
                  'inputs the planner needs (use --remap BAG_TOPIC:=INPUT to map names):',
