@@ -6,7 +6,11 @@ STAMP  := $(VENV)/.installed
 PY     := $(VENV)/bin/python
 export AMENT_PREFIX_PATH := $(CURDIR)/$(VENV)
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
-export PYTHONDONTWRITEBYTECODE :=
+# numba caches compiled code but does not notice when a function it inlined changed in
+# another file: keep the cache in the venv and drop it whenever any source file changes
+NUMBA_CACHE := $(VENV)/numba-cache
+export NUMBA_CACHE_DIR := $(CURDIR)/$(NUMBA_CACHE)
+SOURCES := $(shell find footstep_planner msg_adapters hrp3l_description -name '*.py' 2>/dev/null)
 
 .PHONY: demo test bench pushes venv clean
 
@@ -20,16 +24,19 @@ $(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml
 	ln -sf ../lib/footstep_planner/footstep-planner $(VENV)/bin/footstep-planner
 	@touch $(STAMP)
 
-demo: $(STAMP)
+$(NUMBA_CACHE)/.sources: $(SOURCES) | $(STAMP)
+	@rm -rf $(NUMBA_CACHE) && mkdir -p $(NUMBA_CACHE) && touch $@
+
+demo: $(STAMP) $(NUMBA_CACHE)/.sources
 	$(VENV)/bin/footstep-planner demo --out out/demo
 
-test: $(STAMP)
+test: $(STAMP) $(NUMBA_CACHE)/.sources
 	$(PY) -m pytest -q
 
-bench: $(STAMP)
+bench: $(STAMP) $(NUMBA_CACHE)/.sources
 	$(VENV)/bin/footstep-planner bench
 
-pushes: $(STAMP)
+pushes: $(STAMP) $(NUMBA_CACHE)/.sources
 	$(VENV)/bin/footstep-planner pushes
 
 clean:
