@@ -12,8 +12,7 @@ import math
 
 import numpy as np
 
-FOOT_LENGTH_M = 0.22   # assumption (paper gives no foot size); see hrp3l_description/README
-FOOT_WIDTH_M = 0.12
+from hrp3l_description import FOOT_LENGTH_M, FOOT_WIDTH_M  # one source of truth
 
 
 class LipmSimulator:

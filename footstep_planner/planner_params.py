@@ -8,6 +8,7 @@ parameters from these same specs) and the CLI all read this list; values come fr
 """
 from __future__ import annotations
 
+import hrp3l_description as hrp
 from footstep_planner.config import MODEL_PARAMS, ParamSpec, resolve
 
 # Sections this module owns: an unknown name in them is a typo, refused by name.
@@ -63,8 +64,8 @@ OPTIMIZER_PARAMS = (
     ParamSpec('limits.nominal_width_m', 0.18,
               'lateral centre distance of the feet when standing / closed (m)',
               min=0.05, max=0.6),
-    ParamSpec('limits.sole_length_m', 0.22, 'sole length (m)', min=0.05, max=0.5),
-    ParamSpec('limits.sole_width_m', 0.12, 'sole width (m)', min=0.03, max=0.3),
+    ParamSpec('limits.sole_length_m', hrp.FOOT_LENGTH_M, 'sole length (m)', min=0.05, max=0.5),
+    ParamSpec('limits.sole_width_m', hrp.FOOT_WIDTH_M, 'sole width (m)', min=0.03, max=0.3),
     ParamSpec('limits.thigh_length_m', 0.3, 'thigh link length (m, paper Table II)',
               min=0.05, max=1.0),
     ParamSpec('limits.shank_length_m', 0.3, 'shank link length (m, paper Table II)',

@@ -7,6 +7,8 @@ stale soles behind; then, per step, a flat cube the size of the sole and a text 
 from __future__ import annotations
 
 import numpy as np
+
+import hrp3l_description as hrp
 from visualization_msgs.msg import Marker, MarkerArray
 
 from footstep_planner.types import RecoveryPlan
@@ -20,7 +22,8 @@ LABEL_HEIGHT_M = 0.04
 
 
 def footsteps_to_markers(plan_or_steps, frame_id: str = 'odom', stamp_s: float = 0.0,
-                         sole_length_m: float = 0.22, sole_width_m: float = 0.13) -> MarkerArray:
+                         sole_length_m: float = hrp.FOOT_LENGTH_M,
+                         sole_width_m: float = hrp.FOOT_WIDTH_M) -> MarkerArray:
     """Markers for the footsteps of a RecoveryPlan (or a sequence of Footstep).
 
     ``sole_length_m`` / ``sole_width_m`` (m) size the cubes; ``stamp_s`` (s) stamps every

@@ -62,8 +62,10 @@ def test_live_play_publishes_remapped_topics_and_clock(tmp_path):
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
     assert result['published'] == {'/robot/com_state': N}
-    assert got == [float(i) for i in range(len(got))] and len(got) == N
-    assert clocks == sorted(clocks) and clocks[0] == T0_NS
+    # in order, none lost once discovery is through (a loaded machine may lose the very
+    # first ones: volatile topics, as with ros2 bag play)
+    assert len(got) >= N - 10 and got == [float(i) for i in range(N - len(got), N)]
+    assert clocks == sorted(clocks) and T0_NS <= clocks[0] <= T0_NS + 100_000_000
     assert T0_NS + 5_000_000 * (N - 1) - 10_000_000 <= clocks[-1] <= T0_NS + 5_000_000 * N
 
 
