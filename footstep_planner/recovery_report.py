@@ -34,6 +34,7 @@ class Recording:
     planned_com: list = field(default_factory=list)     # [(times (n,), xyz (n, 3))]
     planned_zmp: list = field(default_factory=list)
     footsteps: tuple = ()                                # Footsteps of the last plan
+    first_footsteps: tuple = ()                          # the steps decided at the trigger
     trajectory_stamps_s: list = field(default_factory=list)
     planner_diagnostics: dict = field(default_factory=dict)  # the last values, by key
     driver_diagnostics: dict = field(default_factory=dict)   # the bridge's driver status
@@ -74,6 +75,8 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
                 target.append((times - rec.t_zero_s, xyz))
             elif topic == '/planned_footsteps':
                 rec.footsteps = ma.path_to_footsteps(msg)
+                if rec.footsteps and not rec.first_footsteps:
+                    rec.first_footsteps = rec.footsteps
             elif topic == '/joint_trajectory':
                 rec.trajectory_stamps_s.append(ma.time_to_s(msg.header.stamp) - rec.t_zero_s)
             elif topic == '/diagnostics':
@@ -163,18 +166,24 @@ def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None) -> list:
     fig.tight_layout(), fig.savefig(paths[-1], dpi=110), plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(6, 6))
-    for xy in (initial_soles_xy or ()):
+    for k, xy in enumerate(initial_soles_xy or rec.initial_soles_xy or ()):
         c = sole_corners(xy)
-        ax.fill(c[:, 0], c[:, 1], color='0.8', ec='k', label=None)
-    for k, step in enumerate(rec.footsteps):
+        ax.fill(c[:, 0], c[:, 1], color='0.8', ec='k', label='soles before' if k == 0 else None)
+    for k, step in enumerate(rec.first_footsteps):
         c = sole_corners((step.x, step.y))
-        ax.fill(c[:, 0], c[:, 1], fc='none', ec='g' if step.side == 'left' else 'm')
+        ax.plot(*np.vstack([c, c[:1]]).T, '--', color='g' if step.side == 'left' else 'm',
+                label='steps decided at the trigger' if k == 0 else None)
         ax.text(step.x, step.y, f'{k + 1}', ha='center', va='center')
+    final = final_soles_xy(rec)
+    for k, xy in enumerate(xy for xy in final if xy is not None):
+        c = sole_corners(xy)
+        ax.fill(c[:, 0], c[:, 1], color='tab:green', alpha=0.25, ec='k',
+                label='soles at the end' if k == 0 else None)
     if rec.com_t.size:
         ax.plot(rec.com[:, 0], rec.com[:, 1], 'b-', label='COM')
     if rec.zmp_t.size:
-        ax.plot(rec.zmp[:, 0], rec.zmp[:, 1], 'r-', lw=0.5, label='ZMP')
-    ax.set(xlabel='x [m]', ylabel='y [m]', title='Top view: soles (grey), steps, COM')
+        ax.plot(rec.zmp[:, 0], rec.zmp[:, 1], 'r-', lw=0.4, alpha=0.6, label='ZMP')
+    ax.set(xlabel='x [m]', ylabel='y [m]', title='Top view: soles, steps, COM and ZMP')
     ax.set_aspect('equal')
     ax.grid(True)
     ax.legend(loc='best', fontsize=8)

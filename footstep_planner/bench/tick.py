@@ -53,6 +53,9 @@ def run(quick: bool = False) -> dict:
         com = (0.035 * np.cos(ang), 0.035 * np.sin(ang))  # just past the 0.03 m trigger
         runtime.reset()
         t += 1.0
+        standing_inputs(runtime, t)      # the trigger's origin: standing at (0, 0)
+        runtime.tick(t)
+        t += period
         standing_inputs(runtime, t, com, vel)
         res = runtime.tick(t)
         if not res.replanned:

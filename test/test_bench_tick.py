@@ -1,0 +1,11 @@
+"""The tick benchmark runs the node's own PlannerRuntime and reports what the issue asks."""
+from footstep_planner.bench import tick
+
+
+def test_quick_tick_benchmark_reports_steady_and_trigger_ticks():
+    out = tick.run(quick=True)
+    for key in ('tick_steady_us', 'tick_trigger_us', 'tick_trigger_replan_only_us'):
+        assert 0 < out[key]['median'] <= out[key]['p99'] <= out[key]['max']
+    assert out['tick_steady_us']['runs'] == 500 and out['tick_trigger_us']['runs'] == 30
+    # a trigger tick does the replan and more (whole-body window, message)
+    assert out['tick_trigger_ratio_vs_replan'] > 1.0
