@@ -51,7 +51,7 @@ footstep_planner:
     whole_body:
       zmp_tolerance_m: 0.005       # ZMP correction stops within this of the planned ZMP
       max_iterations: 5            # cap on ZMP-correction iterations (then: not converged)
-      max_zmp_error_m: 0.05        # still further off after the correction: infeasible
+      max_zmp_error_m: 0.08        # still further off after the correction: infeasible
       ilc_gain: 0.8                # share of the multi-link ZMP error fed back per iteration
       body_height_m: 0.609         # waist height, designed in advance (standing posture)
       floor_height_m: 0.0
@@ -59,4 +59,4 @@ footstep_planner:
       horizon_s: 5.0               # whole joint trajectory, streamed over the next ticks
       chunk_frames: 100            # frames per incremental piece (WholeBodyJob.step)
       com_alignment_passes: 4      # Newton steps matching the first frame's COM to the state
-      velocity_alignment_s: 0.0    # > 0: waist lead so the multi-link COM velocity is continuous
+      velocity_alignment_s: 0.1    # > 0: waist lead so the multi-link COM starts at the measured velocity

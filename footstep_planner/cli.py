@@ -22,12 +22,31 @@ COMMANDS = {
 }
 
 
+class _IntermixedParser(argparse.ArgumentParser):
+    """Sub-command parser that takes options between positionals (``record OUT --duration
+    5 /a /b``) via ``parse_intermixed_args``. The top level cannot use it (its sub-command
+    positional is refused), so each sub-command parser does; the library's intermixed parse
+    calls ``parse_known_args`` itself, which then must be the plain one."""
+
+    _intermixing = False
+
+    def parse_known_args(self, args=None, namespace=None):
+        if self._intermixing:
+            return super().parse_known_args(args, namespace)
+        self._intermixing = True
+        try:
+            return self.parse_known_intermixed_args(args, namespace)
+        finally:
+            self._intermixing = False
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog='footstep-planner',
         description='Online foot placement for humanoid push recovery '
                     '(singular LQ preview regulation + DIRECT).')
-    sub = parser.add_subparsers(dest='command', metavar='COMMAND')
+    sub = parser.add_subparsers(dest='command', metavar='COMMAND',
+                                parser_class=_IntermixedParser)
     for name, (module_name, help_text) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
         p.set_defaults(_module=module_name)

@@ -56,6 +56,14 @@ class PlannerState:
         vals = {}
         for name in ('zmp', 'com', 'com_vel', 'left_sole', 'right_sole'):
             raw = getattr(self, name)
+            # the runtime's per-tick state: plain float pairs, checked without numpy (~1 us
+            # instead of ~8 us a state; the generic path below gives the same answers)
+            if type(raw) is tuple and len(raw) == 2 and type(raw[0]) is float \
+                    and type(raw[1]) is float:
+                if not (math.isfinite(raw[0]) and math.isfinite(raw[1])):
+                    raise InputError(f'PlannerState.{name} is not finite: {raw!r}')
+                vals[name] = raw
+                continue
             try:
                 arr = np.asarray(raw, dtype=np.float64).reshape(-1)
             except (TypeError, ValueError):

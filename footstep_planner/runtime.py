@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,6 +37,8 @@ from footstep_planner.whole_body import WholeBodyGenerator
 INPUT_ROLES = ('com_state', 'zmp', 'lfsensor', 'rfsensor', 'joint_states')
 #: role -> default topic name (relative, remappable in the node)
 INPUT_TOPICS = {role: role for role in INPUT_ROLES}
+#: inputs paired with each COM sample by stamp
+_PAIRED = ('zmp', 'lfsensor', 'rfsensor')
 OUTPUT_TOPICS = ('joint_trajectory', 'planned_com', 'planned_zmp', 'planned_footsteps',
                  'planned_footstep_markers', '/diagnostics')
 
@@ -51,6 +54,12 @@ RUNTIME_PARAMS = (
     ParamSpec('node.work_budget_s', 0.0003,
               'time a non-trigger tick may spend on the rest of the whole body (s)',
               min=0.00005, max=0.01),
+    ParamSpec('node.deterministic_work', False,
+              'count the deferred whole-body work in pieces per tick, not seconds, so the '
+              'same inputs publish the same outputs in the same ticks (bag replay)'),
+    ParamSpec('node.work_pieces_per_tick', 2,
+              'with deterministic_work: whole-body pieces per tick (~0.1 ms each)',
+              min=1, max=1000),
     ParamSpec('node.path_stride', 4, 'plan samples per pose in the planned paths',
               min=1, max=100),
     ParamSpec('node.contact_force_n', 60.0,
@@ -130,6 +139,11 @@ class PlannerRuntime:
         self._result = TickResult()
         self._overruns_reported = 0
         self._sole_estimator = SoleEstimator()
+        # COM samples not yet shown to the trigger, and the last ZMP and force samples to
+        # pair them with by stamp: every sample is judged, whatever the ticks' timing
+        # (see _judge)
+        self._com_backlog = deque(maxlen=100)
+        self._recent = {role: deque(maxlen=8) for role in _PAIRED}
 
     def _stream_frames(self) -> int:
         return int(round(2 * self.params['node.window_period_s'] / self.dt_s)) + 1
@@ -165,6 +179,10 @@ class PlannerRuntime:
                 return self.reject(role, f'joint_states lacks joints {sorted(missing)}')
         self.latest[role] = sample
         self.received_s[role] = now_s
+        if role == 'com_state':
+            self._com_backlog.append(sample)
+        elif role in self._recent:
+            self._recent[role].append(sample)
         return True
 
     def _reset_planner(self) -> None:
@@ -204,17 +222,71 @@ class PlannerRuntime:
         self._input_problem = ''
         return True
 
-    def _contact(self, role: str) -> bool:
-        return float(self.latest[role].force[2]) > self.params['node.contact_force_n']
+    def _contact(self, role: str, sample=None) -> bool:
+        sample = self.latest[role] if sample is None else sample
+        return float(sample.force[2]) > self.params['node.contact_force_n']
 
-    def planner_state(self, now_s: float) -> PlannerState:
-        com = self.latest['com_state']
-        zmp = self.latest['zmp'].position
+    def state_time_s(self, now_s: float, com=None) -> float:
+        """The time of the planner state (s): the COM sample's own stamp (its sensor time),
+        so the plan, its trajectory stamps and the trigger refer to when the robot was in
+        that state, whatever the transport delay and timer jitter -- a live node and a
+        replay of its recording then plan alike. A stamp off our clock by more than
+        ``node.input_timeout_s`` (another clock: sim time, an unsynchronised robot) would
+        misplace every trajectory, so the tick time is used then."""
+        stamp_s = (self.latest['com_state'] if com is None else com).stamp_s
+        if abs(now_s - stamp_s) <= self.params['node.input_timeout_s']:
+            return stamp_s
+        return now_s
+
+    def _paired(self, stamp_s: float, wait: bool):
+        """{role: sample} of the ZMP and the force sensors for the COM sample stamped
+        ``stamp_s``: for each, the newest sample not after it. None while ``wait`` and one
+        of that instant has not arrived yet (the bridge publishes the ZMP just after the
+        COM: a tick may fall in between)."""
+        out = {}
+        for role, recent in self._recent.items():
+            if not recent:
+                out[role] = self.latest[role]
+                continue
+            if wait and recent[-1].stamp_s < stamp_s:
+                return None
+            for sample in reversed(recent):
+                if sample.stamp_s <= stamp_s:
+                    break
+            out[role] = sample  # (the oldest kept, if all are newer)
+        return out
+
+    def _judge(self, now_s: float):
+        """(state, triggered): show the trigger every COM sample received since the last
+        tick, oldest first, each with its own ZMP, until one calls for a replan (the rest
+        wait for the next tick, to be judged against the new plan). Judging samples, not
+        ticks, makes the decisions a function of the sample stream alone: a tick that comes
+        late (timer jitter, an overrun) or a replay whose clock groups the samples
+        differently takes the same decisions from the same samples."""
+        backlog, state = self._com_backlog, None
+        while backlog:
+            com = backlog[0]
+            paired = self._paired(com.stamp_s, wait=len(backlog) == 1)
+            if paired is None:
+                break
+            backlog.popleft()
+            state = self.planner_state(now_s, com, paired)
+            if self.planner.should_replan(state):
+                return state, True
+        return state, False
+
+    def planner_state(self, now_s: float, com=None, paired=None) -> PlannerState:
+        """The state of COM sample ``com`` with the ZMP and force samples ``paired``
+        ({role: sample}; default: the latest of each)."""
+        com = self.latest['com_state'] if com is None else com
+        paired = paired or {}
+        zmp = paired.get('zmp', self.latest['zmp']).position
+        t_s = self.state_time_s(now_s, com)
         if self._soles is None:
             self._soles = self._sole_estimator.soles_xy(self.latest['joint_states'],
                                                         com.position)
         if self.plan is not None:  # the soles are where the running plan put them
-            k = min(max(int((now_s - self.plan.t0_s) / self.plan.dt_s), 0),
+            k = min(max(int((t_s - self.plan.t0_s) / self.plan.dt_s), 0),
                     self.plan.n_samples - 1)
             left, right = self.plan.left_sole[k, :2], self.plan.right_sole[k, :2]
         else:
@@ -223,9 +295,9 @@ class PlannerRuntime:
                             com=(float(com.position[0]), float(com.position[1])),
                             com_vel=(float(com.velocity[0]), float(com.velocity[1])),
                             left_sole=(float(left[0]), float(left[1])),
-                            right_sole=(float(right[0]), float(right[1])), time_s=now_s,
-                            left_contact=self._contact('lfsensor'),
-                            right_contact=self._contact('rfsensor'))
+                            right_sole=(float(right[0]), float(right[1])), time_s=t_s,
+                            left_contact=self._contact('lfsensor', paired.get('lfsensor')),
+                            right_contact=self._contact('rfsensor', paired.get('rfsensor')))
 
     # ------------------------------------------------------------------ tick
     def tick(self, now_s: float) -> TickResult:
@@ -239,11 +311,12 @@ class PlannerRuntime:
         triggered = False
         if self._inputs_ok:
             try:
-                state = self.planner_state(now_s)
-                triggered = self.planner.should_replan(state)
+                state, triggered = self._judge(now_s)
             except InputError as exc:  # non-finite state: nothing reaches the motors
                 self.reject('com_state', str(exc))
                 self._inputs_ok = False
+        else:
+            self._com_backlog.clear()  # never judge samples from before an input gap
         if triggered:
             self._replan(state, now_s, res, t_start)
         else:
@@ -261,6 +334,7 @@ class PlannerRuntime:
         if window.feasible:
             res.outputs.append(('joint_trajectory', self._builder.build(
                 window, 0, window.n_frames, stamp_s=plan.t0_s)))
+            self._follow(window)
         self.replan_latency_s = time.perf_counter() - t_start
         self.replan_latencies_s.append(self.replan_latency_s)
         self.trigger_times_s.append(now_s)
@@ -283,7 +357,9 @@ class PlannerRuntime:
     def _background(self, now_s, res, t_start) -> None:
         budget = self.params['node.work_budget_s']
         if self._job is not None:
-            if self._job.step(budget):
+            pieces = (self.params['node.work_pieces_per_tick']
+                      if self.params['node.deterministic_work'] else None)
+            if self._job.step(budget, max_pieces=pieces):
                 full = self._job.result
                 self._job = None
                 if full.feasible:
@@ -318,6 +394,14 @@ class PlannerRuntime:
         stop = min(first + self._stream_frames(), source.n_frames)
         res.outputs.append(('joint_trajectory',
                             self._builder.build(source, first, stop, stamp_s=source.t0_s)))
+        self._follow(source)
+
+    def _follow(self, sent) -> None:
+        """The trigger compares the measured state with the motion just sent to the robot
+        (its multi-link COM), not with the plan's point mass (``trigger``)."""
+        if getattr(sent, 'com_multilink', None) is not None and len(sent.com_multilink):
+            self.planner.trigger.follow_command(sent.t0_s, sent.dt_s, sent.com_multilink,
+                                                sent.com_vel_multilink)
 
     # ----------------------------------------------------------- diagnostics
     def diagnostics(self, now_s: float) -> dict:

@@ -8,6 +8,14 @@
   than ``plan_tolerance_m``. The DCM rather than the COM is compared because it is what
   diverges (NOTES.md, "Closing the loop"): a stabiliser absorbs COM errors whose DCM is
   on track, and a DCM error shows a new push before the COM has moved.
+* What the measured DCM is compared with: the *commanded* motion's when it is known
+  (``follow_command``), else the plan's. The whole body turns the plan's point-mass COM into
+  joint motions whose multi-link COM is not that point: the swing leg carries mass ahead of
+  it and the ZMP correction bends it, so on the paper's push the commanded multi-link DCM
+  runs up to 10 cm from the plan's while the robot does exactly what it is told (measured
+  on the mock, whose COM follows the commanded one). A tolerance of a few cm against the
+  plan then fires on a robot that is on track, and each needless replan restarts a swing;
+  against the command it measures what it should: a push or a tracking error.
 * When a plan has been executed, its final COM becomes the new original position.
 """
 from __future__ import annotations
@@ -36,16 +44,20 @@ class ReplanTrigger:
         self.origin = None          # (x, y) m
         self.plan = None
         self._plan_end_s = -math.inf
+        self._reference = None      # (t0_s, dt_s, com (M, 2) m, com_vel (M, 2) m/s)
 
     def reset(self, origin_xy=None) -> None:
         """Forget the running plan; the next observed COM (or ``origin_xy``) is the origin."""
         self.plan = None
         self._plan_end_s = -math.inf
+        self._reference = None
         self.origin = None if origin_xy is None else (float(origin_xy[0]), float(origin_xy[1]))
 
     def plan_started(self, plan) -> None:
-        """Follow ``plan`` (a RecoveryPlan) from now on."""
+        """Follow ``plan`` (a RecoveryPlan) from now on, compared with its own COM until
+        ``follow_command`` names what is sent to the robot."""
         self.plan = plan
+        self._reference = (plan.t0_s, plan.dt_s, plan.com, plan.com_vel)
         # the plan moves until its last ZMP change (the last landing, or a zero-step
         # plan's return to the centre)
         if plan.footsteps:
@@ -56,18 +68,32 @@ class ReplanTrigger:
             last = plan.t0_s + plan.dt_s * (changes[-1] + 1 if changes.size else 0)
         self._plan_end_s = last + self.settle_time_s
 
+    def follow_command(self, t0_s: float, dt_s: float, com, com_vel) -> None:
+        """Compare with the commanded motion from now on: its COM (M, 2) m and velocity
+        (M, 2) m/s at ``t0_s + k dt_s`` (the multi-link COM of the joint trajectory the
+        robot is executing); past its last frame the last one holds."""
+        if self.plan is not None:
+            self._reference = (float(t0_s), float(dt_s), com, com_vel)
+
     def running(self, time_s: float) -> bool:
         return self.plan is not None and time_s <= self._plan_end_s
 
+    def reference_state(self, time_s: float) -> tuple:
+        """``(com (2,) m, com_vel (2,) m/s)`` the measured state is compared with at
+        ``time_s``: the commanded motion's, else the running plan's (a plan must run)."""
+        t0, dt, ref_com, ref_vel = self._reference
+        k = int(math.floor((time_s - t0) / dt + 1e-9))
+        k = min(max(k, 0), ref_com.shape[0] - 1)
+        return ref_com[k], ref_vel[k]
+
     def deviation_m(self, com, com_vel, time_s: float) -> float:
-        """Distance (m) between the measured DCM and the running plan's at ``time_s``."""
-        plan = self.plan
-        k = int(math.floor((time_s - plan.t0_s) / plan.dt_s + 1e-9))
-        k = min(max(k, 0), plan.n_samples - 1)
+        """Distance (m) between the measured DCM and the reference's (the commanded
+        motion's, else the running plan's) at ``time_s``."""
+        ref_com, ref_vel = self.reference_state(time_s)
         xi_x = com[0] + com_vel[0] / self.omega
         xi_y = com[1] + com_vel[1] / self.omega
-        px = plan.com[k, 0] + plan.com_vel[k, 0] / self.omega
-        py = plan.com[k, 1] + plan.com_vel[k, 1] / self.omega
+        px = ref_com[0] + ref_vel[0] / self.omega
+        py = ref_com[1] + ref_vel[1] / self.omega
         return math.hypot(xi_x - px, xi_y - py)
 
     def shift_m(self, com) -> float:
@@ -79,9 +105,11 @@ class ReplanTrigger:
     def observe(self, com, com_vel, time_s: float) -> bool:
         """True when a replan is due for the measured COM (m), velocity (m/s) at ``time_s``."""
         if self.plan is not None and not self.running(time_s):
-            # executed: the robot now stands where the plan ended
-            self.origin = (float(self.plan.com[-1, 0]), float(self.plan.com[-1, 1]))
+            # executed: the robot now stands where the command (else the plan) ended
+            final = self._reference[2][-1]
+            self.origin = (float(final[0]), float(final[1]))
             self.plan = None
+            self._reference = None
         if self.origin is None:
             self.origin = (float(com[0]), float(com[1]))
         if self.plan is not None:

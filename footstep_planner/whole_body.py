@@ -22,6 +22,7 @@ for the paper's push with the planner's 0.23 s first step.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numba
 import numpy as np
@@ -41,9 +42,12 @@ WHOLE_BODY_PARAMS = (
     ParamSpec('whole_body.zmp_tolerance_m', 0.005,
               'ZMP correction stops when the multi-link ZMP is this close to the plan (m)',
               min=1e-5, max=0.1),
-    ParamSpec('whole_body.max_zmp_error_m', 0.05,
+    ParamSpec('whole_body.max_zmp_error_m', 0.08,
               'a trajectory whose multi-link ZMP stays further than this from the plan after '
-              'the correction is infeasible (m)', min=0.001, max=1.0),
+              'the correction is infeasible (m); the plan puts the ZMP at the ankle, 9 cm in '
+              'front of the heel, and the correction leaves a deliberate shift of up to ~6 cm '
+              'along the push while stepping (zmp_correction, "Nondivergence")',
+              min=0.001, max=1.0),
     ParamSpec('whole_body.max_iterations', 5, 'cap on ZMP-correction iterations', min=0, max=50),
     ParamSpec('whole_body.ilc_gain', 0.8, 'share of the ZMP error fed back per iteration',
               min=0.05, max=1.5),
@@ -59,12 +63,18 @@ WHOLE_BODY_PARAMS = (
     ParamSpec('whole_body.com_alignment_passes', 4,
               'Newton steps putting the first frame\'s multi-link COM on the measured COM',
               min=0, max=20),
-    ParamSpec('whole_body.velocity_alignment_s', 0.0,
+    ParamSpec('whole_body.velocity_alignment_s', 0.1,
               'if > 0, the waist leads the COM at first so that the multi-link COM starts at '
               'the measured velocity, the lead fading with this time constant (s). 0: the '
-              'waist starts at the measured velocity, as the paper\'s body-link state; the '
-              'multi-link COM then starts at about 3/4 of it (measured: the corrected ZMP '
-              'error is 2-4x smaller that way)', min=0.0, max=2.0),
+              'waist starts at the measured velocity, as the paper\'s body-link state, and the '
+              'multi-link COM at about 3/4 of it: the command then starts with its DCM ~4 cm '
+              'behind the measured one on the paper\'s push, which the robot\'s stabiliser '
+              'and the plan-following trigger read as an error (measured in closed loop on '
+              'the mock: a replan every tick). '
+              'The corrected ZMP error is then larger (~9 mm instead of ~4 mm on a 0.2 m/s '
+              'step): with 0 the velocity mismatch happens to cancel part of the swing legs\' '
+              'momentum in the eq. 30 offset (zmp_correction), an agreement bought with a '
+              'command that disagrees with the state it starts from', min=0.0, max=2.0),
     ParamSpec('whole_body.chunk_frames', 100,
               'frames per incremental step of the full trajectory', min=5, max=2000),
 )
@@ -103,6 +113,14 @@ class _Problem:
         pref[:, :n] = plan.zmp_ref.T
         pref[:, n:] = pref[:, n - 1:n]
         self.pplan = pref.copy()
+        # the eq. 30 residual goes to the stepping phase, not to where the robot comes to
+        # rest (zmp_correction, "Nondivergence")
+        shape = self.work[10]
+        ref = plan.zmp_ref
+        changes = np.flatnonzero(np.any(ref[1:] != ref[:-1], axis=1))
+        shape[:] = 1.0
+        if changes.size:
+            shape[changes[-1] + 1:] = 0.0
         offset[:, :] = gen.standing_offset[:, None]
         fill = min(ext, n_fill + 2)
         eye = gen.eye(ext)
@@ -315,10 +333,24 @@ class WholeBodyGenerator:
         elif not converged:
             reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, '
                       f'error {err * 1e3:.2f} mm > {tol * 1e3:.2f} mm')
-        return JointPlan(t0_s=plan.t0_s, dt_s=plan.dt_s, joint_names=self.joint_names,
-                         positions=q, velocities=vel, zmp_multilink=zmp[:, :m].T.copy(),
-                         zmp_error_m=err, ilc_iterations=its, converged=converged,
-                         feasible=feasible, reason=reason)
+        com_ml, h = prob.work[7], prob.work[8]
+        return WholeBodyPlan(t0_s=plan.t0_s, dt_s=plan.dt_s, joint_names=self.joint_names,
+                             positions=q, velocities=vel, zmp_multilink=zmp[:, :m].T.copy(),
+                             zmp_error_m=err, ilc_iterations=its, converged=converged,
+                             feasible=feasible, reason=reason,
+                             com_multilink=com_ml[:m, :2].copy(),
+                             com_vel_multilink=h[:m, :2] / self.kin.total_mass_kg)
+
+
+@dataclass
+class WholeBodyPlan(JointPlan):
+    """A JointPlan plus the multi-link COM (M, 2) m and its velocity (M, 2) m/s (from the
+    momentum, forward differences) of the same frames: what the robot's COM does when it
+    executes the joints, which is not the plan's point mass (the swing leg, the ZMP
+    correction). The trigger compares the measured state with it (``trigger``)."""
+
+    com_multilink: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    com_vel_multilink: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 _LIMIT_OK, _LIMIT_LOWER, _LIMIT_UPPER, _LIMIT_VELOCITY = 0, 1, 2, 3

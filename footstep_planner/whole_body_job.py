@@ -38,9 +38,20 @@ class WholeBodyJob:
     def done(self) -> bool:
         return self.result is not None
 
-    def step(self, budget_s: float = 2.5e-4) -> bool:
+    def step(self, budget_s: float = 2.5e-4, max_pieces: int | None = None) -> bool:
         """Work for at most about ``budget_s``: always one piece, then more only while the
-        slowest piece seen so far still fits. True when finished (``result`` is set)."""
+        slowest piece seen so far still fits. True when finished (``result`` is set).
+
+        With ``max_pieces`` the clock is ignored: exactly that many pieces (fewer if it
+        finishes), so the same job finishes in the same call every time -- a bag replay's
+        deterministic mode (the result is the same either way; only *when* differs)."""
+        if max_pieces is not None:
+            for _ in range(max(int(max_pieces), 1)):
+                if self.result is not None:
+                    break
+                self._piece()
+                self.pieces += 1
+            return self.result is not None
         clock = time.perf_counter
         t_start = clock()
         while self.result is None:
@@ -66,7 +77,8 @@ class WholeBodyJob:
             return
         lq, traj, legs, com_ik, arrays, scratch, work = gen._kernel_args(self._prob)
         if self._cursor < 0:
-            zc.regenerate_com(work[0], self._prob.x0, self._prob.xdot0, *lq, work[1], work[2])
+            zc.regenerate_com(work[0], self._prob.x0, self._prob.xdot0, *lq, work[1], work[2],
+                              work[10])
             self._cursor, self._fails, self._fz = 0, 0, math.inf
             return
         if self._cursor < m:

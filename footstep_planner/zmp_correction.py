@@ -15,8 +15,15 @@ to, so the error e_k corrects ``pref_k`` with the delay compensated.
 
 Nondivergence: the initial COM state is fixed (the measured one), so every corrected
 reference must satisfy eq. 30 again or the COM would diverge as ``lam^k``. The residual r
-is removed by shifting the whole reference by -r: eq. 30 weights sum to one, and a constant
-is the smallest max-norm change that does it. The ZMP correction runs on the paper's
+is removed by shifting the reference by ``-s * shape_k`` with s chosen so that eq. 30
+holds again (it is linear in the reference). ``shape = 1`` everywhere (the default) is the
+smallest max-norm change (eq. 30 weights sum to one), but it moves the final ZMP, and so
+the place where the robot comes to rest, by the whole residual: about 3 cm on the paper's
+push, measured on the mock, more than the 2 cm a recovery is judged by. The whole body
+therefore passes ``shape = 1`` up to the plan's last ZMP change (the last landing) and 0
+after: the stepping feet carry the offset (within their soles), the final support does
+not, and since the error feedback keeps pulling the rest onto the plan, at convergence the
+multi-link ZMP equals the plan from the last landing on. The ZMP correction runs on the paper's
 Euler discretisation, for which a point mass reproduces the reference exactly.
 
 What cannot be corrected: write the multi-link ZMP as the LIPM ZMP of the multi-link COM
@@ -30,7 +37,7 @@ floor can give are reported, not hidden (``whole_body``).
 
 Work arrays (N samples, window M <= N - 2 frames checked):
 ``work = (pref (2,N), com (2,N), comdot (2,N), offset (2,N), base_p (N,3), q (N,12),
-status (N,2), com_ml (N,3), h (N,6), zmp (2,N))``.
+status (N,2), com_ml (N,3), h (N,6), zmp (2,N), shape (N,))``.
 """
 from __future__ import annotations
 
@@ -55,15 +62,26 @@ STOP_TEXT = {STOP_CONVERGED: 'converged', STOP_ITERATION_CAP: 'iteration cap rea
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot):
+def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape=None):
     """COM (2,N) m and velocity (2,N) m/s from ``pref`` (2,N) by eq. 28, after removing the
-    eq. 30 residual from ``pref`` (shifted in place). Returns the largest shift (m)."""
+    eq. 30 residual from ``pref`` (shifted in place by a multiple of ``shape`` (N,), default
+    a constant). Returns the largest shift (m)."""
     biggest = 0.0
+    rho = 1.0 / lam
+    per_unit = 1.0
+    if shape is not None:   # the residual of the shape itself (eq. 30 is linear)
+        per_unit = residual_kernel(shape[0], 0.0, shape, rho)
     for ax in range(2):
         xi0 = x0[ax] + xdot0[ax] / a
-        r = residual_kernel(pref[ax, 0], xi0, pref[ax], 1.0 / lam)
-        for k in range(pref.shape[1]):
-            pref[ax, k] -= r
+        r = residual_kernel(pref[ax, 0], xi0, pref[ax], rho)
+        if shape is None:
+            for k in range(pref.shape[1]):
+                pref[ax, k] -= r
+        else:
+            s = r / per_unit
+            for k in range(pref.shape[1]):
+                pref[ax, k] -= s * shape[k]
+            r = s
         biggest = max(biggest, abs(r))
         com_kernel(x0[ax], xdot0[ax], pref[ax], a, lam, mu, 1e-9, com[ax], comdot[ax])
     return biggest
@@ -78,7 +96,7 @@ def evaluate(start, stop, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
     ``com_ik = (passes, gain)`` of ``posture.pose_frames``. Returns ``(ik_failures, min
     normal force N)``.
     """
-    pref, com, comdot, offset, base_p, q, status, com_ml, h, zmp = work
+    pref, com, comdot, offset, base_p, q, status, com_ml, h, zmp, shape = work
     waist_R = trajectory[1]
     p0 = start + 2 if start > 0 else 0
     fails = pose_frames(p0, stop + 2, com, offset, trajectory, legs, com_ik[0], com_ik[1],
@@ -128,11 +146,11 @@ def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, t
     posture and ZMP after that many corrections.
     """
     a, lam, mu = lq
-    pref, com, comdot = work[0], work[1], work[2]
+    pref, com, comdot, shape = work[0], work[1], work[2], work[10]
     best_pref = np.empty_like(pref)
     it = 0
     while True:
-        regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot)
+        regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape)
         fails, fz = evaluate(0, m_frames, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
                              gravity_mps2, floor_z_m, total_mass_kg)
         history[it] = zmp_error(pplan, work, m_frames)
@@ -144,7 +162,7 @@ def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, t
             return it, STOP_CONVERGED
         if it > 0 and history[it] > history[it - 1]:
             pref[:, :] = best_pref
-            regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot)
+            regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape)
             evaluate(0, m_frames, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
                      gravity_mps2, floor_z_m, total_mass_kg)
             history[it - 1] = zmp_error(pplan, work, m_frames)
@@ -161,4 +179,4 @@ def allocate_work(n_samples: int, n_joints: int = 12) -> tuple:
     n = int(n_samples)
     return (np.empty((2, n)), np.empty((2, n)), np.empty((2, n)), np.zeros((2, n)),
             np.zeros((n, 3)), np.zeros((n, n_joints)), np.zeros((n, 2), dtype=np.int64),
-            np.zeros((n, 3)), np.zeros((n, 6)), np.zeros((2, n)))
+            np.zeros((n, 3)), np.zeros((n, 6)), np.zeros((2, n)), np.ones(n))

@@ -18,8 +18,8 @@ from std_msgs.msg import String
 from footstep_planner.bags.reader import BagReader, DecodeError
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError
+from shared_bags import shared_bag
 
-SHARED = Path('/work/shared/bags')
 T0_NS = 1_650_000_000_000_000_000
 
 
@@ -34,7 +34,7 @@ def _library_messages(paths):
 
 @pytest.mark.parametrize('name', ['talker', 'cdr_test'])
 def test_rosbag2_bags_match_metadata_and_the_mcap_library(name):
-    bag = SHARED / name
+    bag = shared_bag(name)
     reader = BagReader(bag)
     info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert reader.complete and reader.damage == []
@@ -50,17 +50,17 @@ def test_rosbag2_bags_match_metadata_and_the_mcap_library(name):
 
 
 def test_talker_decodes_with_rclpy_and_bare_file_reads_the_same():
-    reader = BagReader(SHARED / 'talker')
+    reader = BagReader(shared_bag('talker'))
     texts = [reader.decode(m).data for m in reader.messages(topics=['/topic'])]
     assert texts == [f'Hello, world! {i}' for i in range(10)]
-    bare = BagReader(SHARED / 'talker' / 'talker.mcap')
+    bare = BagReader(shared_bag('talker') / 'talker.mcap')
     assert [m[:4] for m in bare.messages()] == [m[:4] for m in reader.messages()]
     assert bare.topics['/rosout'].offered_qos_profiles[0]['reliability'] == 'reliable'
     assert 'rcl_interfaces/msg/Log' in reader.describe_topics()
 
 
 def test_types_not_installed_are_listed_but_do_not_decode():
-    reader = BagReader(SHARED / 'cdr_test')
+    reader = BagReader(shared_bag('cdr_test'))
     assert reader.topics['/test_topic'].definition.startswith('bool bool_value')
     message = next(reader.messages(topics=['/test_topic']))
     with pytest.raises(DecodeError, match='not installed'):

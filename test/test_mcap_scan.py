@@ -112,6 +112,11 @@ def test_flipped_byte_in_a_chunk_loses_only_that_chunk(tmp_path, good, data_stra
     damaged = bytearray(data)
     damaged[pos] ^= flip
     scan, found = _scan_bytes(tmp_path, 'flip.mcap', bytes(damaged))
+    if not scan.damage:
+        # some bits of a zstd/lz4 frame do not change what it decompresses to (e.g. in
+        # its header); then the records, CRC checked, are intact and nothing may be lost
+        assert sorted(found) == sorted(messages)
+        return
     lost = per_chunk[k]
     assert {t for t, _ in found} == {t for t, _ in messages} - lost
     assert set(found) <= set(messages)

@@ -3,9 +3,11 @@ its replay: the replay through the real planner takes exactly the decisions take
 recording, and twice the same."""
 import pytest
 
-from footstep_planner.bags.offline_demo import record_offline_demo, steps_close
+import msg_adapters as ma
+from footstep_planner.bags.offline_demo import PERIOD_NS, T0_NS, record_offline_demo, steps_close
 from footstep_planner.bags.reader import BagReader
 from footstep_planner.bags.replay import replay_bag
+from footstep_planner.bags.writer import BagWriter
 
 DURATION_S = 1.5
 
@@ -39,16 +41,77 @@ def test_replay_takes_the_recorded_decisions_exactly(recording, tmp_path):
     assert [p['cost'] for p in first.replans] == [p['cost'] for p in info['replans']]
     second = replay_bag(bag, tmp_path / 'b')
     assert second.replans == first.replans
-    # The same footstep messages, and the same trajectory in every trigger tick. (When the
-    # deferred outputs go out depends on PlannerRuntime's wall-clock work budget, so their
-    # tick may differ between runs; their content may not.)
-    readers = [BagReader(tmp_path / name) for name in 'ab']
-    paths = [[str(r.decode(m)) for m in r.messages(['/planned_footsteps'])] for r in readers]
-    assert paths[0] == paths[1] and len(paths[0]) == len(info['replans'])
-    trigger_us = {round(p['t_s'] * 1e6) for p in first.replans}  # ticks on whole ms
-    first_windows = [[(m.log_time_ns, str(r.decode(m))) for m in r.messages(['/joint_trajectory'])
-                      if round(m.log_time_ns / 1000) in trigger_us] for r in readers]
-    assert first_windows[0] == first_windows[1] and first_windows[0]
+    assert second.published == first.published and second.events == first.events
+    # every output, in the same tick, the same content -- the deferred ones too (the replay
+    # counts the whole-body work in pieces, not seconds); only timing figures may differ
+    outputs = [_outputs(tmp_path / name) for name in 'ab']
+    assert outputs[0] == outputs[1]
+    topics = {topic for topic, _, _ in outputs[0]}
+    assert {'/joint_trajectory', '/planned_footsteps', '/planned_footstep_markers',
+            '/planned_com', '/planned_zmp', '/diagnostics'} <= topics
+    # the streamed windows of the full trajectory are there, not just the trigger's one
+    assert sum(t == '/joint_trajectory' for t, _, _ in outputs[0]) > len(first.replans)
+
+
+def test_recorder_delays_do_not_change_the_replay(recording, tmp_path):
+    """A recorder that logs every bridge tick 4.3-4.7 ms late (DDS delivery, its own timer
+    and disk): the replay runs on the header stamps, so it publishes the same outputs in
+    the same ticks as from the punctual recording."""
+    bag, _ = recording
+    late = tmp_path / 'late'
+    reader = BagReader(bag)
+    with BagWriter(late) as writer:
+        for name, info in reader.topics.items():
+            writer.add_topic(name, info.type_name)
+        for m in reader.messages():
+            k = (m.log_time_ns - T0_NS) // PERIOD_NS
+            writer.write(m.topic, m.data, m.log_time_ns + 4_700_000 - 200_000 * (k % 3),
+                         m.publish_time_ns)
+    on_time, delayed = replay_bag(bag, tmp_path / 'a'), replay_bag(late, tmp_path / 'b')
+    assert on_time.replans and delayed.replans == on_time.replans
+    assert _outputs(tmp_path / 'a') == _outputs(tmp_path / 'b')
+
+
+def test_decisions_do_not_depend_on_how_ticks_group_the_samples(recording, tmp_path):
+    """Ticking every 2 ms, each tick gets two COM samples (as a late tick does live): the
+    planner judges every sample, so it replans from the same samples at the same state
+    times to the same steps; only the ticks that publish them differ."""
+    bag, _ = recording
+    every_ms = replay_bag(bag, tmp_path / 'a')
+    every_2ms = replay_bag(bag, tmp_path / 'b', params={'node.tick_period_s': 0.002})
+    assert every_ms.replans and len(every_2ms.replans) == len(every_ms.replans)
+    for a, b in zip(every_ms.replans, every_2ms.replans):
+        assert b['state_time_s'] == a['state_time_s'] and b['steps'] == a['steps']
+        assert b['cost'] == a['cost'] and 0.0 <= b['t_s'] - a['t_s'] <= 2.5e-3
+
+
+#: diagnostics values that measure the machine, not the planner's decisions
+TIMING_KEYS = {'tick_p50_us', 'tick_p99_us', 'tick_max_us', 'overruns', 'replan_latency_us',
+               'period_p50_us', 'period_p99_us', 'period_max_us', 'late_periods'}
+INPUTS = {'/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_states'}
+
+
+def _outputs(bag):
+    """(topic, log time ns, content) of every planner output of a replay's bag; the
+    content is the decoded message (its text: every field, floats exactly), for diagnostics
+    without the timing values. Not the CDR bytes: rclpy leaves alignment padding
+    uninitialised, so equal messages can serialise to different bytes."""
+    reader = BagReader(bag)
+    out = []
+    for m in reader.messages():
+        if m.topic in INPUTS:
+            continue
+        content = str(reader.decode(m))
+        if m.topic == '/diagnostics':
+            content = []
+            for status in reader.decode(m).status:
+                overrun = 'overrun' in status.message  # a timing fact, reported as a WARN
+                content.append((status.name, status.hardware_id,
+                                None if overrun else (status.level, status.message),
+                                [(kv.key, kv.value) for kv in status.values
+                                 if kv.key not in TIMING_KEYS]))
+        out.append((m.topic, m.log_time_ns, content))
+    return out
 
 
 def test_steps_close_tolerances():

@@ -28,6 +28,7 @@ from footstep_planner.bags.replay import (MissingInputsError, ReplayEngine, pars
                                           replay_bag)
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError
+from shared_bags import shared_bag
 from footstep_planner.types import (ComState, Footstep, JointStateSample, RecoveryPlan,
                                     WrenchSample, ZmpSample)
 
@@ -123,13 +124,15 @@ def _decoded(bag):
     return [(m.topic, m.log_time_ns, str(reader.decode(m))) for m in reader.messages()]
 
 
-def test_inputs_reach_the_runtime_in_log_time_order_on_the_bag_clock(input_bag, tmp_path):
+def test_inputs_reach_the_runtime_in_stamp_order_on_the_sensor_clock(input_bag, tmp_path):
     summary, rt = _replay(input_bag, tmp_path / 'out')
     times = [t for _, t in rt.seen]
     assert len(rt.seen) == 5 * 400 and times == sorted(times)
-    assert times[0] == pytest.approx((T0_NS + 3_000) * 1e-9)
-    # one tick per ms of bag time, from the first message to one after the last
-    assert summary.ticks == len(rt.ticks) == 400 + 1
+    # an input arrives at its header stamp (k ms), not at its log time (3-31 us later)
+    assert times[0] == T0_NS * 1e-9 and times[5] == (T0_NS + 1_000_000) * 1e-9
+    assert [role for role, _ in rt.seen[:5]] == list(INPUTS)  # ties in log order
+    # one tick per ms of sensor time, from the first sample to the last
+    assert summary.ticks == len(rt.ticks) == 400
     assert np.allclose(np.diff(rt.ticks), 1e-3, atol=1e-6)
     # the inputs logged before a tick's instant are delivered before it
     assert rt.ticks[1] == pytest.approx(rt.seen[5][1], abs=1e-6)  # same ns, input first
@@ -137,22 +140,51 @@ def test_inputs_reach_the_runtime_in_log_time_order_on_the_bag_clock(input_bag, 
                                      ['/com_state', '/zmp', '/lfsensor', '/rfsensor',
                                       '/joint_states']}
     # COM passes 0.03 m 61 samples after the push (k = 261); the tick at that sample's
-    # log time runs after it (ticks start at the first message, 3 us after T0) and replans
+    # stamp runs after it and replans
     (trigger,) = summary.triggers_s
-    assert trigger == pytest.approx((T0_NS + 261_003_000) * 1e-9, abs=1e-6)
+    assert trigger == pytest.approx((T0_NS + 261_000_000) * 1e-9, abs=1e-7)
     (plan,) = summary.replans
     assert plan['cost'] == pytest.approx(0.305) and plan['steps'][0]['side'] == 'right'
     assert summary.events == ['t=0.261s whole body started']
     assert summary.ok and summary.damage == [] and summary.rejected == {}
 
 
+def test_a_recorder_stall_does_not_bunch_or_age_the_inputs(tmp_path):
+    """The recorder logs samples 20..89 in one burst 60 ms late (longer than the node's
+    input timeout): on the sensor clock every sample still arrives at its own stamp, one per
+    tick, and the output bag logs them there."""
+    with BagWriter(tmp_path / 'stall') as writer:
+        for k in range(120):
+            log_ns = T0_NS + 1_000_000 * (90 if 20 <= k < 90 else k) + 50_000 + 10_000 * k
+            for j, (topic, msg) in enumerate(_input_messages(k, push_k=10_000)):
+                writer.write_message(topic, msg, log_ns + 1_000 * j)
+    summary, rt = _replay(tmp_path / 'stall', tmp_path / 'out')
+    com = [t for role, t in rt.seen if role == 'com_state']
+    assert com == [(T0_NS + 1_000_000 * k) * 1e-9 for k in range(120)]
+    assert summary.ticks == 120 and np.allclose(np.diff(rt.ticks), 1e-3, atol=1e-6)
+    out = [m.log_time_ns for m in BagReader(tmp_path / 'out').messages(['/com_state'])]
+    assert out == [T0_NS + 1_000_000 * k for k in range(120)]
+
+
+def test_stamps_on_another_clock_arrive_at_their_log_time(tmp_path):
+    """A robot stamping with its boot time (1 s here) against a wall-clock recorder: the
+    replay cannot use such stamps as its clock and keeps the log times."""
+    with BagWriter(tmp_path / 'boot') as writer:
+        for k in range(30):
+            for topic, msg in _input_messages(k, push_k=10_000):
+                msg.header.stamp.sec = 1
+                writer.write_message(topic, msg, T0_NS + 1_000_000 * k + 5_000)
+    _, rt = _replay(tmp_path / 'boot', tmp_path / 'out')
+    assert rt.seen[0][1] == (T0_NS + 5_000) * 1e-9 and len(rt.seen) == 150
+
+
 def test_output_bag_has_inputs_and_outputs_and_ros_tools_read_it(input_bag, tmp_path):
     summary, _ = _replay(input_bag, tmp_path / 'out')
-    assert summary.published == {'/planned_footsteps': 1, '/diagnostics': 5}
+    assert summary.published == {'/planned_footsteps': 1, '/diagnostics': 4}
     with RosbagsReader(tmp_path / 'out') as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
     assert counts == {'/com_state': 400, '/zmp': 400, '/lfsensor': 400, '/rfsensor': 400,
-                      '/joint_states': 400, '/planned_footsteps': 1, '/diagnostics': 5}
+                      '/joint_states': 400, '/planned_footsteps': 1, '/diagnostics': 4}
     out = BagReader(tmp_path / 'out')
     path_msg = next(m for m in out.messages(topics=['/planned_footsteps']))
     assert path_msg.log_time_ns == round(summary.triggers_s[0] * 1e9 / 1e3) * 1000
@@ -261,8 +293,9 @@ def test_rate_paces_bag_time_against_the_wall_clock(input_bag, tmp_path, monkeyp
     clock = FakeClock()
     monkeypatch.setattr(replay_mod, 'time', clock)
     summary, _ = _replay(input_bag, tmp_path / 'out', rate=4.0)
-    # ticks 0..400 ms after the first message at 4x: the last one waits until 0.1 s
-    assert clock.now - 100.0 == pytest.approx(0.400 / 4, abs=1e-6)
+    # ticks 0..399 ms of sensor time at 4x, paced from the first log time (3 us after the
+    # first stamp): the last one waits until (0.399 s - 3 us) / 4
+    assert clock.now - 100.0 == pytest.approx((0.399 - 3e-6) / 4, abs=1e-9)
     assert len(clock.slept) == summary.ticks - 1  # every tick but the first waited
 
 
@@ -346,7 +379,7 @@ def test_engine_refuses_bad_rate_and_period(input_bag):
 @pytest.mark.parametrize('bag', ['talker', 'cdr_test'])
 def test_rosbag2_bags_without_inputs_exit_2_listing_topics(bag):
     out = subprocess.run([sys.executable, '-m', 'footstep_planner', 'replay',
-                          f'/work/shared/bags/{bag}'], capture_output=True, text=True,
+                          str(shared_bag(bag))], capture_output=True, text=True,
                          cwd=REPO, timeout=120)
     assert out.returncode == 2, out.stderr
     assert 'Traceback' not in out.stderr

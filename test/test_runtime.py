@@ -77,13 +77,13 @@ def test_after_a_replan_paths_follow_on_later_ticks_and_windows_stream(runtime):
     runtime.tick(30.0)
     res = _push(runtime, 30.001)
     assert res.replanned
-    plan = res.plan
     seen, windows = set(), []
     for k in range(2, 400):
         t = 30.0 + k * 1e-3
-        # the robot follows the plan exactly: no new trigger
-        i = min(int(round((t - plan.t0_s) / plan.dt_s)), plan.n_samples - 1)
-        standing_inputs(runtime, t, tuple(plan.com[i]), tuple(plan.com_vel[i]))
+        # the robot does exactly what it is commanded (the multi-link COM of the joint
+        # trajectory it was sent, which the trigger compares with): no new trigger
+        com, vel = runtime.planner.trigger.reference_state(t)
+        standing_inputs(runtime, t, tuple(com), tuple(vel))
         res = runtime.tick(t)
         assert not res.replanned, f'replanned at {t} although the robot follows the plan'
         for topic, msg in res.outputs:

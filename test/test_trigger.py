@@ -70,3 +70,33 @@ def test_reset_forgets_the_plan():
     trig.reset((0.5, 0.0))
     assert trig.observe((0.54, 0.0), (0, 0), 0.0)
     assert not trig.observe((0.52, 0.0), (0, 0), 0.0)
+
+
+def test_against_the_command_once_it_is_known():
+    # the whole body's multi-link COM runs off the plan's point mass; once the trigger
+    # follows the command, a robot on the command does not replan and one on the plan does
+    planner = FootPlacementPlanner()
+    planner.should_replan(_state((0.0, 0.0)))
+    plan = planner.replan(_state((0.031, 0.0), (0.5, 0.0), t=1.0))
+    tol = planner.params['trigger.plan_tolerance_m']
+    offset = np.array([2.0 * tol, 0.0])
+    command = plan.com + offset
+    planner.trigger.follow_command(plan.t0_s, plan.dt_s, command, plan.com_vel)
+    k = 40
+    t = plan.t0_s + k * plan.dt_s
+    com, vel = planner.trigger.reference_state(t)
+    np.testing.assert_allclose(com, command[k])
+    assert not planner.should_replan(_state(tuple(command[k]), tuple(plan.com_vel[k]), t))
+    assert planner.should_replan(_state(tuple(plan.com[k]), tuple(plan.com_vel[k]), t))
+
+
+def test_the_robot_rests_where_the_command_ended():
+    planner = FootPlacementPlanner({'trigger.settle_time_s': 0.0})
+    planner.should_replan(_state((0.0, 0.0)))
+    plan = planner.replan(_state((0.031, 0.0), (0.5, 0.0), t=1.0))
+    command = plan.com + np.array([0.025, 0.0])   # ends 2.5 cm from the plan's final COM
+    planner.trigger.follow_command(plan.t0_s, plan.dt_s, command, plan.com_vel)
+    t_end = plan.t0_s + plan.n_samples * plan.dt_s
+    end = tuple(command[-1])
+    assert not planner.should_replan(_state(end, t=t_end))
+    assert planner.trigger.origin == pytest.approx(end)

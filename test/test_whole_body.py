@@ -159,3 +159,23 @@ def test_velocity_alignment_makes_the_com_velocity_continuous():
         mismatch.append(np.linalg.norm(data.hg.linear[:2] / 53.0 - plan.com_vel[0]))
     assert mismatch[1] < 0.2 * mismatch[0]
     assert mismatch[1] < 0.02
+
+
+@pytest.mark.parametrize('name', ['forward', 'backward', 'diagonal'])
+def test_the_commanded_com_is_the_robots_and_ends_where_the_plan_ends(gen, name):
+    """``com_multilink`` is the COM Pinocchio finds in the joint trajectory; with the
+    packaged config it starts at the measured state and, the eq. 30 shift kept to the
+    stepping phase, comes to rest on the plan's final support, not a residual away."""
+    plan = PLANS[name]
+    jp = gen.full(plan)
+    assert jp.feasible, jp.reason
+    for k in (0, 57, 203, jp.n_frames - 1):
+        q, data = _configuration(plan, jp, k)
+        np.testing.assert_allclose(jp.com_multilink[k], pin.centerOfMass(MODEL, data, q)[:2],
+                                   atol=1e-9)
+    np.testing.assert_allclose(jp.com_multilink[0], plan.com[0], atol=1e-6)
+    np.testing.assert_allclose(jp.com_vel_multilink[0], plan.com_vel[0], atol=0.02)
+    last = np.flatnonzero(np.any(plan.zmp_ref[1:] != plan.zmp_ref[:-1], axis=1))[-1] + 1
+    after = np.hypot(*(jp.zmp_multilink[last + 3:] - plan.zmp_ref[last + 3:jp.n_frames]).T)
+    assert after.max() < gen.params['whole_body.zmp_tolerance_m']
+    assert np.linalg.norm(jp.com_multilink[-1] - plan.zmp_ref[-1]) < 0.005

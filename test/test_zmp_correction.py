@@ -12,7 +12,11 @@ LQ = SingularLQ(0.005, 0.62, discretization='euler')
 
 @pytest.fixture(scope='module')
 def gen():
-    return WholeBodyGenerator()
+    # The correction's convergence is tested on the unaligned start: with the waist lead
+    # (velocity_alignment_s > 0, the default) the multi-link COM starts at the measured
+    # velocity and the eq. 30 offset of the swing legs' momentum (~9 mm on these plans) is
+    # what no correction can remove ("What cannot be corrected" in zmp_correction).
+    return WholeBodyGenerator({'whole_body.velocity_alignment_s': 0.0})
 
 
 def _run(gen, plan, m, max_iterations, gain=0.8, tol=0.005):
@@ -96,3 +100,24 @@ def test_growing_error_keeps_the_best_iteration(gen):
         zmp = prob.work[9][:, :1000]
         err = np.max(np.hypot(*(zmp - plan.zmp_ref.T)))
         assert err == pytest.approx(hist[its]) and err <= np.nanmin(hist[:its + 1]) + 1e-12
+
+
+def test_a_shaped_shift_removes_the_residual_and_leaves_the_rest_alone():
+    # the whole body shifts only the stepping phase, so the final support stays where the
+    # plan put it (zmp_correction, "Nondivergence")
+    rng = np.random.default_rng(1)
+    n = 1000
+    pref = np.cumsum(rng.normal(scale=0.01, size=(2, n)), axis=1)
+    pref[:, 400:] = pref[:, 399:400]
+    x0, v0 = np.array([0.02, 0.01]), np.array([0.4, -0.1])
+    shape = np.ones(n)
+    shape[400:] = 0.0
+    shifted = pref.copy()
+    com, comdot = np.empty_like(pref), np.empty_like(pref)
+    zc.regenerate_com(shifted, x0, v0, LQ.omega, LQ.lam, LQ.mu, com, comdot, shape)
+    np.testing.assert_array_equal(shifted[:, 400:], pref[:, 400:])
+    step = pref[:, :400] - shifted[:, :400]
+    np.testing.assert_allclose(step, step[:, :1].repeat(400, axis=1), atol=1e-12)
+    for a in range(2):
+        assert abs(LQ.nondivergence_residual(shifted[a, 0], x0[a], v0[a], shifted[a])) < 1e-12
+        assert abs(step[a, 0]) > 1e-4

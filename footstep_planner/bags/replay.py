@@ -1,25 +1,33 @@
 """Replay a recorded bag through the planner on a simulated clock.
 
-The bag's planner inputs are fed, in log-time order, to the same ``PlannerRuntime`` the
-node runs, converted by the same ``msg_adapters`` functions the node's subscriptions use
-(``planner_node.INPUTS``). The clock is the recording's: a message is delivered at its log
-time (when the recorder received it, which is when a node listening beside it would have),
-and the tick runs every ``node.tick_period_s`` of bag time, after the messages logged up to
-that instant -- the order of events the node's executor sees. Offline it runs as fast as
-it can; ``rate`` paces it against the wall clock.
+The bag's planner inputs are fed to the same ``PlannerRuntime`` the node runs, converted
+with the results of the same ``msg_adapters`` functions the node's subscriptions use
+(``planner_node.INPUTS``). The clock is the sensors': each input arrives at its header
+stamp, in stamp order (ties in log order), and the tick runs every ``node.tick_period_s``
+after the inputs stamped up to that instant. Not the log times: they are when the recorder
+got round to a message, which on a loaded machine lags the sensor by up to tens of ms and
+bunches samples -- a planner clocked by them would see stale or skipped inputs the live
+node did not. A stamp on another clock (more than ``MAX_RECORDER_LAG_NS`` from its log
+time) and a message that cannot be read arrive at their log time. Offline it runs as fast
+as it can; ``rate`` paces it against the wall clock.
 
-Everything the tick publishes goes to the output bag at its tick's time, with the inputs,
-so the output bag plays back like a live run. The output bag is closed by the caller
+Everything the tick publishes goes to the output bag at its tick's time, with the inputs at
+their arrival, so the output bag plays back like a live run. The output bag is closed by the caller
 (``replay_bag`` does it in ``finally``), so it is finished even when interrupted.
 
-Determinism: the replay itself adds nothing that varies (bag order, integer-ns clock), so
-the same bag and parameters give the same decisions (triggers, replans, footsteps, costs,
-the trigger tick's trajectory). ``PlannerRuntime`` spends a wall-clock budget per tick on
-the deferred whole-body work, so *which* later tick a deferred output (full-horizon windows,
-planned paths) goes out in can vary with the machine's load -- in a replay as live.
+Determinism: the replay itself adds nothing that varies (bag order, integer-ns clock), and
+it runs the runtime with ``node.deterministic_work`` (the deferred whole-body work counted
+in pieces per tick instead of a wall-clock budget), so the same bag and parameters give the
+same outputs in the same ticks, every time; only the diagnostics' timing figures vary.
+The planner's state time is the COM sample's header stamp (``PlannerRuntime.state_time_s``),
+as live, so a replay plans from the same instant the live node did.
+
+Inputs are read from their CDR bytes by ``msg_adapters.cdr_inputs`` (the adapters' exact
+results, several times faster than rclpy messages) and copied to the output bag as read.
 """
 from __future__ import annotations
 
+import heapq
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,7 +38,11 @@ from footstep_planner.bags import typesupport
 from footstep_planner.bags.reader import BagReader, DecodeError
 from footstep_planner.bags.writer import BagWriter, default_qos
 from footstep_planner.exceptions import BagError, InputError
+from msg_adapters.cdr_inputs import cdr_reader_for, header_stamp_ns
 
+#: a header stamp further than this from its log time is on another clock (ns); also how far
+#: back in log time the replay looks for messages stamped earlier than later-logged ones
+MAX_RECORDER_LAG_NS = 1_000_000_000
 #: output topics published RELIABLE with depth 1 by the node (the others depth 10)
 _DEPTH_ONE = ('/joint_trajectory',)
 
@@ -140,6 +152,10 @@ class ReplayEngine:
                  rate: float | None = None, progress=None, required=None):
         self.reader, self.runtime, self.writer = reader, runtime, None
         self.inputs = inputs
+        # msg_adapters.cdr_inputs gives the adapters' exact results ~10x faster from the
+        # bytes; a converter it does not know (tests, other robots) goes through rclpy
+        self._cdr_readers = {role: fast for role, (_, convert) in inputs.items()
+                             if (fast := cdr_reader_for(convert)) is not None}
         self.remap = dict(remap or {})
         types = {role: typesupport.type_name_of(cls) for role, (cls, _) in inputs.items()}
         self.roles = resolve_inputs(reader, self.remap, input_topics, types, required)
@@ -168,24 +184,29 @@ class ReplayEngine:
                 self.writer.add_topic(self.remap.get(name, name), info.type_name,
                                       offered_qos_profiles=info.offered_qos_profiles or None)
         wall0 = time.perf_counter()
-        next_tick_ns, count = None, 0
+        self._next_tick_ns, self._first_ns, self._wall0 = None, first_ns, wall0
+        pending, seq = [], 0   # heap of (arrival ns, order read, role, raw, sample, error)
+        count = 0
         try:
             for raw in reader.messages():
                 t_ns = raw.log_time_ns
-                if next_tick_ns is None:
-                    next_tick_ns = t_ns
-                while next_tick_ns < t_ns:  # ticks due before this message arrives
-                    self._tick(next_tick_ns, first_ns, wall0)
-                    next_tick_ns += self.period_ns
                 s.messages_read[raw.topic] = s.messages_read.get(raw.topic, 0) + 1
                 role = self.roles.get(raw.topic)
                 if role is not None:
-                    self._deliver(role, raw)
+                    arrival_ns, sample, error = self._decode(role, raw)
+                    heapq.heappush(pending, (arrival_ns, seq, role, raw, sample, error))
+                    seq += 1
+                    # nothing read later can arrive before this: release what is due
+                    horizon_ns = t_ns - MAX_RECORDER_LAG_NS
+                    while pending and pending[0][0] <= horizon_ns:
+                        self._release(*heapq.heappop(pending))
                 count += 1
                 if self.progress is not None and count % 2000 == 0:
                     self.progress((t_ns - first_ns) / span_ns)
-            if next_tick_ns is not None:
-                self._tick(next_tick_ns, first_ns, wall0)  # the last inputs get their tick
+            while pending:
+                self._release(*heapq.heappop(pending))
+            if self._next_tick_ns is not None:
+                self._tick(self._next_tick_ns)  # the last inputs get their tick
         except KeyboardInterrupt:
             s.interrupted = True
         finally:
@@ -195,26 +216,61 @@ class ReplayEngine:
                 self.progress(1.0)
         return s
 
-    def _deliver(self, role: str, raw) -> None:
-        s = self.summary
-        if self.writer is not None:
-            self.writer.write(self.remap.get(raw.topic, raw.topic), raw.data, raw.log_time_ns,
-                              raw.publish_time_ns)
+    def _decode(self, role: str, raw) -> tuple:
+        """(arrival ns on the replay clock, sample or None, (reason, undecodable) or None).
+
+        The arrival is the header stamp -- the sensor's time, which the planner plans from
+        -- unless the stamp is on another clock than the recording (further than
+        ``MAX_RECORDER_LAG_NS`` from the log time); then, and for a message without a usable
+        sample, the log time. Log times carry the recorder's own delays (tens of ms on a
+        loaded machine): a clock made of them would show the planner samples late, bunched
+        or stale that the live node received in time."""
+        fast = self._cdr_readers.get(role)
+        sample = None
         try:
-            msg = self.reader.decode(raw)
-        except DecodeError as exc:
-            s.undecodable += 1
-            self._rejected(role, f'undecodable: {exc}')
-            self.runtime.reject(role, 'undecodable message')
-            return
-        _, convert = self.inputs[role]
-        try:
-            sample = convert(msg)
+            if fast is not None:  # the node's own adapter: read its numbers from the bytes
+                sample = fast(raw.data)
+            if sample is None:
+                try:
+                    msg = self.reader.decode(raw)
+                except DecodeError as exc:
+                    return raw.log_time_ns, None, (f'undecodable: {exc}', True)
+                _, convert = self.inputs[role]
+                sample = convert(msg)
         except InputError as exc:  # msg_adapters' AdapterError, as the node catches it
-            self._rejected(role, str(exc))
-            self.runtime.reject(role, str(exc))
+            return raw.log_time_ns, None, (str(exc), False)
+        stamp_ns = header_stamp_ns(raw.data)
+        if stamp_ns is None:
+            stamp_s = getattr(sample, 'stamp_s', None)
+            if stamp_s is None:
+                return raw.log_time_ns, sample, None
+            stamp_ns = round(stamp_s * 1e9)
+        if abs(stamp_ns - raw.log_time_ns) > MAX_RECORDER_LAG_NS:
+            return raw.log_time_ns, sample, None
+        # whole microseconds: stamps went through float seconds upstream (0.24 us steps at
+        # today's epoch), and a sample stamped on a tick's microsecond comes before the tick
+        return (stamp_ns + 500) // 1000 * 1000, sample, None
+
+    def _release(self, arrival_ns: int, _seq: int, role: str, raw, sample, error) -> None:
+        """Deliver one input at its arrival, after the ticks due before it."""
+        next_tick_ns = self._next_tick_ns
+        if next_tick_ns is None:
+            next_tick_ns = arrival_ns
+        while next_tick_ns < arrival_ns:  # ticks due before this message arrives
+            self._tick(next_tick_ns)
+            next_tick_ns += self.period_ns
+        self._next_tick_ns = next_tick_ns
+        if self.writer is not None:
+            self.writer.write(self.remap.get(raw.topic, raw.topic), raw.data, arrival_ns,
+                              raw.publish_time_ns)
+        if error is not None:
+            reason, undecodable = error
+            if undecodable:
+                self.summary.undecodable += 1
+            self._rejected(role, reason)
+            self.runtime.reject(role, 'undecodable message' if undecodable else reason)
             return
-        if not self.runtime.on_input(role, sample, raw.log_time_ns * 1e-9):
+        if not self.runtime.on_input(role, sample, arrival_ns * 1e-9):
             self._rejected(role, getattr(self.runtime, 'last_rejection', 'rejected'))
 
     def _rejected(self, role: str, reason: str) -> None:
@@ -223,9 +279,10 @@ class ReplayEngine:
         if len(s.rejection_reasons) < self.MAX_REASONS:
             s.rejection_reasons.append(f'{role}: {reason}')
 
-    def _tick(self, t_ns: int, first_ns: int, wall0: float) -> None:
+    def _tick(self, t_ns: int) -> None:
         if self.rate is not None:  # pace bag time against the wall clock
-            ahead = (t_ns - first_ns) * 1e-9 / self.rate - (time.perf_counter() - wall0)
+            ahead = ((t_ns - self._first_ns) * 1e-9 / self.rate
+                     - (time.perf_counter() - self._wall0))
             if ahead > 0:
                 time.sleep(ahead)
         s = self.summary
@@ -254,7 +311,10 @@ class ReplayEngine:
 def _plan_record(now_s: float, plan) -> dict:
     if plan is None:
         return {'t_s': now_s}
-    return {'t_s': now_s, 'cost': float(plan.cost), 'feasible': bool(plan.feasible),
+    # t_s: the tick that replanned (bag log time); state_time_s: the instant planned from
+    # (the COM sample's header stamp), which a live run and its replay share
+    return {'t_s': now_s, 'state_time_s': float(plan.t0_s), 'cost': float(plan.cost),
+            'feasible': bool(plan.feasible),
             'evaluations': int(plan.evaluations), 'reason': plan.reason,
             'steps': [{'side': f.side, 'x': float(f.x), 'y': float(f.y),
                        't_land_s': float(f.t_land_s)} for f in plan.footsteps]}
@@ -287,8 +347,12 @@ def node_inputs() -> tuple:
 
 
 def planner_runtime(params: dict | None):
-    """(runtime, tick period s): the node's runtime, warmed up like the node does."""
+    """(runtime, tick period s): the node's runtime, warmed up like the node does, with its
+    deferred work counted in pieces per tick (``node.deterministic_work``) so that every
+    output goes out in the same tick on every replay."""
     from footstep_planner.runtime import PlannerRuntime
+    params = dict(params or {})
+    params['node.deterministic_work'] = True
     runtime = PlannerRuntime(params)
     runtime.warm_up()
     return runtime, runtime.params['node.tick_period_s']

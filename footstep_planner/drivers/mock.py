@@ -10,11 +10,17 @@ What it models, per control period (all SI: m, s, rad, N):
 - balance: the COM is a continuous LIPM (RK4, the maths of ``footstep_planner.lipm_sim``
   on scalars: :mod:`~footstep_planner.drivers.mock_balance`), the paper's eq. 1
   ``x'' = (g / z_h)(x - p)`` with ``omega^2 = g / z_h``, whose ZMP is the ZMP of the
-  commanded motion (eq. 1 solved for p: ``p_cmd = c - c'' / omega^2``) corrected by the DCM
-  stabiliser towards the commanded COM, ``p = p_cmd + (1 + k/omega)(xi - xi_cmd)`` with
-  ``xi = x + x'/omega`` (NOTES.md "Closing the loop"), and clipped to the support polygon of
-  the soles in contact; an external push acts on the COM. Standing with no plan, the
-  commanded motion is the held posture, so the same loop holds it;
+  commanded motion corrected by the DCM stabiliser towards the commanded COM,
+  ``p = p_cmd + (1 + k/omega)(xi - xi_cmd)`` with ``xi = x + x'/omega`` (NOTES.md "Closing
+  the loop"), and clipped to the support polygon of the soles in contact; an external push
+  acts on the COM. ``p_cmd`` is the multi-link ZMP of the commanded motion
+  (:mod:`~footstep_planner.drivers.mock_motion`: the LIPM form ``c - c''/omega^2`` is off by
+  tens of cm while a leg swings), and the pendulum carries the commanded motion's
+  non-LIPM rest ``r = p_cmd - (c - c''/omega^2)``: ``x'' = omega^2 (x - (p - r)) + F/m``,
+  so that with ``xi = xi_cmd`` and ``p = p_cmd`` the COM follows the commanded one
+  exactly, and a deviation ``x - c`` obeys the LIPM with the stabiliser's ZMP offset.
+  Standing with no plan, the commanded motion is the held posture, so the same loop
+  holds it;
 - falling: when the COM is more than ``fall_distance_m`` outside the support polygon the
   robot is declared fallen and the simulation stops (it would only diverge further);
 - sensors: joint positions and velocities, ankle force sensors consistent with the ZMP
@@ -31,6 +37,7 @@ import hrp3l_description as hrp
 from footstep_planner.drivers.base import PUSH_PROFILES, DriverError, MotorDriver
 from footstep_planner.drivers.mock_balance import ScalarBalance
 from footstep_planner.drivers.mock_kinematics import SIDES, AnchoredKinematics
+from footstep_planner.drivers.mock_motion import CommandedMotion
 from footstep_planner.drivers.mock_sensors import (imu_reading, split_ground_reaction,
                                                    wrench_in_sensor_frame)
 from footstep_planner.lipm_sim import support_polygon
@@ -100,11 +107,10 @@ class MockDriver(MotorDriver):
         self.fallen = False
         self.zmp_saturated = False
         self.zmp = self.kin.com[:2].copy()
-        self.com_cmd = self.kin.com.copy()
-        self._com_hist = [self.kin.com.copy(), self.kin.com.copy()]  # c(t - dt), c(t - 2 dt)
-        self._dt_hist = [max_substep_s, max_substep_s]
-        self.com_vel_cmd = np.zeros(3)
-        self.com_acc_cmd = np.zeros(3)
+        self.motion = CommandedMotion(self.kin.model, hrp.joint_limits(self.kin.model)[2],
+                                      self.gravity_mps2, self.com_height_m)
+        self.motion.reset(self.kin.waist.translation, self.kin.waist.rotation, self.q_target)
+        self._rest = (0.0, 0.0)
         self._set_polygon()
         self._imu_rot_prev = self.kin.imu.rotation.copy()
         self._imu_dt = 0.0
@@ -141,11 +147,11 @@ class MockDriver(MotorDriver):
             self.q_target = self.q.copy()  # limp servos: nothing is commanded
         if self.kin.update(self.q_target):
             self._set_polygon()
-        self._commanded_com_derivatives(dt_s)
-        c, v, a = self.com_cmd, self.com_vel_cmd, self.com_acc_cmd
-        w2 = self.omega ** 2
-        cmd = (float(c[0]), float(c[1]), float(v[0]), float(v[1]), float(c[0] - a[0] / w2),
-               float(c[1] - a[1] / w2))
+        mo = self.motion
+        mo.update(self.kin.waist.translation, self.kin.waist.rotation, self.q_target, dt_s)
+        c, v, p = mo.com, mo.vel, mo.zmp
+        cmd = (float(c[0]), float(c[1]), float(v[0]), float(v[1]), float(p[0]), float(p[1]))
+        self._rest = (float(mo.rest[0]), float(mo.rest[1]))
         n = max(1, math.ceil(dt_s / self.max_substep_s - 1e-9))
         h = dt_s / n
         lag = 1.0 - math.exp(-h / self.tau_s)
@@ -159,18 +165,22 @@ class MockDriver(MotorDriver):
         self._pushes = [p for p in self._pushes if not p.done(self.time_s)]
         self._imu_dt += dt_s  # since the last IMU read (the bridge may read less often)
 
-    def _commanded_com_derivatives(self, dt_s: float) -> None:
-        # backward differences on an irregular grid (the bridge's period jitters)
-        c0 = self.kin.com
-        c1, c2 = self._com_hist
-        h1, h2 = dt_s, self._dt_hist[0]
-        v1 = (c0 - c1) / h1
-        v2 = (c1 - c2) / h2
-        self.com_vel_cmd = v1
-        self.com_acc_cmd = 2.0 * (v1 - v2) / (h1 + h2)
-        self.com_cmd = c0.copy()
-        self._com_hist = [c0.copy(), c1]
-        self._dt_hist = [h1, h2]
+    # the commanded motion as the tests and tools read it
+    @property
+    def com_cmd(self) -> np.ndarray:
+        return self.motion.com
+
+    @property
+    def com_vel_cmd(self) -> np.ndarray:
+        return self.motion.vel
+
+    @property
+    def com_acc_cmd(self) -> np.ndarray:
+        return self.motion.acc
+
+    @property
+    def zmp_cmd(self) -> np.ndarray:
+        return self.motion.zmp
 
     def _set_polygon(self) -> None:
         self._polygon = support_polygon(self.kin.soles_in_contact(), hrp.FOOT_LENGTH_M,
@@ -189,7 +199,8 @@ class MockDriver(MotorDriver):
             f = push.force_at(self.time_s + 0.5 * h)  # midpoint: the impulse is exact to O(h^2)
             fx += f[0]
             fy += f[1]
-        bal.step(px, py, fx, fy, h)
+        rx, ry = self._rest   # the motion's own non-LIPM moment (see the module doc)
+        bal.step(px - rx, py - ry, fx, fy, h)
         if bal.distance_outside(bal.x, bal.y) > self.fall_distance_m:
             self.fallen = True
             bal.vx = bal.vy = bal.ax = bal.ay = 0.0
@@ -203,7 +214,8 @@ class MockDriver(MotorDriver):
         total = np.zeros(3)
         if not self.fallen:
             b = self.balance
-            total[:2] = self.mass_kg * self.omega ** 2 * (np.array([b.x, b.y]) - self.zmp)
+            lipm_zmp = self.zmp - np.asarray(self._rest)
+            total[:2] = self.mass_kg * self.omega ** 2 * (np.array([b.x, b.y]) - lipm_zmp)
         total[2] = self.mass_kg * self.gravity_mps2
         return split_ground_reaction(self.zmp, total, self._centres)
 

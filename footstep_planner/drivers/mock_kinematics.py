@@ -18,6 +18,9 @@ import numpy as np
 import hrp3l_description as hrp
 
 SIDES = ('left', 'right')
+#: in double support the anchor passes to the other sole once it is this much lower (m):
+#: far below any lift, far above the rounding of two soles on the floor
+ANCHOR_SWAP_M = 1e-4
 
 
 def _flat(pose):
@@ -103,6 +106,14 @@ class AnchoredKinematics:
                 return True
             if height_m < -h:           # the anchor rises above the other: it lifts off
                 self.in_contact[a] = False
+                self.anchor = o
+                return True
+            if height_m < -ANCHOR_SWAP_M:
+                # both down, the anchor starting to rise: the lower sole is the one the robot
+                # stands on. Kept as anchor, a sole that is lifting would carry the body down
+                # and back with it for its first contact_height_m (measured on the paper's
+                # push: the commanded COM velocity halved for 20 ms and its ZMP read 1.6 m
+                # ahead, which saturated the stabiliser and cost 2 cm of DCM tracking)
                 self.anchor = o
                 return True
             return False

@@ -165,9 +165,13 @@ def test_push_recovery_over_dds(stack):
         # the trigger tick: the COM crossed 0.03 m, the replan is stamped with that tick
         t_traj = ma.time_to_s(ear.trajectories[0][1].header.stamp)
         crossing = next(t for t, p, _ in ear.com if np.linalg.norm(p - origin) > 0.03)
+        # /com_state is best effort: the listener may miss the very sample that crossed, so
+        # the crossing lies after its last sample still inside 3 cm (not before)
+        inside = max(t for t, p, _ in ear.com if t < crossing)
         delay = t_traj - crossing
-        print(f'trigger tick {delay * 1e3:.2f} ms after the COM state that crossed 3 cm')
-        assert -1e-3 <= delay <= 0.002 + 0.005  # two 1 ms ticks plus DDS delivery slack
+        print(f'trigger tick {delay * 1e3:.2f} ms after the COM state that crossed 3 cm '
+              f'(previous sample heard {(crossing - inside) * 1e3:.2f} ms before it)')
+        assert inside - 1e-3 < t_traj <= crossing + 0.002 + 0.005  # 2 ticks + DDS slack
         before = _rejections(ear.diag) or 0
         for bad in _bad_trajectories(ma):
             ear.traj_pub.publish(bad)
@@ -178,7 +182,9 @@ def test_push_recovery_over_dds(stack):
         t, pos, vel = ear.com[-1]
         assert np.linalg.norm(vel) < 0.05, f'still moving at {vel} m/s'
         drv = ear.diag['hrp3l_bridge: driver'][2]
-        assert drv['fallen'] == 'False' and drv['left_contact'] == drv['right_contact'] == 'True'
+        # diagnostics carry booleans as 'true'/'false' (msg_adapters.diagnostics)
+        flags = {k: str(drv[k]).lower() for k in ('fallen', 'left_contact', 'right_contact')}
+        assert flags == {'fallen': 'false', 'left_contact': 'true', 'right_contact': 'true'}, drv
         centre = np.array([float(drv['left_sole_x']) + float(drv['right_sole_x']),
                            float(drv['left_sole_y']) + float(drv['right_sole_y'])]) / 2
         assert np.linalg.norm(pos - origin) > 0.05, 'the push did not move the robot'

@@ -1,0 +1,231 @@
+"""The planner's five inputs read straight from their CDR bytes, without rclpy messages.
+
+A bag replay spends most of its time building rclpy message objects only to read a dozen
+numbers out of them (~22 us a message against ~2 us here). These functions take the
+serialised bytes (as a bag stores them) and return our sample types, with exactly the
+validation, results and ``AdapterError`` texts of the message adapters in
+:mod:`msg_adapters.inputs` (a property test checks this against ``rclpy`` serialisation).
+
+Only the common case is handled here: little-endian plain CDR (encapsulation ``00 01``,
+what rmw_fastrtps and rosbag2 write), well formed, strings ASCII/UTF-8 with a terminating
+NUL. For anything else (big-endian, XCDR2, truncated or odd bytes) a decoder returns None
+and the caller takes the rclpy path, which then decodes it, or fails, as it always did.
+
+Layout (OMG CDR, alignment counted from the end of the 4-byte encapsulation header):
+``Header`` = int32 sec, uint32 nanosec, string frame_id (uint32 length incl. NUL, bytes);
+float64 fields align to 8; a sequence is a uint32 count then its elements, a float64
+sequence aligned to 8 only if it is not empty (Fast CDR's rule).
+"""
+from __future__ import annotations
+
+import struct
+
+import numpy as np
+
+from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
+from msg_adapters import inputs
+from msg_adapters.errors import AdapterError, require_finite
+
+_ORIGIN = 4                       # CDR alignment starts after the encapsulation header
+_LITTLE_ENDIAN_CDR = b'\x00\x01'
+_STAMP = struct.Struct('<iI')
+_U32 = struct.Struct('<I')
+_VEC3 = struct.Struct('<3d')
+_TWO_VEC3 = struct.Struct('<6d')
+#: Odometry after child_frame_id: pose (position 3, orientation 4, covariance 36) then twist
+#: (linear 3, angular 3, covariance 36), all float64
+_ODOM_DOUBLES = 85
+_ODOM_LINEAR = 43 * 8             # byte offset of twist.twist.linear in that block
+
+
+class _Unusual(Exception):
+    """Bytes this fast reader does not handle; the caller falls back to rclpy."""
+
+
+def _align8(pos: int) -> int:
+    return pos + (-(pos - _ORIGIN) & 7)
+
+
+def _string(data: bytes, pos: int) -> tuple:
+    """(str, position after it) of a CDR string at ``pos`` (aligned to 4 first)."""
+    pos = (pos + 3) & ~3          # the origin is 4, so absolute and relative 4-alignment agree
+    if pos + 4 > len(data):
+        raise _Unusual
+    (n,) = _U32.unpack_from(data, pos)
+    start, end = pos + 4, pos + 4 + n
+    if n == 0 or end > len(data) or data[end - 1] != 0:
+        raise _Unusual
+    raw = data[start:end - 1]
+    if b'\x00' in raw:            # embedded NUL: leave the exact semantics to rclpy
+        raise _Unusual
+    try:
+        return raw.decode('utf-8'), end
+    except UnicodeDecodeError:
+        raise _Unusual from None
+
+
+#: the last joint-name block read: (count, its bytes, names) -- a robot sends the same names
+#: in every message, so one bytes comparison replaces decoding them again
+_last_names = (-1, b'', ())
+
+
+def _names(data: bytes, pos: int, count: int) -> tuple:
+    """(names, position after them) of ``count`` CDR strings at ``pos``."""
+    global _last_names
+    last_count, block, names = _last_names
+    if count == last_count and data[pos:pos + len(block)] == block:
+        return names, pos + len(block)
+    start, out = pos, []
+    for _ in range(count):
+        name, pos = _string(data, pos)
+        out.append(name)
+    names = tuple(out)
+    # the block ends at a string's end; the next field aligns itself, so no padding in it
+    _last_names = (count, bytes(data[start:pos]), names)
+    return names, pos
+
+
+def _header(data: bytes) -> tuple:
+    """(stamp s, frame_id, position after the header) of a message starting with a Header."""
+    if len(data) < 12 or data[:2] != _LITTLE_ENDIAN_CDR:
+        raise _Unusual
+    sec, nanosec = _STAMP.unpack_from(data, _ORIGIN)
+    frame_id, pos = _string(data, _ORIGIN + 8)
+    # the same float as msg_adapters.stamps.time_to_s on the decoded message
+    return sec + nanosec * 1e-9, frame_id, pos
+
+
+def _vec3(what: str, x: float, y: float, z: float) -> np.ndarray:
+    if (x - x) + (y - y) + (z - z) == 0.0:   # NaN unless all three are finite
+        return np.array((x, y, z))
+    return require_finite(what, (x, y, z))   # raises, with the adapter's message
+
+
+def _float_array(what: str, data: bytes, n: int, start: int) -> np.ndarray:
+    """Own float64 copy of ``n`` doubles at ``start``; AdapterError if any is not finite."""
+    arr = np.frombuffer(data, '<f8', n, start).astype(np.float64)
+    total = float(arr.sum())
+    if total - total == 0.0:  # NaN if any entry is NaN/inf (or the sum overflowed)
+        return arr
+    return require_finite(what, arr)  # the adapter's check and message
+
+
+def _doubles(data: bytes, pos: int, count: int) -> tuple:
+    """(the float64 fields at ``pos`` as a tuple, position after them)."""
+    pos = _align8(pos)
+    end = pos + 8 * count
+    if end > len(data):
+        raise _Unusual
+    return struct.unpack_from(f'<{count}d', data, pos), end
+
+
+def _sequence_end(data: bytes, pos: int, item_size: int) -> tuple:
+    """(count, start, end) of a sequence of ``item_size``-byte numbers at ``pos``."""
+    pos = (pos + 3) & ~3
+    if pos + 4 > len(data):
+        raise _Unusual
+    (n,) = _U32.unpack_from(data, pos)
+    start = pos + 4
+    if n and item_size == 8:
+        start = _align8(start)
+    end = start + n * item_size
+    if end > len(data):
+        raise _Unusual
+    return n, start, end
+
+
+# --- the five inputs ----------------------------------------------------------------------
+
+def com_state_from_cdr(data: bytes) -> ComState | None:
+    """``nav_msgs/Odometry`` bytes -> ComState, as ``odometry_to_com_state``; None: use rclpy."""
+    try:
+        stamp_s, _, pos = _header(data)
+        child, pos = _string(data, pos)
+        pos = _align8(pos)
+        if pos + 8 * _ODOM_DOUBLES > len(data):
+            raise _Unusual
+    except (_Unusual, struct.error):
+        return None
+    if child != inputs.COM_CHILD_FRAME:
+        raise AdapterError(f"com_state: child_frame_id is '{child}', "
+                           f"expected '{inputs.COM_CHILD_FRAME}'")
+    position = _vec3('com_state.pose.position', *_VEC3.unpack_from(data, pos))
+    velocity = _vec3('com_state.twist.linear', *_VEC3.unpack_from(data, pos + _ODOM_LINEAR))
+    return ComState(stamp_s=stamp_s, position=position, velocity=velocity)
+
+
+def zmp_from_cdr(data: bytes) -> ZmpSample | None:
+    """``geometry_msgs/PointStamped`` bytes -> ZmpSample, as ``point_to_zmp``."""
+    try:
+        stamp_s, _, pos = _header(data)
+        point, _ = _doubles(data, pos, 3)
+    except (_Unusual, struct.error):
+        return None
+    return ZmpSample(stamp_s=stamp_s, position=_vec3('zmp.point', *point))
+
+
+def wrench_from_cdr(data: bytes) -> WrenchSample | None:
+    """``geometry_msgs/WrenchStamped`` bytes -> WrenchSample, as ``wrench_to_sample``."""
+    try:
+        stamp_s, frame_id, pos = _header(data)
+        values, _ = _doubles(data, pos, 6)
+    except (_Unusual, struct.error):
+        return None
+    return WrenchSample(stamp_s=stamp_s, frame_id=frame_id,
+                        force=_vec3('wrench.force', *values[:3]),
+                        torque=_vec3('wrench.torque', *values[3:]))
+
+
+def joint_state_from_cdr(data: bytes) -> JointStateSample | None:
+    """``sensor_msgs/JointState`` bytes -> JointStateSample, as ``joint_state_to_sample``
+    with ``require_velocity=True`` (the node's use)."""
+    try:
+        stamp_s, _, pos = _header(data)
+        pos = (pos + 3) & ~3
+        if pos + 4 > len(data):
+            raise _Unusual
+        (count,) = _U32.unpack_from(data, pos)
+        pos += 4
+        if count > len(data):     # each name takes at least 5 bytes: garbage count
+            raise _Unusual
+        names, pos = _names(data, pos, count)
+        n_pos, pos_start, pos = _sequence_end(data, pos, 8)
+        n_vel, vel_start, pos = _sequence_end(data, pos, 8)
+        _sequence_end(data, pos, 8)   # effort: unused, but must be there, as for rclpy
+    except (_Unusual, struct.error):
+        return None
+    n = len(names)
+    if len(set(names)) != n:
+        raise AdapterError(f'joint_states: duplicate joint names in {list(names)}')
+    if n_pos != n:
+        raise AdapterError(f'joint_states: {n} names but {n_pos} positions')
+    positions = _float_array('joint_states.position', data, n_pos, pos_start)
+    if n_vel != n:
+        raise AdapterError(f'joint_states: {n} names but {n_vel} velocities')
+    velocities = _float_array('joint_states.velocity', data, n_vel, vel_start)
+    return JointStateSample(stamp_s=stamp_s, names=names, positions=positions.reshape(n),
+                            velocities=velocities.reshape(n))
+
+
+def header_stamp_ns(data: bytes) -> int | None:
+    """The header stamp (ns, exact) of a message that starts with a ``std_msgs/Header``
+    (all five inputs do), from its bytes; None if they are not little-endian CDR."""
+    if len(data) < 12 or data[:2] != _LITTLE_ENDIAN_CDR:
+        return None
+    sec, nanosec = _STAMP.unpack_from(data, _ORIGIN)
+    return sec * 1_000_000_000 + nanosec
+
+
+#: message adapter -> the CDR reader that gives the same result from the message's bytes
+CDR_READERS = {
+    inputs.odometry_to_com_state: com_state_from_cdr,
+    inputs.point_to_zmp: zmp_from_cdr,
+    inputs.wrench_to_sample: wrench_from_cdr,
+    inputs.joint_state_to_sample: joint_state_from_cdr,
+}
+
+
+def cdr_reader_for(convert):
+    """The CDR reader equivalent to the message adapter ``convert`` (called with its
+    defaults), or None if there is none."""
+    return CDR_READERS.get(convert)
