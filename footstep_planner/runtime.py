@@ -12,7 +12,12 @@ Each ``tick(now_s)``:
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
    trajectory and streams it in overlapping windows (a 1000-point JointTrajectory takes
    ~6 ms to build and ~2 ms to publish from Python, far more than one tick);
-5. hands out the planned paths one per tick after a replan, and diagnostics at 1 Hz.
+5. publishes the replan's footsteps in the next tick, the planned paths one per tick once
+   the whole body is done, and diagnostics at 1 Hz.
+
+The trigger judges every COM sample received since the last tick, each with the ZMP and
+force samples of its stamp, and the plan starts at that sample's stamp: the decisions are
+a function of the sensor stream, not of when the ticks happen to run.
 
 Ticks allocate little: the outputs list and the tick-duration ring buffer are reused, the
 trajectory messages come from a pool, and nothing logs.
@@ -57,8 +62,9 @@ RUNTIME_PARAMS = (
     ParamSpec('node.deterministic_work', False,
               'count the deferred whole-body work in pieces per tick, not seconds, so the '
               'same inputs publish the same outputs in the same ticks (bag replay)'),
-    ParamSpec('node.work_pieces_per_tick', 2,
-              'with deterministic_work: whole-body pieces per tick (~0.1 ms each)',
+    ParamSpec('node.work_pieces_per_tick', 1,
+              'with deterministic_work: whole-body pieces per tick (~0.2 ms each: one fits '
+              'the default work budget, as live)',
               min=1, max=1000),
     ParamSpec('node.path_stride', 4, 'plan samples per pose in the planned paths',
               min=1, max=100),
@@ -132,6 +138,7 @@ class PlannerRuntime:
         self._job = None
         self._next_window_s = math.inf
         self._pending = []              # deferred visualisation messages, one per tick
+        self._footsteps_due = None      # the last replan's footsteps, for the next tick
         self._next_diag_s = -math.inf
         self._soles = None              # world (x, y) of l_sole, r_sole
         self._inputs_ok = False
@@ -194,6 +201,7 @@ class PlannerRuntime:
         self._reset_planner()
         self.plan = self.joint_plan = self._window_plan = self._job = None
         self._pending = []
+        self._footsteps_due = None
         self._next_window_s = math.inf
         self._soles = None
 
@@ -344,8 +352,12 @@ class PlannerRuntime:
         self._next_window_s = plan.t0_s + self.params['node.window_period_s']
         stride = self.params['node.path_stride']
         fid = self.frame_id
+        if self._footsteps_due is not None:  # back-to-back replans: no decision goes unsaid
+            res.outputs.append(self._footsteps_due())
+        # the decision itself goes out in the next tick (a Path takes ~50 us to build), the
+        # pictures of it once the whole body is done
+        self._footsteps_due = lambda: ('planned_footsteps', ma.footsteps_to_path(plan, fid))
         self._pending = [
-            lambda: ('planned_footsteps', ma.footsteps_to_path(plan, fid)),
             lambda: ('planned_footstep_markers', ma.footsteps_to_markers(plan, fid, now_s)),
             lambda: ('planned_com', ma.plan_to_com_path(plan, fid, stride=stride)),
             lambda: ('planned_zmp', ma.plan_to_zmp_path(plan, fid, stride=stride)),
@@ -356,6 +368,9 @@ class PlannerRuntime:
 
     def _background(self, now_s, res, t_start) -> None:
         budget = self.params['node.work_budget_s']
+        if self._footsteps_due is not None:
+            res.outputs.append(self._footsteps_due())
+            self._footsteps_due = None
         if self._job is not None:
             pieces = (self.params['node.work_pieces_per_tick']
                       if self.params['node.deterministic_work'] else None)
@@ -364,6 +379,11 @@ class PlannerRuntime:
                 self._job = None
                 if full.feasible:
                     self.joint_plan = full
+                    # send it now, not at the next window period: the first window and the
+                    # full horizon are corrected apart and their commanded DCMs drift apart
+                    # (eq. 30 sees different futures): on the paper's push 0.5 cm at 50 ms,
+                    # 1.2 cm at 100 ms, a step the robot and the trigger both see
+                    self._next_window_s = now_s
                 else:
                     res.events.append(f'whole body infeasible: {full.reason}')
         elif self._pending:

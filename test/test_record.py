@@ -140,3 +140,14 @@ def test_qos_is_adapted_to_the_publishers():
     one = adapted_qos([reliable])
     assert one.reliability == ReliabilityPolicy.RELIABLE
     assert one.durability == DurabilityPolicy.TRANSIENT_LOCAL
+
+
+def test_options_may_come_between_the_topics():
+    """``record OUT --duration 5 /a /b``: the CLI parses sub-commands intermixed."""
+    from footstep_planner.cli import build_parser
+    args = build_parser().parse_args(['record', 'out', '--duration', '5', '/a', '/b'])
+    assert (args.out, args.duration, args.topics) == ('out', 5.0, ['/a', '/b'])
+    args = build_parser().parse_args(['record', 'out', '/a', '--quiet', '/b'])
+    assert args.topics == ['/a', '/b'] and args.quiet
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(['record', 'out', '--bogus', '/a'])

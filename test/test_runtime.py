@@ -88,15 +88,15 @@ def test_after_a_replan_paths_follow_on_later_ticks_and_windows_stream(runtime):
         assert not res.replanned, f'replanned at {t} although the robot follows the plan'
         for topic, msg in res.outputs:
             seen.add(topic)
-            if topic == 'joint_trajectory':
-                windows.append((t, msg))
+            if topic == 'joint_trajectory':  # pooled messages: read them now
+                stamp = ma.time_to_s(msg.header.stamp)
+                windows.append((t, stamp + ma.duration_to_s(msg.points[0].time_from_start),
+                                stamp + ma.duration_to_s(msg.points[-1].time_from_start)))
     assert {'planned_com', 'planned_zmp', 'planned_footsteps',
             'planned_footstep_markers'} <= seen
     assert runtime.joint_plan is not None, 'the full 5 s whole body never finished'
     assert len(windows) >= 3
-    for t, msg in windows:  # every window starts at or before the tick that sent it
-        start = ma.time_to_s(msg.header.stamp) + ma.duration_to_s(msg.points[0].time_from_start)
-        end = ma.time_to_s(msg.header.stamp) + ma.duration_to_s(msg.points[-1].time_from_start)
+    for t, start, end in windows:  # every window starts at or before the tick that sent it
         assert start <= t + 1e-9 < end
 
 

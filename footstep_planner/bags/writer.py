@@ -20,9 +20,10 @@ import os
 from pathlib import Path
 
 import yaml
-from mcap.writer import CompressionType, Writer
+from mcap.writer import CompressionType
 
 from footstep_planner.bags import typesupport
+from footstep_planner.bags.fast_mcap import FastWriter
 from footstep_planner.exceptions import BagError
 
 METADATA_VERSION = 9
@@ -159,8 +160,8 @@ class BagWriter:
             self._stream = open(self.path / name, 'wb')
         except OSError as exc:
             raise BagError(f'cannot write {self.path / name}: {exc}') from None
-        self._writer = Writer(self._stream, chunk_size=self._chunk_bytes,
-                              compression=self._compression)
+        self._writer = FastWriter(self._stream, chunk_size=self._chunk_bytes,
+                                  compression=self._compression)
         self._writer.start(profile='ros2', library=LIBRARY)
         self._file_stats = {'path': name, 'start': None, 'end': None, 'count': 0}
         self._file_bytes = 0

@@ -95,7 +95,7 @@ class CommandedMotion:
                     self.kin.arrays, self._scratch, self.com, self._h)
         if not jump and self._valid >= 2:
             m = self.mass_kg
-            span = 0.5 * (dt_s + self._dt_prev)
+            span = 0.5 * (dt_s + (self._dt_prev or dt_s))
             ax = (self._h[0] - self._h_prev[0]) / (m * span)
             ay = (self._h[1] - self._h_prev[1]) / (m * span)
             jump = math.hypot(ax, ay) > self.max_com_acc_mps2

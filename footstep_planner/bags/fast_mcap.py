@@ -1,0 +1,69 @@
+"""The ``mcap`` library's Writer with a faster ``add_message`` for chunked files.
+
+A replay writes every input of the bag again (5000 messages per second of a 1 kHz robot).
+The library spends ~4.5 us on each: a ``Message`` dataclass, five ``struct.pack`` calls and
+a seek back to patch the record length. :class:`FastWriter` appends the same record with
+one ``pack`` (~1 us) and keeps the library's own statistics, chunk builder and message
+index exactly as ``Writer.add_message`` does, so the file is byte for byte the library's
+(a test checks it), and chunk finishing, summary, indexes and CRCs stay the library's code.
+
+It reaches into the Writer's private state (name-mangled attributes, pinned ``mcap==1.6.0``);
+when that state is not there (another version, or chunking off) it uses the library's
+``add_message`` unchanged.
+"""
+from __future__ import annotations
+
+import struct
+
+from mcap.opcode import Opcode
+from mcap.records import MessageIndex
+from mcap.writer import Writer
+
+#: opcode, record length, channel id, sequence, log time, publish time (MCAP Message record)
+_MESSAGE_HEAD = struct.Struct('<BQHIQQ')
+_MESSAGE_FIXED = 2 + 4 + 8 + 8
+
+
+class FastWriter(Writer):
+    """``mcap.writer.Writer`` whose ``add_message`` is ~4x faster with chunking on."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        chunks = getattr(self, '_Writer__chunk_builder', None)
+        stats = getattr(self, '_Writer__statistics', None)
+        buffer = getattr(getattr(chunks, 'record_writer', None), '_buffer', None)
+        finalize = getattr(self, '_Writer__maybe_finalize_chunk', None)
+        self._fast = (chunks is not None and stats is not None and buffer is not None
+                      and finalize is not None and hasattr(chunks, 'message_indices'))
+
+    def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
+                    sequence: int = 0):
+        if not self._fast:
+            return super().add_message(channel_id, log_time, data, publish_time, sequence)
+        stats = self._Writer__statistics
+        if stats.message_count == 0:
+            stats.message_start_time = log_time
+        elif log_time < stats.message_start_time:
+            stats.message_start_time = log_time
+        if log_time > stats.message_end_time:
+            stats.message_end_time = log_time
+        stats.channel_message_counts[channel_id] += 1
+        stats.message_count += 1
+        chunk = self._Writer__chunk_builder
+        if chunk.num_messages == 0:
+            chunk.message_start_time = log_time
+        elif log_time < chunk.message_start_time:
+            chunk.message_start_time = log_time
+        if log_time > chunk.message_end_time:
+            chunk.message_end_time = log_time
+        index = chunk.message_indices.get(channel_id)
+        if not index:
+            index = chunk.message_indices[channel_id] = MessageIndex(channel_id=channel_id,
+                                                                     records=[])
+        buffer = chunk.record_writer._buffer  # the builder swaps it when a chunk ends
+        index.records.append((log_time, buffer.tell()))
+        chunk.num_messages += 1
+        buffer.write(_MESSAGE_HEAD.pack(Opcode.MESSAGE, _MESSAGE_FIXED + len(data), channel_id,
+                                        sequence, log_time, publish_time))
+        buffer.write(data)
+        self._Writer__maybe_finalize_chunk()
