@@ -150,6 +150,7 @@ class PlannerRuntime:
         # pair them with by stamp: every sample is judged, whatever the ticks' timing
         # (see _judge)
         self._com_backlog = deque(maxlen=100)
+        self._waited_for = None
         self._recent = {role: deque(maxlen=8) for role in _PAIRED}
 
     def _stream_frames(self) -> int:
@@ -266,16 +267,20 @@ class PlannerRuntime:
 
     def _judge(self, now_s: float):
         """(state, triggered): show the trigger every COM sample received since the last
-        tick, oldest first, each with its own ZMP, until one calls for a replan (the rest
-        wait for the next tick, to be judged against the new plan). Judging samples, not
-        ticks, makes the decisions a function of the sample stream alone: a tick that comes
-        late (timer jitter, an overrun) or a replay whose clock groups the samples
-        differently takes the same decisions from the same samples."""
+        tick, oldest first, each with the ZMP and forces of its stamp, until one calls for
+        a replan (the rest wait for the next tick, to be judged against the new plan).
+        Judging samples, not ticks, makes the decisions a function of the sample stream
+        alone: a tick that comes late (timer jitter, an overrun) or a replay whose clock
+        groups the samples differently takes the same decisions from the same samples."""
         backlog, state = self._com_backlog, None
         while backlog:
             com = backlog[0]
-            paired = self._paired(com.stamp_s, wait=len(backlog) == 1)
+            # wait one tick at most: a slower or unaligned ZMP/force stream never delays a
+            # sample by more than that
+            wait = len(backlog) == 1 and com is not self._waited_for
+            paired = self._paired(com.stamp_s, wait)
             if paired is None:
+                self._waited_for = com
                 break
             backlog.popleft()
             state = self.planner_state(now_s, com, paired)

@@ -17,7 +17,7 @@ def test_baselines_count_and_decode_the_planner_inputs(tmp_path):
     base = bench_replay._baselines(bag, duration_s=0.2)
     assert base['messages'] == 400 and base['inputs'] == 200
     assert base['read_only_factor'] > 0 and base['read_decode_factor'] > 0
-    assert base['decode_us_per_input'] > 0
+    assert base['decode_us_per_input'] > 0 and base['read_cdr_inputs_factor'] > 0
 
 
 @pytest.mark.benchmark

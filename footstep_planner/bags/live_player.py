@@ -35,6 +35,7 @@ def play_live(reader, *, remap: dict | None = None, rate: float = 1.0,
     """Publish every readable message of ``reader``; returns counts as plain data. Ctrl-C
     stops it (``interrupted`` in the result)."""
     import rclpy
+    from rclpy.duration import Duration
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rclpy.signals import SignalHandlerOptions
     from rosgraph_msgs.msg import Clock
@@ -43,7 +44,8 @@ def play_live(reader, *, remap: dict | None = None, rate: float = 1.0,
     result = {'bag': str(reader.path), 'messages': 0, 'published': {}, 'skipped': {},
               'damage': [], 'wall_time_s': 0.0, 'interrupted': False}
     context = rclpy.Context()
-    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    # args=[]: the CLI's own argv (e.g. --remap A:=B) must not reach rcl as ROS arguments
+    rclpy.init(args=[], context=context, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node('footstep_planner_player', context=context)
     try:
         publishers = {}
@@ -89,9 +91,13 @@ def play_live(reader, *, remap: dict | None = None, rate: float = 1.0,
                     progress((raw.log_time_ns - first_ns) / span_ns)
         except KeyboardInterrupt:
             result['interrupted'] = True
+        result['wall_time_s'] = time.monotonic() - wall0
+        # the last messages may still be in flight: leaving now would drop them for
+        # reliable subscribers (as ros2 bag play --wait-for-all-acked avoids)
+        for pub in list(publishers.values()) + [clock_pub]:
+            pub.wait_for_all_acked(Duration(seconds=1.0))
         if progress is not None:
             progress(1.0)
-        result['wall_time_s'] = time.monotonic() - wall0
         result['damage'] = [str(d) for d in reader.damage]
     finally:
         node.destroy_node()

@@ -8,9 +8,10 @@ output bag included; the factor is recorded duration / wall time of the replay l
 (warm-up excluded, as the node pays it before going active). Target: >= 20x.
 
 Same-run baselines, so the figure can be read on a noisy shared machine: the factor of
-reading the bag alone, and of reading + ``rclpy`` deserialising the planner inputs (the
-floor any replay through the node's own message types pays); the replay's ratio to the
-latter says how much the planner, the adapters and the output bag add.
+reading the bag alone, of reading + ``rclpy`` deserialising the planner inputs (what the
+node's subscriptions pay), and of reading + ``msg_adapters.cdr_inputs`` (what the replay
+pays to get the same samples from the bytes); the replay's ratio to the latter says how
+much the planner and the output bag add.
 """
 from __future__ import annotations
 
@@ -35,8 +36,17 @@ def _baselines(bag: Path, duration_s: float) -> dict:
         reader.decode(message)
         decoded += 1
     decode_s = time.perf_counter() - t0
+    from msg_adapters.cdr_inputs import (com_state_from_cdr, joint_state_from_cdr,
+                                         wrench_from_cdr, zmp_from_cdr)
+    fast = dict(zip(INPUT_TOPICS, (com_state_from_cdr, zmp_from_cdr, wrench_from_cdr,
+                                   wrench_from_cdr, joint_state_from_cdr)))
+    t0 = time.perf_counter()
+    for message in reader.messages(topics=INPUT_TOPICS):
+        fast[message.topic](message.data)
+    fast_s = time.perf_counter() - t0
     return {'messages': n, 'inputs': decoded, 'read_only_factor': duration_s / read_s,
             'read_decode_factor': duration_s / decode_s,
+            'read_cdr_inputs_factor': duration_s / fast_s,
             'decode_us_per_input': decode_s / max(decoded, 1) * 1e6}
 
 
@@ -67,5 +77,7 @@ def run(quick: bool = False) -> dict:
         'read_only_factor': base['read_only_factor'],
         'read_decode_factor': base['read_decode_factor'],
         'decode_us_per_input': base['decode_us_per_input'],
+        'read_cdr_inputs_factor': base['read_cdr_inputs_factor'],
         'ratio_to_read_decode': median / base['read_decode_factor'],
+        'ratio_to_read_cdr_inputs': median / base['read_cdr_inputs_factor'],
         'recording_made_in_s': make_s}}
