@@ -26,68 +26,28 @@ from __future__ import annotations
 
 import math
 import time
-from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
 
 import msg_adapters as ma
-from footstep_planner.config import ParamSpec, resolve
+from footstep_planner.config import resolve
 from footstep_planner.exceptions import InputError
+from footstep_planner.input_buffer import INPUT_ROLES, InputBuffer
 from footstep_planner.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.runtime_params import RUNTIME_PARAMS, all_param_specs  # noqa: F401
 from footstep_planner.sole_estimator import SoleEstimator
 from footstep_planner.tick_stats import TickStats
 from footstep_planner.whole_body import WholeBodyGenerator
 
-INPUT_ROLES = ('com_state', 'zmp', 'lfsensor', 'rfsensor', 'joint_states')
 #: role -> default topic name (relative, remappable in the node)
 INPUT_TOPICS = {role: role for role in INPUT_ROLES}
-#: inputs paired with each COM sample by stamp
-_PAIRED = ('zmp', 'lfsensor', 'rfsensor')
 OUTPUT_TOPICS = ('joint_trajectory', 'planned_com', 'planned_zmp', 'planned_footsteps',
                  'planned_footstep_markers', '/diagnostics')
 
-RUNTIME_PARAMS = (
-    ParamSpec('node.tick_period_s', 0.001, 'control period of the tick (s)',
-              min=0.0002, max=0.02),
-    ParamSpec('node.input_timeout_s', 0.05,
-              'an input older than this stops replanning with an error (s)', min=0.002, max=5.0),
-    ParamSpec('node.frame_id', 'odom', 'fixed frame of inputs and plans (REP-105)'),
-    ParamSpec('node.window_period_s', 0.1,
-              'a new overlapping window of the 5 s trajectory is sent this often (s)',
-              min=0.01, max=1.0),
-    ParamSpec('node.work_budget_s', 0.0003,
-              'time a non-trigger tick may spend on the rest of the whole body (s)',
-              min=0.00005, max=0.01),
-    ParamSpec('node.deterministic_work', False,
-              'count the deferred whole-body work in pieces per tick, not seconds, so the '
-              'same inputs publish the same outputs in the same ticks (bag replay)'),
-    ParamSpec('node.work_pieces_per_tick', 1,
-              'with deterministic_work: whole-body pieces per tick (~0.2 ms each: one fits '
-              'the default work budget, as live)',
-              min=1, max=1000),
-    ParamSpec('node.path_stride', 4, 'plan samples per pose in the planned paths',
-              min=1, max=100),
-    ParamSpec('node.contact_force_n', 60.0,
-              'vertical force (N) above which a foot counts as in contact', min=1.0, max=2000.0),
-    ParamSpec('node.diagnostics_period_s', 1.0, 'period of /diagnostics (s)',
-              min=0.1, max=10.0),
-    ParamSpec('node.stats_window_ticks', 2000, 'ticks kept for the p50/p99/max statistics',
-              min=100, max=100000),
-)
-
-
-def all_param_specs() -> tuple:
-    """Every parameter the planner node declares: model, optimizer, whole body, node."""
-    from footstep_planner.planner_params import PLANNER_PARAMS
-    from footstep_planner.whole_body import WHOLE_BODY_PARAMS
-    names = set()
-    out = []
-    for spec in tuple(PLANNER_PARAMS) + tuple(WHOLE_BODY_PARAMS) + RUNTIME_PARAMS:
-        if spec.name not in names:  # the model parameters are shared by several modules
-            names.add(spec.name)
-            out.append(spec)
-    return tuple(out)
+def _once(build, *args):
+    """A one-piece job in the form of ``msg_adapters.plan_path_pieces``."""
+    yield build(*args)
 
 
 @dataclass
@@ -121,10 +81,7 @@ class PlannerRuntime:
         first = int(round(self.whole_body.params['whole_body.window_s'] / self.dt_s)) + 1
         self._builder = ma.TrajectoryBuilder(max_points=max(first, self._stream_frames()),
                                              n_buffers=3)
-        self.latest = {role: None for role in INPUT_ROLES}  # our types, newest
-        self.received_s = {role: -math.inf for role in INPUT_ROLES}
-        self.rejected = {role: 0 for role in INPUT_ROLES}
-        self.last_rejection = ''
+        self.inputs = InputBuffer(self.joint_names, p['node.input_timeout_s'])
         # work per tick and start-to-start periods (the executor's and the OS's jitter)
         self.stats = TickStats(p['node.stats_window_ticks'], p['node.tick_period_s'])
         self.replans = 0
@@ -146,12 +103,6 @@ class PlannerRuntime:
         self._result = TickResult()
         self._overruns_reported = 0
         self._sole_estimator = SoleEstimator()
-        # COM samples not yet shown to the trigger, and the last ZMP and force samples to
-        # pair them with by stamp: every sample is judged, whatever the ticks' timing
-        # (see _judge)
-        self._com_backlog = deque(maxlen=100)
-        self._waited_for = None
-        self._recent = {role: deque(maxlen=8) for role in _PAIRED}
 
     def _stream_frames(self) -> int:
         return int(round(2 * self.params['node.window_period_s'] / self.dt_s)) + 1
@@ -174,24 +125,26 @@ class PlannerRuntime:
 
     # ---------------------------------------------------------------- inputs
     def on_input(self, role: str, sample, now_s: float) -> bool:
-        """Store the latest sample of an input (our types, from msg_adapters).
+        """Store the latest sample of an input (our types, from msg_adapters) received at
+        ``now_s``; False (and a counted rejection) for a sample inconsistent with the robot,
+        such as unknown joint names."""
+        return self.inputs.store(role, sample, now_s)
 
-        Returns False (and counts a rejection) for a sample that is inconsistent with the
-        robot: unknown joint names, a wrench with a non-finite value.
-        """
-        if role not in self.latest:
-            raise KeyError(f'unknown input role {role!r}; expected one of {INPUT_ROLES}')
-        if role == 'joint_states':
-            missing = set(self.joint_names) - set(sample.names)
-            if missing:
-                return self.reject(role, f'joint_states lacks joints {sorted(missing)}')
-        self.latest[role] = sample
-        self.received_s[role] = now_s
-        if role == 'com_state':
-            self._com_backlog.append(sample)
-        elif role in self._recent:
-            self._recent[role].append(sample)
-        return True
+    def reject(self, role: str, reason: str) -> bool:
+        """Count an input that could not be used (the node calls this on AdapterError)."""
+        return self.inputs.reject(role, reason)
+
+    @property
+    def latest(self) -> dict:
+        return self.inputs.latest
+
+    @property
+    def rejected(self) -> dict:
+        return self.inputs.rejected
+
+    @property
+    def last_rejection(self) -> str:
+        return self.inputs.last_rejection
 
     def _reset_planner(self) -> None:
         self.planner.trigger.reset()
@@ -208,28 +161,8 @@ class PlannerRuntime:
 
     def adopt_inputs(self, other: 'PlannerRuntime') -> None:
         """Carry the latest inputs and counters over from the runtime this one replaces."""
-        self.latest, self.received_s = dict(other.latest), dict(other.received_s)
-        self.rejected = dict(other.rejected)
+        self.inputs.adopt(other.inputs)
         self._soles = other._soles
-
-    def reject(self, role: str, reason: str) -> bool:
-        """Count an input that could not be used (the node calls this on AdapterError)."""
-        self.rejected[role] = self.rejected.get(role, 0) + 1
-        self.last_rejection = f'{role}: {reason}'
-        return False
-
-    def _check_inputs(self, now_s: float) -> bool:
-        timeout = self.params['node.input_timeout_s']
-        for role in INPUT_ROLES:
-            if self.latest[role] is None:
-                self._input_problem = f'no {role} received yet'
-                return False
-            if now_s - self.received_s[role] > timeout:
-                self._input_problem = (f'{role} is stale: {now_s - self.received_s[role]:.3f} s '
-                                       f'old > {timeout} s')
-                return False
-        self._input_problem = ''
-        return True
 
     def _contact(self, role: str, sample=None) -> bool:
         sample = self.latest[role] if sample is None else sample
@@ -247,24 +180,6 @@ class PlannerRuntime:
             return stamp_s
         return now_s
 
-    def _paired(self, stamp_s: float, wait: bool):
-        """{role: sample} of the ZMP and the force sensors for the COM sample stamped
-        ``stamp_s``: for each, the newest sample not after it. None while ``wait`` and one
-        of that instant has not arrived yet (the bridge publishes the ZMP just after the
-        COM: a tick may fall in between)."""
-        out = {}
-        for role, recent in self._recent.items():
-            if not recent:
-                out[role] = self.latest[role]
-                continue
-            if wait and recent[-1].stamp_s < stamp_s:
-                return None
-            for sample in reversed(recent):
-                if sample.stamp_s <= stamp_s:
-                    break
-            out[role] = sample  # (the oldest kept, if all are newer)
-        return out
-
     def _judge(self, now_s: float):
         """(state, triggered): show the trigger every COM sample received since the last
         tick, oldest first, each with the ZMP and forces of its stamp, until one calls for
@@ -272,15 +187,16 @@ class PlannerRuntime:
         Judging samples, not ticks, makes the decisions a function of the sample stream
         alone: a tick that comes late (timer jitter, an overrun) or a replay whose clock
         groups the samples differently takes the same decisions from the same samples."""
-        backlog, state = self._com_backlog, None
+        inputs = self.inputs
+        backlog, state = inputs.com_backlog, None
         while backlog:
             com = backlog[0]
             # wait one tick at most: a slower or unaligned ZMP/force stream never delays a
             # sample by more than that
-            wait = len(backlog) == 1 and com is not self._waited_for
-            paired = self._paired(com.stamp_s, wait)
+            wait = len(backlog) == 1 and com is not inputs.waited_for
+            paired = inputs.paired(com.stamp_s, wait)
             if paired is None:
-                self._waited_for = com
+                inputs.waited_for = com
                 break
             backlog.popleft()
             state = self.planner_state(now_s, com, paired)
@@ -320,7 +236,8 @@ class PlannerRuntime:
         res.events.clear()
         res.replanned = False
         res.plan = None
-        self._inputs_ok = self._check_inputs(now_s)
+        self._input_problem = self.inputs.problem(now_s)
+        self._inputs_ok = not self._input_problem
         triggered = False
         if self._inputs_ok:
             try:
@@ -329,7 +246,7 @@ class PlannerRuntime:
                 self.reject('com_state', str(exc))
                 self._inputs_ok = False
         else:
-            self._com_backlog.clear()  # never judge samples from before an input gap
+            self.inputs.com_backlog.clear()  # never judge samples from before an input gap
         if triggered:
             self._replan(state, now_s, res, t_start)
         else:
@@ -362,10 +279,11 @@ class PlannerRuntime:
         # the decision itself goes out in the next tick (a Path takes ~50 us to build), the
         # pictures of it once the whole body is done
         self._footsteps_due = lambda: ('planned_footsteps', ma.footsteps_to_path(plan, fid))
+        # (topic, pieces): each next() does ~40 poses of work, None until the message
         self._pending = [
-            lambda: ('planned_footstep_markers', ma.footsteps_to_markers(plan, fid, now_s)),
-            lambda: ('planned_com', ma.plan_to_com_path(plan, fid, stride=stride)),
-            lambda: ('planned_zmp', ma.plan_to_zmp_path(plan, fid, stride=stride)),
+            ('planned_footstep_markers', _once(ma.footsteps_to_markers, plan, fid, now_s)),
+            ('planned_com', ma.plan_path_pieces(plan, 'com', fid, stride=stride)),
+            ('planned_zmp', ma.plan_path_pieces(plan, 'zmp', fid, stride=stride)),
         ]
         res.replanned, res.plan = True, plan
         res.events.append(f'replan t={now_s:.3f}s cost={plan.cost:.3f} '
@@ -392,7 +310,11 @@ class PlannerRuntime:
                 else:
                     res.events.append(f'whole body infeasible: {full.reason}')
         elif self._pending:
-            res.outputs.append(self._pending.pop()())
+            topic, pieces = self._pending[-1]
+            msg = next(pieces)
+            if msg is not None:
+                self._pending.pop()
+                res.outputs.append((topic, msg))
         if now_s >= self._next_window_s and self.plan is not None:
             self._stream_window(now_s, res)
 
@@ -432,7 +354,7 @@ class PlannerRuntime:
     def diagnostics(self, now_s: float) -> dict:
         """Figures of the last statistics window, as plain data."""
         ages = {role: (now_s - t if math.isfinite(t) else -1.0)
-                for role, t in self.received_s.items()}
+                for role, t in self.inputs.received_s.items()}
         summary = self.stats.summary_us()
         return {'tick_us': summary['work'], 'period_us': summary['period'],
                 'overruns': self.stats.overruns, 'late_periods': self.stats.late_periods,

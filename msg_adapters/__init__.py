@@ -14,7 +14,8 @@ from msg_adapters.inputs import (com_state_to_odometry, imu_sample_to_msg, imu_t
                                  wrench_to_sample, zmp_to_point)
 from msg_adapters.markers import footsteps_to_markers
 from msg_adapters.paths import (SOLE_FRAMES, footsteps_to_path, path_to_arrays,
-                                path_to_footsteps, plan_to_com_path, plan_to_zmp_path)
+                                path_to_footsteps, plan_path_pieces, plan_to_com_path,
+                                plan_to_zmp_path)
 from msg_adapters.robot_state import RobotStateMessages
 from msg_adapters.stamps import duration_to_s, s_to_duration, s_to_time, time_to_s
 from msg_adapters.trajectory import (TrajectoryArrays, TrajectoryBuilder,
@@ -27,7 +28,7 @@ __all__ = [
     'wrench_to_sample', 'wrench_sample_to_msg', 'joint_state_to_sample',
     'joint_state_sample_to_msg', 'imu_to_sample', 'imu_sample_to_msg',
     'footsteps_to_markers', 'SOLE_FRAMES', 'footsteps_to_path', 'path_to_footsteps',
-    'path_to_arrays', 'plan_to_com_path', 'plan_to_zmp_path',
+    'path_to_arrays', 'plan_path_pieces', 'plan_to_com_path', 'plan_to_zmp_path',
     'RobotStateMessages', 'time_to_s', 's_to_time', 'duration_to_s', 's_to_duration',
     'TrajectoryArrays', 'TrajectoryBuilder', 'joint_plan_to_trajectory', 'trajectory_to_arrays',
 ]

@@ -23,8 +23,10 @@ SOLE_FRAMES = {'left': 'l_sole', 'right': 'r_sole'}
 SIDE_OF_FRAME = {v: k for k, v in SOLE_FRAMES.items()}
 
 
-def _xy_path(times_s: np.ndarray, xy: np.ndarray, z_m: float, frame_id: str, what: str,
-             stride: int) -> Path:
+def _xy_path_pieces(times_s: np.ndarray, xy: np.ndarray, z_m: float, frame_id: str,
+                    what: str, stride: int, chunk_poses: int):
+    """Build the Path ``chunk_poses`` poses at a time: yields None after each chunk and
+    the finished Path last, so a 1 ms tick can spread a long path over several ticks."""
     if stride < 1:
         raise AdapterError(f'{what}: stride must be >= 1, got {stride}')
     if xy.ndim != 2 or xy.shape[1] != 2 or xy.shape[0] != times_s.shape[0]:
@@ -42,7 +44,7 @@ def _xy_path(times_s: np.ndarray, xy: np.ndarray, z_m: float, frame_id: str, wha
         fill_stamp(msg.header.stamp, ts[0])
     poses = []
     z = float(z_m)
-    for t, (x, y) in zip(ts.tolist(), pts.tolist()):
+    for k, (t, (x, y)) in enumerate(zip(ts.tolist(), pts.tolist())):
         ps = PoseStamped()
         fill_stamp(ps.header.stamp, t)
         ps.header.frame_id = frame_id
@@ -50,8 +52,28 @@ def _xy_path(times_s: np.ndarray, xy: np.ndarray, z_m: float, frame_id: str, wha
         p.x, p.y, p.z = x, y, z
         ps.pose.orientation.w = 1.0
         poses.append(ps)
+        if (k + 1) % chunk_poses == 0 and k + 1 < ts.size:
+            yield None
     msg.poses = poses
+    yield msg
+
+
+def _xy_path(times_s, xy, z_m, frame_id, what, stride) -> Path:
+    *_, msg = _xy_path_pieces(times_s, xy, z_m, frame_id, what, stride, chunk_poses=1 << 30)
     return msg
+
+
+def plan_path_pieces(plan: RecoveryPlan, which: str, frame_id: str = 'odom', stride: int = 1,
+                     chunk_poses: int = 40):
+    """``plan_to_com_path`` (``which='com'``) or ``plan_to_zmp_path`` (``'zmp'``) built
+    ``chunk_poses`` poses per ``next()``: None until the last call, which gives the Path."""
+    if which == 'com':
+        return _xy_path_pieces(plan.times_s, np.asarray(plan.com, dtype=np.float64),
+                               plan.com_height_m, frame_id, 'planned COM', stride, chunk_poses)
+    if which == 'zmp':
+        return _xy_path_pieces(plan.times_s, np.asarray(plan.zmp_ref, dtype=np.float64), 0.0,
+                               frame_id, 'planned ZMP', stride, chunk_poses)
+    raise AdapterError(f"plan_path_pieces: which must be 'com' or 'zmp', got {which!r}")
 
 
 def plan_to_com_path(plan: RecoveryPlan, frame_id: str = 'odom', stride: int = 1) -> Path:

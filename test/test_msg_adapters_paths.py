@@ -74,3 +74,24 @@ def test_bad_footsteps_are_refused():
     msg.poses[0].header.frame_id = 'base_link'
     with pytest.raises(ma.AdapterError, match='not a sole'):
         ma.path_to_footsteps(msg)
+
+
+def test_path_pieces_build_the_same_path_in_chunks():
+    from footstep_planner.types import RecoveryPlan
+    n = 203
+    t = np.arange(n) * 0.005
+    plan = RecoveryPlan(t0_s=10.0, dt_s=0.005, com_height_m=0.62, footsteps=(),
+                        zmp_ref=np.c_[np.sin(t), t], com=np.c_[t, np.cos(t)],
+                        com_vel=np.zeros((n, 2)), left_sole=np.zeros((n, 3)),
+                        right_sole=np.zeros((n, 3)), left_contact=np.ones(n, bool),
+                        right_contact=np.ones(n, bool), cost=0.0, evaluations=0,
+                        feasible=True)
+    for which, whole in (('com', ma.plan_to_com_path(plan, 'odom', stride=3)),
+                         ('zmp', ma.plan_to_zmp_path(plan, 'odom', stride=3))):
+        pieces = ma.plan_path_pieces(plan, which, 'odom', stride=3, chunk_poses=10)
+        outs = list(pieces)
+        assert all(o is None for o in outs[:-1]) and len(outs) == 7  # 69 poses / 10
+        a, b = ma.path_to_arrays(whole), ma.path_to_arrays(outs[-1])
+        assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+    with pytest.raises(ma.AdapterError, match='which'):
+        next(ma.plan_path_pieces(plan, 'swing'))

@@ -7,7 +7,7 @@ import pytest
 import hrp3l_description as hrp
 import msg_adapters as ma
 from footstep_planner.bench.tick import standing_inputs
-from footstep_planner.runtime import INPUT_ROLES, PlannerRuntime, all_param_specs
+from footstep_planner.runtime import PlannerRuntime, all_param_specs
 from footstep_planner.types import ComState, JointStateSample
 
 
@@ -21,8 +21,7 @@ def warm_runtime():
 @pytest.fixture
 def runtime(warm_runtime):
     warm_runtime.reset()
-    warm_runtime.latest = {r: None for r in INPUT_ROLES}
-    warm_runtime.received_s = {r: -math.inf for r in INPUT_ROLES}
+    warm_runtime.inputs.clear()
     warm_runtime._next_diag_s = -math.inf
     return warm_runtime
 
