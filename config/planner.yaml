@@ -55,7 +55,8 @@ footstep_planner:
       ilc_gain: 0.8                # share of the multi-link ZMP error fed back per iteration
       body_height_m: 0.609         # waist height, designed in advance (standing posture)
       floor_height_m: 0.0
-      window_s: 0.2                # first window, published in the trigger tick
+      window_s: 0.1                # first window, published in the trigger tick (0.1 s: the full
+                                   # trajectory follows within ~30 ms; keeps the tick < 1 ms)
       horizon_s: 5.0               # whole joint trajectory, streamed over the next ticks
       chunk_frames: 100            # frames per incremental piece (WholeBodyJob.step)
       com_alignment_passes: 4      # Newton steps matching the first frame's COM to the state
