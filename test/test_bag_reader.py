@@ -84,6 +84,7 @@ def test_split_bags_come_out_in_log_time_order(tmp_path_factory, times, max_file
     reader = BagReader(bag)
     got = [(m.log_time_ns, reader.decode(m).data) for m in reader.messages()]
     assert [t for t, _ in got] == sorted(T0_NS + t for t in times)
+    _assert_batches_are_the_messages(reader)
     with RosbagsReader(bag) as other:
         assert sorted(ts for _, ts, _ in other.messages()) == [t for t, _ in got]
     assert reader.complete
@@ -107,6 +108,33 @@ def test_overlapping_chunks_are_merged_in_time_order(tmp_path):
     assert len(chunks) > 2 and any(a.end_ns > b.start_ns for a, b in zip(chunks, chunks[1:]))
     got = [(m.log_time_ns - T0_NS, m.topic) for m in reader.messages()]
     assert got == sorted((t, f'/{c}') for t, c in times)
+    _assert_batches_are_the_messages(reader)
+
+
+def _assert_batches_are_the_messages(reader):
+    """batches() (the replay's fast path, or its merge) gives what messages() gives, for
+    all topics and for one, and counts every message read of every topic."""
+    for topics in (None, sorted(reader.topics)[:1]):
+        counts = {}
+        batched = [m for batch in reader.batches(topics=topics, counts=counts)
+                   for m in batch]
+        assert batched == [(m.log_time_ns, m.publish_time_ns, m.topic, m.data)
+                           for m in reader.messages(topics=topics)]
+        assert counts == {name: t.message_count for name, t in reader.topics.items()
+                          if t.message_count}
+
+
+def test_batches_of_rosbag2_bags_and_of_a_truncated_one(tmp_path):
+    for name in ('talker', 'cdr_test'):
+        _assert_batches_are_the_messages(BagReader(shared_bag(name)))
+    bag = tmp_path / 'bag'
+    _write_bag(bag, {'/a': range(0, 400, 2), '/b': range(1, 400, 2)}, chunk_bytes=300)
+    mcap = next(bag.glob('*.mcap'))
+    data = mcap.read_bytes()
+    mcap.write_bytes(data[:len(data) // 2])
+    reader = BagReader(bag)
+    assert reader.damage and 0 < reader.message_count < 400
+    _assert_batches_are_the_messages(reader)
 
 
 def test_unknown_schema_and_undecodable_message_are_reported(tmp_path):

@@ -88,9 +88,10 @@ def _field(obj, name):
     return obj[name] if isinstance(obj, dict) else getattr(obj, name)
 
 
-def test_rosbags_reads_metadata_and_messages(tmp_path):
+@pytest.mark.parametrize('compression', ['zstd', 'lz4', 'none'])
+def test_rosbags_reads_metadata_and_messages(tmp_path, compression):
     bag = tmp_path / 'bag'
-    written = _write_samples(bag)
+    written = _write_samples(bag, compression=compression)
     typestore = get_typestore(Stores.ROS2_JAZZY)
     with RosbagsReader(bag) as reader:
         assert reader.message_count == len(written)
@@ -257,3 +258,38 @@ def test_foreign_definition_is_copied_verbatim(tmp_path):
         reader = make_reader(fh, decoder_factories=[DecoderFactory()])
         (_, _, _, value), = list(reader.iter_decoded_messages())
     assert value.x == 1.0 and value.label == 'a'
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from(['/a', '/b']), st.binary(max_size=400),
+                          st.integers(0, 10**9)), max_size=60),
+       st.sampled_from([None, 2000]))
+def test_write_many_is_write_one_by_one(tmp_path_factory, items, max_file_bytes):
+    """The replay's batched writes give the same bag as write() calls: messages, times,
+    sequence numbers, metadata; a bad item writes nothing and raises a BagError."""
+    bags = []
+    for batched in (False, True):
+        bag = tmp_path_factory.mktemp('w') / 'bag'
+        with BagWriter(bag, chunk_bytes=1000, max_file_bytes=max_file_bytes) as writer:
+            for topic in ('/a', '/b'):
+                writer.add_topic(topic, 'std_msgs/msg/String')
+            rows = [(topic, data, T0_NS + t, T0_NS + t // 2) for topic, data, t in items]
+            if batched:
+                half = len(rows) // 2
+                writer.write_many(rows[:half])
+                with pytest.raises(BagError, match='not declared'):
+                    writer.write_many([('/a', b'x', T0_NS, T0_NS), ('/c', b'', T0_NS, None)])
+                writer.write_many(rows[half:])
+            else:
+                for row in rows:
+                    writer.write(*row)
+        bags.append(bag)
+    contents = []
+    for bag in bags:
+        with open(next(bag.glob('*_0.mcap')), 'rb') as fh:
+            got = [(c.topic, m.log_time, m.publish_time, m.sequence, m.data)
+                   for _, c, m in make_reader(fh).iter_messages(log_time_order=False)]
+        meta = yaml.safe_load((bag / 'metadata.yaml').read_text())
+        contents.append((got, meta['rosbag2_bagfile_information']['files'],
+                         meta['rosbag2_bagfile_information']['topics_with_message_count']))
+    assert contents[0] == contents[1]

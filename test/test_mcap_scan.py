@@ -175,3 +175,29 @@ def test_chunk_claiming_huge_size_is_damage_not_allocation():
         mcap_scan.decompress('zstd', frame, 70)
     assert mcap_scan.decompress('zstd', frame, 7000) == raw * 100
     assert zlib.crc32(raw)  # sanity: CRC of non-empty data is what chunks carry
+
+
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(cut=st.floats(0.0, 1.0), flip=st.integers(0, 10**6), keep=st.booleans())
+def test_chunk_messages_is_iter_chunk_messages(tmp_path, good, cut, flip, keep):
+    """The replay's chunk walk gives the messages iter_chunk_messages gives (sorted by log
+    time), stopping at the same damage, and counts them per channel."""
+    data, *_ = good
+    scan, _ = _scan_bytes(tmp_path, 'ok.mcap', data)
+    buf = mcap_scan.open_buffer(tmp_path / 'ok.mcap')
+    try:
+        records, error = mcap_scan.read_chunk(buf, scan.chunks[flip % len(scan.chunks)])
+    finally:
+        buf.close()
+    assert error is None
+    records = bytearray(records[:int(cut * len(records))])
+    if records:
+        records[flip % len(records)] ^= 0xFF
+    records = bytes(records)
+    expected = sorted((m for kind, m in mcap_scan.iter_chunk_messages(records)
+                       if kind == 'message'), key=lambda m: m[0])
+    wanted = {cid: f'topic{cid}' for cid in scan.channels} if keep else {}
+    got, counts = mcap_scan.chunk_messages(records, wanted)
+    assert got == [(m[0], m[1], f'topic{m[2]}', m[4]) for m in expected if m[2] in wanted]
+    assert sum(counts.values()) == len(expected)

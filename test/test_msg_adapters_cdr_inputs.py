@@ -210,3 +210,40 @@ def test_arrays_are_own_copies_not_views_of_the_bag_bytes():
     assert sample.positions.flags.writeable and sample.velocities.flags.writeable
     sample.positions[0] = 9.0  # the caller may keep and change them: the bytes stay
     assert cdr.joint_state_from_cdr(data).positions[0] == 0.1
+
+
+@SETTINGS
+@given(st.lists(mostly_finite, min_size=6, max_size=6), stamp,
+       st.sampled_from([(3, 3, 1), (3, 2, 2), (2, 3, 2), (3, 1, 3)]))
+def test_a_kept_layout_reads_new_values_and_counts_like_rclpy(values, t, counts):
+    """After a message of the same shape was read (its layout kept), another one with other
+    stamps, values (NaN, inf) or, for joints, other sequence counts of the same total
+    length still agrees exactly with rclpy + the adapter."""
+    odom, point, wrench = _valid_odometry(), _stamped(PointStamped()), \
+        _stamped(WrenchStamped(), 'l_sole')
+    for msg in (odom, point, wrench, _joints()):
+        assert MESSAGES_BY_TYPE[type(msg)][1](serialize_message(msg)) is not None
+    _header(odom, t, 'odom')
+    pos, lin = odom.pose.pose.position, odom.twist.twist.linear
+    pos.x, pos.y, pos.z, lin.x, lin.y, lin.z = values
+    _header(point, t, 'odom')
+    point.point.x, point.point.y, point.point.z = values[:3]
+    _header(wrench, t, 'l_sole')
+    w = wrench.wrench
+    w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z = values
+    joints = _joints()
+    _header(joints, t, '')
+    joints.position, joints.velocity, joints.effort = (values[:counts[0]],
+                                                       values[:counts[1]], [0.5] * counts[2])
+    for msg in (odom, point, wrench, joints):
+        convert, reader = MESSAGES_BY_TYPE[type(msg)]
+        data, ref = _reference(msg, convert)
+        _same(ref, _fast(reader, data))
+
+
+MESSAGES_BY_TYPE = {
+    Odometry: (ma.odometry_to_com_state, cdr.com_state_from_cdr),
+    PointStamped: (ma.point_to_zmp, cdr.zmp_from_cdr),
+    WrenchStamped: (ma.wrench_to_sample, cdr.wrench_from_cdr),
+    JointState: (ma.joint_state_to_sample, cdr.joint_state_from_cdr),
+}

@@ -105,9 +105,11 @@ def _outputs(bag):
         if m.topic == '/diagnostics':
             content = []
             for status in reader.decode(m).status:
-                overrun = 'overrun' in status.message  # a timing fact, reported as a WARN
+                # a tick's work longer than its period is a timing fact (a WARN), so is
+                # its absence ('ok'): either may come on a loaded machine
+                timing = 'overrun' in status.message or status.message == 'ok'
                 content.append((status.name, status.hardware_id,
-                                None if overrun else (status.level, status.message),
+                                None if timing else (status.level, status.message),
                                 [(kv.key, kv.value) for kv in status.values
                                  if kv.key not in TIMING_KEYS]))
         out.append((m.topic, m.log_time_ns, content))

@@ -13,6 +13,7 @@ when that state is not there (another version, or chunking off) it uses the libr
 """
 from __future__ import annotations
 
+import itertools
 import struct
 
 from mcap.opcode import Opcode
@@ -22,6 +23,19 @@ from mcap.writer import Writer
 #: opcode, record length, channel id, sequence, log time, publish time (MCAP Message record)
 _MESSAGE_HEAD = struct.Struct('<BQHIQQ')
 _MESSAGE_FIXED = 2 + 4 + 8 + 8
+
+
+class _MessageIndex(MessageIndex):
+    """The library's record, written with one ``pack`` instead of two calls an entry (the
+    library writes a chunk's message index at its end: ~0.6 us a message)."""
+
+    def write(self, stream) -> None:
+        stream.start_record(Opcode.MESSAGE_INDEX)
+        stream.write2(self.channel_id)
+        stream.write4(len(self.records) * 16)
+        stream.write(struct.pack(f'<{2 * len(self.records)}Q',
+                                 *itertools.chain.from_iterable(self.records)))
+        stream.finish_record()
 
 
 class FastWriter(Writer):
@@ -58,8 +72,8 @@ class FastWriter(Writer):
             chunk.message_end_time = log_time
         index = chunk.message_indices.get(channel_id)
         if not index:
-            index = chunk.message_indices[channel_id] = MessageIndex(channel_id=channel_id,
-                                                                     records=[])
+            index = chunk.message_indices[channel_id] = _MessageIndex(
+                channel_id=channel_id, records=[])
         buffer = chunk.record_writer._buffer  # the builder swaps it when a chunk ends
         index.records.append((log_time, buffer.tell()))
         chunk.num_messages += 1
@@ -67,3 +81,60 @@ class FastWriter(Writer):
                                         sequence, log_time, publish_time))
         buffer.write(data)
         self._Writer__maybe_finalize_chunk()
+
+    def add_messages(self, records) -> None:
+        """``add_message`` for each (channel id, log time, data, publish time, sequence) of
+        ``records``, in order, giving the same bytes. Per message only its index entry and
+        its record are made; the statistics are updated once per run of messages that
+        ends a chunk or the call, and the records joined into one write."""
+        if not self._fast:
+            for channel_id, log_time, data, publish_time, sequence in records:
+                super().add_message(channel_id, log_time, data, publish_time, sequence)
+            return
+        chunk_size, pack = self._Writer__chunk_size, _MESSAGE_HEAD.pack
+        opcode, n = Opcode.MESSAGE, len(records)
+        i = 0
+        while i < n:   # one segment: up to the message that ends the current chunk
+            chunk = self._Writer__chunk_builder
+            indices, buffer = chunk.message_indices, chunk.record_writer._buffer
+            offset = buffer.tell()
+            parts, lo, hi, first = [], None, None, i
+            while i < n:
+                channel_id, log_time, data, publish_time, sequence = records[i]
+                i += 1
+                index = indices.get(channel_id)
+                if not index:
+                    index = indices[channel_id] = _MessageIndex(
+                        channel_id=channel_id, records=[])
+                index.records.append((log_time, offset))
+                if lo is None or log_time < lo:
+                    lo = log_time
+                if hi is None or log_time > hi:
+                    hi = log_time
+                parts.append(pack(opcode, _MESSAGE_FIXED + len(data), channel_id, sequence,
+                                  log_time, publish_time))
+                parts.append(data)
+                offset += 9 + _MESSAGE_FIXED + len(data)
+                if offset > chunk_size:
+                    break
+            buffer.write(b''.join(parts))
+            self._account(chunk, records, first, i, lo, hi)
+            self._Writer__maybe_finalize_chunk()
+
+    def _account(self, chunk, records, first: int, end: int, lo: int, hi: int) -> None:
+        """The statistics ``add_message`` keeps, for ``records[first:end]`` (log times
+        ``lo`` .. ``hi`` ns) just added to ``chunk``."""
+        stats = self._Writer__statistics
+        if stats.message_count == 0 or lo < stats.message_start_time:
+            stats.message_start_time = lo
+        if hi > stats.message_end_time:
+            stats.message_end_time = hi
+        counts = stats.channel_message_counts
+        for k in range(first, end):
+            counts[records[k][0]] += 1
+        stats.message_count += end - first
+        if chunk.num_messages == 0 or lo < chunk.message_start_time:
+            chunk.message_start_time = lo
+        if hi > chunk.message_end_time:
+            chunk.message_end_time = hi
+        chunk.num_messages += end - first

@@ -286,3 +286,43 @@ def open_buffer(path):
     """Read-only mmap of a non-empty file (the caller closes it)."""
     with open(path, 'rb') as fh:
         return mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ)
+
+
+def chunk_messages(data: bytes, wanted) -> tuple:
+    """What :func:`load_chunk` gives, for a replay's hot loop: ([(log, publish,
+    ``wanted[channel id]``, payload)] of the channels in ``wanted`` (a dict: channel id ->
+    what to put in the tuple, e.g. its topic), sorted by log time (stable), {channel id:
+    messages} of every channel) of one chunk's records (from :func:`read_chunk`). The
+    payloads of other channels are never copied out. Stops where
+    :func:`iter_chunk_messages` does."""
+    out, counts = [], {}
+    pos, end, ordered, last = 0, len(data), True, -1
+    unpack_head, unpack_msg = _RECORD_HEAD.unpack_from, _MESSAGE_HEAD.unpack_from
+    message, schema, channel = Opcode.MESSAGE, Opcode.SCHEMA, Opcode.CHANNEL
+    while pos < end:
+        if end - pos < 9:
+            break
+        opcode, length = unpack_head(data, pos)
+        body = pos + 9
+        pos = body + length
+        if pos > end:
+            break
+        if opcode == message:
+            if length < 22:
+                break
+            channel_id, _, log_ns, pub_ns = unpack_msg(data, body)
+            counts[channel_id] = counts.get(channel_id, 0) + 1
+            label = wanted.get(channel_id)
+            if label is not None:
+                out.append((log_ns, pub_ns, label, data[body + 22:pos]))
+                if log_ns < last:
+                    ordered = False
+                last = log_ns
+        elif opcode == schema or opcode == channel:
+            try:
+                (Schema if opcode == schema else Channel).read(_stream(data[body:pos]))
+            except Exception:  # the scan reported it: the chunk's messages end here
+                break
+    if not ordered:
+        out.sort(key=lambda m: m[0])
+    return out, counts

@@ -7,6 +7,7 @@ subscriptions use, so a replay sees what the node would have seen. Damaged files
 everything readable; :attr:`BagReader.damage` says where the damage starts and why (see
 :mod:`mcap_scan`). Supported: profile ``ros2``, schemas ``ros2msg``/``ros2idl`` (decoding
 uses the installed type of that name either way), message encoding ``cdr``.
+:meth:`BagReader.batches` gives the same messages a chunk at a time, for a replay's loop.
 """
 from __future__ import annotations
 
@@ -19,7 +20,8 @@ from typing import NamedTuple
 import yaml
 
 from footstep_planner.bags import typesupport
-from footstep_planner.bags.mcap_scan import Damage, load_chunk, open_buffer, scan_file
+from footstep_planner.bags.mcap_scan import (Damage, chunk_messages, load_chunk, open_buffer,
+                                             read_chunk, scan_file)
 from footstep_planner.bags.writer import qos_to_dict
 from footstep_planner.exceptions import BagError
 
@@ -265,6 +267,72 @@ class BagReader:
                 pos += 1
             if pos < n:
                 heapq.heappush(heap, (out[pos].log_time_ns, index, k, pos, out))
+
+    def batches(self, topics=None, counts=None, batch_size: int = 4096):
+        """The messages of :meth:`messages` (of ``topics`` if given) as lists of (log ns,
+        publish ns, topic, CDR bytes) tuples, in the same order when concatenated; each
+        message of any topic read adds 1 to ``counts[topic]`` (a dict) if given.
+
+        When no two chunks overlap in time -- what one recorder writing in order gives --
+        each chunk is a list of its own, read straight from its records with no merge and no
+        per-message objects beyond the tuple; otherwise the merge of :meth:`messages`."""
+        wanted = None if topics is None else set(topics)
+        counts = {} if counts is None else counts
+        runs, last_end = [], None
+        for index, scan in enumerate(self._scans):
+            runs += [(c.start_ns, index, k, c, c.end_ns) for k, c in enumerate(scan.chunks)]
+            if scan.loose:
+                loose = sorted(scan.loose, key=lambda m: m[0])
+                runs.append((loose[0][0], index, -1, loose, loose[-1][0]))
+        runs.sort(key=lambda r: r[:3])
+        in_order = True
+        for start, _, _, _, end in runs:
+            if last_end is not None and start < last_end:
+                in_order = False
+                break
+            last_end = end if last_end is None else max(last_end, end)
+        if not in_order:
+            yield from self._merged_batches(wanted, counts, batch_size)
+            return
+        names = {key: topic for key, (topic, _, _) in self._channels.items()}
+        buffers = {}
+        try:
+            for _, index, k, ref, _ in runs:
+                keep = {cid: topic for (i, cid), topic in names.items()
+                        if i == index and (wanted is None or topic in wanted)}
+                if k < 0:
+                    per_channel, items = {}, []
+                    for log_ns, pub_ns, cid, _, payload in ref:
+                        per_channel[cid] = per_channel.get(cid, 0) + 1
+                        if cid in keep:
+                            items.append((log_ns, pub_ns, keep[cid], payload))
+                else:
+                    if index not in buffers:
+                        buffers[index] = open_buffer(self.files[index])
+                    data, error = read_chunk(buffers[index], ref)
+                    items, per_channel = chunk_messages(data, keep) if not error else ([], {})
+                for cid, n in per_channel.items():
+                    topic = names.get((index, cid))
+                    if topic is not None:
+                        counts[topic] = counts.get(topic, 0) + n
+                if items:
+                    self.messages_read += len(items)
+                    yield items
+        finally:
+            for buf in buffers.values():
+                buf.close()
+
+    def _merged_batches(self, wanted, counts, batch_size):
+        batch = []
+        for m in self.messages():
+            counts[m.topic] = counts.get(m.topic, 0) + 1
+            if wanted is None or m.topic in wanted:
+                batch.append((m.log_time_ns, m.publish_time_ns, m.topic, m.data))
+                if len(batch) >= batch_size:
+                    yield batch
+                    batch = []
+        if batch:
+            yield batch
 
     def decode(self, message: RawMessage):
         """The rclpy message of one RawMessage; DecodeError if its type is unknown here or

@@ -24,18 +24,25 @@ as live, so a replay plans from the same instant the live node did.
 
 Inputs are read from their CDR bytes by ``msg_adapters.cdr_inputs`` (the adapters' exact
 results, several times faster than rclpy messages) and copied to the output bag as read.
+The bag comes a chunk at a time (``BagReader.batches``); each chunk's inputs are decoded,
+sorted by arrival with those still pending, and those due released in one go.
 """
 from __future__ import annotations
 
-import heapq
+import bisect
+import contextlib
+import gc
 import time
+from operator import itemgetter
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
 
 from footstep_planner.bags import typesupport
-from footstep_planner.bags.reader import BagReader, DecodeError
+from footstep_planner.bags.reader import BagReader, DecodeError, RawMessage
+from footstep_planner.bags.replay_inputs import (  # noqa: F401 (re-exported)
+    MissingInputsError, absolute, parse_remaps, resolve_inputs)
 from footstep_planner.bags.writer import BagWriter, default_qos
 from footstep_planner.exceptions import BagError, InputError
 from msg_adapters.cdr_inputs import cdr_reader_for, header_stamp_ns
@@ -45,66 +52,7 @@ from msg_adapters.cdr_inputs import cdr_reader_for, header_stamp_ns
 MAX_RECORDER_LAG_NS = 1_000_000_000
 #: output topics published RELIABLE with depth 1 by the node (the others depth 10)
 _DEPTH_ONE = ('/joint_trajectory',)
-
-
-class MissingInputsError(BagError):
-    """The bag lacks some planner inputs; the message lists what it has and what is needed."""
-
-
-def absolute(topic: str) -> str:
-    """Topic name as a node in the root namespace resolves it."""
-    return topic if topic.startswith('/') else '/' + topic
-
-
-def parse_remaps(items) -> dict:
-    """``['FROM:=TO', ...]`` -> {'/FROM': '/TO'}; BagError on anything else."""
-    out = {}
-    for item in items or ():
-        if ':=' not in item:
-            raise BagError(f"--remap {item!r}: expected FROM:=TO")
-        src, dst = (s.strip() for s in item.split(':=', 1))
-        if not src or not dst:
-            raise BagError(f"--remap {item!r}: empty topic name")
-        out[absolute(src)] = absolute(dst)
-    return out
-
-
-def resolve_inputs(reader: BagReader, remap: dict, input_topics: dict, input_types: dict,
-                   required=None) -> dict:
-    """bag topic -> role for every planner input found; MissingInputsError if a required
-    role (default: all) has no topic of the right type."""
-    wanted = {absolute(topic): role for role, topic in input_topics.items()}
-    found, wrong_type = {}, []
-    for name, info in reader.topics.items():
-        role = wanted.get(remap.get(name, name))
-        if role is None:
-            continue
-        if info.problem:
-            wrong_type.append(f'{name} ({role}) cannot be decoded: {info.problem}')
-            continue
-        if info.type_name != input_types[role]:
-            wrong_type.append(f'{name} is {info.type_name or "of unknown type"}, the {role} '
-                              f'input must be {input_types[role]}')
-            continue
-        found[name] = role
-    required = list(input_topics) if required is None else list(required)
-    missing = [r for r in required if r not in found.values()]
-    if missing:
-        width = max(len(absolute(t)) for t in input_topics.values())
-        type_width = max(len(t) for t in input_types.values())
-        needed = '\n'.join(
-            f'  {absolute(input_topics[r]):<{width}}  {input_types[r]:<{type_width}}'
-            + ('  <- missing' if r in missing else '') for r in input_topics)
-        lines = [f'{reader.path}: the bag lacks planner inputs: {", ".join(missing)}',
-                 'topics in the bag:', reader.describe_topics(),
-                 'inputs the planner needs (use --remap BAG_TOPIC:=INPUT to map names):',
-                 needed]
-        if wrong_type:
-            lines += ['unusable input topics:'] + [f'  {w}' for w in wrong_type]
-        if reader.damage:
-            lines += ['the bag is damaged; damage starts in:', reader.describe_damage()]
-        raise MissingInputsError('\n'.join(lines))
-    return found
+_arrival = itemgetter(0)
 
 
 @dataclass
@@ -183,41 +131,47 @@ class ReplayEngine:
                 info = reader.topics[name]
                 self.writer.add_topic(self.remap.get(name, name), info.type_name,
                                       offered_qos_profiles=info.offered_qos_profiles or None)
+        with _few_gc_passes():
+            return self._run(s, reader, first_ns, span_ns)
+
+    def _run(self, s, reader, first_ns: int, span_ns: int) -> ReplaySummary:
         wall0 = time.perf_counter()
         self._next_tick_ns, self._first_ns, self._wall0 = None, first_ns, wall0
-        pending, seq = [], 0   # heap of (arrival ns, order read, role, raw, sample, error)
-        count = 0
+        self._unwritten = []   # inputs released but not yet handed to the writer
+        # inputs decoded but not yet due, as _decode gives them, in read order; sorted by
+        # arrival once a batch (stably: ties stay in read order, as the log has them)
+        pending = []
+        roles, decode = self.roles, self._decode
         try:
-            for raw in reader.messages():
-                t_ns = raw.log_time_ns
-                s.messages_read[raw.topic] = s.messages_read.get(raw.topic, 0) + 1
-                role = self.roles.get(raw.topic)
-                if role is not None:
-                    arrival_ns, sample, error = self._decode(role, raw)
-                    heapq.heappush(pending, (arrival_ns, seq, role, raw, sample, error))
-                    seq += 1
-                    # nothing read later can arrive before this: release what is due
-                    horizon_ns = t_ns - MAX_RECORDER_LAG_NS
-                    while pending and pending[0][0] <= horizon_ns:
-                        self._release(*heapq.heappop(pending))
-                count += 1
-                if self.progress is not None and count % 2000 == 0:
-                    self.progress((t_ns - first_ns) / span_ns)
-            while pending:
-                self._release(*heapq.heappop(pending))
+            for batch in reader.batches(topics=roles, counts=s.messages_read):
+                for log_ns, pub_ns, topic, data in batch:
+                    pending.append(decode(roles[topic], topic, data, log_ns, pub_ns))
+                # nothing read later can arrive before this: release what is due
+                horizon_ns = batch[-1][0] - MAX_RECORDER_LAG_NS
+                pending.sort(key=_arrival)
+                due = bisect.bisect_right(pending, horizon_ns, key=_arrival)
+                if due:
+                    self._release(pending[:due])
+                    del pending[:due]
+                if self.progress is not None:
+                    self.progress((batch[-1][0] - first_ns) / span_ns)
+            self._release(pending)
+            pending = []
             if self._next_tick_ns is not None:
                 self._tick(self._next_tick_ns)  # the last inputs get their tick
         except KeyboardInterrupt:
             s.interrupted = True
         finally:
+            self._flush()
             s.wall_time_s = time.perf_counter() - wall0
             s.damage = [str(d) for d in reader.damage]
             if self.progress is not None:
                 self.progress(1.0)
         return s
 
-    def _decode(self, role: str, raw) -> tuple:
-        """(arrival ns on the replay clock, sample or None, (reason, undecodable) or None).
+    def _decode(self, role: str, topic: str, data: bytes, log_ns: int, pub_ns: int) -> tuple:
+        """(arrival ns on the replay clock, role, sample or None, (reason, undecodable) or
+        None, topic, data, publish ns) of one input's bytes.
 
         The arrival is the header stamp -- the sensor's time, which the planner plans from
         -- unless the stamp is on another clock than the recording (further than
@@ -226,52 +180,80 @@ class ReplayEngine:
         loaded machine): a clock made of them would show the planner samples late, bunched
         or stale that the live node received in time."""
         fast = self._cdr_readers.get(role)
-        sample = None
+        if fast is not None:  # the node's own adapter: read its numbers from the bytes
+            try:
+                sample = fast(data)
+            except InputError as exc:  # msg_adapters' AdapterError, as the node catches it
+                return log_ns, role, None, (str(exc), False), topic, data, pub_ns
+            if sample is not None:  # little-endian CDR with a header: it has a stamp
+                stamp_ns = header_stamp_ns(data)
+                if -MAX_RECORDER_LAG_NS <= stamp_ns - log_ns <= MAX_RECORDER_LAG_NS:
+                    # whole microseconds: stamps went through float seconds upstream
+                    # (0.24 us steps at today's epoch), and a sample stamped on a tick's
+                    # microsecond comes before the tick
+                    return ((stamp_ns + 500) // 1000 * 1000, role, sample, None, topic, data,
+                            pub_ns)
+                return log_ns, role, sample, None, topic, data, pub_ns
+        return (*self._decode_rclpy(role, topic, data, log_ns), topic, data, pub_ns)
+
+    def _decode_rclpy(self, role: str, topic: str, data: bytes, log_ns: int) -> tuple:
+        """:meth:`_decode` through an rclpy message and the adapter itself: bytes the CDR
+        readers leave to rclpy, or a converter they do not know."""
         try:
-            if fast is not None:  # the node's own adapter: read its numbers from the bytes
-                sample = fast(raw.data)
-            if sample is None:
-                try:
-                    msg = self.reader.decode(raw)
-                except DecodeError as exc:
-                    return raw.log_time_ns, None, (f'undecodable: {exc}', True)
-                _, convert = self.inputs[role]
-                sample = convert(msg)
-        except InputError as exc:  # msg_adapters' AdapterError, as the node catches it
-            return raw.log_time_ns, None, (str(exc), False)
-        stamp_ns = header_stamp_ns(raw.data)
+            raw = RawMessage(topic, self.reader.topics[topic].type_name, log_ns, log_ns, data)
+            try:
+                msg = self.reader.decode(raw)
+            except DecodeError as exc:
+                return log_ns, role, None, (f'undecodable: {exc}', True)
+            _, convert = self.inputs[role]
+            sample = convert(msg)
+        except InputError as exc:
+            return log_ns, role, None, (str(exc), False)
+        stamp_ns = header_stamp_ns(data)
         if stamp_ns is None:
             stamp_s = getattr(sample, 'stamp_s', None)
             if stamp_s is None:
-                return raw.log_time_ns, sample, None
+                return log_ns, role, sample, None
             stamp_ns = round(stamp_s * 1e9)
-        if abs(stamp_ns - raw.log_time_ns) > MAX_RECORDER_LAG_NS:
-            return raw.log_time_ns, sample, None
-        # whole microseconds: stamps went through float seconds upstream (0.24 us steps at
-        # today's epoch), and a sample stamped on a tick's microsecond comes before the tick
-        return (stamp_ns + 500) // 1000 * 1000, sample, None
+        if abs(stamp_ns - log_ns) > MAX_RECORDER_LAG_NS:
+            return log_ns, role, sample, None
+        return (stamp_ns + 500) // 1000 * 1000, role, sample, None
 
-    def _release(self, arrival_ns: int, _seq: int, role: str, raw, sample, error) -> None:
-        """Deliver one input at its arrival, after the ticks due before it."""
-        next_tick_ns = self._next_tick_ns
-        if next_tick_ns is None:
-            next_tick_ns = arrival_ns
-        while next_tick_ns < arrival_ns:  # ticks due before this message arrives
-            self._tick(next_tick_ns)
-            next_tick_ns += self.period_ns
-        self._next_tick_ns = next_tick_ns
-        if self.writer is not None:
-            self.writer.write(self.remap.get(raw.topic, raw.topic), raw.data, arrival_ns,
-                              raw.publish_time_ns)
-        if error is not None:
-            reason, undecodable = error
-            if undecodable:
-                self.summary.undecodable += 1
-            self._rejected(role, reason)
-            self.runtime.reject(role, 'undecodable message' if undecodable else reason)
-            return
-        if not self.runtime.on_input(role, sample, arrival_ns * 1e-9):
-            self._rejected(role, getattr(self.runtime, 'last_rejection', 'rejected'))
+    def _release(self, due: list) -> None:
+        """Deliver inputs (sorted by arrival) at their arrival, each after the ticks due
+        before it."""
+        next_tick_ns, period_ns = self._next_tick_ns, self.period_ns
+        on_input, tick = self.runtime.on_input, self._tick
+        unwritten = self._unwritten if self.writer is not None else None
+        remap = self.remap
+        for arrival_ns, role, sample, error, topic, data, pub_ns in due:
+            if next_tick_ns is None:
+                next_tick_ns = arrival_ns
+            if next_tick_ns < arrival_ns:
+                self._next_tick_ns = next_tick_ns
+                while next_tick_ns < arrival_ns:  # ticks due before this message arrives
+                    tick(next_tick_ns)
+                    next_tick_ns += period_ns
+            self._next_tick_ns = next_tick_ns
+            if unwritten is not None:
+                unwritten.append((remap.get(topic, topic), data, arrival_ns, pub_ns))
+            if error is not None:
+                reason, undecodable = error
+                if undecodable:
+                    self.summary.undecodable += 1
+                self._rejected(role, reason)
+                self.runtime.reject(role, 'undecodable message' if undecodable else reason)
+            elif not on_input(role, sample, arrival_ns * 1e-9):
+                self._rejected(role, getattr(self.runtime, 'last_rejection', 'rejected'))
+
+    def _flush(self) -> None:
+        """Hand the released inputs to the output bag (before any later output, so the file
+        stays in time order)."""
+        if self._unwritten and self.writer is not None:
+            try:
+                self.writer.write_many(self._unwritten)
+            finally:  # in place: _release holds the list
+                self._unwritten.clear()
 
     def _rejected(self, role: str, reason: str) -> None:
         s = self.summary
@@ -289,6 +271,8 @@ class ReplayEngine:
         now_s = t_ns * 1e-9
         result = self.runtime.tick(now_s)
         s.ticks += 1
+        if result.outputs:
+            self._flush()
         for topic, msg in result.outputs:
             name = absolute(topic)
             if self.writer is not None:
@@ -308,6 +292,29 @@ class ReplayEngine:
                 s.events.append(f't={now_s - s.start_time_s:.3f}s {event}')
 
 
+@contextlib.contextmanager
+def _few_gc_passes():
+    """Keep the cyclic garbage collector off the objects that exist before the replay
+    (rclpy, numpy, the planner: ~130 000 of them) and make its young passes rarer.
+
+    A replay allocates several objects per message and keeps a second of inputs pending,
+    so they survive into the old generation, whose passes then walk every object of the
+    process: an eighth of the replay's time (demo bag). Frozen objects are skipped by
+    those passes; garbage made during the replay is still collected. The threshold stays
+    low enough for a young pass (~0.3 ms here) not to make a tick overrun. Restored
+    afterwards (if something had frozen objects before us, ours stay frozen with them)."""
+    frozen_before = gc.get_freeze_count()
+    threshold = gc.get_threshold()
+    gc.freeze()
+    gc.set_threshold(max(threshold[0], 10_000), *threshold[1:])
+    try:
+        yield
+    finally:
+        gc.set_threshold(*threshold)
+        if not frozen_before:
+            gc.unfreeze()
+
+
 def _plan_record(now_s: float, plan) -> dict:
     if plan is None:
         return {'t_s': now_s}
@@ -321,6 +328,10 @@ def _plan_record(now_s: float, plan) -> dict:
 
 
 REPLAY_MARK = 'footstep_planner_replay_of'
+#: the output bag's chunks: lz4 compresses the inputs written again 2.5x faster than zstd
+#: (zstd alone was near a tenth of an offline replay), for files ~1.3x larger; rosbag2, the
+#: mcap tools, Foxglove and rosbags read both
+OUTPUT_COMPRESSION = 'lz4'
 
 
 def default_output_path(bag) -> Path:
@@ -380,7 +391,8 @@ def replay_bag(bag, out=None, *, params: dict | None = None, remap: dict | None 
                           remap=remap, tick_period_s=tick_period_s, rate=rate,
                           progress=progress)
     overwrite = out.is_dir() and _is_previous_replay(out)
-    writer = BagWriter(out, overwrite=overwrite, custom_data={REPLAY_MARK: str(bag)})
+    writer = BagWriter(out, overwrite=overwrite, compression=OUTPUT_COMPRESSION,
+                       custom_data={REPLAY_MARK: str(bag)})
     try:
         return engine.run(writer)
     finally:

@@ -30,6 +30,9 @@ METADATA_VERSION = 9
 ROS_DISTRO = 'jazzy'
 LIBRARY = 'footstep_planner (mcap-python)'
 
+_COMPRESSIONS = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4,
+                 'none': CompressionType.NONE}
+
 # rmw's "infinite" duration as rosbag2 v9 spells it: INT64_MAX ns split in sec/nsec.
 _INFINITE_NS = 2 ** 63 - 1
 
@@ -111,17 +114,18 @@ class BagWriter:
     ``overwrite``, which only removes a previous bag's ``.mcap`` files and
     ``metadata.yaml``). ``max_file_bytes`` splits the bag like ``ros2 bag record
     --max-bag-size``. ``chunk_bytes`` bounds what a crash can lose. ``compression`` is
-    'zstd' or 'none' (per chunk, as rosbag2's MCAP plugin does).
+    'zstd', 'lz4' (the MCAP spec's two: ~2.5x faster to write than zstd, files ~1.3x
+    larger) or 'none' (per chunk, as rosbag2's MCAP plugin does).
     """
 
     def __init__(self, path, *, max_file_bytes: int | None = None,
                  chunk_bytes: int = 768 * 1024, compression: str = 'zstd',
                  overwrite: bool = False, custom_data: dict | None = None):
         self.path = Path(path)
-        if compression not in ('zstd', 'none'):
-            raise BagError(f"compression must be 'zstd' or 'none', got {compression!r}")
-        self._compression = CompressionType.ZSTD if compression == 'zstd' \
-            else CompressionType.NONE
+        if compression not in _COMPRESSIONS:
+            raise BagError(f"compression must be one of {', '.join(_COMPRESSIONS)}, got "
+                           f"{compression!r}")
+        self._compression = _COMPRESSIONS[compression]
         self._chunk_bytes = int(chunk_bytes)
         self._max_file_bytes = int(max_file_bytes) if max_file_bytes else None
         self._custom_data = dict(custom_data or {})
@@ -259,6 +263,54 @@ class BagWriter:
         # the library holds a chunk in memory before writing it, so the file's size lags:
         # count what has been handed over (record overhead 31 bytes) instead
         self._file_bytes += len(data) + 31
+
+    def write_many(self, items) -> None:
+        """:meth:`write` for each (topic, CDR bytes, log ns, publish ns) of ``items``, in
+        order, with the same result; a replay hands over its inputs this way, which costs a
+        third of one :meth:`write` call per message. Checks every item before writing any."""
+        self._check_open()
+        if self._max_file_bytes:   # a split may fall inside the batch: one at a time
+            for topic, _, log_ns, pub_ns in items:
+                if topic not in self._topics:
+                    raise BagError(f'topic {topic} was not declared with add_topic')
+                if log_ns < 0 or (pub_ns is not None and pub_ns < 0):
+                    raise BagError(f'negative timestamp on {topic}: {log_ns} ns')
+            for topic, data, log_ns, pub_ns in items:
+                self.write(topic, data, log_ns, pub_ns)
+            return
+        topics, records, size, seqs = self._topics, [], 0, {}
+        lo = hi = None
+        for topic, data, log_ns, pub_ns in items:
+            entry = topics.get(topic)
+            if entry is None:
+                raise BagError(f'topic {topic} was not declared with add_topic')
+            if pub_ns is None:
+                pub_ns = log_ns
+            if log_ns < 0 or pub_ns < 0:
+                raise BagError(f'negative timestamp on {topic}: {log_ns} ns')
+            if lo is None or log_ns < lo:
+                lo = log_ns
+            if hi is None or log_ns > hi:
+                hi = log_ns
+            seq = seqs[topic] = seqs.get(topic, entry.count) + 1
+            records.append((entry.channel_id, log_ns, data, pub_ns, seq))
+            size += len(data)
+        if not records:
+            return
+        for topic, seq in seqs.items():
+            topics[topic].count = seq
+        self._writer.add_messages(records)
+        stats = self._file_stats
+        stats['count'] += len(records)
+        if stats['start'] is None or lo < stats['start']:
+            stats['start'] = lo
+        if stats['end'] is None or hi > stats['end']:
+            stats['end'] = hi
+        if self._start_ns is None or lo < self._start_ns:
+            self._start_ns = lo
+        if self._end_ns is None or hi > self._end_ns:
+            self._end_ns = hi
+        self._file_bytes += size + 31 * len(records)
 
     def write_message(self, topic: str, msg, log_time_ns: int,
                       publish_time_ns: int | None = None, offered_qos_profiles=None) -> None:
