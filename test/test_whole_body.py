@@ -71,7 +71,9 @@ def test_full_trajectory_within_limits_and_on_the_soles(gen, name):
 def test_first_window(gen):
     plan = PLANS['forward']
     window = gen.first_window(plan)
-    assert window.n_frames == 40 and window.converged and window.zmp_error_m <= 0.005
+    frames = int(round(gen.params['whole_body.window_s'] / plan.dt_s))
+    assert window.n_frames == frames and window.converged and window.zmp_error_m <= 0.005
+    assert gen.first_window(plan, n_frames=40).n_frames == 40
     assert np.all((window.positions >= LOWER) & (window.positions <= UPPER))
     assert gen.first_window(plan, n_frames=10).n_frames == 10
     # its first frames are the full trajectory's up to the (small) correction difference
