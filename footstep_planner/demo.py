@@ -16,7 +16,6 @@ import random
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 from footstep_planner.resources import share_path
@@ -117,4 +116,3 @@ def _print_summary(s: dict) -> None:
     print('plots: ' + ', '.join(s['plots']))
     if not math.isnan(s.get('final_com_error_m', math.nan)):
         print(f"final COM distance from support centre: {s['final_com_error_m'] * 100:.1f} cm")
-    time.sleep(0)

@@ -92,7 +92,6 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
     rec.zmp_t, rec.zmp = np.array(zmp_t), np.array(zmp)
     rec.force_t, rec.force = np.array(f_t), np.array(force)
     if first_joints is not None and com:
-        import hrp3l_description as hrp
         from footstep_planner.sole_estimator import SoleEstimator
         left, right = SoleEstimator().soles_xy(first_joints, com[0])
         rec.initial_soles_xy = (tuple(left), tuple(right))

@@ -28,8 +28,6 @@ import math
 import time
 from dataclasses import dataclass, field
 
-import numpy as np
-
 import msg_adapters as ma
 from footstep_planner.config import resolve
 from footstep_planner.exceptions import InputError

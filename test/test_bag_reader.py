@@ -2,7 +2,6 @@
 ones: topics, counts and order agree with independent readers (the mcap library, rosbags);
 unknown schemas, undecodable messages and broken bag directories are reported, not raised."""
 import shutil
-from pathlib import Path
 
 import pytest
 import yaml

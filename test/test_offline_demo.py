@@ -3,7 +3,6 @@ its replay: the replay through the real planner takes exactly the decisions take
 recording, and twice the same."""
 import pytest
 
-import msg_adapters as ma
 from footstep_planner.bags.offline_demo import PERIOD_NS, T0_NS, record_offline_demo, steps_close
 from footstep_planner.bags.reader import BagReader
 from footstep_planner.bags.replay import replay_bag
