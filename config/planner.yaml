@@ -51,6 +51,7 @@ footstep_planner:
     whole_body:
       zmp_tolerance_m: 0.005       # ZMP correction stops within this of the planned ZMP
       max_iterations: 5            # cap on ZMP-correction iterations (then: not converged)
+      stall_ratio: 0.9             # stop when an iteration removes < 10 % of the error
       max_zmp_error_m: 0.08        # still further off after the correction: infeasible
       ilc_gain: 0.8                # share of the multi-link ZMP error fed back per iteration
       body_height_m: 0.609         # waist height, designed in advance (standing posture)

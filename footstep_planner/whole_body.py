@@ -49,6 +49,9 @@ WHOLE_BODY_PARAMS = (
               'along the push while stepping (zmp_correction, "Nondivergence")',
               min=0.001, max=1.0),
     ParamSpec('whole_body.max_iterations', 5, 'cap on ZMP-correction iterations', min=0, max=50),
+    ParamSpec('whole_body.stall_ratio', 0.9,
+              'stop the correction when an iteration leaves more than this share of the '
+              'error (1 = never stop early)', min=0.1, max=1.0),
     ParamSpec('whole_body.ilc_gain', 0.8, 'share of the ZMP error fed back per iteration',
               min=0.05, max=1.5),
     ParamSpec('whole_body.body_height_m', round(hrp.standing_waist_height_m(), 4),
@@ -284,7 +287,8 @@ class WholeBodyGenerator:
                                p['whole_body.ilc_gain'], prob.x0, prob.xdot0, prob.pplan, lq,
                                traj, legs, com_ik, arrays, scratch, work, plan.dt_s,
                                self.gravity_mps2,
-                               p['whole_body.floor_height_m'], self.kin.total_mass_kg, history)
+                               p['whole_body.floor_height_m'], self.kin.total_mass_kg, history,
+                               p['whole_body.stall_ratio'])
         return self._result(plan, prob, m, int(its), int(stop), float(history[its]))
 
     def _result(self, plan, prob: _Problem, m: int, its: int, stop: int, err: float) -> JointPlan:

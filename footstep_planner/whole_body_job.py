@@ -107,6 +107,8 @@ class WholeBodyJob:
             self._final_stop = zc.STOP_DIVERGED
             self._cursor = -1
             return
+        elif self.iterations > 0 and err > p['whole_body.stall_ratio'] * self._last_err:
+            stop = zc.STOP_STALLED
         elif self.iterations >= p['whole_body.max_iterations']:
             stop = zc.STOP_ITERATION_CAP
         if stop is not None:

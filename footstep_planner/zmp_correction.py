@@ -56,9 +56,11 @@ STOP_ITERATION_CAP = 1
 STOP_IK_FAILED = 2
 STOP_FLOOR_PULL = 3
 STOP_DIVERGED = 4
+STOP_STALLED = 5
 STOP_TEXT = {STOP_CONVERGED: 'converged', STOP_ITERATION_CAP: 'iteration cap reached',
              STOP_IK_FAILED: 'leg IK failed', STOP_FLOOR_PULL: 'normal force <= 0',
-             STOP_DIVERGED: 'error grew (kept the best iteration)'}
+             STOP_DIVERGED: 'error grew (kept the best iteration)',
+             STOP_STALLED: 'stalled (what is left is the uncorrectable offset)'}
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
@@ -136,14 +138,17 @@ def apply_correction(pplan, work, m_frames, gain):
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, trajectory,
             legs, com_ik, arrays, scratch, work, dt_s, gravity_mps2, floor_z_m, total_mass_kg,
-            history):
+            history, stall_ratio=1.0):
     """The whole Fig. 1 loop over the first M frames, in one compiled call.
 
     ``lq = (a, lam, mu)`` of the Euler singular-LQ model. ``history`` (>= max_iterations + 1,)
     receives the ZMP error (m) of every evaluation. When an iteration makes the error grow
     (the plan asks for more than the linearised loop can give) the best reference is
-    restored and re-evaluated. Returns ``(corrections, stop code)``: the work arrays hold the
-    posture and ZMP after that many corrections.
+    restored and re-evaluated. An iteration that removes less than ``1 - stall_ratio`` of
+    the error stops the loop: the rest is the constant no correction can remove (module
+    docstring), and further iterations would only spend the trigger tick. Returns
+    ``(corrections, stop code)``: the work arrays hold the posture and ZMP after that many
+    corrections.
     """
     a, lam, mu = lq
     pref, com, comdot, shape = work[0], work[1], work[2], work[10]
@@ -167,6 +172,8 @@ def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, t
                      gravity_mps2, floor_z_m, total_mass_kg)
             history[it - 1] = zmp_error(pplan, work, m_frames)
             return it - 1, STOP_DIVERGED
+        if it > 0 and history[it] > stall_ratio * history[it - 1]:
+            return it, STOP_STALLED
         if it >= max_iterations:
             return it, STOP_ITERATION_CAP
         best_pref[:, :] = pref
