@@ -231,5 +231,9 @@ class FootPlacementPlanner:
                               left_contact=contacts[0], right_contact=contacts[1])
             self.replan(st)
             self.should_replan(st)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the running plan and the trigger's origin: the robot stands again."""
         self.trigger.reset()
         self.last_plan = None

@@ -85,11 +85,8 @@ class PlannerRuntime:
         self.replans = 0
         self.late_whole_body = 0        # times the full trajectory was forced at a deadline
         self.replan_latency_s = 0.0
-        self.replan_latencies_s: list = []
-        self.trigger_times_s: list = []
         self.plan = None
         self.joint_plan = None          # the full corrected trajectory, once computed
-        self._window_plan = None        # the first window, until the full one is ready
         self._job = None
         self._next_window_s = math.inf
         self._pending = []              # deferred visualisation messages, one per tick
@@ -119,7 +116,7 @@ class PlannerRuntime:
         while not job.step(0.01):
             pass
         ma.plan_to_com_path(plan, self.frame_id, stride=self.params['node.path_stride'])
-        self._reset_planner()
+        self.planner.reset()
 
     # ---------------------------------------------------------------- inputs
     def on_input(self, role: str, sample, now_s: float) -> bool:
@@ -144,14 +141,10 @@ class PlannerRuntime:
     def last_rejection(self) -> str:
         return self.inputs.last_rejection
 
-    def _reset_planner(self) -> None:
-        self.planner.trigger.reset()
-        self.planner.last_plan = None
-
     def reset(self) -> None:
         """Forget the running plan (the robot stands again); inputs and counters stay."""
-        self._reset_planner()
-        self.plan = self.joint_plan = self._window_plan = self._job = None
+        self.planner.reset()
+        self.plan = self.joint_plan = self._job = None
         self._pending = []
         self._footsteps_due = None
         self._next_window_s = math.inf
@@ -264,10 +257,8 @@ class PlannerRuntime:
                 window, 0, window.n_frames, stamp_s=plan.t0_s)))
             self._follow(window)
         self.replan_latency_s = time.perf_counter() - t_start
-        self.replan_latencies_s.append(self.replan_latency_s)
-        self.trigger_times_s.append(now_s)
         self.replans += 1
-        self.plan, self._window_plan, self.joint_plan = plan, window, None
+        self.plan, self.joint_plan = plan, None
         self._job = self.whole_body.job(plan)
         self._next_window_s = plan.t0_s + self.params['node.window_period_s']
         stride = self.params['node.path_stride']

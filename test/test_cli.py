@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from footstep_planner.cli import COMMANDS, build_parser, main
 
 REPO = Path(__file__).resolve().parents[1]
@@ -55,6 +57,6 @@ def test_make_does_not_reinstall_when_nothing_changed():
     make = shutil.which('make')
     assert make, 'make is needed for the two README commands'
     if not (REPO / '.venv' / '.installed').exists():
-        return  # the suite runs outside `make test`; nothing to check against
+        pytest.skip('the venv was not made by `make` (no .venv/.installed)')
     out = subprocess.run([make, '-q', 'venv'], cwd=REPO, capture_output=True, text=True)
     assert out.returncode == 0, 'make would reinstall the venv although nothing changed'

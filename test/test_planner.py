@@ -164,3 +164,15 @@ def test_warm_up_leaves_a_fresh_trigger():
     planner.warm_up()
     assert planner.last_plan is None and planner.trigger.plan is None
     assert not planner.should_replan(_state((0.0, 0.0)))
+
+
+def test_reset_forgets_the_plan_and_takes_the_next_state_as_origin():
+    planner = FootPlacementPlanner()
+    planner.replan(_state((0.5, 0.0)))
+    assert planner.last_plan is not None
+    planner.reset()
+    assert planner.last_plan is None and planner.trigger.plan is None
+    shift = P['trigger.body_shift_m']
+    assert not planner.should_replan(_state((0.0, 0.0), com=(0.2, 0.0), t=3.0))  # origin
+    assert not planner.should_replan(_state((0.0, 0.0), com=(0.2 + 0.8 * shift, 0.0), t=3.1))
+    assert planner.should_replan(_state((0.0, 0.0), com=(0.2 + 1.2 * shift, 0.0), t=3.2))

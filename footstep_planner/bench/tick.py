@@ -62,7 +62,7 @@ def run(quick: bool = False) -> dict:
             raise RuntimeError('the pushed state did not trigger a replan')
         trigger[i] = res.duration_s
         state = runtime.planner_state(t)
-        runtime._reset_planner()
+        runtime.planner.reset()
         t0 = time.perf_counter()
         runtime.planner.replan(state)
         replan_only[i] = time.perf_counter() - t0
