@@ -12,14 +12,10 @@ import math
 import numpy as np
 import pytest
 
-import hrp3l_description as hrp
-import msg_adapters as ma
-from footstep_planner.bridge_core import BridgeCore
-from footstep_planner.bridge_params import driver_kwargs, load_bridge_params
 from footstep_planner.config import load_param_file
-from footstep_planner.drivers import make_driver
 from footstep_planner.push_benchmark import capture_bound
 from footstep_planner.runtime import PlannerRuntime
+from footstep_planner.sim_loop import SimulatedRobotLoop
 
 PEAK_N = 597.0
 PUSH_AT_S = 0.5
@@ -38,31 +34,15 @@ def push_recovery(rt, direction, seconds=RUN_S):
     """Run one push; returns the driver's status, its balance state and the replans."""
     rt.reset()
     replans0 = rt.replans
-    bp = load_bridge_params()
-    drv = make_driver('mock', **driver_kwargs(bp))
-    core = BridgeCore(drv, bp, hrp.joint_limits())
-    msgs = ma.RobotStateMessages(drv.joint_names)
+    loop = SimulatedRobotLoop(rt)
+    drv = loop.driver
     t = 100.0
-    core.arm(t)
+    loop.arm(t)
     for k in range(int(round(seconds / DT_S))):
         t += DT_S
         if k == int(round(PUSH_AT_S / DT_S)):
-            assert core.push([PEAK_N * direction[0], PEAK_N * direction[1], 0.0])[0]
-        core.tick(t)
-        js = drv.read_joints()
-        left, right = drv.read_wrenches()
-        com, zmp = drv.read_estimate()
-        for sample in (js, left, right, com, zmp):
-            sample.stamp_s = t
-        rt.on_input('joint_states', ma.joint_state_to_sample(msgs.joint_state(js)), t)
-        rt.on_input('lfsensor', ma.wrench_to_sample(msgs.wrench(left)), t)
-        rt.on_input('rfsensor', ma.wrench_to_sample(msgs.wrench(right)), t)
-        rt.on_input('com_state', ma.odometry_to_com_state(msgs.com_state(com)), t)
-        rt.on_input('zmp', ma.point_to_zmp(msgs.zmp(zmp)), t)
-        res = rt.tick(t)
-        for topic, msg in res.outputs:
-            if topic == 'joint_trajectory':
-                core.on_trajectory(msg, t)
+            loop.push([PEAK_N * direction[0], PEAK_N * direction[1], 0.0])
+        loop.step(t)
         if drv.fallen:
             break
     return drv.status(), drv.balance, rt.replans - replans0

@@ -26,16 +26,6 @@ T0_NS = 1_765_000_000_000_000_000
 PERIOD_NS = 1_000_000
 
 
-def _bridge(params_path=None):
-    import hrp3l_description as hrp
-    from footstep_planner.bridge_core import BridgeCore
-    from footstep_planner.bridge_params import driver_kwargs, load_bridge_params
-    from footstep_planner.drivers import make_driver
-    values = load_bridge_params(params_path)
-    driver = make_driver(values['driver'], **driver_kwargs(values))
-    return BridgeCore(driver, values, hrp.joint_limits()), values['frame_id']
-
-
 def record_offline_demo(path, duration_s: float = 5.0, push_time_s: float = 0.5,
                         force_n=(597.0, 0.0, 0.0), planner_params: dict | None = None,
                         progress=None) -> dict:
@@ -48,69 +38,42 @@ def record_offline_demo(path, duration_s: float = 5.0, push_time_s: float = 0.5,
     from footstep_planner.bags.replay import _plan_record
     from footstep_planner.config import load_param_file
     from footstep_planner.runtime import PlannerRuntime
+    from footstep_planner.sim_loop import SimulatedRobotLoop
 
-    core, frame = _bridge()
     runtime = PlannerRuntime(planner_params if planner_params is not None
                              else load_param_file())
     runtime.warm_up()
-    driver = core.driver
+    loop = SimulatedRobotLoop(runtime)
     n_ticks = int(round(duration_s * 1e9 / PERIOD_NS))
     push_tick = int(round(push_time_s * 1e9 / PERIOD_NS))
     decisions, outputs = [], 0
     with BagWriter(path, overwrite=Path(path).is_dir()) as writer:
-        core.arm(T0_NS * 1e-9)
+        loop.arm(T0_NS * 1e-9)
         for k in range(n_ticks):
             t_ns = T0_NS + k * PERIOD_NS
             now_s = t_ns * 1e-9
             if k == push_tick:
-                force = ma.wrench_sample_to_msg(_wrench(now_s, frame, force_n))
+                force = ma.wrench_sample_to_msg(_wrench(now_s, loop.frame_id, force_n))
                 writer.write_message('/external_force', force, t_ns)
-                core.push(np.asarray(force_n, dtype=np.float64))
-            core.tick(now_s)
-            for topic, role, msg, sample in _sensor_messages(driver, now_s, frame):
+                loop.push(force_n)
+            sensors, result = loop.step(now_s)
+            for topic, msg in sensors:
                 writer.write_message(topic, msg, t_ns)
-                if role is not None:
-                    runtime.on_input(role, sample, now_s)
-            result = runtime.tick(now_s)
             for topic, msg in result.outputs:
                 writer.write_message(absolute(topic), msg, t_ns)
                 outputs += 1
-                if topic == 'joint_trajectory':
-                    core.on_trajectory(msg, now_s)
             if result.replanned:
                 decisions.append(_plan_record(now_s, result.plan))
             if progress is not None and k % 1000 == 0:
                 progress(k / n_ticks)
         count = writer.message_count
     return {'replans': decisions, 'messages': count, 'outputs': outputs,
-            'fallen': bool(getattr(driver, 'fallen', False))}
+            'fallen': bool(getattr(loop.driver, 'fallen', False))}
 
 
 def _wrench(now_s, frame, force_n):
     from footstep_planner.types import WrenchSample
     return WrenchSample(now_s, frame, np.asarray(force_n, dtype=np.float64), np.zeros(3))
-
-
-def _sensor_messages(driver, now_s: float, frame: str):
-    """(topic, planner role or None, message, our sample) the bridge publishes this tick;
-    the sample is converted back from the message, as the planner's subscription does."""
-    joints = driver.read_joints()
-    left, right = driver.read_wrenches()
-    imu = driver.read_imu()
-    for sample in (joints, left, right, imu):
-        sample.stamp_s = now_s
-    com, zmp = driver.read_estimate()
-    com.stamp_s = zmp.stamp_s = now_s
-    msgs = [('/joint_states', 'joint_states', ma.joint_state_sample_to_msg(joints),
-             ma.joint_state_to_sample),
-            ('/lfsensor', 'lfsensor', ma.wrench_sample_to_msg(left), ma.wrench_to_sample),
-            ('/rfsensor', 'rfsensor', ma.wrench_sample_to_msg(right), ma.wrench_to_sample),
-            ('/imu', None, ma.imu_sample_to_msg(imu), None),
-            ('/com_state', 'com_state', ma.com_state_to_odometry(com, frame),
-             ma.odometry_to_com_state),
-            ('/zmp', 'zmp', ma.zmp_to_point(zmp, frame), ma.point_to_zmp)]
-    for topic, role, msg, convert in msgs:
-        yield topic, role, msg, (convert(msg) if convert is not None else None)
 
 
 def steps_close(a: list, b: list, position_tol_m: float = 1e-3,
