@@ -235,13 +235,8 @@ class BagWriter:
               publish_time_ns: int | None = None) -> None:
         """Append one serialised (CDR) message on a declared topic."""
         self._check_open()
-        entry = self._topics.get(topic)
-        if entry is None:
-            raise BagError(f'topic {topic} was not declared with add_topic')
-        log_time_ns = int(log_time_ns)
-        publish_time_ns = log_time_ns if publish_time_ns is None else int(publish_time_ns)
-        if log_time_ns < 0 or publish_time_ns < 0:
-            raise BagError(f'negative timestamp on {topic}: {log_time_ns} ns')
+        entry, log_time_ns, publish_time_ns = self._checked(topic, log_time_ns,
+                                                             publish_time_ns)
         # split before a message, never after, so no file is left empty
         if self._max_file_bytes and self._file_bytes >= self._max_file_bytes:
             self._finish_file()
@@ -250,19 +245,34 @@ class BagWriter:
         # sequence: per-channel counter, as rosbag2 writes it
         self._writer.add_message(entry.channel_id, log_time_ns, data, publish_time_ns,
                                  entry.count)
+        self._account(1, log_time_ns, log_time_ns, len(data))
+
+    def _account(self, count: int, lo_ns: int, hi_ns: int, data_bytes: int) -> None:
+        """Message count, time range (file and bag) and handed-over size of a write."""
         stats = self._file_stats
-        stats['count'] += 1
-        if stats['start'] is None or log_time_ns < stats['start']:
-            stats['start'] = log_time_ns
-        if stats['end'] is None or log_time_ns > stats['end']:
-            stats['end'] = log_time_ns
-        if self._start_ns is None or log_time_ns < self._start_ns:
-            self._start_ns = log_time_ns
-        if self._end_ns is None or log_time_ns > self._end_ns:
-            self._end_ns = log_time_ns
+        stats['count'] += count
+        if stats['start'] is None or lo_ns < stats['start']:
+            stats['start'] = lo_ns
+        if stats['end'] is None or hi_ns > stats['end']:
+            stats['end'] = hi_ns
+        if self._start_ns is None or lo_ns < self._start_ns:
+            self._start_ns = lo_ns
+        if self._end_ns is None or hi_ns > self._end_ns:
+            self._end_ns = hi_ns
         # the library holds a chunk in memory before writing it, so the file's size lags:
         # count what has been handed over (record overhead 31 bytes) instead
-        self._file_bytes += len(data) + 31
+        self._file_bytes += data_bytes + 31 * count
+
+    def _checked(self, topic: str, log_ns, pub_ns) -> tuple:
+        """(topic entry, log ns, publish ns) of a message, or BagError saying what is wrong."""
+        entry = self._topics.get(topic)
+        if entry is None:
+            raise BagError(f'topic {topic} was not declared with add_topic')
+        log_ns = int(log_ns)
+        pub_ns = log_ns if pub_ns is None else int(pub_ns)
+        if log_ns < 0 or pub_ns < 0:
+            raise BagError(f'negative timestamp on {topic}: {log_ns} ns')
+        return entry, log_ns, pub_ns
 
     def write_many(self, items) -> None:
         """:meth:`write` for each (topic, CDR bytes, log ns, publish ns) of ``items``, in
@@ -271,23 +281,14 @@ class BagWriter:
         self._check_open()
         if self._max_file_bytes:   # a split may fall inside the batch: one at a time
             for topic, _, log_ns, pub_ns in items:
-                if topic not in self._topics:
-                    raise BagError(f'topic {topic} was not declared with add_topic')
-                if log_ns < 0 or (pub_ns is not None and pub_ns < 0):
-                    raise BagError(f'negative timestamp on {topic}: {log_ns} ns')
+                self._checked(topic, log_ns, pub_ns)
             for topic, data, log_ns, pub_ns in items:
                 self.write(topic, data, log_ns, pub_ns)
             return
         topics, records, size, seqs = self._topics, [], 0, {}
         lo = hi = None
         for topic, data, log_ns, pub_ns in items:
-            entry = topics.get(topic)
-            if entry is None:
-                raise BagError(f'topic {topic} was not declared with add_topic')
-            if pub_ns is None:
-                pub_ns = log_ns
-            if log_ns < 0 or pub_ns < 0:
-                raise BagError(f'negative timestamp on {topic}: {log_ns} ns')
+            entry, log_ns, pub_ns = self._checked(topic, log_ns, pub_ns)
             if lo is None or log_ns < lo:
                 lo = log_ns
             if hi is None or log_ns > hi:
@@ -300,17 +301,7 @@ class BagWriter:
         for topic, seq in seqs.items():
             topics[topic].count = seq
         self._writer.add_messages(records)
-        stats = self._file_stats
-        stats['count'] += len(records)
-        if stats['start'] is None or lo < stats['start']:
-            stats['start'] = lo
-        if stats['end'] is None or hi > stats['end']:
-            stats['end'] = hi
-        if self._start_ns is None or lo < self._start_ns:
-            self._start_ns = lo
-        if self._end_ns is None or hi > self._end_ns:
-            self._end_ns = hi
-        self._file_bytes += size + 31 * len(records)
+        self._account(len(records), lo, hi, size)
 
     def write_message(self, topic: str, msg, log_time_ns: int,
                       publish_time_ns: int | None = None, offered_qos_profiles=None) -> None:
