@@ -14,10 +14,10 @@ import math
 import os
 import random
 import signal
-import subprocess
 import sys
 from pathlib import Path
 
+from footstep_planner.processes import start_node, stop
 from footstep_planner.resources import share_path
 
 RECORDED_TOPICS = ('/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_states', '/imu',
@@ -46,24 +46,6 @@ def _progress(msg: str) -> None:
     print(f'[demo] {msg}', file=sys.stderr, flush=True)
 
 
-def _start(args, log_path: Path, env) -> subprocess.Popen:
-    log = open(log_path, 'wb')
-    return subprocess.Popen([sys.executable, *args], env=env, stdout=log,
-                            stderr=subprocess.STDOUT, start_new_session=True)
-
-
-def _stop(proc: subprocess.Popen, timeout_s: float = 5.0) -> int:
-    """SIGINT, then SIGKILL if it does not exit: processes we start, we stop."""
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(timeout_s)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    return proc.returncode
-
-
 def run(args) -> int:
     out = Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -75,19 +57,17 @@ def run(args) -> int:
     procs = {}
     try:
         _progress(f'starting bridge (mock) and planner on ROS domain {env["ROS_DOMAIN_ID"]}')
-        procs['bridge'] = _start(['-m', 'footstep_planner.nodes.bridge_node', '--ros-args',
-                                  '--params-file', str(share_path('config', 'bridge.yaml')),
-                                  '-p', f'push.duration_s:={args.duration_s}'],
-                                 out / 'bridge.log', env)
-        procs['planner'] = _start(['-m', 'footstep_planner.nodes.planner_node', '--ros-args',
-                                   '--params-file', str(share_path('config', 'planner.yaml'))],
-                                  out / 'planner.log', env)
+        procs['bridge'] = start_node('footstep_planner.nodes.bridge_node',
+                                     share_path('config', 'bridge.yaml'), out / 'bridge.log',
+                                     env, ('-p', f'push.duration_s:={args.duration_s}'))
+        procs['planner'] = start_node('footstep_planner.nodes.planner_node',
+                                      share_path('config', 'planner.yaml'),
+                                      out / 'planner.log', env)
         from footstep_planner.demo_driver import run_experiment
-        result = run_experiment(args, procs, bag, RECORDED_TOPICS, env, _start, _stop,
-                                _progress, out)
+        result = run_experiment(args, procs, bag, RECORDED_TOPICS, env, _progress, out)
     finally:
         for name, proc in procs.items():
-            code = _stop(proc)
+            code, _ = stop(proc)
             if code not in (0, -signal.SIGINT, 130, None):
                 _progress(f'{name} exited with {code}; see {out / (name + ".log")}')
     if result is None:

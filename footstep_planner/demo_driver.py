@@ -17,6 +17,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from std_srvs.srv import SetBool
 
 import msg_adapters as ma
+from footstep_planner.processes import start_python, stop
 
 BRIDGE = 'hrp3l_bridge'
 
@@ -78,7 +79,7 @@ class _Operator:
         self.node.destroy_node()
 
 
-def run_experiment(args, procs, bag, topics, env, start, stop, progress, out):
+def run_experiment(args, procs, bag, topics, env, progress, out):
     """Returns timing facts of the run (dict), or None when a node did not come up."""
     rclpy.init()
     op = _Operator()
@@ -97,8 +98,8 @@ def run_experiment(args, procs, bag, topics, env, start, stop, progress, out):
             progress(f'planner not ready: {op.planner_status}')
             return None
         progress('planner ready; recording ' + str(bag))
-        recorder = start(['-m', 'footstep_planner.cli', 'record', str(bag), *topics],
-                         out / 'record.log', env)
+        recorder = start_python(['-m', 'footstep_planner.cli', 'record', str(bag), *topics],
+                                out / 'record.log', env)
         log = out / 'record.log'
         if not op.wait(lambda: all(f'recording {t} (' in log.read_text() for t in topics),
                        30.0, dict(procs, recorder=recorder)):
@@ -119,7 +120,7 @@ def run_experiment(args, procs, bag, topics, env, start, stop, progress, out):
         return {'t_zero_s': t_zero, 't_push_s': t_push}
     finally:
         if recorder is not None:
-            code = stop(recorder, timeout_s=10.0)
+            code, _ = stop(recorder, timeout_s=10.0)
             if code not in (0, None):
                 print(f'[demo] recorder exited with {code}', file=sys.stderr)
         op.close()

@@ -5,49 +5,28 @@ sends a malformed and a NaN trajectory while the planner's is running, lets the 
 recover, listens to the watchdog on the silence after the plan, and stops both with
 SIGINT.
 """
-import math
 import os
-import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from footstep_planner.processes import start_node, stop
+
 pytestmark = pytest.mark.ros
 
 REPO = Path(__file__).resolve().parents[2]
 
 
-def _start(module, params, log):
-    return subprocess.Popen([sys.executable, '-m', module, '--ros-args', '--params-file',
-                             str(REPO / 'config' / params)],
-                            stdout=open(log, 'wb'), stderr=subprocess.STDOUT,
-                            env=dict(os.environ), start_new_session=True)
-
-
-def _stop(proc, timeout_s):
-    """SIGINT; returns (exit code, seconds to exit), killing it if it hangs."""
-    t0 = time.monotonic()
-    proc.send_signal(signal.SIGINT)
-    try:
-        code = proc.wait(timeout_s)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
-        return None, math.inf
-    return code, time.monotonic() - t0
-
-
 @pytest.fixture(scope='module')
 def stack(tmp_path_factory):
     logs = tmp_path_factory.mktemp('logs')
-    procs = {'bridge': _start('footstep_planner.nodes.bridge_node', 'bridge.yaml',
-                              logs / 'bridge.log'),
-             'planner': _start('footstep_planner.nodes.planner_node', 'planner.yaml',
-                               logs / 'planner.log')}
+    env = dict(os.environ)
+    procs = {'bridge': start_node('footstep_planner.nodes.bridge_node',
+                                  REPO / 'config' / 'bridge.yaml', logs / 'bridge.log', env),
+             'planner': start_node('footstep_planner.nodes.planner_node',
+                                   REPO / 'config' / 'planner.yaml', logs / 'planner.log', env)}
     yield procs, logs
     for proc in procs.values():
         if proc.poll() is None:
@@ -196,6 +175,6 @@ def test_push_recovery_over_dds(stack):
     finally:
         ear.close()
     for name, proc in procs.items():
-        code, seconds = _stop(proc, 5.0)
+        code, seconds = stop(proc, 5.0)
         assert code == 0 and seconds <= 2.0, (name, code, seconds,
                                              (logs / (name + '.log')).read_text()[-2000:])

@@ -1,0 +1,39 @@
+"""Child processes we start, we stop: the demo's nodes and recorder, the DDS tests' nodes.
+
+A node started here runs ``python -m MODULE ...`` in its own session with its output in a
+log file; stopping it sends SIGINT (a clean rclpy shutdown) and kills it only if it hangs.
+"""
+from __future__ import annotations
+
+import math
+import signal
+import subprocess
+import sys
+import time
+
+
+def start_python(args, log_path, env=None) -> subprocess.Popen:
+    """``python ARGS...`` with stdout and stderr in ``log_path``."""
+    with open(log_path, 'wb') as log:  # the child keeps its own handle
+        return subprocess.Popen([sys.executable, *args], env=env, stdout=log,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+
+
+def start_node(module: str, params_file, log_path, env=None, ros_args=()) -> subprocess.Popen:
+    """A ROS node module (``footstep_planner.nodes.planner_node``) with a parameter file."""
+    return start_python(['-m', module, '--ros-args', '--params-file', str(params_file),
+                         *ros_args], log_path, env)
+
+
+def stop(proc: subprocess.Popen, timeout_s: float = 5.0) -> tuple:
+    """SIGINT, then SIGKILL after ``timeout_s``; returns (exit code, seconds it took to
+    exit, inf if it had to be killed)."""
+    if proc.poll() is not None:
+        return proc.returncode, 0.0
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    try:
+        return proc.wait(timeout_s), time.monotonic() - t0
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        return proc.wait(), math.inf

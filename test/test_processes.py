@@ -1,0 +1,45 @@
+"""Child processes: SIGINT first, SIGKILL only for one that hangs; output in the log."""
+import math
+
+from footstep_planner.processes import start_python, stop
+
+GRACEFUL = ('import signal, sys, time\n'
+            "signal.signal(signal.SIGINT, lambda *a: sys.exit(0))\n"
+            "print('up', flush=True)\n"
+            'time.sleep(30)\n')
+STUBBORN = ('import signal, time\n'
+            'signal.signal(signal.SIGINT, signal.SIG_IGN)\n'
+            "print('up', flush=True)\n"
+            'time.sleep(30)\n')
+
+
+def _wait_for(log, text, proc):
+    import time
+    for _ in range(200):
+        if log.exists() and text in log.read_text():
+            return
+        assert proc.poll() is None, log.read_text()
+        time.sleep(0.02)
+    raise AssertionError(f'{text!r} never appeared in {log}')
+
+
+def test_sigint_stops_a_well_behaved_child_quickly(tmp_path):
+    log = tmp_path / 'child.log'
+    proc = start_python(['-c', GRACEFUL], log)
+    _wait_for(log, 'up', proc)
+    code, seconds = stop(proc, timeout_s=5.0)
+    assert code == 0 and seconds < 2.0
+
+
+def test_a_child_that_ignores_sigint_is_killed(tmp_path):
+    log = tmp_path / 'child.log'
+    proc = start_python(['-c', STUBBORN], log)
+    _wait_for(log, 'up', proc)
+    code, seconds = stop(proc, timeout_s=0.3)
+    assert code == -9 and math.isinf(seconds)
+
+
+def test_stopping_an_exited_child_reports_its_code(tmp_path):
+    proc = start_python(['-c', 'import sys; sys.exit(3)'], tmp_path / 'c.log')
+    proc.wait(10)
+    assert stop(proc) == (3, 0.0)
