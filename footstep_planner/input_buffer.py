@@ -34,10 +34,10 @@ class InputBuffer:
         """Forget every sample (counters stay)."""
         self.latest = {role: None for role in INPUT_ROLES}
         self.received_s = {role: -math.inf for role in INPUT_ROLES}
-        # COM samples not yet shown to the trigger, and the last ZMP and force samples to
-        # pair them with by stamp: every sample is judged, whatever the ticks' timing
+        # (COM sample, receive time s) not yet shown to the trigger, and the last ZMP and
+        # force samples to pair them with by stamp: every sample is judged, whatever the
+        # ticks' timing
         self.com_backlog = deque(maxlen=100)
-        self.waited_for = None
         self._recent = {role: deque(maxlen=8) for role in PAIRED_ROLES}
 
     def store(self, role: str, sample, now_s: float) -> bool:
@@ -52,7 +52,7 @@ class InputBuffer:
         self.latest[role] = sample
         self.received_s[role] = now_s
         if role == 'com_state':
-            self.com_backlog.append(sample)
+            self.com_backlog.append((sample, now_s))
         elif role in self._recent:
             self._recent[role].append(sample)
         return True
@@ -72,6 +72,24 @@ class InputBuffer:
             if age > self.timeout_s:
                 return f'{role} is stale: {age:.3f} s old > {self.timeout_s} s'
         return ''
+
+    def next_com(self, now_s: float, pair_wait_s: float):
+        """(COM sample, {role: paired sample}) for the oldest COM sample not judged yet,
+        taken off the backlog; None when there is none, or while the ZMP and force samples
+        of its stamp have not all arrived and it was received less than ``pair_wait_s`` ago.
+
+        The wait is timed on our clock, not counted in ticks: on a loaded machine the bridge
+        can be descheduled between publishing the COM and the ZMP of one instant for more
+        than a tick, and a COM paired with an older ZMP is a (slightly) different state --
+        a live planner would then decide otherwise than a replay of its own recording."""
+        if not self.com_backlog:
+            return None
+        com, received_s = self.com_backlog[0]
+        paired = self.paired(com.stamp_s, wait=now_s - received_s < pair_wait_s)
+        if paired is None:
+            return None
+        self.com_backlog.popleft()
+        return com, paired
 
     def paired(self, stamp_s: float, wait: bool):
         """{role: sample} of the ZMP and the force sensors for the COM sample stamped

@@ -178,18 +178,12 @@ class PlannerRuntime:
         Judging samples, not ticks, makes the decisions a function of the sample stream
         alone: a tick that comes late (timer jitter, an overrun) or a replay whose clock
         groups the samples differently takes the same decisions from the same samples."""
-        inputs = self.inputs
-        backlog, state = inputs.com_backlog, None
-        while backlog:
-            com = backlog[0]
-            # wait one tick at most: a slower or unaligned ZMP/force stream never delays a
-            # sample by more than that
-            wait = len(backlog) == 1 and com is not inputs.waited_for
-            paired = inputs.paired(com.stamp_s, wait)
-            if paired is None:
-                inputs.waited_for = com
+        state, wait_s = None, self.params['node.pair_wait_s']
+        while True:
+            judged = self.inputs.next_com(now_s, wait_s)
+            if judged is None:
                 break
-            backlog.popleft()
+            com, paired = judged
             state = self.planner_state(now_s, com, paired)
             if self.planner.should_replan(state):
                 return state, True

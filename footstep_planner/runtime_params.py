@@ -8,6 +8,10 @@ RUNTIME_PARAMS = (
               min=0.0002, max=0.02),
     ParamSpec('node.input_timeout_s', 0.05,
               'an input older than this stops replanning with an error (s)', min=0.002, max=5.0),
+    ParamSpec('node.pair_wait_s', 0.005,
+              'a COM sample waits at most this long (s, from its arrival) for the ZMP and '
+              'force samples of its stamp before it is judged with older ones',
+              min=0.0, max=0.05),
     ParamSpec('node.frame_id', 'odom', 'fixed frame of inputs and plans (REP-105)'),
     ParamSpec('node.window_period_s', 0.1,
               'a new overlapping window of the 5 s trajectory is sent this often (s)',

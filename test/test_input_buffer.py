@@ -66,11 +66,41 @@ def test_pairing_waits_for_a_zmp_of_the_com_instant():
     assert buf.paired(1.001, wait=True)['zmp'].stamp_s == 1.001
 
 
+@settings(max_examples=50, deadline=None)
+@given(zmp_delay_ms=st.integers(0, 12), wait_ms=st.integers(0, 10))
+def test_a_com_sample_waits_for_its_zmp_as_long_as_pair_wait_s_and_no_longer(zmp_delay_ms,
+                                                                            wait_ms):
+    """The COM of 1.001 s arrives on time; its ZMP and forces ``zmp_delay_ms`` later. Polled
+    every 1 ms tick, the COM is paired with its own ZMP if that arrives within the wait,
+    else judged with the 1.000 s ZMP once the wait is over -- never earlier, never later."""
+    buf = InputBuffer(JOINTS, timeout_s=10.0)
+    _fill(buf, 1.000)
+    assert buf.next_com(1.000, wait_ms * 1e-3)[0].stamp_s == 1.000
+    buf.store('com_state', ComState(1.001, np.zeros(3), np.zeros(3)), 1.001)
+    judged, tick_ms = None, 1
+    while judged is None:
+        now_s = 1.001 + (tick_ms - 1) * 1e-3 + 1e-6
+        if tick_ms - 1 == zmp_delay_ms:
+            buf.store('zmp', ZmpSample(1.001, np.ones(3)), now_s)
+            for role in ('lfsensor', 'rfsensor'):
+                buf.store(role, WrenchSample(1.001, role, np.zeros(3), np.zeros(3)), now_s)
+        judged = buf.next_com(now_s, wait_ms * 1e-3)
+        tick_ms += 1
+    com, paired = judged
+    waited_ms = tick_ms - 2
+    assert com.stamp_s == 1.001 and not buf.com_backlog
+    if zmp_delay_ms <= wait_ms:
+        assert paired['zmp'].stamp_s == 1.001 and waited_ms == zmp_delay_ms
+    else:
+        assert paired['zmp'].stamp_s == 1.000 and waited_ms == wait_ms
+    assert buf.next_com(now_s, wait_ms * 1e-3) is None
+
+
 def test_every_com_sample_waits_in_the_backlog_until_judged_and_clear_forgets():
     buf = InputBuffer(JOINTS, timeout_s=0.05)
     for k in range(3):
         _fill(buf, 1.0 + k * 1e-3)
-    assert [c.stamp_s for c in buf.com_backlog] == [1.0, 1.001, 1.002]
+    assert [c.stamp_s for c, _ in buf.com_backlog] == [1.0, 1.001, 1.002]
     buf.clear()
     assert not buf.com_backlog and all(buf.latest[r] is None for r in INPUT_ROLES)
 

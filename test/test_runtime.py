@@ -140,3 +140,57 @@ def test_every_parameter_is_declared_once_with_a_range_or_choices():
     for s in specs:
         if isinstance(s.default, (int, float)) and not isinstance(s.default, bool):
             assert s.min is not None and s.max is not None, s.name
+
+
+def _plan_when_the_zmp_arrives_late(runtime, t0, late_ticks):
+    """Stand, then push: COM samples arrive on time, the ZMP and force samples of the push
+    instants ``late_ticks`` ticks after them (a bridge descheduled between the two)."""
+    from footstep_planner.types import WrenchSample, ZmpSample
+    weight = hrp.TOTAL_MASS_KG * 9.80665
+    for k in range(3):
+        standing_inputs(runtime, t0 + k * 1e-3)
+        runtime.tick(t0 + k * 1e-3)
+    pending = []
+    for k in range(3, 40):
+        t = t0 + k * 1e-3
+        x = 0.012 * (k - 2)  # crosses the 0.03 m body shift at k = 5
+        runtime.on_input('com_state', ComState(t, np.array([x, 0.0, 0.62]),
+                                               np.array([0.6, 0.0, 0.0])), t)
+        pending.append((t + late_ticks * 1e-3, t, np.array([0.01 * (k - 2), 0.0, 0.0])))
+        while pending and pending[0][0] <= t + 1e-9:
+            _, stamp, zmp = pending.pop(0)
+            runtime.on_input('zmp', ZmpSample(stamp, zmp), t)
+            for role in ('lfsensor', 'rfsensor'):
+                runtime.on_input(role, WrenchSample(stamp, role, np.array([0, 0, weight / 2]),
+                                                    np.zeros(3)), t)
+        res = runtime.tick(t)
+        if res.replanned:
+            return res.plan
+    raise AssertionError('the push did not trigger a replan')
+
+
+@pytest.mark.parametrize('late_ticks', [1, 3])
+def test_a_zmp_late_by_a_few_ticks_gives_the_decision_of_one_on_time(runtime, late_ticks):
+    """The live/replay agreement: a state is judged with the ZMP of its own stamp as long
+    as that arrives within node.pair_wait_s, so a transport delay only delays the decision."""
+    on_time = _plan_when_the_zmp_arrives_late(runtime, 40.0, 0)
+    runtime.reset()
+    runtime.inputs.clear()
+    late = _plan_when_the_zmp_arrives_late(runtime, 40.0, late_ticks)
+    assert late.t0_s == on_time.t0_s and late.cost == on_time.cost
+    assert [(s.x, s.y, s.t_land_s) for s in late.footsteps] == \
+        [(s.x, s.y, s.t_land_s) for s in on_time.footsteps]
+
+
+def test_a_zmp_later_than_pair_wait_s_is_not_waited_for(runtime):
+    """Past the wait the state is judged with the ZMP there is (the previous one)."""
+    runtime.params['node.pair_wait_s'] = 0.002
+    try:
+        on_time = _plan_when_the_zmp_arrives_late(runtime, 50.0, 0)
+        runtime.reset()
+        runtime.inputs.clear()
+        late = _plan_when_the_zmp_arrives_late(runtime, 50.0, 4)
+    finally:
+        runtime.params['node.pair_wait_s'] = 0.005
+    assert late.t0_s == on_time.t0_s
+    assert late.cost != on_time.cost  # judged with the ZMP of 4 ms before
