@@ -55,6 +55,7 @@ footstep_planner:
       max_zmp_error_m: 0.08        # still further off after the correction: infeasible
       ilc_gain: 0.8                # share of the multi-link ZMP error fed back per iteration
       body_height_m: 0.609         # waist height, designed in advance (standing posture)
+      height_gain: 1.0             # waist height corrected so the multi-link COM stays level
       floor_height_m: 0.0
       window_s: 0.1                # first window, published in the trigger tick (0.1 s: the full
                                    # trajectory follows within ~30 ms; keeps the tick < 1 ms)

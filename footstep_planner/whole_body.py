@@ -14,23 +14,24 @@ For the 1 ms tick the work is split (ARCHITECTURE.md, "stream it"):
   ``step(budget_s)`` does pieces of at most ``chunk_frames`` frames until the budget is
   spent, so a node can spread it over ticks; ``full(plan)`` is the same in one call.
 
-Measured (bench ``whole_body``): the corrected multi-link ZMP reaches 3-5 mm for moderate
-pushes; it cannot reach the plan exactly when the swing legs' momentum shifts the eq. 30
-balance (``zmp_correction``: the unavoidable part is a constant offset), e.g. about 10 mm
-for the paper's push with the planner's 0.23 s first step.
+Measured (bench ``whole_body``): the corrected multi-link ZMP ends within 1-5 mm of what
+the correction can reach; the rest is an offset set by the initial state and the legs'
+angular momentum that no reference correction removes (``zmp_correction``, "What cannot
+be corrected"), 5-34 mm on the benchmark pushes, 34 mm on the paper's push with the
+planner's 0.4 m first step in 0.23 s (corrected: 37 mm).
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 
 import hrp3l_description as hrp
 from footstep_planner import zmp_correction as zc
 from footstep_planner.config import ParamSpec, resolve
 from footstep_planner.exceptions import InputError
+from footstep_planner.joint_limits import LIMIT_OK, describe_violation, limits_kernel
 from footstep_planner.kinematics import RobotKinematics
 from footstep_planner.leg_ik import STATUS_TEXT
 from footstep_planner.posture import leg_parameters, pose_frames
@@ -52,6 +53,10 @@ WHOLE_BODY_PARAMS = (
     ParamSpec('whole_body.stall_ratio', 0.9,
               'stop the correction when an iteration leaves more than this share of the '
               'error (1 = never stop early)', min=0.1, max=1.0),
+    ParamSpec('whole_body.height_gain', 1.0,
+              'share of the multi-link COM\'s height change taken off the waist height per '
+              'iteration, so the robot\'s COM stays level as the LIPM\'s (zmp_correction.'
+              'level_body); 0 = the waist height stays at body_height_m', min=0.0, max=1.5),
     ParamSpec('whole_body.ilc_gain', 0.8, 'share of the ZMP error fed back per iteration',
               min=0.05, max=1.5),
     ParamSpec('whole_body.body_height_m', round(hrp.standing_waist_height_m(), 4),
@@ -74,8 +79,8 @@ WHOLE_BODY_PARAMS = (
               'behind the measured one on the paper\'s push, which the robot\'s stabiliser '
               'and the plan-following trigger read as an error (measured in closed loop on '
               'the mock: a replan every tick). '
-              'The corrected ZMP error is then larger (~9 mm instead of ~4 mm on a 0.2 m/s '
-              'step): with 0 the velocity mismatch happens to cancel part of the swing legs\' '
+              'The corrected ZMP error is then larger (37 mm instead of 9 mm on the paper\'s '
+              'push): with 0 the velocity mismatch happens to cancel most of the legs\' '
               'momentum in the eq. 30 offset (zmp_correction), an agreement bought with a '
               'command that disagrees with the state it starts from', min=0.0, max=2.0),
     ParamSpec('whole_body.chunk_frames', 100,
@@ -288,7 +293,7 @@ class WholeBodyGenerator:
                                traj, legs, com_ik, arrays, scratch, work, plan.dt_s,
                                self.gravity_mps2,
                                p['whole_body.floor_height_m'], self.kin.total_mass_kg, history,
-                               p['whole_body.stall_ratio'])
+                               p['whole_body.stall_ratio'], p['whole_body.height_gain'])
         return self._result(plan, prob, m, int(its), int(stop), float(history[its]))
 
     def _result(self, plan, prob: _Problem, m: int, its: int, stop: int, err: float) -> JointPlan:
@@ -303,7 +308,7 @@ class WholeBodyGenerator:
         ik_bad = -1
         if stop == zc.STOP_IK_FAILED:
             ik_bad = int(np.flatnonzero(np.any(status[:m + 2] != 0, axis=1))[0])
-        if stop == zc.STOP_IK_FAILED and not (kind != _LIMIT_OK and bad_k < ik_bad):
+        if stop == zc.STOP_IK_FAILED and not (kind != LIMIT_OK and bad_k < ik_bad):
             leg = 0 if status[ik_bad, 0] != 0 else 1
             feasible = False
             reason = (f'{("left", "right")[leg]} leg unreachable at '
@@ -317,33 +322,33 @@ class WholeBodyGenerator:
             t = plan.t0_s + bad * plan.dt_s
             reason = (f'the motion needs the floor to pull at t={t:.3f} s '
                       f'(frame {bad}): normal force {fz[bad]:.0f} N')
-        elif kind != _LIMIT_OK:
+        elif kind != LIMIT_OK:
             feasible = False
-            t = plan.t0_s + bad_k * plan.dt_s
-            name = self.joint_names[bad_j]
-            if kind == _LIMIT_VELOCITY:
-                reason = (f'joint {name} at t={t:.3f} s: velocity {vel[bad_k, bad_j]:.3f} rad/s '
-                          f'beyond the limit {self.velocity_limit[bad_j]:.3f} rad/s')
-            else:
-                low = kind == _LIMIT_LOWER
-                lim = self.lower[bad_j] if low else self.upper[bad_j]
-                reason = (f'joint {name} at t={t:.3f} s: position {q[bad_k, bad_j]:.4f} rad '
-                          f'beyond its {"lower" if low else "upper"} limit {lim:.4f} rad')
+            reason = describe_violation(kind, self.joint_names[bad_j],
+                                        plan.t0_s + bad_k * plan.dt_s, q[bad_k, bad_j],
+                                        vel[bad_k, bad_j], self.lower[bad_j],
+                                        self.upper[bad_j], self.velocity_limit[bad_j])
         elif err > self.params['whole_body.max_zmp_error_m']:
             feasible = False
             reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, the '
                       f'multi-link ZMP is still {err * 1e3:.1f} mm off the plan (limit '
                       f'{self.params["whole_body.max_zmp_error_m"] * 1e3:.0f} mm)')
-        elif not converged:
-            reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, '
-                      f'error {err * 1e3:.2f} mm > {tol * 1e3:.2f} mm')
         com_ml, h = prob.work[7], prob.work[8]
+        rho = 1.0 / prob.lq[1]
+        offset = np.array(zc.zmp_offset(prob.pplan, prob.work, m, rho))
+        beyond = zc.beyond_offset(prob.pplan, prob.work, m, rho)[0]
+        if feasible and not converged:
+            reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, '
+                      f'error {err * 1e3:.2f} mm > {tol * 1e3:.2f} mm, of which '
+                      f'{math.hypot(*offset) * 1e3:.1f} mm is the weighted mean offset no '
+                      f'correction removes (the rest: {beyond * 1e3:.2f} mm)')
         return WholeBodyPlan(t0_s=plan.t0_s, dt_s=plan.dt_s, joint_names=self.joint_names,
                              positions=q, velocities=vel, zmp_multilink=zmp[:, :m].T.copy(),
                              zmp_error_m=err, ilc_iterations=its, converged=converged,
                              feasible=feasible, reason=reason,
                              com_multilink=com_ml[:m, :2].copy(),
-                             com_vel_multilink=h[:m, :2] / self.kin.total_mass_kg)
+                             com_vel_multilink=h[:m, :2] / self.kin.total_mass_kg,
+                             zmp_offset_m=offset, zmp_error_beyond_offset_m=beyond)
 
 
 @dataclass
@@ -351,36 +356,19 @@ class WholeBodyPlan(JointPlan):
     """A JointPlan plus the multi-link COM (M, 2) m and its velocity (M, 2) m/s (from the
     momentum, forward differences) of the same frames: what the robot's COM does when it
     executes the joints, which is not the plan's point mass (the swing leg, the ZMP
-    correction). The trigger compares the measured state with it (``trigger``)."""
+    correction). The trigger compares the measured state with it (``trigger``).
+
+    ``zmp_offset_m`` (2,) m: the eq. 30-weighted mean of the multi-link ZMP's error over
+    the M frames (``zmp_correction.zmp_offset``); always ``zmp_error_m >= |zmp_offset_m|``.
+    Over a horizon much longer than 1/omega (the full 5 s) it is the part of the error set
+    by the initial state and the legs' angular momentum, which no correction removes.
+    ``zmp_error_beyond_offset_m``: how far the error is from the correction's fixed point
+    (``zmp_correction.beyond_offset``), i.e. what more iterations could still remove."""
 
     com_multilink: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     com_vel_multilink: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-
-
-_LIMIT_OK, _LIMIT_LOWER, _LIMIT_UPPER, _LIMIT_VELOCITY = 0, 1, 2, 3
-
-
-@numba.njit(cache=True, nogil=True)
-def limits_kernel(q_all, m, dt_s, lower, upper, vlim, vel):
-    """Velocities (central differences; forward at frame 0) of frames < m into ``vel`` and
-    the first frame/joint outside the URDF limits: ``(k, j, kind)``, kind 0 = none."""
-    n_j = q_all.shape[1]
-    found_k, found_j, found = -1, -1, _LIMIT_OK
-    for k in range(m):
-        for j in range(n_j):
-            if k == 0:
-                v = (q_all[1, j] - q_all[0, j]) / dt_s
-            else:
-                v = (q_all[k + 1, j] - q_all[k - 1, j]) / (2.0 * dt_s)
-            vel[k, j] = v
-            if found == _LIMIT_OK:
-                if q_all[k, j] < lower[j]:
-                    found_k, found_j, found = k, j, _LIMIT_LOWER
-                elif q_all[k, j] > upper[j]:
-                    found_k, found_j, found = k, j, _LIMIT_UPPER
-                elif abs(v) > vlim[j]:
-                    found_k, found_j, found = k, j, _LIMIT_VELOCITY
-    return found_k, found_j, found
+    zmp_offset_m: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
+    zmp_error_beyond_offset_m: float = math.nan
 
 
 def standing_plan(n_samples: int = 1000, dt_s: float = 0.005, t0_s: float = 0.0) -> RecoveryPlan:

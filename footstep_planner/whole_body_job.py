@@ -100,6 +100,9 @@ class WholeBodyJob:
             stop = zc.STOP_FLOOR_PULL
         elif err <= p['whole_body.zmp_tolerance_m']:
             stop = zc.STOP_CONVERGED
+        elif zc.at_offset(self._prob.pplan, work, m, 1.0 / self._prob.lq[1],
+                          p['whole_body.zmp_tolerance_m']):
+            stop = zc.STOP_AT_OFFSET
         elif self.iterations > 0 and err > self._last_err:
             # as zmp_correction.correct: back to the best reference, evaluate it, stop
             work[0][:, :] = self._best_pref
@@ -117,5 +120,7 @@ class WholeBodyJob:
         self._best_pref = work[0].copy()
         self._last_err = err
         zc.apply_correction(self._prob.pplan, work, m, p['whole_body.ilc_gain'])
+        if p['whole_body.height_gain'] > 0.0:
+            zc.level_body(work, traj[0], m, p['whole_body.height_gain'])
         self.iterations += 1
         self._cursor = -1

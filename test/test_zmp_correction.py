@@ -19,13 +19,13 @@ def gen():
     return WholeBodyGenerator({'whole_body.velocity_alignment_s': 0.0})
 
 
-def _run(gen, plan, m, max_iterations, gain=0.8, tol=0.005):
+def _run(gen, plan, m, max_iterations, gain=0.8, tol=0.005, height_gain=0.0):
     prob = _Problem(gen, plan, m)
     lq, traj, legs, com_ik, arrays, scratch, work = gen._kernel_args(prob)
     history = np.full(max_iterations + 1, np.nan)
     its, stop = zc.correct(m, max_iterations, tol, gain, prob.x0, prob.xdot0, prob.pplan, lq,
                            traj, legs, com_ik, arrays, scratch, work, plan.dt_s, 9.80665, 0.0,
-                           gen.kin.total_mass_kg, history)
+                           gen.kin.total_mass_kg, history, 1.0, height_gain)
     return int(its), int(stop), history, prob
 
 
@@ -121,3 +121,137 @@ def test_a_shaped_shift_removes_the_residual_and_leaves_the_rest_alone():
     for a in range(2):
         assert abs(LQ.nondivergence_residual(shifted[a, 0], x0[a], v0[a], shifted[a])) < 1e-12
         assert abs(step[a, 0]) > 1e-4
+
+
+@pytest.fixture(scope='module')
+def paper_push_plan():
+    """The planner's plan for the paper's push (597 N forward), as the bench makes it."""
+    from footstep_planner.bench.whole_body import PAPER_PUSH, push_state
+    from footstep_planner.planner import FootPlacementPlanner
+    planner = FootPlacementPlanner.from_yaml()
+    state = push_state(PAPER_PUSH['direction'], PAPER_PUSH['peak_n'],
+                       planner.params['limits.nominal_width_m'])
+    return planner.replan(state)
+
+
+@pytest.fixture(scope='module')
+def aligned_gen():
+    return WholeBodyGenerator()   # the defaults: the multi-link COM starts at the state
+
+
+def _offset(prob, m):
+    """Independent numpy form of the eq. 30-weighted mean error (zc.zmp_offset)."""
+    rho = 1.0 / prob.lq[1]
+    w = (1.0 - rho) * rho ** np.arange(m)
+    e = prob.work[9][:, :m] - prob.pplan[:, :m]
+    return e @ w / w.sum()
+
+
+def test_level_body_keeps_the_multilink_com_level(aligned_gen, paper_push_plan):
+    plan, m = paper_push_plan, paper_push_plan.n_samples
+    heights = {}
+    for gain in (0.0, 1.0):
+        _, stop, _, prob = _run(aligned_gen, plan, m, 5, tol=1e-5, height_gain=gain)
+        assert stop != zc.STOP_IK_FAILED
+        z = prob.work[7][:m, 2]
+        heights[gain] = z.max() - z.min()
+        waist_z = prob.trajectory[0]
+        if gain == 0.0:
+            assert np.all(waist_z == aligned_gen.params['whole_body.body_height_m'])
+    assert heights[0.0] > 0.008          # the swing leg lifts the COM by ~13 mm
+    assert heights[1.0] < 0.001          # levelled to under a millimetre
+
+
+def test_a_level_body_lets_the_correction_converge_on_the_paper_push(aligned_gen,
+                                                                     paper_push_plan):
+    """With the waist at one height the error grows after two iterations (the vertical
+    terms are not a constant the projection removes); levelled, it falls every iteration
+    and ends within 10 % of the bound no correction can go below."""
+    plan, m = paper_push_plan, paper_push_plan.n_samples
+    _, stop_flat, h_flat, _ = _run(aligned_gen, plan, m, 5, tol=1e-5)
+    its, stop, hist, prob = _run(aligned_gen, plan, m, 5, tol=1e-5, height_gain=1.0)
+    assert stop_flat == zc.STOP_DIVERGED
+    assert stop == zc.STOP_ITERATION_CAP and its == 5
+    assert np.all(np.diff(hist[:its + 1]) < 0)
+    assert hist[its] < 0.9 * np.nanmin(h_flat)
+    bound = np.hypot(*_offset(prob, m))
+    assert bound <= hist[its] <= 1.1 * bound
+
+
+def test_zmp_offset_is_the_weighted_mean_error_and_a_lower_bound(gen, paper_push_plan):
+    plan, m = paper_push_plan, paper_push_plan.n_samples
+    for max_iterations in (0, 3):
+        _, _, hist, prob = _run(gen, plan, m, max_iterations)
+        got = np.array(zc.zmp_offset(prob.pplan, prob.work, m, 1.0 / prob.lq[1]))
+        np.testing.assert_allclose(got, _offset(prob, m), rtol=1e-9, atol=1e-12)
+        err = np.max(np.hypot(*(prob.work[9][:, :m] - prob.pplan[:, :m])))
+        assert err >= np.hypot(*got)
+
+
+@pytest.mark.parametrize('height_gain', [0.0, 1.0])
+def test_the_correction_moves_the_offset_little_and_the_error_towards_it(aligned_gen, paper_push_plan,
+                                                                         height_gain):
+    """The offset is set by the initial state and the legs' momentum, not by the reference
+    (zmp_correction, "What cannot be corrected"): iterations that cut the error by 5x move
+    it by less than 20 %, and with a level body the error ends near it."""
+    plan, m = paper_push_plan, paper_push_plan.n_samples
+    offsets, errors = [], []
+    for max_iterations in (0, 1, 3, 5):
+        its, _, hist, prob = _run(aligned_gen, plan, m, max_iterations, tol=1e-5,
+                                  height_gain=height_gain)
+        offsets.append(_offset(prob, m))
+        errors.append(hist[its])
+    offsets = np.array(offsets)
+    spread = np.max(np.hypot(*(offsets - offsets[-1]).T))
+    assert errors[-1] < errors[0] / 5
+    assert spread < 0.2 * np.hypot(*offsets[-1])
+    if height_gain:  # levelled, the loop gets there (flat, it stops ~45 % above)
+        assert errors[-1] < 1.1 * np.hypot(*offsets[-1])
+
+
+def test_beyond_offset_is_zero_exactly_at_the_fixed_point():
+    """An error that is a multiple of ``shape`` is the correction's fixed point: distance 0
+    and the level is the multiple; any other error is some distance from it."""
+    rng = np.random.default_rng(3)
+    n = 800
+    work = zc.allocate_work(n)
+    pplan, shape, zmp = rng.normal(size=(2, n)) * 0.01, work[10], work[9]
+    shape[:] = 1.0
+    shape[500:] = 0.0
+    c = np.array([0.02, -0.007])
+    zmp[:] = pplan + c[:, None] * shape[None, :]
+    rho = 1.0 / LQ.lam
+    distance, level = zc.beyond_offset(pplan, work, n, rho)
+    assert distance < 1e-12 and level == pytest.approx(np.hypot(*c), rel=1e-9)
+    assert zc.at_offset(pplan, work, n, rho, 0.005)          # 21 mm left, none removable
+    assert not zc.at_offset(pplan, work, n, rho, 0.03)       # within tolerance: converged
+    assert not zc.at_offset(pplan, work, 40, rho, 0.005)     # a short window: not judged
+    bump = np.zeros(n)
+    bump[100:120] = 0.004
+    zmp[0] += bump
+    distance, _ = zc.beyond_offset(pplan, work, n, rho)
+    assert 0.003 < distance < 0.004 + 1e-9
+
+
+def test_the_paper_push_stops_at_the_offset_where_more_iterations_gain_nothing(
+        aligned_gen, paper_push_plan):
+    plan = paper_push_plan
+    jp = aligned_gen.full(plan)
+    assert jp.feasible and not jp.converged and jp.ilc_iterations <= 5
+    assert 'at the offset' in jp.reason
+    assert jp.zmp_error_beyond_offset_m <= aligned_gen.params['whole_body.zmp_tolerance_m']
+    # 20 iterations with neither the tolerance nor the offset stop: what more could give
+    its, _, hist, _ = _run(aligned_gen, plan, plan.n_samples, 20, tol=1e-7, height_gain=1.0)
+    best = np.nanmin(hist[:its + 1])
+    assert jp.zmp_error_m - best <= aligned_gen.params['whole_body.zmp_tolerance_m']
+    assert best >= np.hypot(*jp.zmp_offset_m) * 0.95
+
+
+@pytest.mark.parametrize('frames', [20, 40])
+def test_a_level_body_first_window_stays_on_the_floor_and_closer_to_the_plan(
+        aligned_gen, paper_push_plan, frames):
+    """The window's last posed frame moves with the levelled ones (no normal-force spike)."""
+    flat = WholeBodyGenerator({'whole_body.height_gain': 0.0})
+    level = aligned_gen.first_window(paper_push_plan, n_frames=frames)
+    assert level.feasible, level.reason
+    assert level.zmp_error_m < flat.first_window(paper_push_plan, n_frames=frames).zmp_error_m

@@ -118,13 +118,16 @@ def run(quick: bool = False) -> dict:
                                      round(float(s.t_land_s), 3)) for s in plan.footsteps],
                              uncorrected_mm=raw.zmp_error_m * 1e3,
                              corrected_mm=jp.zmp_error_m * 1e3,
+                             lower_bound_mm=float(np.hypot(*jp.zmp_offset_m) * 1e3),
+                             beyond_offset_mm=jp.zmp_error_beyond_offset_m * 1e3,
                              iterations=jp.ilc_iterations, converged=jp.converged,
                              feasible=jp.feasible, reason=jp.reason))
     paper = per_plan[0]
-    # the same push with the multi-link COM velocity continuous with the state (the other
-    # choice of whole_body.velocity_alignment_s): what that costs in ZMP error
-    aligned = WholeBodyGenerator({'whole_body.velocity_alignment_s': 0.1})
-    paper_aligned = aligned.full(plans[0][1])
+    # the same push with the other choices: the waist (the paper's body link) rather than the
+    # multi-link COM starting at the measured velocity (whole_body.velocity_alignment_s = 0),
+    # and the waist at one height (whole_body.height_gain = 0)
+    body_link = WholeBodyGenerator({'whole_body.velocity_alignment_s': 0.0}).full(plans[0][1])
+    flat_waist = WholeBodyGenerator({'whole_body.height_gain': 0.0}).full(plans[0][1])
     errors = np.array([p['corrected_mm'] for p in per_plan if p['feasible']] or [np.nan])
     iters = np.array([p['iterations'] for p in per_plan if p['feasible']] or [np.nan])
     return {
@@ -143,7 +146,14 @@ def run(quick: bool = False) -> dict:
                                  paper_push_uncorrected=paper['uncorrected_mm'],
                                  paper_push_converged=paper['converged'],
                                  paper_push_feasible=paper['feasible'],
-                                 paper_push_velocity_aligned=paper_aligned.zmp_error_m * 1e3,
+                                 paper_push_lower_bound=paper['lower_bound_mm'],
+                                 paper_push_beyond_offset=paper['beyond_offset_mm'],
+                                 paper_push_over_lower_bound=(paper['corrected_mm']
+                                                              / paper['lower_bound_mm']),
+                                 paper_push_body_link_velocity=body_link.zmp_error_m * 1e3,
+                                 paper_push_body_link_velocity_lower_bound=float(
+                                     np.hypot(*body_link.zmp_offset_m) * 1e3),
+                                 paper_push_waist_at_one_height=flat_waist.zmp_error_m * 1e3,
                                  median=float(np.nanmedian(errors)),
                                  p99=float(np.nanpercentile(errors, 99))),
         'whole_body_plans': per_plan,
@@ -152,5 +162,9 @@ def run(quick: bool = False) -> dict:
             'full_5s_median_le_20ms': bool(full_ms['median'] <= 20.0),
             'paper_push_le_5mm_in_le_5_iterations': bool(paper['converged']
                                                          and paper['corrected_mm'] <= 5.0
-                                                         and paper['iterations'] <= 5)},
+                                                         and paper['iterations'] <= 5),
+            # what the correction can reach: within 5 mm of its fixed point, whose error
+            # (the offset, >= the lower bound) no correction removes
+            'paper_push_le_5mm_beyond_offset_in_le_5_iterations': bool(
+                paper['beyond_offset_mm'] <= 5.0 and paper['iterations'] <= 5)},
     }
