@@ -15,6 +15,7 @@ import os
 import random
 import signal
 import sys
+import time
 from pathlib import Path
 
 from footstep_planner.processes import start_node, stop
@@ -46,10 +47,28 @@ def _progress(msg: str) -> None:
     print(f'[demo] {msg}', file=sys.stderr, flush=True)
 
 
+def keep_previous(bag: Path):
+    """Rename a recording left at ``bag`` by an earlier run to ``<bag>.<its time>`` (a
+    suffix added if that exists too), so a second ``make demo`` records afresh without
+    losing the first; returns the new path, or None if there was nothing to keep."""
+    if not bag.exists() or (bag.is_dir() and not any(bag.iterdir())):
+        return None
+    stamp = time.strftime('%Y%m%d-%H%M%S', time.localtime(bag.stat().st_mtime))
+    target, n = bag.with_name(f'{bag.name}.{stamp}'), 1
+    while target.exists():
+        n += 1
+        target = bag.with_name(f'{bag.name}.{stamp}-{n}')
+    bag.rename(target)
+    return target
+
+
 def run(args) -> int:
     out = Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     bag = out / 'push_recovery'
+    kept = keep_previous(bag)
+    if kept is not None:
+        _progress(f'kept the previous recording as {kept}')
     env = dict(os.environ)
     env.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 200)))
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
