@@ -1,4 +1,5 @@
-"""Benchmarks of the planner node's tick (the same PlannerRuntime the node runs).
+"""Benchmarks of the planner node's tick (the same PlannerRuntime the node runs, with the
+node's parameter file ``config/planner.yaml``: a first window of 0.1 s).
 
 Steady tick: inputs fresh, no trigger (target median <= 50 us). Trigger tick: a pushed
 state, replan + first whole-body window + JointTrajectory message (target p99 <= 1 ms).
@@ -32,7 +33,8 @@ def standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),
 
 
 def run(quick: bool = False) -> dict:
-    runtime = PlannerRuntime()
+    from footstep_planner.config import load_param_file
+    runtime = PlannerRuntime(load_param_file())   # as the node runs: config/planner.yaml
     runtime.warm_up()
     period = runtime.params['node.tick_period_s']
     n_steady = 500 if quick else 20000
