@@ -163,8 +163,8 @@ def apply_correction(pplan, work, m_frames, gain):
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def level_body(work, waist_z, m_frames, height_gain):
     """Move the waist height of frames 1..M by ``-height_gain`` times the multi-link COM's
-    height above frame 0's, frame M+1 by the step extrapolated (``waist_z`` is ``trajectory[0]``,
-    changed in place); returns the largest height error (m).
+    height above frame 0's, frame M+1 by the step extrapolated (``waist_z`` is
+    ``trajectory[0]``, changed in place); returns the largest height error (m).
 
     Why: the LIPM the plan comes from keeps the COM at one height, and a waist held at one
     height does not (the swing leg lifts, the legs spread: +13 mm on the paper's push).

@@ -189,8 +189,8 @@ def test_zmp_offset_is_the_weighted_mean_error_and_a_lower_bound(gen, paper_push
 
 
 @pytest.mark.parametrize('height_gain', [0.0, 1.0])
-def test_the_correction_moves_the_offset_little_and_the_error_towards_it(aligned_gen, paper_push_plan,
-                                                                         height_gain):
+def test_the_correction_moves_the_offset_little_and_the_error_towards_it(
+        aligned_gen, paper_push_plan, height_gain):
     """The offset is set by the initial state and the legs' momentum, not by the reference
     (zmp_correction, "What cannot be corrected"): iterations that cut the error by 5x move
     it by less than 20 %, and with a level body the error ends near it."""
