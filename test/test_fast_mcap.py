@@ -15,15 +15,24 @@ message = st.tuples(st.integers(0, 2), st.integers(0, 2 ** 63 - 1), st.binary(ma
                     st.integers(0, 2 ** 63 - 1), st.integers(0, 2 ** 32 - 1))
 
 
-def _write(cls, messages, **kwargs) -> bytes:
+def _write(cls, messages, cuts=None, **kwargs) -> bytes:
+    """The bytes ``cls`` writes for ``messages``: one ``add_message`` each, or with
+    ``cuts`` in ``add_messages`` batches split at those indices."""
     out = io.BytesIO()
     writer = cls(out, **kwargs)
     writer.start(profile='ros2', library='test')
     schema = writer.register_schema('std_msgs/msg/String', 'ros2msg', b'string data')
     channels = [writer.register_channel(f'/t{i}', 'cdr', schema, {'k': str(i)})
                 for i in range(3)]
-    for i, log_ns, data, pub_ns, seq in messages:
-        writer.add_message(channels[i], log_ns, data, pub_ns, seq)
+    records = [(channels[i], log_ns, data, pub_ns, seq)
+               for i, log_ns, data, pub_ns, seq in messages]
+    if cuts is None:
+        for record in records:
+            writer.add_message(*record)
+    else:
+        bounds = sorted({0, len(records), *(c % (len(records) + 1) for c in cuts)})
+        for a, b in zip(bounds, bounds[1:]):
+            writer.add_messages(records[a:b])
     writer.finish()
     return out.getvalue()
 
@@ -54,22 +63,6 @@ def test_the_fast_path_is_taken(compression):
     assert FastWriter(io.BytesIO(), compression=compression)._fast
 
 
-def _write_batched(messages, cuts, **kwargs) -> bytes:
-    out = io.BytesIO()
-    writer = FastWriter(out, **kwargs)
-    writer.start(profile='ros2', library='test')
-    schema = writer.register_schema('std_msgs/msg/String', 'ros2msg', b'string data')
-    channels = [writer.register_channel(f'/t{i}', 'cdr', schema, {'k': str(i)})
-                for i in range(3)]
-    records = [(channels[i], log_ns, data, pub_ns, seq)
-               for i, log_ns, data, pub_ns, seq in messages]
-    bounds = sorted({0, len(records), *(c % (len(records) + 1) for c in cuts)})
-    for a, b in zip(bounds, bounds[1:]):
-        writer.add_messages(records[a:b])
-    writer.finish()
-    return out.getvalue()
-
-
 @settings(max_examples=60, deadline=None)
 @given(st.lists(message, max_size=60), st.lists(st.integers(0, 60), max_size=4),
        st.sampled_from([64, 1000, 1 << 20]),
@@ -79,4 +72,4 @@ def test_batches_give_the_same_bytes_as_the_library(messages, cuts, chunk_size,
                                                      compression, chunking):
     kwargs = {'chunk_size': chunk_size, 'compression': compression,
               'use_chunking': chunking}
-    assert _write_batched(messages, cuts, **kwargs) == _write(Writer, messages, **kwargs)
+    assert _write(FastWriter, messages, cuts, **kwargs) == _write(Writer, messages, **kwargs)

@@ -1,6 +1,7 @@
 """``footstep-planner record`` over real DDS: a separate recorder process on this test run's
 isolated domain (test/conftest.py), messages published from here, then SIGINT or SIGTERM;
 the bag must be closed properly and hold exactly what was sent."""
+import contextlib
 import signal
 import subprocess
 import sys
@@ -32,10 +33,18 @@ def ros_node():
     rclpy.shutdown(context=context)
 
 
-def _start_recorder(out, *topics):
-    return subprocess.Popen([sys.executable, '-m', 'footstep_planner', 'record', str(out),
+@contextlib.contextmanager
+def _recorder(out, *topics):
+    """A ``footstep-planner record`` process; killed on the way out if still running."""
+    proc = subprocess.Popen([sys.executable, '-m', 'footstep_planner', 'record', str(out),
                              *topics], cwd=REPO, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
+    try:
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
 
 
 def _wait_for_subscribers(publishers, proc, timeout_s=30.0):
@@ -60,8 +69,7 @@ def _stop(proc, sig):
 
 def test_records_named_topics_until_sigint(ros_node, tmp_path):
     out = tmp_path / 'rec'
-    proc = _start_recorder(out, '/chatter', 'odom_test')
-    try:
+    with _recorder(out, '/chatter', 'odom_test') as proc:
         chatter = ros_node.create_publisher(String, '/chatter', 10)
         latched = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -77,9 +85,6 @@ def test_records_named_topics_until_sigint(ros_node, tmp_path):
             odom.publish(msg)
             time.sleep(0.005)
         code, stdout, stderr = _stop(proc, signal.SIGINT)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
     assert code == 0, stderr
     assert 'Traceback' not in stderr
     assert f'/chatter  std_msgs/msg/String  {N} messages' in stdout
@@ -100,17 +105,13 @@ def test_records_named_topics_until_sigint(ros_node, tmp_path):
 
 def test_records_all_topics_and_closes_on_sigterm(ros_node, tmp_path):
     out = tmp_path / 'all'
-    proc = _start_recorder(out)
-    try:
+    with _recorder(out) as proc:
         pub = ros_node.create_publisher(String, '/everything', 10)
         _wait_for_subscribers([pub], proc)
         for i in range(N):
             pub.publish(String(data=str(i)))
             time.sleep(0.002)
         code, _, stderr = _stop(proc, signal.SIGTERM)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
     assert code == 0, stderr
     reader = BagReader(out)
     assert reader.complete and reader.topics['/everything'].message_count == N
