@@ -15,6 +15,7 @@ import yaml
 
 from footstep_planner.exceptions import ConfigurationError
 from footstep_planner.resources import share_path
+from footstep_planner.types import DISCRETIZATIONS
 
 
 @dataclass(frozen=True)
@@ -60,10 +61,6 @@ class ParamSpec:
                 raise ConfigurationError(
                     f'{self.name}: {value!r} is not one of {", ".join(self.choices)}')
             return value
-        if isinstance(self.default, (list, tuple)):
-            if not isinstance(value, (list, tuple)):
-                raise ConfigurationError(f'{self.name}: expected a list, got {value!r}')
-            return type(self.default)(value)
         raise ConfigurationError(f'{self.name}: unsupported parameter type {kind.__name__}')
 
 
@@ -141,5 +138,5 @@ MODEL_PARAMS = (
     ParamSpec('gravity_mps2', 9.80665, 'gravity (m/s^2)', min=1.0, max=20.0),
     ParamSpec('discretization', 'exact',
               "'euler' = paper eq. 5; 'exact' = zero-order hold of the continuous LIPM",
-              choices=('euler', 'exact')),
+              choices=DISCRETIZATIONS),
 )

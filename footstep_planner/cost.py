@@ -45,7 +45,7 @@ VECTOR = {'contract', 'nsz', 'nnan', 'ninf', 'reassoc'}
 
 @numba.njit(cache=True, nogil=True, fastmath=VECTOR)
 def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy,
-             sw_dx, sw_dy, w2, mu, acc2, reach2):
+             sw_dx, sw_dy, w2, acc2, reach2):
     """Samples k0 .. k_end-1 with constant ZMP q (m), the stance foot at (fx, fy) (hip
     lateral offset ``hip_fy``) and the other foot swinging by (sw_dx, sw_dy) m.
 
@@ -59,9 +59,9 @@ def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy
     az0 = 0.5 * prob[pb.STEP_H] * TWO_PI * gain_h  # vertical accel amplitude (m/s^2)
     ax0 = sw_dx * gain_h
     ay0 = sw_dy * gain_h
-    o_rev = pb.HEADER + 2 * (n + 1) + n - m    # rho^(m - j) at o_rev + j
-    o_mu = pb.HEADER + n + 1
-    o_trig = pb.HEADER + 3 * (n + 1) + m * (m - 1)
+    _, o_mu, o_rev_n, _ = pb.table_offsets(n)
+    o_rev = o_rev_n + n - m                    # rho^(m - j) at o_rev + j
+    o_trig = pb.trig_row(n, m)
     o_sin = o_trig + m
     # acceleration units: a_k = w2 (x_k - q) = kx rho^(m-j) + fx_e mu^j (eq. 28 per segment)
     half_w2 = 0.5 * w2
@@ -75,7 +75,7 @@ def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy
     # pass 1, element-wise (SIMD): squared accelerations and reach per sample into the
     # scratch area; numba cannot vectorise a max reduction, so pass 2 does it with four
     # independent running maxima
-    o_acc = pb.HEADER + 3 * (n + 1) + n * (n + 1)
+    o_acc = pb.scratch_offset(n)
     o_reach = o_acc + n
     # unsigned indices: no negative-index wraparound test, so the loop vectorises
     u_rev, u_mu = np.uint64(o_rev), np.uint64(o_mu)
@@ -140,7 +140,7 @@ def evaluate_parts(z, prob):
     candidate ``z = (x1, y1, t1)``."""
     n = int(prob[pb.N_SAMPLES])
     nsw = int(prob[pb.N_SWING])
-    k_lift = int(prob[pb.K_LIFT])
+    k_lift = pb.LIFT_SAMPLE
     k1, k2, k3 = landing_samples(z[2], prob[pb.DT], nsw, n, k_lift)
     x1 = z[0]
     y1 = z[1]
@@ -151,7 +151,7 @@ def evaluate_parts(z, prob):
     sgn = prob[pb.SGN]
     hip_a = sgn * prob[pb.HIP_Y]
     hip_b = -hip_a
-    o_rho = pb.HEADER
+    o_rho = pb.RHO_POW
     w = prob[pb.OMEGA]
     w2 = w * w
     mu = prob[pb.MU]
@@ -189,26 +189,26 @@ def evaluate_parts(z, prob):
     reach2 = max(reach2, _hip2(bx + 0.5 * ((xi1x - bx) * r + ex),
                                by + 0.5 * ((xi1y - by) * r + ey), hip_a, ax, ay))
     ex, ey, acc2, reach2 = _segment(prob, k_lift, k1, bx, by, xi1x, xi1y, ex, ey, bx, by,
-                                    hip_b, x1 - ax, y1 - ay, w2, mu, acc2, reach2)
+                                    hip_b, x1 - ax, y1 - ay, w2, acc2, reach2)
     ex += bx - x1
     ey += by - y1
     r = prob[o_rho + nsw]
     reach2 = max(reach2, _hip2(x1 + 0.5 * ((xi2x - x1) * r + ex),
                                y1 + 0.5 * ((xi2y - y1) * r + ey), hip_b, bx, by))
     ex, ey, acc2, reach2 = _segment(prob, k1, k2, x1, y1, xi2x, xi2y, ex, ey, x1, y1,
-                                    hip_a, x2 - bx, y2 - by, w2, mu, acc2, reach2)
+                                    hip_a, x2 - bx, y2 - by, w2, acc2, reach2)
     ex += x1 - x2
     ey += y1 - y2
     reach2 = max(reach2, _hip2(x2 + 0.5 * ((xi3x - x2) * r + ex),
                                y2 + 0.5 * ((xi3y - y2) * r + ey), hip_a, x1, y1))
     ex, ey, acc2, reach2 = _segment(prob, k2, k3, x2, y2, xi3x, xi3y, ex, ey, x2, y2,
-                                    hip_b, x3 - x1, y3 - y1, w2, mu, acc2, reach2)
+                                    hip_b, x3 - x1, y3 - y1, w2, acc2, reach2)
     ex += x2 - cx
     ey += y2 - cy
     # third landing: xi = C from here on, COM goes straight to C (|acc| decays)
     for rep in range(2):
         if rep == 1:  # the last sample of the horizon
-            f = prob[pb.HEADER + (n + 1) + (n - 1 - k3)]  # mu^(n-1-k3) table
+            f = prob[pb.table_offsets(n)[1] + (n - 1 - k3)]  # mu^(n-1-k3)
             ex *= f
             ey *= f
         dx = 0.5 * ex

@@ -96,16 +96,15 @@ def _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order, perm, wbuf,
 @numba.njit(cache=True, nogil=True)
 def direct_kernel(kind, data, lo, hi, max_evaluations, max_iterations, eps, polish,
                   centres, levels, fvals, xbuf, size_best, size_idx, selected, order,
-                  perm, wbuf, x_best):
+                  perm, wbuf, x_best, tsum, third):
     """Minimise objective number ``kind`` (objectives.py) over the box [lo, hi]; returns
     (f_best, evaluations, iterations) and writes the minimiser to ``x_best``.
     Buffers: ``centres`` (M, n), ``levels``
     (M, n) int64, ``fvals`` (M,), ``xbuf`` (n,), ``size_best`` (S,), ``size_idx`` (S,)
-    int64, ``selected`` (S,) int64, ``order``, ``perm`` (n,) int64, ``wbuf`` (n,), M >=
-    max_evaluations, S > n * MAX_LEVEL."""
+    int64, ``selected`` (S,) int64, ``order``, ``perm`` (n,) int64, ``wbuf`` (n,), ``tsum``
+    (M,) int64, ``third`` (MAX_LEVEL + 2,), M >= max_evaluations, S > n * MAX_LEVEL."""
     n = lo.shape[0]
     cap = min(max_evaluations, centres.shape[0])
-    third = np.empty(MAX_LEVEL + 2)
     third[0] = 1.0
     for i in range(1, MAX_LEVEL + 2):
         third[i] = third[i - 1] / 3.0
@@ -115,7 +114,7 @@ def direct_kernel(kind, data, lo, hi, max_evaluations, max_iterations, eps, poli
     fvals[0] = _evaluate_at(kind, data, centres[0], lo, hi, xbuf)
     count = 1
     best = 0
-    tsum = np.empty(centres.shape[0], dtype=np.int64)  # total trisections per rectangle
+    # tsum[i]: total trisections of rectangle i
     iterations = 0
     n_sizes = size_best.shape[0]
     done = cap < 1 + 2 * n
@@ -250,11 +249,14 @@ class DirectWorkspace:
         self.perm = np.zeros(n_dims, dtype=np.int64)
         self.wbuf = np.zeros(n_dims)
         self.x_best = np.zeros(n_dims)
+        self.tsum = np.zeros(m, dtype=np.int64)
+        self.third = np.zeros(MAX_LEVEL + 2)
 
     def buffers(self) -> tuple:
         """The preallocated arrays, in ``direct_kernel``'s argument order."""
         return (self.centres, self.levels, self.fvals, self.xbuf, self.size_best,
-                self.size_idx, self.selected, self.order, self.perm, self.wbuf, self.x_best)
+                self.size_idx, self.selected, self.order, self.perm, self.wbuf, self.x_best,
+                self.tsum, self.third)
 
     def minimize(self, kind: int, data, lo, hi, max_iterations: int, eps: float = 1e-4,
                  max_evaluations: int | None = None, polish: int = 0):

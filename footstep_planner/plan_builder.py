@@ -46,7 +46,6 @@ def build_step_plan(prob, z, lq, t0_s: float, n_out: int, a_side: str, origin,
     for arr in (ref, com, a_pos, b_pos):
         arr[:, 0] += ox
         arr[:, 1] += oy
-    com_world = com
     dt = prob[pb.DT]
     b_side = 'right' if a_side == 'left' else 'left'
     steps = (Footstep(a_side, p1[0] + ox, p1[1] + oy, t0_s + k1 * dt),
@@ -56,7 +55,7 @@ def build_step_plan(prob, z, lq, t0_s: float, n_out: int, a_side: str, origin,
     lc, rc = (a_contact, b_contact) if a_side == 'left' else (b_contact, a_contact)
     params = np.array([p1[0] + ox, p1[1] + oy, p2[0] + ox, p2[1] + oy, k1 * dt])
     return RecoveryPlan(t0_s=t0_s, dt_s=dt, com_height_m=lq.com_height_m, footsteps=steps,
-                        zmp_ref=ref, com=com_world, com_vel=vel, left_sole=left,
+                        zmp_ref=ref, com=com, com_vel=vel, left_sole=left,
                         right_sole=right, left_contact=lc, right_contact=rc,
                         cost=float(cost), evaluations=int(evaluations),
                         feasible=bool(feasible), reason=reason, params=params)
@@ -64,11 +63,12 @@ def build_step_plan(prob, z, lq, t0_s: float, n_out: int, a_side: str, origin,
 
 def build_zero_step_plan(lq, t0_s: float, n_out: int, p0, target, centre, k_return: int,
                          left_xy, right_xy, com0, vel0, reason: str) -> RecoveryPlan:
-    """No step: the ZMP moves to ``target`` (m) at sample 2 and to ``centre`` (m) at
-    ``k_return`` (eq. 30 holds when ``target`` comes from ``support.zero_step_target``)."""
+    """No step: the ZMP moves to ``target`` (m) at sample 2 (``problem.LIFT_SAMPLE``) and
+    to ``centre`` (m) at ``k_return`` (eq. 30 holds when ``target`` comes from
+    ``zero_step_target``)."""
     ref = np.empty((n_out, 2))
-    ref[:2] = p0
-    ref[2:k_return] = target
+    ref[:pb.LIFT_SAMPLE] = p0
+    ref[pb.LIFT_SAMPLE:k_return] = target
     ref[k_return:] = centre
     com, vel = _com(lq, com0, vel0, ref)
     cost = float(np.max(np.hypot(*(lq.omega ** 2 * (com - ref)).T)))
@@ -109,12 +109,12 @@ def inside_double_support(point, left_xy, right_xy, sole_length_m: float,
 
 def zero_step_target(p0: float, xi0: float, rho: float, centre: float = 0.0,
                      rho_return: float = 0.0) -> float:
-    """ZMP (m) held from sample 2 until the return sample ``k_r`` (then the ZMP goes back
-    to ``centre``) that satisfies eq. 30 without any step:
+    """ZMP (m) held from sample 2 (``problem.LIFT_SAMPLE``) until the return sample
+    ``k_r`` (then the ZMP goes back to ``centre``) that satisfies eq. 30 without any step:
 
         0 = p0 - xi0 + rho^2 (q - p0) + rho^k_r (centre - q)
 
     ``rho_return`` = rho^k_r; 0 means never return (``q = p0 + (xi0 - p0) / rho^2``).
     """
-    r2 = rho * rho
+    r2 = rho ** pb.LIFT_SAMPLE
     return (xi0 - p0 + r2 * p0 - rho_return * centre) / (r2 - rho_return)

@@ -52,7 +52,11 @@ class PlannerState:
     right_contact: bool = True
 
     def validated(self) -> 'PlannerState':
-        """A copy with plain floats; InputError naming the field for bad values."""
+        """A copy with plain floats; InputError naming the field for bad values. A state
+        that came out of here is returned as it is (the runtime checks once per sample and
+        hands the same state to ``should_replan`` and ``replan``)."""
+        if getattr(self, '_checked', False):
+            return self
         vals = {}
         for name in ('zmp', 'com', 'com_vel', 'left_sole', 'right_sole'):
             raw = getattr(self, name)
@@ -91,7 +95,7 @@ class PlannerState:
                                  'the COM: not a plausible measurement')
         out = PlannerState(time_s=t, left_contact=bool(self.left_contact),
                            right_contact=bool(self.right_contact), **vals)
-        object.__setattr__(out, '_checked', True)   # prepare() need not check it again
+        object.__setattr__(out, '_checked', True)
         return out
 
 
@@ -139,7 +143,7 @@ class FootPlacementPlanner:
         """Fill the problem array for a step plan from ``state``; returns (validated state,
         first foot 'left'/'right', local-frame origin = stance sole (m), search box lo, hi
         in that frame: x1 m, y1 m, t1 s after the state's time)."""
-        s = state if getattr(state, '_checked', False) else state.validated()
+        s = state.validated()
         p = self.params
         w = self.omega
         xi = (s.com[0] + s.com_vel[0] / w, s.com[1] + s.com_vel[1] / w)
@@ -160,7 +164,7 @@ class FootPlacementPlanner:
         t_max = p['planner.first_step_time_max_s']
         pb.set_state(self.problem, local(s.zmp), local(xi), local(eta), local(sole_a),
                      (0.0, 0.0), side == 'left', t_min, t_max)
-        lo, hi = search_box(self.problem, t_min, t_max, p['planner.search_margin_fraction'])
+        lo, hi = search_box(self.problem, p['planner.search_margin_fraction'])
         return s, side, origin, lo, hi
 
     def optimize(self, lo, hi):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 # measured state (world frame)
@@ -21,34 +22,41 @@ AX, AY = 6, 7            # sole of the foot that steps first ("A") (m)
 BX, BY = 8, 9            # sole of the stance foot ("B") (m)
 SGN = 10                 # +1 when A is the left foot, -1 when it is the right foot
 # model
-OMEGA, LAM, MU, RHO, DT = 11, 12, 13, 14, 15
-N_SAMPLES, N_SWING, K_LIFT = 16, 17, 18
+OMEGA, MU, DT = 11, 12, 13
+N_SAMPLES, N_SWING = 14, 15
 # steps, swing, limits
-W_NOM, STEP_H = 19, 20
-L_MAX, W_MIN, W_MAX = 21, 22, 23
-REACH_H2 = 24            # (leg reach)^2 - (hip-to-ankle height)^2: max horizontal hip-ankle^2
-HIP_Y = 25
-PEN_OFF, PEN_GAIN = 26, 27
-REACH = 28               # leg reach (m)
-HLEG2 = 29               # (hip-to-ankle height)^2 (m^2)
-T1_MIN, T1_MAX = 30, 31  # allowed first landing time after the replan (s)
-HEADER = 32
+W_NOM, STEP_H = 16, 17
+L_MAX, W_MIN, W_MAX = 18, 19, 20
+HIP_Y = 21
+PEN_OFF, PEN_GAIN = 22, 23
+REACH = 24               # leg reach (m)
+HLEG2 = 25               # (hip-to-ankle height)^2 (m^2)
+T1_MIN, T1_MAX = 26, 27  # allowed first landing time after the replan (s)
+HEADER = 28
+#: section IV: p_ref_0 = p_ref_1 = p0, the first step's swing starts at sample 2 (a fixed
+#: part of the formulation, not a parameter: eq. 30's rho^2 term in ``steps`` assumes it)
+LIFT_SAMPLE = 2
+#: start of the rho^m table (``table_offsets``)
+RHO_POW = HEADER
 # tables follow: rho^m, mu^m, rho^(N - i) (m, i = 0..N; the reversed copy lets rho^(m - j)
 # be read forwards), then for every swing length m = 1..N the row cos(2 pi j / m) (j < m)
 # followed by sin(2 pi j / m) (row m starts at TRIG + m (m - 1)): the evaluation reads the
 # cycloid phase instead of recurring it, so its loop has no carried dependency.
 
 
+@numba.njit(cache=True, nogil=True, inline='always')
 def table_offsets(n: int) -> tuple:
     """Start indices of the rho^m, mu^m and reversed rho tables and of the trig rows."""
-    return HEADER, HEADER + (n + 1), HEADER + 2 * (n + 1), HEADER + 3 * (n + 1)
+    return RHO_POW, RHO_POW + (n + 1), RHO_POW + 2 * (n + 1), RHO_POW + 3 * (n + 1)
 
 
+@numba.njit(cache=True, nogil=True, inline='always')
 def trig_row(n: int, m: int) -> int:
     """Index of cos(0) in the row of swing length ``m`` (the m sines follow the m cosines)."""
-    return HEADER + 3 * (n + 1) + m * (m - 1)
+    return RHO_POW + 3 * (n + 1) + m * (m - 1)
 
 
+@numba.njit(cache=True, nogil=True, inline='always')
 def scratch_offset(n: int) -> int:
     """Start of 2 N scratch values the evaluation writes (per-sample maxima candidates)."""
     return HEADER + 3 * (n + 1) + n * (n + 1)
@@ -64,10 +72,9 @@ def new_problem(params: dict, omega: float, lam: float, mu: float) -> np.ndarray
     n = int(params['planner.horizon_samples'])
     prob = np.zeros(problem_size(n))
     dt = params['dt_s']
-    prob[OMEGA], prob[LAM], prob[MU], prob[RHO], prob[DT] = omega, lam, mu, 1.0 / lam, dt
+    prob[OMEGA], prob[MU], prob[DT] = omega, mu, dt
     prob[N_SAMPLES] = n
     prob[N_SWING] = max(1, int(round(params['planner.step_duration_s'] / dt)))
-    prob[K_LIFT] = 2  # section IV: p_ref_0 = p_ref_1 = p0, the step starts at sample 2
     prob[W_NOM] = params['limits.nominal_width_m']
     prob[STEP_H] = params['swing.step_height_m']
     prob[L_MAX] = params['limits.step_length_max_m']
@@ -79,7 +86,6 @@ def new_problem(params: dict, omega: float, lam: float, mu: float) -> np.ndarray
              - params['limits.ankle_height_m'])
     prob[REACH] = reach
     prob[HLEG2] = h_leg * h_leg
-    prob[REACH_H2] = reach * reach - h_leg * h_leg
     prob[HIP_Y] = params['limits.hip_offset_y_m']
     prob[PEN_OFF] = params['planner.penalty_offset_mps2']
     prob[PEN_GAIN] = params['planner.penalty_gain_mps2_per_m']

@@ -26,6 +26,7 @@ import sys
 
 from footstep_planner.closed_loop import simulate_push
 from footstep_planner.planner import FootPlacementPlanner
+from footstep_planner.types import DISCRETIZATIONS
 
 DIRECTIONS_DEG = tuple(range(0, 360, 30))
 MASS_KG = 53.0
@@ -41,7 +42,7 @@ def add_arguments(parser) -> None:
     parser.add_argument('--directions', type=float, nargs='*', default=None,
                         help='push directions in degrees (default: 12 every 30 deg)')
     parser.add_argument('--bisections', type=int, default=7, help='bisection steps')
-    parser.add_argument('--discretization', choices=('euler', 'exact'), default=None,
+    parser.add_argument('--discretization', choices=DISCRETIZATIONS, default=None,
                         help='override the config for the search (the paper case runs both)')
 
 

@@ -184,7 +184,7 @@ class PlannerRuntime:
             if judged is None:
                 break
             com, paired = judged
-            state = self.planner_state(now_s, com, paired)
+            state = self.planner_state(now_s, com, paired).validated()
             if self.planner.should_replan(state):
                 return state, True
         return state, False

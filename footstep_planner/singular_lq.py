@@ -28,7 +28,7 @@ import math
 import numba
 import numpy as np
 
-DISCRETIZATIONS = ('euler', 'exact')
+from footstep_planner.types import DISCRETIZATIONS
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -251,10 +251,6 @@ class SingularLQ:
         if ref.ndim == 1:
             return float(residual_kernel(p0, xi0, ref, self.rho))
         return residual_rows_kernel(p0, xi0, ref, self.rho, np.empty(ref.shape[0]))
-
-    def divergent_component(self, x0, xdot0) -> float:
-        """xi = x + xdot / omega (m), the quantity eq. 30 constrains."""
-        return _check_finite_scalar('x0', x0) + _check_finite_scalar('xdot0', xdot0) / self.omega
 
     # ------------------------------------------------------------------ COM
     def com_trajectory(self, x0, xdot0, zmp_ref):

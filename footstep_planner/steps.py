@@ -62,8 +62,8 @@ def landing_samples(t1_s, dt_s, n_swing, n_samples, k_lift):
 @numba.njit(cache=True, nogil=True)
 def second_step(prob, x1, y1, k1, k2, k3):
     """P2 (m) from eq. 30 on each axis, given P1 = (x1, y1) and the landing samples."""
-    o_rho = pb.HEADER
-    r2 = prob[o_rho + 2]
+    o_rho = pb.RHO_POW
+    r2 = prob[o_rho + pb.LIFT_SAMPLE]
     r1 = prob[o_rho + k1]
     rk2 = prob[o_rho + k2]
     r3 = prob[o_rho + k3]
@@ -82,11 +82,10 @@ def third_step(prob, x2, y2):
     return x2, y2 + prob[pb.SGN] * prob[pb.W_NOM]
 
 
-def search_box(prob: np.ndarray, t_min_s: float, t_max_s: float,
-               margin_fraction: float = 0.0):
+def search_box(prob: np.ndarray, margin_fraction: float = 0.0):
     """Bounds (lo, hi) of the DIRECT box (x1 m, y1 m, t1 s): the first step within the
     step length and width limits around the stance foot B, on A's side of it, landing
-    between ``t_min_s`` and ``t_max_s``.
+    within the state's window ``prob[T1_MIN] .. prob[T1_MAX]`` (``set_state``).
 
     ``margin_fraction`` widens each side by that fraction of its range. DIRECT never
     samples a box's faces, only centres of thirds; with 1/4 the first samples (1/6 and
@@ -97,8 +96,8 @@ def search_box(prob: np.ndarray, t_min_s: float, t_max_s: float,
     length = prob[pb.L_MAX]
     y_a = by + sgn * prob[pb.W_MIN]
     y_b = by + sgn * prob[pb.W_MAX]
-    lo = np.array([bx - length, min(y_a, y_b), t_min_s])
-    hi = np.array([bx + length, max(y_a, y_b), t_max_s])
+    lo = np.array([bx - length, min(y_a, y_b), prob[pb.T1_MIN]])
+    hi = np.array([bx + length, max(y_a, y_b), prob[pb.T1_MAX]])
     pad = margin_fraction * (hi - lo)
     return lo - pad, hi + pad
 
@@ -106,7 +105,7 @@ def search_box(prob: np.ndarray, t_min_s: float, t_max_s: float,
 def step_positions(prob: np.ndarray, z) -> tuple:
     """``(k1, k2, k3), P1, P2, P3`` for search parameters ``z = (x1, y1, t1)``."""
     k1, k2, k3 = landing_samples(float(z[2]), prob[pb.DT], int(prob[pb.N_SWING]),
-                                 int(prob[pb.N_SAMPLES]), int(prob[pb.K_LIFT]))
+                                 int(prob[pb.N_SAMPLES]), pb.LIFT_SAMPLE)
     x2, y2 = second_step(prob, float(z[0]), float(z[1]), k1, k2, k3)
     x3, y3 = third_step(prob, x2, y2)
     return (k1, k2, k3), (float(z[0]), float(z[1])), (x2, y2), (x3, y3)
@@ -117,8 +116,8 @@ def zmp_reference(prob: np.ndarray, z, n_out: int) -> np.ndarray:
     (k1, k2, k3), p1, p2, p3 = step_positions(prob, z)
     ref = np.empty((n_out, 2))
     ref[:] = 0.5 * (np.asarray(p2) + np.asarray(p3))
-    ref[:2] = (prob[pb.P0X], prob[pb.P0Y])
-    ref[2:k1] = (prob[pb.BX], prob[pb.BY])
+    ref[:pb.LIFT_SAMPLE] = (prob[pb.P0X], prob[pb.P0Y])
+    ref[pb.LIFT_SAMPLE:k1] = (prob[pb.BX], prob[pb.BY])
     ref[k1:k2] = p1
     ref[k2:k3] = p2
     return ref

@@ -10,7 +10,6 @@ Over a swing of duration T from S to E (m), with phase ``tau = t / T`` and
 so the foot leaves and lands with zero velocity. Here the trajectories are built on the
 plan's sample grid (compiled, ``fill_swing``) for output and for the brute-force
 reference cost; the compiled evaluation (cost.py) reads the same formulas from tables.
-``cycloid`` is the plain vectorised form the tests check derivatives on.
 """
 from __future__ import annotations
 
@@ -23,21 +22,6 @@ from footstep_planner import problem as pb
 from footstep_planner.steps import step_positions
 
 TWO_PI = 2.0 * math.pi
-
-
-def cycloid(tau, distance_m, height_m: float, duration_s: float):
-    """Offset along the swing (m), height (m), their velocities (m/s) and accelerations
-    (m/s^2) at phase ``tau`` in [0, 1] (array or scalar), for a swing of ``distance_m``."""
-    tau = np.asarray(tau, dtype=np.float64)
-    th = TWO_PI * tau
-    s, c = np.sin(th), np.cos(th)
-    pos = distance_m * (tau - s / TWO_PI)
-    vel = distance_m * (1.0 - c) / duration_s
-    acc = distance_m * TWO_PI * s / duration_s ** 2
-    z = 0.5 * height_m * (1.0 - c)
-    zvel = 0.5 * height_m * TWO_PI * s / duration_s
-    zacc = 0.5 * height_m * (TWO_PI / duration_s) ** 2 * c
-    return pos, z, vel, zvel, acc, zacc
 
 
 @numba.njit(cache=True, nogil=True)
@@ -93,7 +77,7 @@ def sole_trajectories(prob: np.ndarray, z, n: int):
     """
     (k1, k2, k3), p1, p2, p3 = step_positions(prob, z)
     dt, h = prob[pb.DT], prob[pb.STEP_H]
-    k_lift = int(prob[pb.K_LIFT])
+    k_lift = pb.LIFT_SAMPLE
     a0 = (prob[pb.AX], prob[pb.AY])
     b0 = (prob[pb.BX], prob[pb.BY])
     a_pos, a_acc = np.empty((n, 3)), np.empty((n, 3))

@@ -42,13 +42,18 @@ class ReplanTrigger:
         self.settle_time_s = float(settle_time_s)
         self.omega = float(omega)
         self.origin = None          # (x, y) m
-        self.plan = None
         self._plan_end_s = -math.inf
-        self._reference = None      # (t0_s, dt_s, com (M, 2) m, com_vel (M, 2) m/s)
+        # what a running plan is compared with, None without one:
+        # (t0_s, dt_s, com (M, 2) m, com_vel (M, 2) m/s)
+        self._reference = None
+
+    @property
+    def following(self) -> bool:
+        """True while a plan has started and not yet been found executed."""
+        return self._reference is not None
 
     def reset(self, origin_xy=None) -> None:
         """Forget the running plan; the next observed COM (or ``origin_xy``) is the origin."""
-        self.plan = None
         self._plan_end_s = -math.inf
         self._reference = None
         self.origin = None if origin_xy is None else (float(origin_xy[0]), float(origin_xy[1]))
@@ -56,7 +61,6 @@ class ReplanTrigger:
     def plan_started(self, plan) -> None:
         """Follow ``plan`` (a RecoveryPlan) from now on, compared with its own COM until
         ``follow_command`` names what is sent to the robot."""
-        self.plan = plan
         self._reference = (plan.t0_s, plan.dt_s, plan.com, plan.com_vel)
         # the plan moves until its last ZMP change (the last landing, or a zero-step
         # plan's return to the centre)
@@ -72,11 +76,11 @@ class ReplanTrigger:
         """Compare with the commanded motion from now on: its COM (M, 2) m and velocity
         (M, 2) m/s at ``t0_s + k dt_s`` (the multi-link COM of the joint trajectory the
         robot is executing); past its last frame the last one holds."""
-        if self.plan is not None:
+        if self.following:
             self._reference = (float(t0_s), float(dt_s), com, com_vel)
 
     def running(self, time_s: float) -> bool:
-        return self.plan is not None and time_s <= self._plan_end_s
+        return self.following and time_s <= self._plan_end_s
 
     def reference_state(self, time_s: float) -> tuple:
         """``(com (2,) m, com_vel (2,) m/s)`` the measured state is compared with at
@@ -104,14 +108,13 @@ class ReplanTrigger:
 
     def observe(self, com, com_vel, time_s: float) -> bool:
         """True when a replan is due for the measured COM (m), velocity (m/s) at ``time_s``."""
-        if self.plan is not None and not self.running(time_s):
+        if self.following and not self.running(time_s):
             # executed: the robot now stands where the command (else the plan) ended
             final = self._reference[2][-1]
             self.origin = (float(final[0]), float(final[1]))
-            self.plan = None
             self._reference = None
         if self.origin is None:
             self.origin = (float(com[0]), float(com[1]))
-        if self.plan is not None:
+        if self.following:
             return self.deviation_m(com, com_vel, time_s) > self.plan_tolerance_m
         return self.shift_m(com) > self.body_shift_m

@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-SIDES = ('left', 'right')
-
+#: LIPM discretisations of the core: 'euler' = the paper's eq. 5, 'exact' = zero-order hold
+DISCRETIZATIONS = ('euler', 'exact')
 
 @dataclass(frozen=True)
 class Footstep:

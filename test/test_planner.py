@@ -162,7 +162,7 @@ def test_configuration_errors_name_the_parameter(tmp_path):
 def test_warm_up_leaves_a_fresh_trigger():
     planner = FootPlacementPlanner()
     planner.warm_up()
-    assert planner.last_plan is None and planner.trigger.plan is None
+    assert planner.last_plan is None and not planner.trigger.following
     assert not planner.should_replan(_state((0.0, 0.0)))
 
 
@@ -171,8 +171,19 @@ def test_reset_forgets_the_plan_and_takes_the_next_state_as_origin():
     planner.replan(_state((0.5, 0.0)))
     assert planner.last_plan is not None
     planner.reset()
-    assert planner.last_plan is None and planner.trigger.plan is None
+    assert planner.last_plan is None and not planner.trigger.following
     shift = P['trigger.body_shift_m']
     assert not planner.should_replan(_state((0.0, 0.0), com=(0.2, 0.0), t=3.0))  # origin
     assert not planner.should_replan(_state((0.0, 0.0), com=(0.2 + 0.8 * shift, 0.0), t=3.1))
     assert planner.should_replan(_state((0.0, 0.0), com=(0.2 + 1.2 * shift, 0.0), t=3.2))
+
+
+def test_a_validated_state_is_checked_once_and_a_fresh_one_always():
+    s = PlannerState(zmp=(0.0, 0.0), com=(0.01, 0.0), com_vel=(0.1, 0.0),
+                     left_sole=(0.0, 0.09), right_sole=(0.0, -0.09), time_s=1.0)
+    checked = s.validated()
+    assert checked is not s and checked.validated() is checked
+    bad = PlannerState(zmp=(0.0, 0.0), com=(float('nan'), 0.0), com_vel=(0.1, 0.0),
+                       left_sole=(0.0, 0.09), right_sole=(0.0, -0.09), time_s=1.0)
+    with pytest.raises(InputError):
+        bad.validated()

@@ -28,7 +28,13 @@ def test_layout_and_tables():
     assert prob[pb.W_MIN] == params['limits.sole_width_m'] + params['limits.min_inner_distance_m']
     h = 0.62 - params['limits.hip_below_com_m'] - params['limits.ankle_height_m']
     assert math.isclose(prob[pb.HLEG2], h * h)
-    assert math.isclose(prob[pb.REACH_H2] + prob[pb.HLEG2], prob[pb.REACH] ** 2)
+    reach = params['limits.leg_reach_ratio'] * (params['limits.thigh_length_m']
+                                                + params['limits.shank_length_m'])
+    assert math.isclose(prob[pb.REACH], reach)
+    # the header names are distinct slots below the tables
+    slots = [v for k, v in vars(pb).items() if k.isupper() and k not in
+             ('HEADER', 'LIFT_SAMPLE', 'RHO_POW')]
+    assert len(set(slots)) == len(slots) and max(slots) < pb.HEADER == pb.RHO_POW
 
 
 def test_set_state_writes_in_place():

@@ -4,8 +4,24 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from footstep_planner.planner import FootPlacementPlanner, PlannerState
+from footstep_planner import problem as pb
 from footstep_planner.steps import step_positions
-from footstep_planner.swing import cycloid, sole_trajectories, swing_segment
+from footstep_planner.swing import TWO_PI, sole_trajectories, swing_segment
+
+
+def cycloid(tau, distance_m, height_m: float, duration_s: float):
+    """The module docstring's formulas, continuous (the independent reference): offset
+    along the swing (m), height (m), their velocities (m/s) and accelerations (m/s^2)."""
+    tau = np.asarray(tau, dtype=np.float64)
+    th = TWO_PI * tau
+    s, c = np.sin(th), np.cos(th)
+    pos = distance_m * (tau - s / TWO_PI)
+    vel = distance_m * (1.0 - c) / duration_s
+    acc = distance_m * TWO_PI * s / duration_s ** 2
+    z = 0.5 * height_m * (1.0 - c)
+    zvel = 0.5 * height_m * TWO_PI * s / duration_s
+    zacc = 0.5 * height_m * (TWO_PI / duration_s) ** 2 * c
+    return pos, z, vel, zvel, acc, zacc
 
 
 @settings(max_examples=50, deadline=None)
@@ -36,6 +52,13 @@ def test_swing_segment_on_the_grid():
     np.testing.assert_allclose(pos[50:], [[0.3, 0.2, 0.0]] * 30, atol=1e-15)
     assert pos[30, 2] == pytest.approx(0.05)
     assert contact[:11].all() and contact[50:].all() and not contact[11:50].any()
+    # the grid samples the continuous cycloid, positions and accelerations
+    tau = (np.arange(11, 50) - 10) / 40
+    p_ref, z_ref, _, _, a_ref, za_ref = cycloid(tau, 0.3, 0.05, 40 * 0.005)
+    np.testing.assert_allclose(pos[11:50, 0], p_ref, atol=1e-12)
+    np.testing.assert_allclose(pos[11:50, 2], z_ref, atol=1e-12)
+    np.testing.assert_allclose(acc[11:50, 0], a_ref, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(acc[11:50, 2], za_ref, rtol=1e-9, atol=1e-9)
     # the sampled acceleration is the second difference of the sampled position
     dd = np.diff(pos[10:51, 0], 2) / 0.005 ** 2
     np.testing.assert_allclose(dd, acc[11:50, 0], atol=0.02 * np.abs(acc[:, 0]).max())
@@ -52,7 +75,7 @@ def test_soles_start_on_the_current_soles_and_land_on_the_steps(vel):
     prob = planner.problem
     a_pos, a_acc, a_c, b_pos, b_acc, b_c = sole_trajectories(prob, z, 400)
     (k1, k2, k3), p1, p2, p3 = step_positions(prob, z)
-    sa = prob[[6, 7]]
+    sa = prob[[pb.AX, pb.AY]]
     np.testing.assert_allclose(a_pos[0, :2], sa)
     np.testing.assert_allclose(b_pos[0, :2], (0.0, 0.0))
     np.testing.assert_allclose(a_pos[k1, :2], p1, atol=1e-15)

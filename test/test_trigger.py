@@ -61,7 +61,7 @@ def test_after_the_plan_the_origin_is_where_it_ended():
     end = plan.footsteps[-1].t_land_s + 0.5 + 0.01
     final = plan.com[-1]
     assert not trig.observe((final[0] + 0.02, final[1]), (0, 0), end)
-    assert trig.plan is None and trig.origin == pytest.approx(tuple(final))
+    assert not trig.following and trig.origin == pytest.approx(tuple(final))
     assert trig.observe((final[0] + 0.031, final[1]), (0, 0), end + 0.01)
 
 
