@@ -136,7 +136,7 @@ def _frames(name: str, value, tail: tuple) -> np.ndarray:
 class LegIK:
     """Closed-form IK of one HRP3L-JSK leg (``side`` 'left' or 'right'), all frames at once.
 
-    Geometry defaults to ``hrp3l_description``: thigh and shank 0.3 m, ankle 0.09 m above
+    Geometry defaults to ``hrp3l_description``: thigh and shank 0.3 m, ankle 0.08 m above
     the sole, hip centre at (0, +-0.09, -0.09) m in the waist frame.
     """
 

@@ -26,7 +26,8 @@ from footstep_planner.exceptions import InfeasibleTargetError
 from footstep_planner.kinematics import RobotKinematics, com_and_momentum
 
 GRAVITY_MPS2 = 9.80665
-_MIN_NORMAL_FORCE_FRACTION = 1e-3  # f_z below this share of the weight: the feet would lift
+#: f_z below this share of the weight: the feet would lift (the ZMP is undefined)
+MIN_NORMAL_FORCE_FRACTION = 1e-3
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
@@ -45,7 +46,7 @@ def zmp_from_momentum(com, h, dt_s, start, stop, total_mass_kg, gravity_mps2, fl
         ldy = (h[k + 1, 4] - h[k, 4]) / dt_s
         cx, cy, cz = com[k, 0], com[k, 1], com[k, 2] - floor_z_m
         fz_min = min(fz_min, fz)
-        if fz < _MIN_NORMAL_FORCE_FRACTION * weight:
+        if fz < MIN_NORMAL_FORCE_FRACTION * weight:
             out[0, k] = cx
             out[1, k] = cy
             continue
@@ -85,7 +86,7 @@ class MultiLinkZmp:
         fz_min = zmp_from_momentum(com, h, float(dt_s), 0, com.shape[0] - 1,
                                    self.kin.total_mass_kg, self.gravity_mps2, self.floor_z_m,
                                    out)
-        if fz_min < _MIN_NORMAL_FORCE_FRACTION * self.kin.total_mass_kg * self.gravity_mps2:
+        if fz_min < MIN_NORMAL_FORCE_FRACTION * self.kin.total_mass_kg * self.gravity_mps2:
             raise InfeasibleTargetError(
                 f'normal force falls to {fz_min:.1f} N: the motion would lift the robot')
         return out[:, :-1].T.copy()

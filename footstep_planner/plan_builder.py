@@ -14,12 +14,24 @@ sizes of it, a 1-D interval test per axis with no hull to build.
 """
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from footstep_planner import problem as pb
 from footstep_planner.steps import step_positions, zmp_reference
 from footstep_planner.swing import sole_trajectories
 from footstep_planner.types import Footstep, RecoveryPlan
+
+
+@numba.njit(cache=True, nogil=True)
+def last_zmp_change(zmp_ref) -> int:
+    """The first sample (index) of the last constant stretch of ``zmp_ref`` (N, 2) m: the
+    sample after its last ZMP change, 0 if it never changes. Scanned from the end, where a
+    plan's final support is (a few us for a 5 s plan; ``np.flatnonzero`` took 16 us)."""
+    for k in range(zmp_ref.shape[0] - 1, 0, -1):
+        if zmp_ref[k, 0] != zmp_ref[k - 1, 0] or zmp_ref[k, 1] != zmp_ref[k - 1, 1]:
+            return k
+    return 0
 
 
 def _com(lq, com0, vel0, ref):

@@ -5,9 +5,11 @@ horizontal waist position follows the (LIPM) COM: the waist is put at ``COM + of
 ``com_passes`` Newton steps on ``offset_k`` put the robot's own COM on the target COM
 (the legs' mass moves less than the waist). The whole-body generator does this for the
 first frame only, so that the trajectory starts at the measured COM, and keeps that offset:
-tracking the LIPM COM on every frame would make the waist counter-swing against the swing
-leg, which doubles the angular momentum the ZMP correction must absorb (measured: the
-multi-link ZMP error after correction is 2-30x larger that way).
+tracking the LIPM COM on every frame makes the waist counter-swing against the swing leg,
+adding angular momentum the ZMP correction must absorb, and costs 4 more COM evaluations a
+frame. Measured with the shipped defaults (4 passes a frame against none): the corrected
+error is 45.8 instead of 36.9 mm on the paper's push (x1.24) and x0.72-1.07 on the test
+step plans; before the body was levelled and the start velocity-aligned it was x1.8-50.
 
 Array layouts (N frames): ``com``/``offset`` (2, N) m; ``waist_z`` (N,) m; ``waist_R``,
 ``sole_R`` (N,3,3); ``sole_p`` (N,3) m; joint angles ``q`` (N,12) rad, left leg then right;

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
+from footstep_planner.plan_builder import last_zmp_change
 
 
 class ReplanTrigger:
@@ -67,9 +67,7 @@ class ReplanTrigger:
         if plan.footsteps:
             last = max(s.t_land_s for s in plan.footsteps)
         else:
-            ref = plan.zmp_ref
-            changes = np.flatnonzero((ref[1:, 0] != ref[:-1, 0]) | (ref[1:, 1] != ref[:-1, 1]))
-            last = plan.t0_s + plan.dt_s * (changes[-1] + 1 if changes.size else 0)
+            last = plan.t0_s + plan.dt_s * last_zmp_change(plan.zmp_ref)
         self._plan_end_s = last + self.settle_time_s
 
     def follow_command(self, t0_s: float, dt_s: float, com, com_vel) -> None:

@@ -34,6 +34,8 @@ from footstep_planner.exceptions import InputError
 from footstep_planner.joint_limits import LIMIT_OK, describe_violation, limits_kernel
 from footstep_planner.kinematics import RobotKinematics
 from footstep_planner.leg_ik import STATUS_TEXT
+from footstep_planner.multilink_zmp import GRAVITY_MPS2
+from footstep_planner.plan_builder import last_zmp_change
 from footstep_planner.posture import leg_parameters, pose_frames
 from footstep_planner.singular_lq import SingularLQ
 from footstep_planner.types import JointPlan, RecoveryPlan
@@ -115,7 +117,6 @@ class _Problem:
     def __init__(self, gen: 'WholeBodyGenerator', plan: RecoveryPlan, n_fill: int, work=None):
         n = plan.n_samples
         ext = n + 2
-        self.n = n
         self.work = work if work is not None else zc.allocate_work(ext)
         pref, offset = self.work[0], self.work[3]
         pref[:, :n] = plan.zmp_ref.T
@@ -124,11 +125,10 @@ class _Problem:
         # the eq. 30 residual goes to the stepping phase, not to where the robot comes to
         # rest (zmp_correction, "Nondivergence")
         shape = self.work[10]
-        ref = plan.zmp_ref
-        changes = np.flatnonzero(np.any(ref[1:] != ref[:-1], axis=1))
         shape[:] = 1.0
-        if changes.size:
-            shape[changes[-1] + 1:] = 0.0
+        settled = last_zmp_change(plan.zmp_ref)
+        if settled:
+            shape[settled:] = 0.0
         offset[:, :] = gen.standing_offset[:, None]
         fill = min(ext, n_fill + 2)
         eye = gen.eye(ext)
@@ -168,13 +168,17 @@ class _Problem:
 class WholeBodyGenerator:
     """Whole-body trajectories from recovery plans. ``params``: ``whole_body.*`` values
     (defaults from WHOLE_BODY_PARAMS); ``model``: a Pinocchio model (default HRP3L-JSK);
-    ``gravity_mps2`` as the planner uses. Call ``warm_up()`` before the first tick.
+    ``gravity_mps2`` (m/s^2): the planner's, read from ``params['gravity_mps2']`` when given
+    there (a node's parameters carry it once for both). Call ``warm_up()`` before the first tick.
     Not thread-safe: one generator per thread (calls share work arrays)."""
 
-    def __init__(self, params: dict | None = None, model=None, gravity_mps2: float = 9.80665):
+    def __init__(self, params: dict | None = None, model=None,
+                 gravity_mps2: float | None = None):
         self.params = resolve(WHOLE_BODY_PARAMS, params, STRICT_PREFIXES)
         self.model = model if model is not None else hrp.load_model()
         self.kin = RobotKinematics(self.model)
+        if gravity_mps2 is None:
+            gravity_mps2 = (params or {}).get('gravity_mps2', GRAVITY_MPS2)
         self.gravity_mps2 = float(gravity_mps2)
         self.joint_names = self.kin.joint_names
         self.lower, self.upper, self.velocity_limit = hrp.joint_limits(self.model)
@@ -182,8 +186,8 @@ class WholeBodyGenerator:
         self._scratch = self.kin.scratch()
         self._lq_cache = {}
         self._eye = np.zeros((0, 3, 3))
-        self._ones = np.zeros(0)
         self._window_work = {}
+        self._checked_plan = None
         self.standing_offset = self._standing_offset()
         self.com_ik = (0, self._com_gain())  # per-frame COM passes: none (see posture.py)
 
@@ -212,11 +216,6 @@ class WholeBodyGenerator:
             coms.append(c[0])
         return float(2e-4 / (coms[1] - coms[0]))
 
-    def ones(self, n: int) -> np.ndarray:
-        if self._ones.shape[0] < n:
-            self._ones = np.ones(n)
-        return self._ones[:n]
-
     def eye(self, n: int) -> np.ndarray:
         if self._eye.shape[0] < n:
             self._eye = np.ascontiguousarray(np.broadcast_to(np.eye(3), (n, 3, 3)))
@@ -242,26 +241,34 @@ class WholeBodyGenerator:
         return (prob.lq, prob.trajectory, self.legs, self.com_ik, self.kin.arrays,
                 self._scratch, prob.work)
 
+    def _check(self, plan: RecoveryPlan, follows_window: bool = False) -> None:
+        """``_check_plan``, except for the job of the plan whose first window was just made
+        (the trigger tick asks for both; a check takes 15 us)."""
+        if not (follows_window and plan is self._checked_plan):
+            _check_plan(plan)
+        self._checked_plan = None
+
     # -------------------------------------------------------------- public
     def first_window(self, plan: RecoveryPlan, n_frames: int | None = None) -> JointPlan:
         """The first ``n_frames`` (default ``window_s`` worth) corrected, in one call."""
-        _check_plan(plan)
+        self._check(plan)
+        self._checked_plan = plan
         m = self._frames(plan, self.params['whole_body.window_s'], n_frames)
         ext = plan.n_samples + 2
-        if ext not in self._window_work:  # reused: no allocation in the trigger tick
+        if ext not in self._window_work:  # the work arrays are reused in every trigger tick
             self._window_work[ext] = zc.allocate_work(ext)
         prob = _Problem(self, plan, m, self._window_work[ext])
         return self._solve(plan, prob, m)
 
     def full(self, plan: RecoveryPlan) -> JointPlan:
         """The whole horizon (``horizon_s``, at most the plan) corrected, in one call."""
-        _check_plan(plan)
+        self._check(plan)
         m = self._frames(plan, self.params['whole_body.horizon_s'], None)
         return self._solve(plan, _Problem(self, plan, m), m)
 
     def job(self, plan: RecoveryPlan) -> 'WholeBodyJob':
         """The whole horizon as a resumable job (``step(budget_s)`` until it returns True)."""
-        _check_plan(plan)
+        self._check(plan, follows_window=True)
         return WholeBodyJob(self, plan, self._frames(plan, self.params['whole_body.horizon_s'],
                                                      None))
 

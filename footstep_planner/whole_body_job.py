@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 import time
 
+import numpy as np
+
 from footstep_planner import zmp_correction as zc
 
 
@@ -30,7 +32,7 @@ class WholeBodyJob:
         self._fz = math.inf
         self.pieces = 0
         self._slowest_s = 0.0
-        self._last_err = math.inf
+        self._history = None      # ZMP error (m) of every evaluation, as correct() keeps it
         self._best_pref = None
         self._final_stop = None
 
@@ -74,6 +76,8 @@ class WholeBodyJob:
         p = gen.params
         if self._prob is None:
             self._prob = gen.problem(plan, m)
+            self._history = np.empty(p['whole_body.max_iterations'] + 1)
+            self._best_pref = np.empty_like(self._prob.work[0])
             return
         lq, traj, legs, com_ik, arrays, scratch, work = gen._kernel_args(self._prob)
         if self._cursor < 0:
@@ -90,35 +94,25 @@ class WholeBodyJob:
             self._fz = min(self._fz, fz)
             self._cursor = stop
             return
-        err = zc.zmp_error(self._prob.pplan, work, m)
+        it, history = self.iterations, self._history
+        history[it] = err = zc.zmp_error(self._prob.pplan, work, m)
         stop = self._final_stop
-        if stop is not None:
-            pass
-        elif self._fails:
-            stop = zc.STOP_IK_FAILED
-        elif self._fz <= 1e-3 * gen.kin.total_mass_kg * gen.gravity_mps2:
-            stop = zc.STOP_FLOOR_PULL
-        elif err <= p['whole_body.zmp_tolerance_m']:
-            stop = zc.STOP_CONVERGED
-        elif zc.at_offset(self._prob.pplan, work, m, 1.0 / self._prob.lq[1],
-                          p['whole_body.zmp_tolerance_m']):
-            stop = zc.STOP_AT_OFFSET
-        elif self.iterations > 0 and err > self._last_err:
-            # as zmp_correction.correct: back to the best reference, evaluate it, stop
+        if stop is None:  # the decision zmp_correction.correct takes, from the same kernel
+            stop = zc.stop_code(it, history, self._fails, self._fz,
+                                gen.kin.total_mass_kg * gen.gravity_mps2, self._prob.pplan,
+                                work, m, 1.0 / self._prob.lq[1], p['whole_body.zmp_tolerance_m'],
+                                p['whole_body.stall_ratio'], p['whole_body.max_iterations'])
+        if stop == zc.STOP_DIVERGED and self._final_stop is None:
+            # as correct(): back to the best reference, evaluate it, stop
             work[0][:, :] = self._best_pref
             self.iterations -= 1
             self._final_stop = zc.STOP_DIVERGED
             self._cursor = -1
             return
-        elif self.iterations > 0 and err > p['whole_body.stall_ratio'] * self._last_err:
-            stop = zc.STOP_STALLED
-        elif self.iterations >= p['whole_body.max_iterations']:
-            stop = zc.STOP_ITERATION_CAP
-        if stop is not None:
+        if stop != zc.CONTINUE:
             self.result = gen._result(plan, self._prob, m, self.iterations, stop, err)
             return
-        self._best_pref = work[0].copy()
-        self._last_err = err
+        self._best_pref[:, :] = work[0]
         zc.apply_correction(self._prob.pplan, work, m, p['whole_body.ilc_gain'])
         if p['whole_body.height_gain'] > 0.0:
             zc.level_body(work, traj[0], m, p['whole_body.height_gain'])

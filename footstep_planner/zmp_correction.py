@@ -69,7 +69,7 @@ import numba
 import numpy as np
 
 from footstep_planner.kinematics import trajectory_momentum
-from footstep_planner.multilink_zmp import zmp_from_momentum
+from footstep_planner.multilink_zmp import MIN_NORMAL_FORCE_FRACTION, zmp_from_momentum
 from footstep_planner.posture import pose_frames
 from footstep_planner.singular_lq import com_kernel, residual_kernel
 
@@ -80,6 +80,7 @@ STOP_FLOOR_PULL = 3
 STOP_DIVERGED = 4
 STOP_STALLED = 5
 STOP_AT_OFFSET = 6
+CONTINUE = -1
 STOP_TEXT = {STOP_CONVERGED: 'converged', STOP_ITERATION_CAP: 'iteration cap reached',
              STOP_IK_FAILED: 'leg IK failed', STOP_FLOOR_PULL: 'normal force <= 0',
              STOP_DIVERGED: 'error grew (kept the best iteration)',
@@ -89,27 +90,19 @@ STOP_TEXT = {STOP_CONVERGED: 'converged', STOP_ITERATION_CAP: 'iteration cap rea
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape=None):
+def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape):
     """COM (2,N) m and velocity (2,N) m/s from ``pref`` (2,N) by eq. 28, after removing the
-    eq. 30 residual from ``pref`` (shifted in place by a multiple of ``shape`` (N,), default
-    a constant). Returns the largest shift (m)."""
+    eq. 30 residual from ``pref`` (shifted in place by a multiple of ``shape`` (N,); all
+    ones: a constant shift). Returns the largest shift (m)."""
     biggest = 0.0
     rho = 1.0 / lam
-    per_unit = 1.0
-    if shape is not None:   # the residual of the shape itself (eq. 30 is linear)
-        per_unit = residual_kernel(shape[0], 0.0, shape, rho)
+    per_unit = residual_kernel(shape[0], 0.0, shape, rho)  # eq. 30 is linear in the shift
     for ax in range(2):
         xi0 = x0[ax] + xdot0[ax] / a
-        r = residual_kernel(pref[ax, 0], xi0, pref[ax], rho)
-        if shape is None:
-            for k in range(pref.shape[1]):
-                pref[ax, k] -= r
-        else:
-            s = r / per_unit
-            for k in range(pref.shape[1]):
-                pref[ax, k] -= s * shape[k]
-            r = s
-        biggest = max(biggest, abs(r))
+        s = residual_kernel(pref[ax, 0], xi0, pref[ax], rho) / per_unit
+        for k in range(pref.shape[1]):
+            pref[ax, k] -= s * shape[k]
+        biggest = max(biggest, abs(s))
         com_kernel(x0[ax], xdot0[ax], pref[ax], a, lam, mu, 1e-9, com[ax], comdot[ax])
     return biggest
 
@@ -274,37 +267,56 @@ def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, t
     """
     a, lam, mu = lq
     pref, com, comdot, shape = work[0], work[1], work[2], work[10]
-    best_pref = np.empty_like(pref)
+    best_pref = np.empty_like(pref)   # 2 N floats: the only allocation of a call
+    weight_n = total_mass_kg * gravity_mps2
     it = 0
     while True:
         regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape)
         fails, fz = evaluate(0, m_frames, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
                              gravity_mps2, floor_z_m, total_mass_kg)
         history[it] = zmp_error(pplan, work, m_frames)
-        if fails > 0:
-            return it, STOP_IK_FAILED
-        if fz <= 1e-3 * total_mass_kg * gravity_mps2:
-            return it, STOP_FLOOR_PULL
-        if history[it] <= tolerance_m:
-            return it, STOP_CONVERGED
-        if at_offset(pplan, work, m_frames, 1.0 / lam, tolerance_m):
-            return it, STOP_AT_OFFSET
-        if it > 0 and history[it] > history[it - 1]:
+        stop = stop_code(it, history, fails, fz, weight_n, pplan, work, m_frames, 1.0 / lam,
+                         tolerance_m, stall_ratio, max_iterations)
+        if stop == STOP_DIVERGED:
             pref[:, :] = best_pref
             regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape)
             evaluate(0, m_frames, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
                      gravity_mps2, floor_z_m, total_mass_kg)
             history[it - 1] = zmp_error(pplan, work, m_frames)
             return it - 1, STOP_DIVERGED
-        if it > 0 and history[it] > stall_ratio * history[it - 1]:
-            return it, STOP_STALLED
-        if it >= max_iterations:
-            return it, STOP_ITERATION_CAP
+        if stop != CONTINUE:
+            return it, stop
         best_pref[:, :] = pref
         apply_correction(pplan, work, m_frames, gain)
         if height_gain > 0.0:
             level_body(work, trajectory[0], m_frames, height_gain)
         it += 1
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def stop_code(it, history, fails, fz_min_n, weight_n, pplan, work, m_frames, rho,
+              tolerance_m, stall_ratio, max_iterations):
+    """Whether the correction stops after evaluation ``it`` (errors ``history[:it + 1]``, m;
+    ``fails`` IK failures, smallest normal force ``fz_min_n`` N), and why: a ``STOP_*``
+    code, or ``CONTINUE``. The one decision ``correct`` and ``WholeBodyJob`` share, in
+    this order; on ``STOP_DIVERGED`` the caller restores and re-evaluates the best
+    reference (iteration ``it - 1``)."""
+    if fails > 0:
+        return STOP_IK_FAILED
+    if fz_min_n < MIN_NORMAL_FORCE_FRACTION * weight_n:
+        return STOP_FLOOR_PULL
+    err = history[it]
+    if err <= tolerance_m:
+        return STOP_CONVERGED
+    if at_offset(pplan, work, m_frames, rho, tolerance_m):
+        return STOP_AT_OFFSET
+    if it > 0 and err > history[it - 1]:
+        return STOP_DIVERGED
+    if it > 0 and err > stall_ratio * history[it - 1]:
+        return STOP_STALLED
+    if it >= max_iterations:
+        return STOP_ITERATION_CAP
+    return CONTINUE
 
 
 def allocate_work(n_samples: int, n_joints: int = 12) -> tuple:

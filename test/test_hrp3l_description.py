@@ -75,13 +75,13 @@ def test_limits(model):
 
 def test_inertias_physical(model):
     for inertia in model.inertias[1:]:
-        if inertia.mass == 0.0:
+        assert inertia.mass >= 0.0
+        if inertia.mass == 0.0:   # a massless frame link carries no inertia
             continue
-        assert inertia.mass > 0.0
         eig = np.linalg.eigvalsh(inertia.inertia)
         assert np.all(eig > 0.0)
-        a, b, c = eig
-        assert a + b >= c and a + c >= b and b + c >= a
+        a, b, c = eig                 # ascending: the one triangle inequality that can fail
+        assert a + b >= c
 
 
 def test_urdf_xml_declares_every_joint_limit():

@@ -88,3 +88,12 @@ def test_zero_step_target_zeroes_eq30():
     q = zero_step_target(p0, x0 + v0 / lq.omega, lq.rho)
     ref = np.r_[p0, p0, np.full(100, q)]
     assert abs(lq.nondivergence_residual(p0, x0, v0, ref)) < 1e-15
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 2), st.integers(0, 2)), min_size=1, max_size=40))
+def test_last_zmp_change_is_the_start_of_the_final_stretch(rows):
+    from footstep_planner.plan_builder import last_zmp_change
+    ref = np.array(rows, dtype=np.float64) * 0.01
+    changes = np.flatnonzero(np.any(ref[1:] != ref[:-1], axis=1))
+    assert last_zmp_change(ref) == (changes[-1] + 1 if changes.size else 0)

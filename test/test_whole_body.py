@@ -107,11 +107,11 @@ def test_unreachable_sole_names_leg_and_time(gen):
 
 def test_velocity_limit_is_flagged(gen):
     plan = standing_plan()
-    plan.right_sole[500:, 0] += 0.12            # the foot jumps 12 cm in one frame
-    plan.right_sole[500:, 1] -= 0.05
+    plan.right_sole[300:, 0] += 0.6             # the foot jumps 0.6 m in one frame
     jp = gen.full(plan)
     assert not jp.feasible
-    assert ('velocity' in jp.reason and 't=2.49' in jp.reason) or 'floor to pull' in jp.reason
+    assert jp.reason.startswith('joint r_hip_pitch at t=1.495 s: velocity ')
+    assert 'beyond the limit 17.453 rad/s' in jp.reason
 
 
 def test_floor_pull_is_flagged(gen):
@@ -181,3 +181,11 @@ def test_the_commanded_com_is_the_robots_and_ends_where_the_plan_ends(gen, name)
     after = np.hypot(*(jp.zmp_multilink[last + 3:] - plan.zmp_ref[last + 3:jp.n_frames]).T)
     assert after.max() < gen.params['whole_body.zmp_tolerance_m']
     assert np.linalg.norm(jp.com_multilink[-1] - plan.zmp_ref[-1]) < 0.005
+
+
+def test_gravity_is_the_planners():
+    """One ``gravity_mps2`` parameter drives the planner's pendulum and the correction."""
+    from footstep_planner.runtime import PlannerRuntime
+    rt = PlannerRuntime({'gravity_mps2': 9.0})
+    assert rt.whole_body.gravity_mps2 == 9.0 == rt.planner.lq.gravity_mps2
+    assert WholeBodyGenerator().gravity_mps2 == 9.80665

@@ -36,6 +36,37 @@ def test_job_equals_one_call(gen, plan):
     np.testing.assert_array_equal(got.zmp_multilink, full.zmp_multilink)
 
 
+def _kick():
+    plan = standing_plan()
+    plan.left_sole[300, 2] = 0.05               # needs the floor to pull (test_whole_body)
+    return plan
+
+
+@pytest.mark.parametrize('params, plan, text', [
+    ({'whole_body.zmp_tolerance_m': 0.03}, wb_plans.step_plan(vx0=0.3), None),
+    ({}, wb_plans.step_plan(vx0=0.3), 'at the offset'),
+    ({'whole_body.ilc_gain': 1.5, 'whole_body.zmp_tolerance_m': 1e-5,
+      'whole_body.max_iterations': 10}, wb_plans.step_plan(vx0=0.3), 'error grew'),
+    ({'whole_body.stall_ratio': 0.1, 'whole_body.zmp_tolerance_m': 1e-5},
+     wb_plans.step_plan(vx0=0.3), 'stalled'),
+    ({'whole_body.max_iterations': 1, 'whole_body.zmp_tolerance_m': 1e-5,
+      'whole_body.stall_ratio': 1.0}, wb_plans.step_plan(vx0=0.3), 'iteration cap'),
+    ({}, _kick(), 'floor to pull'),
+], ids=['converged', 'at-offset', 'diverged', 'stalled', 'cap', 'floor-pull'])
+def test_job_equals_one_call_on_every_stop(params, plan, text):
+    """Both loops take the one decision (zmp_correction.stop_code) on every path."""
+    gen = WholeBodyGenerator(params)
+    full, got = gen.full(plan), gen.job(plan).run()
+    if text is None:
+        assert full.converged
+    else:
+        assert text in full.reason, full.reason
+    assert (got.ilc_iterations, got.converged, got.feasible, got.reason) == \
+        (full.ilc_iterations, full.converged, full.feasible, full.reason)
+    np.testing.assert_array_equal(got.positions, full.positions)
+    np.testing.assert_array_equal(got.zmp_multilink, full.zmp_multilink)
+
+
 def test_pieces_are_chunks_of_frames(gen):
     plan = wb_plans.step_plan(vx0=0.2)
     job = gen.job(plan)

@@ -38,7 +38,8 @@ def test_regenerate_com_removes_the_eq30_residual():
     before = [LQ.nondivergence_residual(pref[a, 0], x0[a], v0[a], pref[a]) for a in range(2)]
     shifted = pref.copy()
     com, comdot = np.empty_like(pref), np.empty_like(pref)
-    biggest = zc.regenerate_com(shifted, x0, v0, LQ.omega, LQ.lam, LQ.mu, com, comdot)
+    biggest = zc.regenerate_com(shifted, x0, v0, LQ.omega, LQ.lam, LQ.mu, com, comdot,
+                                np.ones(n))
     np.testing.assert_allclose(pref - shifted, np.array(before)[:, None] * np.ones((1, n)),
                                atol=1e-12)  # a constant shift by the residual
     assert biggest == pytest.approx(max(abs(r) for r in before))
