@@ -1,8 +1,10 @@
 """Everything the hardware bridge decides, without ROS: the node is a thin shell around it.
 
 Per tick (``rate_hz``): check the watchdog, sample the command (the trajectory or a held
-posture), check it once more (finite, inside the joint limits: nothing else may reach a
-motor), write it to the driver and advance the driver by the elapsed time. Incoming
+posture), check it once more (finite, inside the joint limits, and no faster than the
+velocity limits from the last command: nothing else may reach a motor, whatever the
+trajectory's points or their spacing), write it to the driver and advance the driver by
+the elapsed time. Incoming
 trajectories are validated by ``msg_adapters.trajectory_to_arrays`` like ros2_control's
 JointTrajectoryController (plus NaN/Inf and limits); a rejected one is counted with its
 reason and the current one keeps running. Arming, e-stop and watchdog are
@@ -49,11 +51,16 @@ class BridgeCore:
         self.ignored = 0            # valid, but arrived while not armed
         self.last_rejection = ''
         self.guarded = 0            # commands the final guard stopped (must stay 0)
+        self.rate_limited = 0       # ticks whose command the joint/velocity limits changed
         self.pushes = 0
         self.watchdog_interrupted = False
         self.driver_error = ''
         self._last_tick_s = math.nan
-        self._command = np.zeros(len(self.joint_names))
+        n = len(self.joint_names)
+        self._command = np.zeros(n)
+        self._command_s = math.nan     # when _command was written (s)
+        self._low, self._high = np.empty(n), np.empty(n)
+        self._changed = np.empty(n, dtype=bool)
 
     # --- commands -------------------------------------------------------------------------
     def on_trajectory(self, msg, now_s: float) -> tuple:
@@ -82,7 +89,10 @@ class BridgeCore:
         ok, message = self.safety.arm(now_s)
         if ok and was != ARMED:
             self.driver.enable()
-            self.buffer.hold(self.driver.read_joints().positions)  # start from where it is
+            here = self.driver.read_joints().positions
+            self.buffer.hold(here)  # start from where it is
+            self._command[:] = here
+            self._command_s = now_s
         return ok, message
 
     def disarm(self) -> tuple:
@@ -132,8 +142,7 @@ class BridgeCore:
                 self.guarded += 1
                 self.buffer.hold(self._command)
                 q = self._command
-            np.clip(q, self.position_limits[:, 0], self.position_limits[:, 1],
-                    out=self._command)
+            self._guard(q, now_s)
             self.driver.write_positions(self._command)
         dt = now_s - self._last_tick_s if self._last_tick_s == self._last_tick_s else \
             self.period_s
@@ -146,6 +155,28 @@ class BridgeCore:
             self.buffer.hold(self.driver.read_joints().positions)
         if measure:
             self.stats.record(t0, time.perf_counter() - t0)
+
+    def _guard(self, q, now_s: float) -> None:
+        """``_command`` = ``q`` clipped to the joint limits and to what the velocity limits
+        allow from the last command in the time since (a trajectory with points closer than
+        their change allows, or starting away from the posture, is slowed, not obeyed).
+        Preallocated: no allocation per tick."""
+        last, low, high = self._command, self._low, self._high
+        elapsed = now_s - self._command_s
+        if not elapsed == elapsed or elapsed < 0.0:   # NaN (first command) or a clock step
+            elapsed = self.period_s
+        elapsed = min(elapsed, self.params['max_step_s'])
+        np.multiply(self.velocity_limits, elapsed, out=high)
+        np.subtract(last, high, out=low)
+        np.add(last, high, out=high)
+        np.maximum(low, self.position_limits[:, 0], out=low)
+        np.minimum(high, self.position_limits[:, 1], out=high)
+        np.clip(q, low, high, out=low)     # low now holds the guarded command
+        np.not_equal(low, q, out=self._changed)
+        if self._changed.any():
+            self.rate_limited += 1
+        last[:] = low
+        self._command_s = now_s
 
     # --- health ---------------------------------------------------------------------------
     def diagnostics(self, now_s: float) -> list:
@@ -174,7 +205,8 @@ class BridgeCore:
                     self.last_rejection or 'no rejection',
                     {'accepted': self.accepted, 'rejected': self.rejected,
                      'ignored': self.ignored, 'following': self.buffer.active,
-                     'last_rejection': self.last_rejection, 'guarded': self.guarded}))
+                     'last_rejection': self.last_rejection, 'guarded': self.guarded,
+                     'limited': self.rate_limited}))
         s = self.stats.summary_us()
         work, period = s['work'], s['period']
         out.append((f'{NAME}: tick', ma.WARN if self.stats.overruns else ma.OK,

@@ -48,11 +48,6 @@ class CommandBuffer:
         """True while a trajectory is loaded (until its last point has been reached)."""
         return self._n > 0
 
-    @property
-    def end_s(self) -> float:
-        """When the active trajectory reaches its last point (s), or -inf when holding."""
-        return float(self._t[self._n - 1]) if self._n else -np.inf
-
     def hold(self, positions=None) -> None:
         """Drop the trajectory and hold ``positions`` (default: the last command)."""
         if positions is not None:

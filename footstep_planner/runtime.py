@@ -40,8 +40,7 @@ from footstep_planner.whole_body import WholeBodyGenerator
 
 #: role -> default topic name (relative, remappable in the node)
 INPUT_TOPICS = {role: role for role in INPUT_ROLES}
-OUTPUT_TOPICS = ('joint_trajectory', 'planned_com', 'planned_zmp', 'planned_footsteps',
-                 'planned_footstep_markers', '/diagnostics')
+
 
 def _once(build, *args):
     """A one-piece job in the form of ``msg_adapters.plan_path_pieces``."""
@@ -67,13 +66,13 @@ class PlannerRuntime:
             validate their own section.
     """
 
-    def __init__(self, params: dict | None = None, joint_names=None):
+    def __init__(self, params: dict | None = None):
         params = dict(params or {})
         self.params = resolve(RUNTIME_PARAMS, params, strict_prefixes=('node.',))
         p = self.params
         self.planner = FootPlacementPlanner(params)
         self.whole_body = WholeBodyGenerator(params)
-        self.joint_names = tuple(joint_names or self.whole_body.joint_names)
+        self.joint_names = tuple(self.whole_body.joint_names)
         self.frame_id = p['node.frame_id']
         self.dt_s = self.planner.lq.dt_s
         first = int(round(self.whole_body.params['whole_body.window_s'] / self.dt_s)) + 1
@@ -151,9 +150,10 @@ class PlannerRuntime:
         self._soles = None
 
     def adopt_inputs(self, other: 'PlannerRuntime') -> None:
-        """Carry the latest inputs and counters over from the runtime this one replaces."""
+        """Carry the latest inputs and counters over from the runtime this one replaces.
+        Not the soles: ``other``'s estimate dates from before its plans moved the feet, and
+        this runtime has no plan to read them from, so it estimates them afresh."""
         self.inputs.adopt(other.inputs)
-        self._soles = other._soles
 
     def _contact(self, role: str, sample=None) -> bool:
         sample = self.latest[role] if sample is None else sample
@@ -280,18 +280,12 @@ class PlannerRuntime:
         if self._job is not None:
             pieces = (self.params['node.work_pieces_per_tick']
                       if self.params['node.deterministic_work'] else None)
-            if self._job.step(budget, max_pieces=pieces):
-                full = self._job.result
-                self._job = None
-                if full.feasible:
-                    self.joint_plan = full
-                    # send it now, not at the next window period: the first window and the
-                    # full horizon are corrected apart and their commanded DCMs drift apart
-                    # (eq. 30 sees different futures): on the paper's push 0.5 cm at 50 ms,
-                    # 1.2 cm at 100 ms, a step the robot and the trigger both see
-                    self._next_window_s = now_s
-                else:
-                    res.events.append(f'whole body infeasible: {full.reason}')
+            if self._job.step(budget, max_pieces=pieces) and self._finish_job(res):
+                # send it now, not at the next window period: the first window and the
+                # full horizon are corrected apart and their commanded DCMs drift apart
+                # (eq. 30 sees different futures): on the paper's push 0.5 cm at 50 ms,
+                # 1.2 cm at 100 ms, a step the robot and the trigger both see
+                self._next_window_s = now_s
         elif self._pending:
             topic, pieces = self._pending[-1]
             msg = next(pieces)
@@ -309,15 +303,13 @@ class PlannerRuntime:
             self.late_whole_body += 1
             while not self._job.step(1.0):
                 pass
-            full, self._job = self._job.result, None
-            if full.feasible:
-                self.joint_plan = full
-            else:
-                res.events.append(f'whole body infeasible: {full.reason}')
+            self._finish_job(res)
         source = self.joint_plan
         if source is None:
             return  # nothing feasible to send: the bridge holds the last point
-        first = int((now_s - source.t0_s) / source.dt_s)
+        # (a plan stamped up to node.input_timeout_s ahead of our clock starts in the future:
+        # its window then starts at its first frame)
+        first = max(0, int((now_s - source.t0_s) / source.dt_s))
         if first >= source.n_frames - 1:
             self._next_window_s = math.inf  # the end was sent; the bridge holds it
             return
@@ -325,6 +317,16 @@ class PlannerRuntime:
         res.outputs.append(('joint_trajectory',
                             self._builder.build(source, first, stop, stamp_s=source.t0_s)))
         self._follow(source)
+
+    def _finish_job(self, res) -> bool:
+        """Take the finished full-horizon job's result: True if it is feasible (it becomes
+        ``joint_plan``), else an event says why."""
+        full, self._job = self._job.result, None
+        if full.feasible:
+            self.joint_plan = full
+            return True
+        res.events.append(f'whole body infeasible: {full.reason}')
+        return False
 
     def _follow(self, sent) -> None:
         """The trigger compares the measured state with the motion just sent to the robot

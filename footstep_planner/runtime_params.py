@@ -23,8 +23,9 @@ RUNTIME_PARAMS = (
               'count the deferred whole-body work in pieces per tick, not seconds, so the '
               'same inputs publish the same outputs in the same ticks (bag replay)'),
     ParamSpec('node.work_pieces_per_tick', 1,
-              'with deterministic_work: whole-body pieces per tick (~0.2 ms each: one fits '
-              'the default work budget, as live)',
+              'with deterministic_work: whole-body pieces per tick (~0.1 ms each, ~60 for '
+              'a 5 s plan; live, the default budget takes 2-3 a tick, so 1 finishes the '
+              'full trajectory about twice as late as live: the same outputs, later)',
               min=1, max=1000),
     ParamSpec('node.path_stride', 4, 'plan samples per pose in the planned paths',
               min=1, max=100),
@@ -41,10 +42,4 @@ def all_param_specs() -> tuple:
     """Every parameter the planner node declares: model, optimizer, whole body, node."""
     from footstep_planner.planner_params import PLANNER_PARAMS
     from footstep_planner.whole_body import WHOLE_BODY_PARAMS
-    names = set()
-    out = []
-    for spec in tuple(PLANNER_PARAMS) + tuple(WHOLE_BODY_PARAMS) + RUNTIME_PARAMS:
-        if spec.name not in names:  # the model parameters are shared by several modules
-            names.add(spec.name)
-            out.append(spec)
-    return tuple(out)
+    return tuple(PLANNER_PARAMS) + tuple(WHOLE_BODY_PARAMS) + RUNTIME_PARAMS

@@ -7,8 +7,6 @@ while the message says exactly which field was wrong and why.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from footstep_planner.exceptions import InputError
@@ -28,17 +26,6 @@ def require_finite(what: str, values) -> np.ndarray:
         bad = np.flatnonzero(~np.isfinite(arr.ravel()))
         raise AdapterError(f'{what}: non-finite value(s) at flat index {bad[:5].tolist()}')
     return arr
-
-
-def require_finite_scalar(what: str, value) -> float:
-    """``value`` as a float, or AdapterError if it is NaN/Inf or not a number."""
-    try:
-        out = float(value)
-    except (TypeError, ValueError) as exc:
-        raise AdapterError(f'{what}: not a number ({value!r})') from exc
-    if not math.isfinite(out):
-        raise AdapterError(f'{what}: non-finite value {out}')
-    return out
 
 
 def require_shape(what: str, arr: np.ndarray, shape: tuple) -> np.ndarray:

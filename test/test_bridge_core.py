@@ -145,3 +145,38 @@ def test_the_tick_measures_itself(core):
     run(core, 0.0, 0.05)
     tick = [s for s in core.diagnostics(0.05) if s[0].endswith('tick')][0][3]
     assert tick['ticks'] == 50 and 0.0 < tick['work_p50_us'] <= tick['work_max_us']
+
+
+@pytest.mark.parametrize('shape', ['jump', 'dense'])
+def test_no_command_moves_a_joint_faster_than_its_velocity_limit(core, shape):
+    """A positions-only trajectory that asks for 1 rad at once (one point at t = 0), or in
+    half a millisecond, is slowed to the velocity limit at the motor, and still reached."""
+    vmax = core.velocity_limits
+    core.arm(0.0)
+    target = knees(1.0)
+    q0 = hrp.standing_leg_angles()
+    if shape == 'jump':
+        plan = JointPlan(t0_s=0.0, dt_s=0.005, joint_names=hrp.JOINT_NAMES,
+                         positions=target[None, :], velocities=np.zeros((1, 12)),
+                         zmp_multilink=np.zeros((1, 2)), zmp_error_m=0.0, ilc_iterations=0,
+                         converged=True, feasible=True)
+    else:
+        plan = JointPlan(t0_s=0.0, dt_s=0.0005, joint_names=hrp.JOINT_NAMES,
+                         positions=np.stack([q0, target]), velocities=np.zeros((2, 12)),
+                         zmp_multilink=np.zeros((2, 2)), zmp_error_m=0.0, ilc_iterations=0,
+                         converged=True, feasible=True)
+    msg = ma.joint_plan_to_trajectory(plan)
+    for p in msg.points:
+        p.velocities = []
+    assert core.on_trajectory(msg, 0.0)[0]
+    t, last, fastest = 0.0, q0.copy(), 0.0
+    for _ in range(200):
+        t += DT
+        core.tick(t)
+        cmd = core._command.copy()
+        fastest = max(fastest, float(np.max(np.abs(cmd - last) / vmax)) / DT)
+        last = cmd
+    assert fastest <= 1.0 + 1e-9            # never above the limit ...
+    assert fastest > 0.99                   # ... but at it while catching up
+    assert core.rate_limited > 0
+    np.testing.assert_allclose(core._command, target, atol=1e-9)   # 1 rad in < 0.2 s

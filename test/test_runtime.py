@@ -7,6 +7,7 @@ import pytest
 import hrp3l_description as hrp
 import msg_adapters as ma
 from footstep_planner.bench.tick import standing_inputs
+from footstep_planner.config import load_param_file
 from footstep_planner.runtime import PlannerRuntime, all_param_specs
 from footstep_planner.types import ComState, JointStateSample
 
@@ -194,3 +195,40 @@ def test_a_zmp_later_than_pair_wait_s_is_not_waited_for(runtime):
         runtime.params['node.pair_wait_s'] = 0.005
     assert late.t0_s == on_time.t0_s
     assert late.cost != on_time.cost  # judged with the ZMP of 4 ms before
+
+
+@pytest.mark.parametrize('ahead_s, budget_s', [(0.045, 0.0003), (0.01, 0.005)])
+def test_a_com_stamped_ahead_of_our_clock_never_breaks_the_tick(ahead_s, budget_s):
+    """A robot clock up to node.input_timeout_s ahead: the plan starts in the future and
+    every window streamed from it starts at its first frame; no tick raises. (The robot
+    follows the command: its state is the trigger's reference.)"""
+    rt = PlannerRuntime({'node.work_budget_s': budget_s})
+    rt.warm_up()
+    t = 60.0
+    standing_inputs(rt, t + ahead_s)
+    rt.tick(t)
+    t += 1e-3
+    standing_inputs(rt, t + ahead_s, (0.035, 0.0), (0.5, 0.0))
+    assert rt.tick(t).replanned
+    windows = 0
+    for _ in range(400):
+        t += 1e-3
+        com, vel = rt.planner.trigger.reference_state(t + ahead_s)
+        standing_inputs(rt, t + ahead_s, tuple(com), tuple(vel))
+        res = rt.tick(t)
+        windows += sum(topic == 'joint_trajectory' for topic, _ in res.outputs)
+    assert rt.joint_plan is not None and windows >= 2
+
+
+def test_a_rebuilt_runtime_estimates_the_soles_afresh():
+    """After a parameter change the node builds a new runtime and adopts the inputs; the
+    soles must come from the latest joints and COM, not from the old runtime's estimate
+    made before its plans moved the feet."""
+    old = PlannerRuntime()
+    standing_inputs(old, 70.0)
+    old.planner_state(70.0)                 # the old estimate: soles around x = 0
+    standing_inputs(old, 70.001, (0.6, 0.0))  # the robot has since stepped 0.6 m forward
+    new = PlannerRuntime()
+    new.adopt_inputs(old)
+    s = new.planner_state(70.001)
+    assert abs(s.left_sole[0] - 0.6) < 0.05 and abs(s.right_sole[0] - 0.6) < 0.05

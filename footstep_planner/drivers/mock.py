@@ -174,14 +174,6 @@ class MockDriver(MotorDriver):
     def com_vel_cmd(self) -> np.ndarray:
         return self.motion.vel
 
-    @property
-    def com_acc_cmd(self) -> np.ndarray:
-        return self.motion.acc
-
-    @property
-    def zmp_cmd(self) -> np.ndarray:
-        return self.motion.zmp
-
     def _set_polygon(self) -> None:
         self._polygon = support_polygon(self.kin.soles_in_contact(), hrp.FOOT_LENGTH_M,
                                         hrp.FOOT_WIDTH_M)

@@ -98,7 +98,8 @@ class Hrp3lBridgeNode(Node):
     def _on_trajectory(self, msg: JointTrajectory) -> None:
         ok, reason = self.core.on_trajectory(msg, self._now_s())
         if not ok:
-            self.get_logger().warning(f'joint_trajectory not followed: {reason}')
+            self.get_logger().warning(f'joint_trajectory not followed: {reason}',
+                                      throttle_duration_sec=1.0)
 
     def _on_force(self, msg: WrenchStamped) -> None:
         try:

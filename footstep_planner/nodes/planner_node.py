@@ -95,7 +95,13 @@ class FootstepPlannerNode(Node):
 
     def _on_tick(self):
         now_s = self._now_s()
-        result = self.runtime.tick(now_s)
+        try:
+            result = self.runtime.tick(now_s)
+        except Exception as exc:  # noqa: BLE001 -- a bug must not stop the 1 ms loop
+            # nothing of this tick is published: the bridge holds or follows what it has
+            self.get_logger().error(f'tick failed, nothing published: '
+                                    f'{type(exc).__name__}: {exc}', throttle_duration_sec=1.0)
+            return
         for topic, msg in result.outputs:
             self._pubs[topic].publish(msg)
         if now_s >= self._next_gc:
