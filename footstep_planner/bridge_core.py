@@ -178,6 +178,21 @@ class BridgeCore:
         last[:] = low
         self._command_s = now_s
 
+    def state_samples(self, now_s: float) -> tuple:
+        """``(joints, left, right, imu, com, zmp)``: what the bridge publishes at ``now_s``,
+        read from the driver and stamped ``now_s``; ``com`` and ``zmp`` are None when the
+        driver has no estimate. The node and ``SimulatedRobotLoop`` both publish these."""
+        driver = self.driver
+        joints = driver.read_joints()
+        left, right = driver.read_wrenches()
+        imu = driver.read_imu()
+        estimate = driver.read_estimate()
+        com, zmp = estimate if estimate is not None else (None, None)
+        for sample in (joints, left, right, imu, com, zmp):
+            if sample is not None:
+                sample.stamp_s = now_s
+        return joints, left, right, imu, com, zmp
+
     # --- health ---------------------------------------------------------------------------
     def diagnostics(self, now_s: float) -> list:
         """``[(name, level, message, values)]`` for ``msg_adapters.diagnostics_to_msg``."""

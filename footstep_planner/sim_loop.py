@@ -30,7 +30,9 @@ class SimulatedRobotLoop:
         self.driver = make_driver(values['driver'], **driver_kwargs(values))
         self.core = BridgeCore(self.driver, values, hrp.joint_limits())
         self.frame_id = values['frame_id']
+        self.divider = values['state_divider']
         self.runtime = runtime
+        self._ticks = 0
 
     def arm(self, now_s: float) -> None:
         ok, why = self.core.arm(now_s)
@@ -48,8 +50,10 @@ class SimulatedRobotLoop:
 
         The TickResult is the runtime's reused object: consume it before the next step."""
         self.core.tick(now_s)
+        self._ticks += 1
         sensors = []
-        for topic, role, msg, sample in self._sensor_messages(now_s):
+        published = self._ticks % self.divider == 0   # as the bridge node's state topics
+        for topic, role, msg, sample in (self._sensor_messages(now_s) if published else ()):
             sensors.append((topic, msg))
             if role is not None:
                 self.runtime.on_input(role, sample, now_s)
@@ -60,22 +64,20 @@ class SimulatedRobotLoop:
         return sensors, result
 
     def _sensor_messages(self, now_s: float):
-        """(topic, planner role or None, message, our sample) the bridge publishes now; the
-        sample is converted back from the message, as the planner's subscription does."""
-        driver, frame = self.driver, self.frame_id
-        joints = driver.read_joints()
-        left, right = driver.read_wrenches()
-        imu = driver.read_imu()
-        com, zmp = driver.read_estimate()
-        for sample in (joints, left, right, imu, com, zmp):
-            sample.stamp_s = now_s
+        """(topic, planner role or None, message, our sample) the bridge publishes now
+        (``BridgeCore.state_samples``); the sample is converted back from the message, as
+        the planner's subscription does. Fresh messages, not the node's pooled ones: the
+        caller may keep them (the offline demo records them)."""
+        frame = self.frame_id
+        joints, left, right, imu, com, zmp = self.core.state_samples(now_s)
         msgs = [('/joint_states', 'joint_states', ma.joint_state_sample_to_msg(joints),
                  ma.joint_state_to_sample),
                 ('/lfsensor', 'lfsensor', ma.wrench_sample_to_msg(left), ma.wrench_to_sample),
                 ('/rfsensor', 'rfsensor', ma.wrench_sample_to_msg(right), ma.wrench_to_sample),
-                ('/imu', None, ma.imu_sample_to_msg(imu), None),
-                ('/com_state', 'com_state', ma.com_state_to_odometry(com, frame),
-                 ma.odometry_to_com_state),
-                ('/zmp', 'zmp', ma.zmp_to_point(zmp, frame), ma.point_to_zmp)]
+                ('/imu', None, ma.imu_sample_to_msg(imu), None)]
+        if com is not None:
+            msgs += [('/com_state', 'com_state', ma.com_state_to_odometry(com, frame),
+                      ma.odometry_to_com_state),
+                     ('/zmp', 'zmp', ma.zmp_to_point(zmp, frame), ma.point_to_zmp)]
         for topic, role, msg, convert in msgs:
             yield topic, role, msg, (convert(msg) if convert is not None else None)

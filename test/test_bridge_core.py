@@ -180,3 +180,11 @@ def test_no_command_moves_a_joint_faster_than_its_velocity_limit(core, shape):
     assert fastest > 0.99                   # ... but at it while catching up
     assert core.rate_limited > 0
     np.testing.assert_allclose(core._command, target, atol=1e-9)   # 1 rad in < 0.2 s
+
+
+def test_state_samples_are_stamped_and_an_estimate_may_be_missing(core, monkeypatch):
+    samples = core.state_samples(12.5)
+    assert len(samples) == 6 and all(s.stamp_s == 12.5 for s in samples)
+    monkeypatch.setattr(core.driver, 'read_estimate', lambda: None)
+    joints, left, right, imu, com, zmp = core.state_samples(13.0)
+    assert com is None and zmp is None and joints.stamp_s == imu.stamp_s == 13.0

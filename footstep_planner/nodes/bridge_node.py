@@ -142,23 +142,14 @@ class Hrp3lBridgeNode(Node):
 
     def _publish_state(self, now: float) -> None:
         core = self.core
-        driver = core.driver
-        joints = driver.read_joints()
-        joints.stamp_s = now
-        left, right = driver.read_wrenches()
-        left.stamp_s = right.stamp_s = now
-        imu = driver.read_imu()
-        imu.stamp_s = now
         msgs = self._msgs
         try:
+            joints, left, right, imu, com, zmp = core.state_samples(now)
             self._pub_joints.publish(msgs.joint_state(joints))
             self._pub_left.publish(msgs.wrench(left))
             self._pub_right.publish(msgs.wrench(right))
             self._pub_imu.publish(msgs.imu(imu))
-            estimate = driver.read_estimate()
-            if estimate is not None:
-                com, zmp = estimate
-                com.stamp_s = zmp.stamp_s = now
+            if com is not None:
                 self._pub_com.publish(msgs.com_state(com))
                 self._pub_zmp.publish(msgs.zmp(zmp))
         except ma.AdapterError as exc:  # a diverged simulation: report, never crash
