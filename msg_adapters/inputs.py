@@ -16,6 +16,7 @@ from sensor_msgs.msg import Imu, JointState
 from footstep_planner.types import (ComState, ImuSample, JointStateSample, WrenchSample,
                                     ZmpSample)
 from msg_adapters.errors import AdapterError, require_finite, require_shape
+from msg_adapters.fields import set_xyz
 from msg_adapters.stamps import fill_stamp, time_to_s
 
 COM_CHILD_FRAME = 'com'
@@ -23,10 +24,6 @@ COM_CHILD_FRAME = 'com'
 
 def _xyz(v) -> tuple:
     return (v.x, v.y, v.z)
-
-
-def _set_xyz(v, arr) -> None:
-    v.x, v.y, v.z = float(arr[0]), float(arr[1]), float(arr[2])
 
 
 def _vec3(what: str, values) -> np.ndarray:
@@ -60,9 +57,9 @@ def com_state_to_odometry(s: ComState, frame_id: str = 'odom') -> Odometry:
     fill_stamp(msg.header.stamp, s.stamp_s)
     msg.header.frame_id = frame_id
     msg.child_frame_id = COM_CHILD_FRAME
-    _set_xyz(msg.pose.pose.position, position)
+    set_xyz(msg.pose.pose.position, position)
     msg.pose.pose.orientation.w = 1.0
-    _set_xyz(msg.twist.twist.linear, velocity)
+    set_xyz(msg.twist.twist.linear, velocity)
     return msg
 
 
@@ -80,7 +77,7 @@ def zmp_to_point(s: ZmpSample, frame_id: str = 'odom') -> PointStamped:
     msg = PointStamped()
     fill_stamp(msg.header.stamp, s.stamp_s)
     msg.header.frame_id = frame_id
-    _set_xyz(msg.point, position)
+    set_xyz(msg.point, position)
     return msg
 
 
@@ -100,8 +97,8 @@ def wrench_sample_to_msg(s: WrenchSample) -> WrenchStamped:
     msg = WrenchStamped()
     fill_stamp(msg.header.stamp, s.stamp_s)
     msg.header.frame_id = s.frame_id
-    _set_xyz(msg.wrench.force, force)
-    _set_xyz(msg.wrench.torque, torque)
+    set_xyz(msg.wrench.force, force)
+    set_xyz(msg.wrench.torque, torque)
     return msg
 
 
@@ -179,6 +176,6 @@ def imu_sample_to_msg(s: ImuSample) -> Imu:
     msg.header.frame_id = s.frame_id
     o = msg.orientation
     o.x, o.y, o.z, o.w = (float(v) for v in quat)
-    _set_xyz(msg.angular_velocity, gyro)
-    _set_xyz(msg.linear_acceleration, acc)
+    set_xyz(msg.angular_velocity, gyro)
+    set_xyz(msg.linear_acceleration, acc)
     return msg

@@ -9,7 +9,6 @@ publishing NaN. Units as in :mod:`msg_adapters.inputs`.
 """
 from __future__ import annotations
 
-import array
 import math
 
 import numpy as np
@@ -18,6 +17,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Imu, JointState
 
 from msg_adapters.errors import AdapterError
+from msg_adapters.fields import doubles, set_xyz
 from msg_adapters.inputs import COM_CHILD_FRAME
 from msg_adapters.stamps import fill_stamp
 
@@ -26,18 +26,6 @@ def _finite(what: str, *arrays_) -> None:
     for a in arrays_:
         if not np.isfinite(a).all():
             raise AdapterError(f'{what}: non-finite value(s) {np.asarray(a).tolist()}')
-
-
-def _set3(vec, a) -> None:
-    vec.x = float(a[0])
-    vec.y = float(a[1])
-    vec.z = float(a[2])
-
-
-def _doubles(a) -> array.array:
-    out = array.array('d')
-    out.frombytes(np.ascontiguousarray(a, dtype=np.float64).tobytes())
-    return out
 
 
 class RobotStateMessages:
@@ -66,8 +54,8 @@ class RobotStateMessages:
             raise AdapterError(f'joint_state: expected {self._n} positions and velocities')
         msg = self._joints
         fill_stamp(msg.header.stamp, s.stamp_s)
-        msg.position = _doubles(s.positions)
-        msg.velocity = _doubles(s.velocities)
+        msg.position = doubles(s.positions)
+        msg.velocity = doubles(s.velocities)
         return msg
 
     def wrench(self, s) -> WrenchStamped:
@@ -78,8 +66,8 @@ class RobotStateMessages:
             msg = self._wrenches[s.frame_id] = WrenchStamped()
             msg.header.frame_id = s.frame_id
         fill_stamp(msg.header.stamp, s.stamp_s)
-        _set3(msg.wrench.force, s.force)
-        _set3(msg.wrench.torque, s.torque)
+        set_xyz(msg.wrench.force, s.force)
+        set_xyz(msg.wrench.torque, s.torque)
         return msg
 
     def imu(self, s) -> Imu:
@@ -91,8 +79,8 @@ class RobotStateMessages:
         o = msg.orientation
         q = s.orientation_xyzw
         o.x, o.y, o.z, o.w = float(q[0]), float(q[1]), float(q[2]), float(q[3])
-        _set3(msg.angular_velocity, s.angular_velocity)
-        _set3(msg.linear_acceleration, s.linear_acceleration)
+        set_xyz(msg.angular_velocity, s.angular_velocity)
+        set_xyz(msg.linear_acceleration, s.linear_acceleration)
         return msg
 
     def com_state(self, s) -> Odometry:
@@ -100,8 +88,8 @@ class RobotStateMessages:
         _finite('com_state', s.position, s.velocity)
         msg = self._odom
         fill_stamp(msg.header.stamp, s.stamp_s)
-        _set3(msg.pose.pose.position, s.position)
-        _set3(msg.twist.twist.linear, s.velocity)
+        set_xyz(msg.pose.pose.position, s.position)
+        set_xyz(msg.twist.twist.linear, s.velocity)
         return msg
 
     def zmp(self, s) -> PointStamped:
@@ -111,5 +99,5 @@ class RobotStateMessages:
             raise AdapterError('zmp: non-finite stamp')
         msg = self._zmp
         fill_stamp(msg.header.stamp, s.stamp_s)
-        _set3(msg.point, s.position)
+        set_xyz(msg.point, s.position)
         return msg

@@ -16,7 +16,6 @@ Speed: constructing ``JointTrajectoryPoint`` objects dominates (~2.5 us each, rc
 """
 from __future__ import annotations
 
-import array
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +23,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from footstep_planner.types import JointPlan
 from msg_adapters.errors import AdapterError
+from msg_adapters.fields import doubles
 from msg_adapters.stamps import fill_stamp, time_to_s
 
 # JTC compares the last velocity against float epsilon, not zero.
@@ -85,11 +85,8 @@ def _window(plan: JointPlan, start: int, stop: int | None, stamp_s: float):
                                f'stamp_s={stamp_s}')
     tfs_ns = np.asarray(tfs_ns, dtype=np.int64)
     sec, nsec = np.divmod(tfs_ns, _NS_PER_S)
-    pos_flat = array.array('d')
-    pos_flat.frombytes(np.ascontiguousarray(positions, dtype=np.float64).tobytes())
-    vel_flat = array.array('d')
-    vel_flat.frombytes(velocities.tobytes())
-    return n_joints, stop - start, sec.tolist(), nsec.tolist(), pos_flat, vel_flat
+    return (n_joints, stop - start, sec.tolist(), nsec.tolist(), doubles(positions),
+            doubles(velocities))
 
 
 def _fill(msg: JointTrajectory, points: list, plan: JointPlan, window, stamp_s: float) -> None:
