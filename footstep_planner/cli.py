@@ -1,8 +1,10 @@
 """``footstep-planner``: the command-line tool (where ROS users would type ros2 bag/launch).
 
-Each sub-command lives in its own module, imported only when it runs, so ``--help`` is
-fast and one broken feature cannot take the others down. A module provides
-``add_arguments(parser)`` and ``run(args) -> int`` (the exit code).
+Each sub-command lives in its own module, which provides ``add_arguments(parser)`` and
+``run(args) -> int`` (the exit code). Building the parser imports every one of them (for its
+arguments), so a module imports what is heavy (numba, scipy, rclpy, the planner) inside the
+functions that need it, and ``--help`` stays fast; a module that fails to import only
+disables its own command (it reports why when run).
 """
 from __future__ import annotations
 

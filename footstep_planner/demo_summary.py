@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from footstep_planner.recovery_report import (final_soles_xy, plot_recovery, read_recording,
-                                              recovered)
+                                              recovered, support_centre)
 
 
 def _num(values: dict, key: str, default=math.nan) -> float:
@@ -23,17 +23,17 @@ def summarize(bag, timing: dict, out_dir, args) -> dict:
     initial = rec.initial_soles_xy
     final = final_soles_xy(rec)
     fallen = str(rec.driver_diagnostics.get('fallen', 'false')).lower() == 'true'
-    ok = (not fallen) and None not in final and recovered(rec, final)
-    centre = np.mean(np.array(final), axis=0)
-    final_err = (float(np.linalg.norm(rec.com[-1, :2] - centre)) if rec.com_t.size
-                 else math.nan)
-    plots = plot_recovery(rec, out_dir, initial)
+    ok = (not fallen) and recovered(rec, final)   # False if a side is unknown
+    centre = support_centre(final)
+    final_err = (float(np.linalg.norm(rec.com[-1, :2] - centre))
+                 if rec.com_t.size and centre is not None else math.nan)
+    plots = plot_recovery(rec, out_dir, initial, final)
     diag = rec.planner_diagnostics
     triggers = sorted(set(t for t in rec.trajectory_stamps_s if t > -1e3))
     return {
         'recovered': ok,
         'fallen': fallen,
-        'final_soles_xy': [list(map(float, xy)) for xy in final],
+        'final_soles_xy': [None if xy is None else list(map(float, xy)) for xy in final],
         'push_time_s': timing['t_push_s'] - timing['t_zero_s'],
         'trigger_time_s': triggers[0] if triggers else None,
         'replans': int(_num(diag, 'replans', 0)),

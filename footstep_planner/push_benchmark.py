@@ -24,8 +24,8 @@ import json
 import math
 import sys
 
-from footstep_planner.closed_loop import simulate_push
-from footstep_planner.planner import FootPlacementPlanner
+# closed_loop and planner (numba, scipy) are imported where used: `footstep-planner --help`
+# builds this command's parser and must not pay for them
 from footstep_planner.types import DISCRETIZATIONS
 
 DIRECTIONS_DEG = tuple(range(0, 360, 30))
@@ -81,6 +81,7 @@ def capture_bound(params, direction_deg: float) -> dict:
 
 
 def _recovered(planner, deg, impulse_ns, duration_s) -> bool:
+    from footstep_planner.closed_loop import simulate_push
     peak = impulse_ns * math.pi / (2.0 * duration_s)
     u = (math.cos(math.radians(deg)), math.sin(math.radians(deg)))
     return simulate_push(planner, u, peak, duration_s, MASS_KG).recovered
@@ -104,6 +105,8 @@ def largest_recovered(planner, deg: float, duration_s: float, guess_ns: float,
 
 
 def paper_case(params, duration_s: float) -> dict:
+    from footstep_planner.closed_loop import simulate_push
+    from footstep_planner.planner import FootPlacementPlanner
     out = {}
     for disc in ('exact', 'euler'):
         planner = FootPlacementPlanner(dict(params, discretization=disc))
@@ -118,6 +121,7 @@ def paper_case(params, duration_s: float) -> dict:
 
 def run_benchmark(params=None, duration_s: float = 0.1, directions=None,
                   bisections: int = 7) -> dict:
+    from footstep_planner.planner import FootPlacementPlanner
     planner = FootPlacementPlanner(params)
     planner.warm_up()
     p = planner.params

@@ -112,21 +112,29 @@ def final_soles_xy(rec: Recording):
         return final.get('left'), final.get('right')
 
 
+def support_centre(final_soles_xy):
+    """Midpoint (x, y) of the two soles, or None if either side is unknown."""
+    if final_soles_xy is None or any(xy is None for xy in final_soles_xy):
+        return None
+    return np.mean(np.asarray(final_soles_xy, dtype=float), axis=0)
+
+
 def recovered(rec: Recording, final_soles_xy, tolerance_m: float = 0.02,
               rest_speed_mps: float = 0.05, settle_s: float = 0.5) -> bool:
     """COM within ``tolerance_m`` of the final support centre and at rest over the last
-    ``settle_s`` of the recording."""
-    if rec.com_t.size == 0:
+    ``settle_s`` of the recording (False if a sole's final place is unknown)."""
+    centre = support_centre(final_soles_xy)
+    if rec.com_t.size == 0 or centre is None:
         return False
     tail = rec.com_t >= rec.com_t[-1] - settle_s
-    centre = np.mean(np.asarray(final_soles_xy, dtype=float), axis=0)
     dist = np.linalg.norm(rec.com[tail, :2] - centre, axis=1)
     speed = np.linalg.norm(rec.com_vel[tail, :2], axis=1)
     return bool(np.all(dist <= tolerance_m) and np.all(speed <= rest_speed_mps))
 
 
-def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None) -> list:
-    """Write push_force.png, com_zmp.png and top_view.png into ``out_dir``; return paths."""
+def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=None) -> list:
+    """Write push_force.png, com_zmp.png and top_view.png into ``out_dir``; return paths.
+    ``final_soles`` is :func:`final_soles_xy` of ``rec`` if the caller has it already."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
@@ -173,7 +181,7 @@ def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None) -> list:
         ax.plot(*np.vstack([c, c[:1]]).T, '--', color='g' if step.side == 'left' else 'm',
                 label='steps decided at the trigger' if k == 0 else None)
         ax.text(step.x, step.y, f'{k + 1}', ha='center', va='center')
-    final = final_soles_xy(rec)
+    final = final_soles_xy(rec) if final_soles is None else final_soles
     for k, xy in enumerate(xy for xy in final if xy is not None):
         c = sole_corners(xy)
         ax.fill(c[:, 0], c[:, 1], color='tab:green', alpha=0.25, ec='k',

@@ -42,7 +42,7 @@ def test_rosbag2_bags_match_metadata_and_the_mcap_library(name):
     assert {n: (t.type_name, t.message_count) for n, t in reader.topics.items()} == expected
     got = [(m.topic, m.log_time_ns, bytes(m.data)) for m in reader.messages()]
     assert got == _library_messages(reader.files)
-    assert len(got) == info['message_count'] == reader.messages_read
+    assert len(got) == info['message_count']
     first, last = reader.time_range_ns()
     assert first == info['starting_time']['nanoseconds_since_epoch']
     assert last - first == info['duration']['nanoseconds']

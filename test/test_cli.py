@@ -1,4 +1,5 @@
 """The footstep-planner command line: help, sub-commands, bench JSON, the Makefile's set-up."""
+import importlib
 import json
 import shutil
 import subprocess
@@ -44,13 +45,28 @@ def test_bench_core_json_has_median_and_p99():
     assert data['residual_1000_candidates_us']['runs'] >= 50
 
 
-def test_every_subcommand_parses_its_help():
-    parser = build_parser()
-    for name in COMMANDS:
-        try:
-            parser.parse_args([name, '--help'])
-        except SystemExit as exc:
-            assert exc.code == 0, name
+@pytest.mark.parametrize('name', COMMANDS)
+def test_every_subcommand_imports_and_parses_its_help(name, capsys):
+    # imported here, not through build_parser, which turns an ImportError into a command
+    # that only says it is not available
+    module = importlib.import_module(COMMANDS[name][0])
+    assert callable(module.add_arguments) and callable(module.run)
+    with pytest.raises(SystemExit) as exc:
+        build_parser().parse_args([name, '--help'])
+    assert exc.value.code == 0
+    assert f'footstep-planner {name}' in capsys.readouterr().out
+
+
+def test_help_does_not_import_the_heavy_libraries():
+    """``--help`` builds every sub-command's parser; none may pull in numba, scipy, rclpy or
+    matplotlib (seconds of start-up) for it."""
+    code = ('import sys; from footstep_planner.cli import build_parser; build_parser(); '
+            'print(sorted({m.split(".")[0] for m in sys.modules} & '
+            '{"numba", "scipy", "rclpy", "matplotlib"}))')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=120, cwd=REPO)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == '[]'
 
 
 def test_make_does_not_reinstall_when_nothing_changed():

@@ -2,8 +2,6 @@
 inside chunks, summary cut off. The scan never raises, keeps every message it can prove
 intact, and reports where the damage starts. Chunk positions come from the mcap library's
 own index of the good file, not from the code under test."""
-import zlib
-
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -174,7 +172,6 @@ def test_chunk_claiming_huge_size_is_damage_not_allocation():
     with pytest.raises(ValueError, match='frame claims 7000 bytes'):
         mcap_scan.decompress('zstd', frame, 70)
     assert mcap_scan.decompress('zstd', frame, 7000) == raw * 100
-    assert zlib.crc32(raw)  # sanity: CRC of non-empty data is what chunks carry
 
 
 @settings(max_examples=40, deadline=None,
@@ -183,6 +180,18 @@ def test_chunk_claiming_huge_size_is_damage_not_allocation():
 def test_chunk_messages_is_iter_chunk_messages(tmp_path, good, cut, flip, keep):
     """The replay's chunk walk gives the messages iter_chunk_messages gives (sorted by log
     time), stopping at the same damage, and counts them per channel."""
+    records, scan = _damaged_chunk(tmp_path, good, cut, flip)
+    expected = sorted((m for kind, m in mcap_scan.iter_chunk_messages(records)
+                       if kind == 'message'), key=lambda m: m[0])
+    wanted = {cid: f'topic{cid}' for cid in scan.channels} if keep else {}
+    got, counts = mcap_scan.chunk_messages(records, wanted)
+    assert got == [(m[0], m[1], f'topic{m[2]}', m[4]) for m in expected if m[2] in wanted]
+    assert sum(counts.values()) == len(expected)
+
+
+def _damaged_chunk(tmp_path, good, cut, flip):
+    """(one chunk's records of the good file, cut at ``cut`` and with one byte flipped,
+    the scan of the good file)."""
     data, *_ = good
     scan, _ = _scan_bytes(tmp_path, 'ok.mcap', data)
     buf = mcap_scan.open_buffer(tmp_path / 'ok.mcap')
@@ -194,10 +203,38 @@ def test_chunk_messages_is_iter_chunk_messages(tmp_path, good, cut, flip, keep):
     records = bytearray(records[:int(cut * len(records))])
     if records:
         records[flip % len(records)] ^= 0xFF
-    records = bytes(records)
-    expected = sorted((m for kind, m in mcap_scan.iter_chunk_messages(records)
-                       if kind == 'message'), key=lambda m: m[0])
-    wanted = {cid: f'topic{cid}' for cid in scan.channels} if keep else {}
-    got, counts = mcap_scan.chunk_messages(records, wanted)
-    assert got == [(m[0], m[1], f'topic{m[2]}', m[4]) for m in expected if m[2] in wanted]
-    assert sum(counts.values()) == len(expected)
+    return bytes(records), scan
+
+
+@settings(max_examples=60, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(cut=st.floats(0.0, 1.0), flip=st.integers(0, 10**6))
+def test_chunk_summary_is_iter_chunk_messages(tmp_path, good, cut, flip):
+    """The scan's payload-free chunk walk finds the counts, time range, schema/channel
+    records and first damage that iter_chunk_messages gives."""
+    records, _ = _damaged_chunk(tmp_path, good, cut, flip)
+    items = list(mcap_scan.iter_chunk_messages(records))
+    messages = [m for kind, m in items if kind == 'message']
+    counts = {}
+    for m in messages:
+        counts[m[2]] = counts.get(m[2], 0) + 1
+    times = (min(m[0] for m in messages), max(m[0] for m in messages)) if messages else None
+    errors = [e for kind, e in items if kind == 'error']
+    got_counts, got_times, got_records, got_error = mcap_scan.chunk_summary(records)
+    assert (got_counts, got_times) == (counts, times)
+    assert got_records == [r for kind, r in items if kind in ('schema', 'channel')]
+    assert got_error == (errors[0] if errors else None)
+
+
+def test_scan_copies_no_payload_out_of_a_chunk(tmp_path, good, monkeypatch):
+    """Scanning only counts a chunk's messages: the payload-copying walk is for loading."""
+    data, *_ = good
+    expected, _ = _scan_bytes(tmp_path, 'ok.mcap', data)
+
+    def copying_walk(records):
+        raise AssertionError('the scan copied payloads out of a chunk')
+    monkeypatch.setattr(mcap_scan, 'iter_chunk_messages', copying_walk)
+    scan = mcap_scan.scan_file(tmp_path / 'ok.mcap')
+    assert scan.complete and scan.counts == expected.counts
+    assert [(c.start_ns, c.end_ns) for c in scan.chunks] == \
+        [(c.start_ns, c.end_ns) for c in expected.chunks]

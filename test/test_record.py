@@ -143,6 +143,16 @@ def test_qos_is_adapted_to_the_publishers():
     assert one.durability == DurabilityPolicy.TRANSIENT_LOCAL
 
 
+def test_topics_to_record_resolve_in_the_root_namespace():
+    """Named topics resolve as the replay resolves its inputs: ``odom`` is ``/odom``."""
+    from footstep_planner.bags import record_cli
+    from footstep_planner.bags.replay_inputs import absolute
+    assert record_cli.absolute is absolute
+    recorder = record_cli.Recorder(node=None, writer=None, topics=['odom', '/a/b'])
+    assert recorder.wanted == ['/odom', '/a/b'] and recorder.missing() == ['/odom', '/a/b']
+    assert record_cli.Recorder(node=None, writer=None, topics=[]).wanted is None
+
+
 def test_options_may_come_between_the_topics():
     """``record OUT --duration 5 /a /b``: the CLI parses sub-commands intermixed."""
     from footstep_planner.cli import build_parser

@@ -1,5 +1,6 @@
-"""Replay engine and ``footstep-planner replay``: inputs in log-time order on a simulated
-clock, outputs in a finished bag, deterministic, clear failures on bags it cannot use.
+"""Replay engine and ``footstep-planner replay``: inputs in header-stamp order on a simulated
+sensor clock (log time only for stamps on another clock), outputs in a finished bag,
+deterministic, clear failures on bags it cannot use.
 
 Most tests drive the engine with a small scripted runtime (same interface as
 PlannerRuntime) so they check the replay machinery itself; the last ones run the real
@@ -176,6 +177,57 @@ def test_stamps_on_another_clock_arrive_at_their_log_time(tmp_path):
                 writer.write_message(topic, msg, T0_NS + 1_000_000 * k + 5_000)
     _, rt = _replay(tmp_path / 'boot', tmp_path / 'out')
     assert rt.seen[0][1] == (T0_NS + 5_000) * 1e-9 and len(rt.seen) == 150
+
+
+def test_arrival_is_the_stamp_in_whole_us_unless_it_is_on_another_clock():
+    arrival, lag = replay_mod.arrival_time_ns, replay_mod.MAX_RECORDER_LAG_NS
+    assert arrival(T0_NS + 499, T0_NS + 30_000) == T0_NS
+    assert arrival(T0_NS + 500, T0_NS + 30_000) == T0_NS + 1_000
+    assert arrival(T0_NS, T0_NS + lag) == T0_NS  # at most the lag either way
+    assert arrival(T0_NS, T0_NS - lag) == T0_NS
+    assert arrival(T0_NS, T0_NS + lag + 1) == T0_NS + lag + 1
+    assert arrival(T0_NS, T0_NS - lag - 1) == T0_NS - lag - 1
+    assert arrival(10**9, T0_NS + 7) == T0_NS + 7  # boot-time stamp: the log time, as is
+
+
+def test_inputs_read_through_rclpy_arrive_as_those_read_from_the_bytes(tmp_path):
+    """A converter the CDR readers do not know goes through rclpy; its inputs get the same
+    arrival times (stamps in whole us, or log times for stamps on another clock)."""
+    def extra(writer, k):
+        if k == 5:  # a stamp on another clock
+            msg = ma.zmp_to_point(ZmpSample(1.0, np.zeros(3)))
+            writer.write_message('/zmp', msg, T0_NS + 1_000_000 * k + 600_123)
+    bag = make_input_bag(tmp_path / 'bag', n_ms=20, extra=extra)
+    via_rclpy = dict(INPUTS, zmp=(PointStamped, lambda msg: ma.point_to_zmp(msg)))
+    runtimes = []
+    for inputs in (INPUTS, via_rclpy):
+        runtimes.append(ScriptedRuntime())
+        replay_bag(bag, tmp_path / f'out{len(runtimes)}', runtime=runtimes[-1],
+                   inputs=inputs, input_topics=INPUT_TOPICS)
+    fast, slow = runtimes
+    assert fast.seen == slow.seen and len(fast.seen) == 5 * 20 + 1
+    assert ('zmp', (T0_NS + 5_600_123) * 1e-9) in slow.seen
+
+
+class TrajectoryRuntime(ScriptedRuntime):
+    """Also publishes a joint trajectory every tick, as the planner does while stepping."""
+
+    def tick(self, now_s):
+        from trajectory_msgs.msg import JointTrajectory
+        res = super().tick(now_s)
+        res.outputs.append(('joint_trajectory', JointTrajectory()))
+        return res
+
+
+def test_outputs_offer_the_node_publishers_qos(input_bag, tmp_path):
+    summary, _ = _replay(input_bag, tmp_path / 'out', runtime=TrajectoryRuntime())
+    assert summary.published['/joint_trajectory'] == summary.ticks
+    topics = BagReader(tmp_path / 'out').topics
+    depth = {name: [q['depth'] for q in topics[name].offered_qos_profiles]
+             for name in ('/joint_trajectory', '/planned_footsteps', '/diagnostics')}
+    assert depth == {'/joint_trajectory': [1], '/planned_footsteps': [10],
+                     '/diagnostics': [10]}
+    assert topics['/joint_trajectory'].offered_qos_profiles[0]['reliability'] == 'reliable'
 
 
 def test_output_bag_has_inputs_and_outputs_and_ros_tools_read_it(input_bag, tmp_path):

@@ -7,8 +7,10 @@ before the damage, so this walks the records itself, checking each length agains
 and each chunk against its CRC. Record layouts are the MCAP spec's; schemas, channels and
 chunk headers are parsed with the library's own record classes.
 
-A file is memory-mapped; message payloads are copied out only when a chunk is loaded for
-iteration, so scanning a large bag costs one pass and little memory.
+A file is memory-mapped. The scan decompresses and CRC-checks each chunk (one at a time) but
+keeps only its place, time range and per-channel counts -- no payload is copied out of it;
+messages outside chunks (rare) are kept whole. A chunk is decompressed again when it is
+loaded for iteration, so a scan costs one pass over the file and little memory.
 """
 from __future__ import annotations
 
@@ -27,6 +29,7 @@ from mcap.records import Channel, Chunk, Footer, Schema
 MAGIC = b'\x89MCAP0\r\n'
 _RECORD_HEAD = struct.Struct('<BQ')          # opcode, length
 _MESSAGE_HEAD = struct.Struct('<HIQQ')       # channel id, sequence, log time, publish time
+_MESSAGE_TIME = struct.Struct('<H4xQ')       # channel id, (sequence), log time
 _FOOTER_SIZE = 9 + 20                        # record head + summary start/offset + crc
 # A chunk claiming more than this is taken as damage, not as a reason to allocate it.
 MAX_CHUNK_BYTES = 1 << 30
@@ -150,6 +153,47 @@ def iter_chunk_messages(data: bytes):
         pos = body + length
 
 
+def chunk_summary(data: bytes) -> tuple:
+    """What the scan keeps of one chunk's records (from :func:`read_chunk`), with no payload
+    copied out: ({channel id: messages}, (first, last) log time in ns or None if no message,
+    [the Schema and Channel records, in order], (offset in chunk, reason) of the first
+    malformed record or None). Stops where :func:`iter_chunk_messages` does, for the same
+    reason (a test checks both on damaged chunks)."""
+    counts, records, error = {}, [], None
+    lo, hi = 1 << 64, -1
+    pos, end = 0, len(data)
+    unpack_head, unpack_msg = _RECORD_HEAD.unpack_from, _MESSAGE_TIME.unpack_from
+    message, schema, channel = Opcode.MESSAGE, Opcode.SCHEMA, Opcode.CHANNEL
+    while pos < end:
+        if end - pos < 9:
+            error = (pos, 'chunk ends inside a record header')
+            break
+        opcode, length = unpack_head(data, pos)
+        body = pos + 9
+        if body + length > end:
+            error = (pos, f'record of {length} bytes runs past the chunk end')
+            break
+        if opcode == message:
+            if length < 22:
+                error = (pos, 'message record too short')
+                break
+            channel_id, log_ns = unpack_msg(data, body)
+            counts[channel_id] = counts.get(channel_id, 0) + 1
+            if log_ns < lo:
+                lo = log_ns
+            if log_ns > hi:
+                hi = log_ns
+        elif opcode == schema or opcode == channel:
+            try:
+                records.append((Schema if opcode == schema else Channel).read(
+                    _stream(data[body:body + length])))
+            except Exception as exc:  # malformed record inside a chunk whose CRC was not set
+                error = (pos, f'malformed {Opcode(opcode).name.lower()} record ({exc})')
+                break
+        pos = body + length
+    return counts, ((lo, hi) if hi >= 0 else None), records, error
+
+
 def _read_summary(buf, scan: FileScan) -> None:
     """Schemas and channels repeated in the summary, if the file has an intact footer. They
     name channels whose defining chunk may be the damaged one."""
@@ -184,22 +228,16 @@ def _scan_chunk(buf, pos: int, length: int, scan: FileScan) -> None:
     if error:
         scan.damage.append(Damage(scan.path, pos, error))
         return
-    n_messages, start, end = 0, None, None
-    for kind, item in iter_chunk_messages(data):
-        if kind == 'message':
-            log_ns, channel_id = item[0], item[2]
-            scan.counts[channel_id] = scan.counts.get(channel_id, 0) + 1
-            n_messages += 1
-            start = log_ns if start is None else min(start, log_ns)
-            end = log_ns if end is None else max(end, log_ns)
-        elif kind == 'schema':
-            scan.schemas[item.id] = item
-        elif kind == 'channel':
-            scan.channels[item.id] = item
-        else:
-            scan.damage.append(Damage(scan.path, pos, f'inside chunk at +{item[0]}: {item[1]}'))
-    if n_messages:
-        ref.start_ns, ref.end_ns = start, end
+    counts, times, records, failure = chunk_summary(data)
+    for record in records:
+        (scan.schemas if isinstance(record, Schema) else scan.channels)[record.id] = record
+    for channel_id, n in counts.items():
+        scan.counts[channel_id] = scan.counts.get(channel_id, 0) + n
+    if failure is not None:
+        scan.damage.append(Damage(scan.path, pos, f'inside chunk at +{failure[0]}: '
+                                  f'{failure[1]}'))
+    if times is not None:
+        ref.start_ns, ref.end_ns = times
         scan.chunks.append(ref)
 
 

@@ -85,7 +85,6 @@ class BagReader:
             self.damage.extend(scan.damage)
         self._channels = {}            # (file index, channel id) -> (topic, type, problem)
         self.topics = self._collect_topics()
-        self.messages_read = 0
 
     # -- locating the files ---------------------------------------------------------------
     def _resolve_files(self) -> list:
@@ -220,25 +219,31 @@ class BagReader:
         ties in file order. Chunks are loaded lazily and merged, so memory holds only the
         chunks that overlap in time."""
         wanted = None if topics is None else set(topics)
-        runs = []   # (start ns, file index, chunk index, ref) of every readable chunk
-        for index, scan in enumerate(self._scans):
-            runs += [(c.start_ns, index, k, c) for k, c in enumerate(scan.chunks)]
-            if scan.loose:
-                loose = sorted(scan.loose, key=lambda m: m[0])
-                runs.append((loose[0][0], index, -1, loose))
-        runs.sort(key=lambda r: r[:3])
         buffers = {}
         try:
-            yield from self._merge(runs, buffers, wanted)
+            yield from self._merge(self._runs(), buffers, wanted)
         finally:
             for buf in buffers.values():
                 buf.close()
+
+    def _runs(self) -> list:
+        """(start ns, file index, chunk index, ref, end ns) of every readable chunk, and of
+        each file's messages outside chunks (chunk index -1, ref: their list by log time),
+        in start order (ties in file order)."""
+        runs = []
+        for index, scan in enumerate(self._scans):
+            runs += [(c.start_ns, index, k, c, c.end_ns) for k, c in enumerate(scan.chunks)]
+            if scan.loose:
+                loose = sorted(scan.loose, key=lambda m: m[0])
+                runs.append((loose[0][0], index, -1, loose, loose[-1][0]))
+        runs.sort(key=lambda r: r[:3])
+        return runs
 
     def _merge(self, runs, buffers, wanted):
         heap, next_run, channels = [], 0, self._channels
         while True:
             while next_run < len(runs) and (not heap or runs[next_run][0] <= heap[0][0]):
-                _, index, k, ref = runs[next_run]
+                _, index, k, ref, _ = runs[next_run]
                 next_run += 1
                 if k < 0:
                     items = ref
@@ -262,7 +267,6 @@ class BagReader:
                 limit = runs[next_run][0]
             n = len(out)
             while pos < n and (limit is None or out[pos].log_time_ns <= limit):
-                self.messages_read += 1
                 yield out[pos]
                 pos += 1
             if pos < n:
@@ -278,13 +282,7 @@ class BagReader:
         per-message objects beyond the tuple; otherwise the merge of :meth:`messages`."""
         wanted = None if topics is None else set(topics)
         counts = {} if counts is None else counts
-        runs, last_end = [], None
-        for index, scan in enumerate(self._scans):
-            runs += [(c.start_ns, index, k, c, c.end_ns) for k, c in enumerate(scan.chunks)]
-            if scan.loose:
-                loose = sorted(scan.loose, key=lambda m: m[0])
-                runs.append((loose[0][0], index, -1, loose, loose[-1][0]))
-        runs.sort(key=lambda r: r[:3])
+        runs, last_end = self._runs(), None
         in_order = True
         for start, _, _, _, end in runs:
             if last_end is not None and start < last_end:
@@ -316,7 +314,6 @@ class BagReader:
                     if topic is not None:
                         counts[topic] = counts.get(topic, 0) + n
                 if items:
-                    self.messages_read += len(items)
                     yield items
         finally:
             for buf in buffers.values():

@@ -20,6 +20,7 @@ import signal
 import sys
 import time
 
+from footstep_planner.bags.replay_inputs import absolute
 from footstep_planner.exceptions import BagError
 
 DISCOVERY_PERIOD_S = 0.2
@@ -36,10 +37,6 @@ def add_arguments(parser) -> None:
     parser.add_argument('--max-bag-size', type=int, default=None, metavar='BYTES',
                         help='split the bag into files of about this size')
     parser.add_argument('--quiet', action='store_true', help='no progress messages')
-
-
-def _absolute(topic: str) -> str:
-    return topic if topic.startswith('/') else '/' + topic
 
 
 def adapted_qos(publishers):
@@ -62,7 +59,7 @@ class Recorder:
 
     def __init__(self, node, writer, topics, log=None):
         self.node, self.writer = node, writer
-        self.wanted = [_absolute(t) for t in topics] or None   # None: everything
+        self.wanted = [absolute(t) for t in topics] or None   # None: everything
         self.subscriptions: dict = {}
         self.skipped: dict = {}
         self.log = log or (lambda text: None)

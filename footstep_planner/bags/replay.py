@@ -55,6 +55,17 @@ _DEPTH_ONE = ('/joint_trajectory',)
 _arrival = itemgetter(0)
 
 
+def arrival_time_ns(stamp_ns: int, log_ns: int) -> int:
+    """When an input stamped ``stamp_ns`` and logged at ``log_ns`` arrives on the replay
+    clock: its stamp in whole microseconds -- stamps went through float seconds upstream
+    (0.24 us steps at today's epoch), and a sample stamped on a tick's microsecond comes
+    before the tick -- or its log time if the stamp is on another clock (further than
+    ``MAX_RECORDER_LAG_NS`` from it)."""
+    if -MAX_RECORDER_LAG_NS <= stamp_ns - log_ns <= MAX_RECORDER_LAG_NS:
+        return (stamp_ns + 500) // 1000 * 1000
+    return log_ns
+
+
 @dataclass
 class ReplaySummary:
     """What a replay did, as printed and as ``--json``. Times in s of bag time."""
@@ -97,7 +108,7 @@ class ReplayEngine:
 
     def __init__(self, reader: BagReader, runtime, *, inputs: dict,
                  input_topics: dict, remap: dict | None = None, tick_period_s: float = 0.001,
-                 rate: float | None = None, progress=None, required=None):
+                 rate: float | None = None, progress=None):
         self.reader, self.runtime, self.writer = reader, runtime, None
         self.inputs = inputs
         # msg_adapters.cdr_inputs gives the adapters' exact results ~10x faster from the
@@ -106,7 +117,7 @@ class ReplayEngine:
                              if (fast := cdr_reader_for(convert)) is not None}
         self.remap = dict(remap or {})
         types = {role: typesupport.type_name_of(cls) for role, (cls, _) in inputs.items()}
-        self.roles = resolve_inputs(reader, self.remap, input_topics, types, required)
+        self.roles = resolve_inputs(reader, self.remap, input_topics, types)
         self.period_ns = int(round(tick_period_s * 1e9))
         if self.period_ns <= 0:
             raise BagError(f'tick period must be positive, got {tick_period_s} s')
@@ -115,6 +126,9 @@ class ReplayEngine:
         self.rate = rate
         self.progress = progress
         self.summary = ReplaySummary(bag=str(reader.path))
+        # offered QoS of the output topics, declared on first use (as the node's publishers)
+        self._default_qos = [default_qos()]
+        self._output_qos = {name: [dict(default_qos(), depth=1)] for name in _DEPTH_ONE}
 
     # ------------------------------------------------------------------ run
     def run(self, writer: BagWriter | None = None) -> ReplaySummary:
@@ -186,14 +200,8 @@ class ReplayEngine:
             except InputError as exc:  # msg_adapters' AdapterError, as the node catches it
                 return log_ns, role, None, (str(exc), False), topic, data, pub_ns
             if sample is not None:  # little-endian CDR with a header: it has a stamp
-                stamp_ns = header_stamp_ns(data)
-                if -MAX_RECORDER_LAG_NS <= stamp_ns - log_ns <= MAX_RECORDER_LAG_NS:
-                    # whole microseconds: stamps went through float seconds upstream
-                    # (0.24 us steps at today's epoch), and a sample stamped on a tick's
-                    # microsecond comes before the tick
-                    return ((stamp_ns + 500) // 1000 * 1000, role, sample, None, topic, data,
-                            pub_ns)
-                return log_ns, role, sample, None, topic, data, pub_ns
+                return (arrival_time_ns(header_stamp_ns(data), log_ns), role, sample, None,
+                        topic, data, pub_ns)
         return (*self._decode_rclpy(role, topic, data, log_ns), topic, data, pub_ns)
 
     def _decode_rclpy(self, role: str, topic: str, data: bytes, log_ns: int) -> tuple:
@@ -215,9 +223,7 @@ class ReplayEngine:
             if stamp_s is None:
                 return log_ns, role, sample, None
             stamp_ns = round(stamp_s * 1e9)
-        if abs(stamp_ns - log_ns) > MAX_RECORDER_LAG_NS:
-            return log_ns, role, sample, None
-        return (stamp_ns + 500) // 1000 * 1000, role, sample, None
+        return arrival_time_ns(stamp_ns, log_ns), role, sample, None
 
     def _release(self, due: list) -> None:
         """Deliver inputs (sorted by arrival) at their arrival, each after the ticks due
@@ -229,12 +235,9 @@ class ReplayEngine:
         for arrival_ns, role, sample, error, topic, data, pub_ns in due:
             if next_tick_ns is None:
                 next_tick_ns = arrival_ns
-            if next_tick_ns < arrival_ns:
-                self._next_tick_ns = next_tick_ns
-                while next_tick_ns < arrival_ns:  # ticks due before this message arrives
-                    tick(next_tick_ns)
-                    next_tick_ns += period_ns
-            self._next_tick_ns = next_tick_ns
+            while next_tick_ns < arrival_ns:  # ticks due before this message arrives
+                tick(next_tick_ns)
+                next_tick_ns += period_ns
             if unwritten is not None:
                 unwritten.append((remap.get(topic, topic), data, arrival_ns, pub_ns))
             if error is not None:
@@ -245,6 +248,7 @@ class ReplayEngine:
                 self.runtime.reject(role, 'undecodable message' if undecodable else reason)
             elif not on_input(role, sample, arrival_ns * 1e-9):
                 self._rejected(role, getattr(self.runtime, 'last_rejection', 'rejected'))
+        self._next_tick_ns = next_tick_ns
 
     def _flush(self) -> None:
         """Hand the released inputs to the output bag (before any later output, so the file
@@ -276,13 +280,9 @@ class ReplayEngine:
         for topic, msg in result.outputs:
             name = absolute(topic)
             if self.writer is not None:
-                if name not in self.writer.topics:
-                    qos = default_qos()
-                    if name in _DEPTH_ONE:
-                        qos['depth'] = 1
-                    self.writer.add_topic(name, typesupport.type_name_of(msg),
-                                          offered_qos_profiles=[qos])
-                self.writer.write_message(name, msg, t_ns)
+                self.writer.write_message(
+                    name, msg, t_ns,
+                    offered_qos_profiles=self._output_qos.get(name, self._default_qos))
             s.published[name] = s.published.get(name, 0) + 1
         if result.replanned:
             s.triggers_s.append(now_s)
