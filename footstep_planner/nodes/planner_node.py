@@ -3,12 +3,13 @@
 A thin shell over ``footstep_planner.runtime.PlannerRuntime``: it declares parameters,
 converts messages with ``msg_adapters`` and publishes what the tick returns.
 
-Subscribes (sensor-data QoS): ``com_state`` (nav_msgs/Odometry), ``zmp``
-(geometry_msgs/PointStamped), ``lfsensor``/``rfsensor`` (geometry_msgs/WrenchStamped),
-``joint_states`` (sensor_msgs/JointState). Publishes: ``joint_trajectory``
-(trajectory_msgs/JointTrajectory, RELIABLE depth 1), ``planned_com``/``planned_zmp``/
-``planned_footsteps`` (nav_msgs/Path), ``planned_footstep_markers``
-(visualization_msgs/MarkerArray), ``/diagnostics``. All names are remappable.
+Subscribes (sensor-data QoS, history 100: ``INPUT_QOS``): ``com_state``
+(nav_msgs/Odometry), ``zmp`` (geometry_msgs/PointStamped), ``lfsensor``/``rfsensor``
+(geometry_msgs/WrenchStamped), ``joint_states`` (sensor_msgs/JointState). Publishes:
+``joint_trajectory`` (trajectory_msgs/JointTrajectory, RELIABLE depth 1),
+``planned_com``/``planned_zmp``/``planned_footsteps`` (nav_msgs/Path),
+``planned_footstep_markers`` (visualization_msgs/MarkerArray), ``/diagnostics``. All names are
+remappable.
 """
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ from geometry_msgs.msg import PointStamped, WrenchStamped
 from nav_msgs.msg import Odometry, Path
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
@@ -32,6 +33,14 @@ from footstep_planner.exceptions import ConfigurationError
 from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
 from footstep_planner.runtime import PlannerRuntime, all_param_specs
 
+#: sensor-data QoS (best effort, volatile) with a history of 100 samples instead of 5: the
+#: trigger judges every COM sample (runtime._judge), and at 1 kHz a depth of 5 loses samples
+#: whenever this process is descheduled for more than 5 ms (measured on a loaded 2-core
+#: machine: the live planner then missed the sample that crossed the body-shift threshold,
+#: triggered one sample later than a replay of its own recording, and planned otherwise)
+INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                       reliability=qos_profile_sensor_data.reliability,
+                       durability=qos_profile_sensor_data.durability)
 INPUTS = {  # role -> (message type, converter to our types)
     'com_state': (Odometry, ma.odometry_to_com_state),
     'zmp': (PointStamped, ma.point_to_zmp),
@@ -61,7 +70,7 @@ class FootstepPlannerNode(Node):
 
         for role, (msg_type, convert) in INPUTS.items():
             self.create_subscription(msg_type, role, self._input_callback(role, convert),
-                                     qos_profile_sensor_data)
+                                     INPUT_QOS)
         reliable = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
         self._pubs = {'joint_trajectory': self.create_publisher(JointTrajectory,
                                                                 'joint_trajectory', reliable)}
