@@ -4,7 +4,7 @@ A thin shell over :class:`footstep_planner.bridge_core.BridgeCore` (all decision
 there and are unit-tested without ROS); this file only does parameters, QoS, timers,
 services and message conversion (``msg_adapters``).
 
-Subscribes: ``joint_trajectory`` (trajectory_msgs/JointTrajectory, RELIABLE depth 1) and
+Subscribes: ``joint_trajectory`` (trajectory_msgs/JointTrajectory, RELIABLE depth 10) and
 ``external_force`` (geometry_msgs/WrenchStamped: ``wrench.force`` is the push force in N in
 the ``frame_id`` world frame — its peak for ``push.profile: half_sine`` — and the push lasts
 ``push.duration_s`` (a parameter: the message has no duration field); header.frame_id must
@@ -53,9 +53,11 @@ class Hrp3lBridgeNode(Node):
         self.core = BridgeCore(driver, values, hrp.joint_limits())
         self.add_on_set_parameters_callback(validating_callback(BRIDGE_PARAMS, self._apply))
 
-        reliable = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+        # depth 10, not 1: every trajectory is validated in arrival order; with depth 1 a
+        # malformed one arriving before the executor took a good one replaced it unseen
+        # (the DDS test's bad messages then cost the robot its full-horizon trajectory)
         self.create_subscription(JointTrajectory, 'joint_trajectory', self._on_trajectory,
-                                 reliable)
+                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.create_subscription(WrenchStamped, 'external_force', self._on_force,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         sensor = qos_profile_sensor_data

@@ -163,7 +163,10 @@ def test_push_recovery_over_dds(stack):
         drv = ear.diag['hrp3l_bridge: driver'][2]
         # diagnostics carry booleans as 'true'/'false' (msg_adapters.diagnostics)
         flags = {k: str(drv[k]).lower() for k in ('fallen', 'left_contact', 'right_contact')}
-        assert flags == {'fallen': 'false', 'left_contact': 'true', 'right_contact': 'true'}, drv
+        assert flags == {'fallen': 'false', 'left_contact': 'true', 'right_contact': 'true'}, (
+            drv, ear.diag.get('hrp3l_bridge: trajectories'),
+            ear.diag.get('footstep_planner: tick'),
+            [(round(t - ear.trajectories[0][0], 3), len(m.points)) for t, m in ear.trajectories])
         centre = np.array([float(drv['left_sole_x']) + float(drv['right_sole_x']),
                            float(drv['left_sole_y']) + float(drv['right_sole_y'])]) / 2
         assert np.linalg.norm(pos - origin) > 0.05, 'the push did not move the robot'
