@@ -136,3 +136,16 @@ class ImuSample:
     orientation_xyzw: np.ndarray
     angular_velocity: np.ndarray
     linear_acceleration: np.ndarray
+
+
+@dataclass
+class CommandEcho:
+    """What the bridge applies: at ``stamp_s`` (s, bridge clock) it started following the
+    joint trajectory whose header stamp is ``trajectory_stamp_s`` (s; the plan's identity,
+    shared by every window of one plan). Sent on ``command_echo`` as a
+    ``sensor_msgs/TimeReference`` (``header.stamp`` = ``stamp_s``, ``time_ref`` =
+    ``trajectory_stamp_s``), so the planner can tell which command the robot executed when
+    a sample was taken, and how late its trajectories arrive."""
+
+    stamp_s: float
+    trajectory_stamp_s: float

@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 from geometry_msgs.msg import PointStamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import Imu, JointState, TimeReference
 
-from footstep_planner.types import (ComState, ImuSample, JointStateSample, WrenchSample,
-                                    ZmpSample)
+from footstep_planner.types import (CommandEcho, ComState, ImuSample, JointStateSample,
+                                    WrenchSample, ZmpSample)
 from msg_adapters.errors import AdapterError, require_finite, require_shape
 from msg_adapters.fields import set_xyz
 from msg_adapters.stamps import fill_stamp, time_to_s
@@ -178,4 +178,23 @@ def imu_sample_to_msg(s: ImuSample) -> Imu:
     o.x, o.y, o.z, o.w = (float(v) for v in quat)
     set_xyz(msg.angular_velocity, gyro)
     set_xyz(msg.linear_acceleration, acc)
+    return msg
+
+
+# --- the bridge's command echo: sensor_msgs/TimeReference -------------------------------
+
+def time_reference_to_echo(msg: TimeReference) -> CommandEcho:
+    """CommandEcho: ``header.stamp`` when the bridge took the trajectory stamped
+    ``time_ref`` (s, both on the bridge's clock)."""
+    stamp_s, ref_s = time_to_s(msg.header.stamp), time_to_s(msg.time_ref)
+    require_finite('command_echo', np.array([stamp_s, ref_s]))
+    return CommandEcho(stamp_s=stamp_s, trajectory_stamp_s=ref_s)
+
+
+def echo_to_time_reference(e: CommandEcho, source: str = 'joint_trajectory') -> TimeReference:
+    """TimeReference of a CommandEcho (``source`` names what is echoed)."""
+    msg = TimeReference()
+    fill_stamp(msg.header.stamp, e.stamp_s)
+    fill_stamp(msg.time_ref, e.trajectory_stamp_s)
+    msg.source = source
     return msg
