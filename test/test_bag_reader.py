@@ -1,4 +1,4 @@
-"""BagReader on bags written by rosbag2 itself (../shared/bags, read-only) and on generated
+"""BagReader on bags written by rosbag2 itself (test/data/rosbag2) and on generated
 ones: topics, counts and order agree with independent readers (the mcap library, rosbags);
 unknown schemas, undecodable messages and broken bag directories are reported, not raised."""
 import shutil
@@ -17,7 +17,7 @@ from std_msgs.msg import String
 from footstep_planner.bags.reader import BagReader, DecodeError
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError
-from shared_bags import shared_bag
+from rosbag2_bags import rosbag2_bag
 
 T0_NS = 1_650_000_000_000_000_000
 
@@ -33,7 +33,7 @@ def _library_messages(paths):
 
 @pytest.mark.parametrize('name', ['talker', 'cdr_test'])
 def test_rosbag2_bags_match_metadata_and_the_mcap_library(name):
-    bag = shared_bag(name)
+    bag = rosbag2_bag(name)
     reader = BagReader(bag)
     info = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert reader.complete and reader.damage == []
@@ -49,17 +49,17 @@ def test_rosbag2_bags_match_metadata_and_the_mcap_library(name):
 
 
 def test_talker_decodes_with_rclpy_and_bare_file_reads_the_same():
-    reader = BagReader(shared_bag('talker'))
+    reader = BagReader(rosbag2_bag('talker'))
     texts = [reader.decode(m).data for m in reader.messages(topics=['/topic'])]
     assert texts == [f'Hello, world! {i}' for i in range(10)]
-    bare = BagReader(shared_bag('talker') / 'talker.mcap')
+    bare = BagReader(rosbag2_bag('talker') / 'talker.mcap')
     assert [m[:4] for m in bare.messages()] == [m[:4] for m in reader.messages()]
     assert bare.topics['/rosout'].offered_qos_profiles[0]['reliability'] == 'reliable'
     assert 'rcl_interfaces/msg/Log' in reader.describe_topics()
 
 
 def test_types_not_installed_are_listed_but_do_not_decode():
-    reader = BagReader(shared_bag('cdr_test'))
+    reader = BagReader(rosbag2_bag('cdr_test'))
     assert reader.topics['/test_topic'].definition.startswith('bool bool_value')
     message = next(reader.messages(topics=['/test_topic']))
     with pytest.raises(DecodeError, match='not installed'):
@@ -125,7 +125,7 @@ def _assert_batches_are_the_messages(reader):
 
 def test_batches_of_rosbag2_bags_and_of_a_truncated_one(tmp_path):
     for name in ('talker', 'cdr_test'):
-        _assert_batches_are_the_messages(BagReader(shared_bag(name)))
+        _assert_batches_are_the_messages(BagReader(rosbag2_bag(name)))
     bag = tmp_path / 'bag'
     _write_bag(bag, {'/a': range(0, 400, 2), '/b': range(1, 400, 2)}, chunk_bytes=300)
     mcap = next(bag.glob('*.mcap'))

@@ -29,7 +29,7 @@ from footstep_planner.bags.replay import (MissingInputsError, ReplayEngine, pars
                                           replay_bag)
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError
-from shared_bags import shared_bag
+from rosbag2_bags import rosbag2_bag
 from footstep_planner.types import (ComState, Footstep, JointStateSample, RecoveryPlan,
                                     WrenchSample, ZmpSample)
 
@@ -431,7 +431,7 @@ def test_engine_refuses_bad_rate_and_period(input_bag):
 @pytest.mark.parametrize('bag', ['talker', 'cdr_test'])
 def test_rosbag2_bags_without_inputs_exit_2_listing_topics(bag):
     out = subprocess.run([sys.executable, '-m', 'footstep_planner', 'replay',
-                          str(shared_bag(bag))], capture_output=True, text=True,
+                          str(rosbag2_bag(bag))], capture_output=True, text=True,
                          cwd=REPO, timeout=120)
     assert out.returncode == 2, out.stderr
     assert 'Traceback' not in out.stderr
