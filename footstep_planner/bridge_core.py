@@ -23,6 +23,7 @@ from footstep_planner.command_buffer import CommandBuffer
 from footstep_planner.drivers.base import DriverError
 from footstep_planner.exceptions import InputError
 from footstep_planner.tick_stats import TickStats
+from footstep_planner.types import CommandEcho
 
 NAME = 'hrp3l_bridge'
 
@@ -50,6 +51,8 @@ class BridgeCore:
         self.rejected = 0
         self.ignored = 0            # valid, but arrived while not armed
         self.last_rejection = ''
+        self.echo = None            # CommandEcho of the last accepted trajectory
+        self.lateness_s = np.full(100, np.nan)  # of the last 100 accepted trajectories (s)
         self.guarded = 0            # commands the final guard stopped (must stay 0)
         self.rate_limited = 0       # ticks whose command the joint/velocity limits changed
         self.pushes = 0
@@ -79,6 +82,10 @@ class BridgeCore:
             self.ignored += 1
             return False, f'ignored: bridge is {self.safety.state}'
         self.buffer.load(traj, now_s)
+        start_s = now_s if traj.start_s == 0.0 else traj.start_s
+        # lateness: how long after its first point was due the trajectory arrived (< 0: early)
+        self.lateness_s[self.accepted % self.lateness_s.size] = now_s - (start_s + traj.times_s[0])
+        self.echo = CommandEcho(stamp_s=now_s, trajectory_stamp_s=traj.start_s)
         self.safety.command_received(now_s)
         self.watchdog_interrupted = False
         self.accepted += 1
@@ -194,6 +201,16 @@ class BridgeCore:
         return joints, left, right, imu, com, zmp
 
     # --- health ---------------------------------------------------------------------------
+    def _lateness_ms(self) -> dict:
+        """p50/p99/max (ms) of how late the last 100 accepted trajectories arrived after
+        their first point was due (negative: early)."""
+        late = self.lateness_s[np.isfinite(self.lateness_s)] * 1e3
+        if late.size == 0:
+            return {}
+        return {'lateness_p50_ms': float(np.percentile(late, 50)),
+                'lateness_p99_ms': float(np.percentile(late, 99)),
+                'lateness_max_ms': float(late.max())}
+
     def diagnostics(self, now_s: float) -> list:
         """``[(name, level, message, values)]`` for ``msg_adapters.diagnostics_to_msg``."""
         safety = self.safety
@@ -221,7 +238,7 @@ class BridgeCore:
                     {'accepted': self.accepted, 'rejected': self.rejected,
                      'ignored': self.ignored, 'following': self.buffer.active,
                      'last_rejection': self.last_rejection, 'guarded': self.guarded,
-                     'limited': self.rate_limited}))
+                     'limited': self.rate_limited, **self._lateness_ms()}))
         s = self.stats.summary_us()
         work, period = s['work'], s['period']
         out.append((f'{NAME}: tick', ma.WARN if self.stats.overruns else ma.OK,

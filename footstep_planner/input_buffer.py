@@ -1,9 +1,10 @@
 """The planner's inputs between ticks: the newest sample of each, when it arrived, what
 was rejected, and the COM samples the trigger has not judged yet.
 
-Samples are our types (``msg_adapters`` converts messages); times in s. Freshness is
+Samples are our types (``msg_adapters`` converts messages); times in s. Presence is
 judged on receive time (what the node can trust about its own inputs), pairing on the
-samples' own stamps (what the robot measured together).
+samples' own stamps (what the robot measured together). The bridge's command echoes are
+optional: kept when they come, never required.
 """
 from __future__ import annotations
 
@@ -13,6 +14,8 @@ from collections import deque
 INPUT_ROLES = ('com_state', 'zmp', 'lfsensor', 'rfsensor', 'joint_states')
 #: inputs paired with each COM sample by stamp
 PAIRED_ROLES = ('zmp', 'lfsensor', 'rfsensor')
+#: inputs used when present, never waited for
+OPTIONAL_ROLES = ('command_echo',)
 
 
 class InputBuffer:
@@ -39,12 +42,17 @@ class InputBuffer:
         # ticks' timing
         self.com_backlog = deque(maxlen=100)
         self._recent = {role: deque(maxlen=8) for role in PAIRED_ROLES}
+        self.echoes = deque(maxlen=16)   # CommandEcho samples not taken by the runtime yet
 
     def store(self, role: str, sample, now_s: float) -> bool:
         """Keep ``sample`` of input ``role`` received at ``now_s``; False (and a counted
         rejection) for a sample inconsistent with the robot, e.g. missing joints."""
+        if role == 'command_echo':
+            self.echoes.append(sample)
+            return True
         if role not in self.latest:
-            raise KeyError(f'unknown input role {role!r}; expected one of {INPUT_ROLES}')
+            raise KeyError(f'unknown input role {role!r}; expected one of '
+                           f'{INPUT_ROLES + OPTIONAL_ROLES}')
         if role == 'joint_states':
             missing = self.joint_names - set(sample.names)
             if missing:

@@ -1,26 +1,29 @@
 """The planner node's 1 ms tick, free of rclpy: the node, the bag replay and the benchmarks
 all call this same code, so a figure measured offline is the figure of the live node.
 
-Each ``tick(now_s)``:
+Time is explicit: samples are stamped on the robot's clock, which is the planner's clock
+plus ``node.clock_offset_s``; plans are dated on the robot's clock. Each ``tick(now_s)``:
 
-1. checks that every input is present and fresh (older than ``node.input_timeout_s`` stops
-   replanning with a diagnostic error);
-2. builds the planner state and asks the trigger (paper V: the body moved 0.03 m, or the
-   measured state left the running plan);
-3. on a trigger runs the DIRECT replan and the first window of the whole-body trajectory
-   and returns it for publication in that same tick;
+1. checks that every input is present (received within ``node.input_timeout_s``) and takes
+   the bridge's command echoes (which trajectory it follows since when; they measure the
+   output delay);
+2. shows the trigger (paper V: the body moved 0.03 m, or the measured state left the
+   command) every COM sample received since the last tick, each with the ZMP and forces
+   of its stamp; a sample older than ``node.max_input_age_s`` is refused for planning
+   (counted), and samples taken before the last new command acted are not judged (they
+   show the old command, which the replan already answered: one disturbance, one replan);
+3. on a trigger predicts the state at the time the new command will act (now + the
+   measured output delay + a margin; ``prediction``), plans from there, and returns the
+   first window of the whole-body trajectory; a replan whose first window is infeasible
+   leaves a feasible running plan in place;
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
-   trajectory and streams it in overlapping windows (a 1000-point JointTrajectory takes
-   ~6 ms to build and ~2 ms to publish from Python, far more than one tick);
+   trajectory and streams it in overlapping windows, each sent early enough for the
+   output delay;
 5. publishes the replan's footsteps in the next tick, the planned paths one per tick once
-   the whole body is done, and diagnostics at 1 Hz.
+   the whole body is done, and diagnostics (with input ages and output delays) at 1 Hz.
 
-The trigger judges every COM sample received since the last tick, each with the ZMP and
-force samples of its stamp, and the plan starts at that sample's stamp: the decisions are
-a function of the sensor stream, not of when the ticks happen to run.
-
-Ticks allocate little: the outputs list and the tick-duration ring buffer are reused, the
-trajectory messages come from a pool, and nothing logs.
+Ticks allocate little: the outputs list and the ring buffers are reused, the trajectory
+messages come from a pool, and nothing logs.
 """
 from __future__ import annotations
 
@@ -32,7 +35,9 @@ import msg_adapters as ma
 from footstep_planner.config import resolve
 from footstep_planner.exceptions import InputError
 from footstep_planner.input_buffer import INPUT_ROLES, InputBuffer
+from footstep_planner.latency import DelayStats, OutputDelay, stamp_key
 from footstep_planner.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.prediction import command_zmp_pieces, lipm_forward
 from footstep_planner.runtime_params import RUNTIME_PARAMS, all_param_specs  # noqa: F401
 from footstep_planner.sole_estimator import SoleEstimator
 from footstep_planner.tick_stats import TickStats
@@ -61,10 +66,14 @@ class TickResult:
 class PlannerRuntime:
     """Latest inputs -> trigger -> replan -> whole body -> messages, one tick at a time.
 
+    Takes the bridge's ``command_echo`` input (``accepts_command_echo``) when it comes.
+
     Args:
         params: flat dotted parameters (``config.load_param_file``); every module's specs
             validate their own section.
     """
+
+    accepts_command_echo = True
 
     def __init__(self, params: dict | None = None):
         params = dict(params or {})
@@ -96,7 +105,19 @@ class PlannerRuntime:
         self._input_problem = 'waiting for inputs'
         self._result = TickResult()
         self._overruns_reported = 0
+        self._stale_reported = 0
         self._sole_estimator = SoleEstimator()
+        self.clock_offset_s = p['node.clock_offset_s']
+        self.input_age = DelayStats(1000)          # COM sample ages when judged (s)
+        self.output_delay = OutputDelay(p['node.output_delay_s'])
+        self.stale_samples = 0          # COM samples refused for planning: too old
+        self.kept_running = 0           # infeasible replans that left the running plan
+        self.echo_missing = 0           # new plans whose echo did not come in time
+        self.replan_reasons = {}        # trigger reason -> count
+        self._echoes_seen = False
+        self._judge_from_s = -math.inf  # samples stamped earlier are not judged (robot clock)
+        self._awaiting = None           # (plan stamp, act time) of a plan not echoed yet
+        self._sent_plan = None          # the plan whose trajectory the robot follows
 
     def _stream_frames(self) -> int:
         return int(round(2 * self.params['node.window_period_s'] / self.dt_s)) + 1
@@ -143,7 +164,8 @@ class PlannerRuntime:
     def reset(self) -> None:
         """Forget the running plan (the robot stands again); inputs and counters stay."""
         self.planner.reset()
-        self.plan = self.joint_plan = self._job = None
+        self.plan = self.joint_plan = self._job = self._sent_plan = None
+        self._judge_from_s, self._awaiting = -math.inf, None
         self._pending = []
         self._footsteps_due = None
         self._next_window_s = math.inf
@@ -159,35 +181,71 @@ class PlannerRuntime:
         sample = self.latest[role] if sample is None else sample
         return float(sample.force[2]) > self.params['node.contact_force_n']
 
-    def state_time_s(self, now_s: float, com=None) -> float:
-        """The time of the planner state (s): the COM sample's own stamp (its sensor time),
-        so the plan, its trajectory stamps and the trigger refer to when the robot was in
-        that state, whatever the transport delay and timer jitter -- a live node and a
-        replay of its recording then plan alike. A stamp off our clock by more than
-        ``node.input_timeout_s`` (another clock: sim time, an unsynchronised robot) would
-        misplace every trajectory, so the tick time is used then."""
-        stamp_s = (self.latest['com_state'] if com is None else com).stamp_s
-        if abs(now_s - stamp_s) <= self.params['node.input_timeout_s']:
-            return stamp_s
-        return now_s
+    def _take_echoes(self, now_r: float) -> None:
+        """Read the bridge's command echoes: they measure the output delay, and the echo
+        of the newest plan says from when its samples show the new command. Without an
+        echo within ``node.echo_wait_s`` of the act time, judging resumes at that time."""
+        echoes = self.inputs.echoes
+        while echoes:
+            echo = echoes.popleft()
+            self._echoes_seen = True
+            self.output_delay.echoed(echo)
+            if self._awaiting is not None and \
+                    stamp_key(echo.trajectory_stamp_s) == stamp_key(self._awaiting[0]):
+                self._judge_from_s = max(self._awaiting[1], echo.stamp_s)
+                self._awaiting = None
+        if self._awaiting is not None and \
+                now_r > self._awaiting[1] + self.params['node.echo_wait_s']:
+            self.echo_missing += 1
+            self._judge_from_s = self._awaiting[1]
+            self._awaiting = None
 
-    def _judge(self, now_s: float):
+    def _judge(self, now_s: float, now_r: float):
         """(state, triggered): show the trigger every COM sample received since the last
         tick, oldest first, each with the ZMP and forces of its stamp, until one calls for
         a replan (the rest wait for the next tick, to be judged against the new plan).
         Judging samples, not ticks, makes the decisions a function of the sample stream
-        alone: a tick that comes late (timer jitter, an overrun) or a replay whose clock
-        groups the samples differently takes the same decisions from the same samples."""
+        alone. Too old a sample is refused; one taken before the last new command acted
+        is skipped (``_judge_from_s``)."""
         state, wait_s = None, self.params['node.pair_wait_s']
+        max_age_s = self.params['node.max_input_age_s']
         while True:
             judged = self.inputs.next_com(now_s, wait_s)
             if judged is None:
                 break
             com, paired = judged
+            age_s = now_r - com.stamp_s
+            self.input_age.record(age_s)
+            if age_s > max_age_s:
+                self.stale_samples += 1
+                continue
+            if com.stamp_s < self._judge_from_s:
+                continue
             state = self.planner_state(now_s, com, paired).validated()
             if self.planner.should_replan(state):
                 return state, True
         return state, False
+
+    def predicted_state(self, state: PlannerState, t_exec_s: float) -> PlannerState:
+        """``state`` run forward to ``t_exec_s`` (robot clock) under the command the robot
+        follows (``prediction``); soles and contacts where the running plan has them then."""
+        plan = self.plan if self.planner.trigger.following else None
+        command = None if plan is None else (plan.t0_s, plan.dt_s, plan.zmp_ref)
+        pieces = command_zmp_pieces(state.zmp, state.time_s, t_exec_s, command)
+        if not pieces:
+            return state
+        com, vel = lipm_forward(state.com, state.com_vel, pieces, self.planner.omega)
+        zmp = pieces[-1][0]
+        left, right = state.left_sole, state.right_sole
+        contacts = (state.left_contact, state.right_contact)
+        if plan is not None:
+            k = min(max(int((t_exec_s - plan.t0_s) / plan.dt_s), 0), plan.n_samples - 1)
+            left = (float(plan.left_sole[k, 0]), float(plan.left_sole[k, 1]))
+            right = (float(plan.right_sole[k, 0]), float(plan.right_sole[k, 1]))
+            contacts = (bool(plan.left_contact[k]), bool(plan.right_contact[k]))
+        return PlannerState(zmp=(float(zmp[0]), float(zmp[1])), com=com, com_vel=vel,
+                            left_sole=left, right_sole=right, time_s=t_exec_s,
+                            left_contact=contacts[0], right_contact=contacts[1]).validated()
 
     def planner_state(self, now_s: float, com=None, paired=None) -> PlannerState:
         """The state of COM sample ``com`` with the ZMP and force samples ``paired``
@@ -195,7 +253,7 @@ class PlannerRuntime:
         com = self.latest['com_state'] if com is None else com
         paired = paired or {}
         zmp = paired.get('zmp', self.latest['zmp']).position
-        t_s = self.state_time_s(now_s, com)
+        t_s = com.stamp_s
         if self._soles is None:
             self._soles = self._sole_estimator.soles_xy(self.latest['joint_states'],
                                                         com.position)
@@ -215,27 +273,30 @@ class PlannerRuntime:
 
     # ------------------------------------------------------------------ tick
     def tick(self, now_s: float) -> TickResult:
+        """One control period at ``now_s`` (s, the planner's clock); see the module doc."""
         t_start = time.perf_counter()
         res = self._result
         res.outputs.clear()
         res.events.clear()
         res.replanned = False
         res.plan = None
+        now_r = now_s + self.clock_offset_s      # the same instant on the robot's clock
+        self._take_echoes(now_r)
         self._input_problem = self.inputs.problem(now_s)
         self._inputs_ok = not self._input_problem
         triggered = False
         if self._inputs_ok:
             try:
-                state, triggered = self._judge(now_s)
+                state, triggered = self._judge(now_s, now_r)
             except InputError as exc:  # non-finite state: nothing reaches the motors
                 self.reject('com_state', str(exc))
                 self._inputs_ok = False
         else:
             self.inputs.com_backlog.clear()  # never judge samples from before an input gap
         if triggered:
-            self._replan(state, now_s, res, t_start)
+            self._replan(state, now_r, res, t_start)
         else:
-            self._background(now_s, res, t_start)
+            self._background(now_r, res, t_start)
         if now_s >= self._next_diag_s:
             self._next_diag_s = now_s + self.params['node.diagnostics_period_s']
             res.outputs.append(('/diagnostics', self.diagnostics_msg(now_s)))
@@ -243,18 +304,57 @@ class PlannerRuntime:
         self.stats.record(t_start, res.duration_s)
         return res
 
-    def _replan(self, state, now_s, res, t_start) -> None:
-        plan = self.planner.replan(state)
+    def act_time_s(self, now_r: float) -> float:
+        """When a trajectory published in this tick will act (s, robot clock): after this
+        tick, the measured output delay and the margin."""
+        p = self.params
+        return (now_r + p['node.tick_period_s'] + self.output_delay.estimate_s
+                + p['node.command_margin_s'])
+
+    def _replan(self, state, now_r, res, t_start) -> None:
+        """Plan from ``state`` predicted to the act time; adopt the plan if its first
+        window is feasible or nothing feasible runs, else keep the running plan."""
+        reason = self.planner.trigger.last_reason
+        self.replan_reasons[reason] = self.replan_reasons.get(reason, 0) + 1
+        t_exec = self.act_time_s(now_r)
+        before = self.planner.trigger.snapshot()
+        plan = self.planner.replan(self.predicted_state(state, t_exec))
         window = self.whole_body.first_window(plan)
+        self.replans += 1
+        res.replanned, res.plan = True, plan
+        res.events.append(f'replan t={now_r:.3f}s ({reason}) cost={plan.cost:.3f} '
+                          f'steps={len(plan.footsteps)} feasible={plan.feasible}')
+        # retry only with samples taken once this plan would have acted
+        self._judge_from_s = t_exec
+        if not window.feasible and self._commanding():
+            self.planner.trigger.restore(before)
+            self.kept_running += 1
+            res.events.append(f'kept the running plan: first window infeasible: '
+                              f'{window.reason}')
+            self.replan_latency_s = time.perf_counter() - t_start
+            return
         if window.feasible:
             res.outputs.append(('joint_trajectory', self._builder.build(
                 window, 0, window.n_frames, stamp_s=plan.t0_s)))
+            self.output_delay.sent(plan.t0_s, now_r)
             self._follow(window)
+            if self._echoes_seen:  # judge the new command's samples once it is followed
+                self._judge_from_s, self._awaiting = math.inf, (plan.t0_s, t_exec)
         self.replan_latency_s = time.perf_counter() - t_start
-        self.replans += 1
+        self._adopt(plan, window, now_r, res)
+
+    def _commanding(self) -> bool:
+        """True while the robot follows a feasible trajectory of the running plan."""
+        return self.plan is not None and self._sent_plan is self.plan
+
+    def _adopt(self, plan, window, now_r, res) -> None:
+        """Make ``plan`` the running plan: its whole-body job, streaming, and pictures."""
         self.plan, self.joint_plan = plan, None
+        self._sent_plan = plan if window.feasible else None
         self._job = self.whole_body.job(plan)
-        self._next_window_s = plan.t0_s + self.params['node.window_period_s']
+        # the next window must be at the bridge before the first one runs out
+        self._next_window_s = plan.t0_s + max(
+            window.n_frames * window.dt_s - 2.0 * (self.act_time_s(now_r) - now_r), 0.0)
         stride = self.params['node.path_stride']
         fid = self.frame_id
         if self._footsteps_due is not None:  # back-to-back replans: no decision goes unsaid
@@ -264,15 +364,12 @@ class PlannerRuntime:
         self._footsteps_due = lambda: ('planned_footsteps', ma.footsteps_to_path(plan, fid))
         # (topic, pieces): each next() does ~40 poses of work, None until the message
         self._pending = [
-            ('planned_footstep_markers', _once(ma.footsteps_to_markers, plan, fid, now_s)),
+            ('planned_footstep_markers', _once(ma.footsteps_to_markers, plan, fid, now_r)),
             ('planned_com', ma.plan_path_pieces(plan, 'com', fid, stride=stride)),
             ('planned_zmp', ma.plan_path_pieces(plan, 'zmp', fid, stride=stride)),
         ]
-        res.replanned, res.plan = True, plan
-        res.events.append(f'replan t={now_s:.3f}s cost={plan.cost:.3f} '
-                          f'steps={len(plan.footsteps)} feasible={plan.feasible}')
 
-    def _background(self, now_s, res, t_start) -> None:
+    def _background(self, now_r, res, t_start) -> None:
         budget = self.params['node.work_budget_s']
         if self._footsteps_due is not None:
             res.outputs.append(self._footsteps_due())
@@ -285,18 +382,18 @@ class PlannerRuntime:
                 # full horizon are corrected apart and their commanded DCMs drift apart
                 # (eq. 30 sees different futures): on the paper's push 0.5 cm at 50 ms,
                 # 1.2 cm at 100 ms, a step the robot and the trigger both see
-                self._next_window_s = now_s
+                self._next_window_s = now_r
         elif self._pending:
             topic, pieces = self._pending[-1]
             msg = next(pieces)
             if msg is not None:
                 self._pending.pop()
                 res.outputs.append((topic, msg))
-        if now_s >= self._next_window_s and self.plan is not None:
-            self._stream_window(now_s, res)
+        if now_r >= self._next_window_s and self.plan is not None:
+            self._stream_window(now_r, res)
 
-    def _stream_window(self, now_s, res) -> None:
-        self._next_window_s = now_s + self.params['node.window_period_s']
+    def _stream_window(self, now_r, res) -> None:
+        self._next_window_s = now_r + self.params['node.window_period_s']
         if self.joint_plan is None and self._job is not None:
             # deadline: the first window runs out before the next period; finishing the
             # whole body now overruns this tick but keeps the robot moving
@@ -309,7 +406,7 @@ class PlannerRuntime:
             return  # nothing feasible to send: the bridge holds the last point
         # (a plan stamped up to node.input_timeout_s ahead of our clock starts in the future:
         # its window then starts at its first frame)
-        first = max(0, int((now_s - source.t0_s) / source.dt_s))
+        first = max(0, int((now_r - source.t0_s) / source.dt_s))
         if first >= source.n_frames - 1:
             self._next_window_s = math.inf  # the end was sent; the bridge holds it
             return
@@ -348,6 +445,12 @@ class PlannerRuntime:
                 'replan_latency_us': self.replan_latency_s * 1e6,
                 'rejected_inputs': dict(self.rejected), 'last_rejection': self.last_rejection,
                 'input_age_s': ages, 'inputs_ok': self._inputs_ok,
+                'sample_age_ms': self.input_age.summary_ms(),
+                'output_delay_ms': self.output_delay.stats.summary_ms(),
+                'output_delay_estimate_s': self.output_delay.estimate_s,
+                'stale_samples': self.stale_samples, 'kept_running': self.kept_running,
+                'echo_missing': self.echo_missing, 'echoes_seen': self._echoes_seen,
+                'replan_reasons': dict(self.replan_reasons),
                 'input_problem': self._input_problem,
                 'plan_feasible': None if self.plan is None else bool(self.plan.feasible)}
 
@@ -362,11 +465,22 @@ class PlannerRuntime:
                   'rejected_inputs': str(sum(d['rejected_inputs'].values())),
                   'last_rejection': d['last_rejection']}
         values.update({f'input_age_{r}_s': f'{a:.4f}' for r, a in d['input_age_s'].items()})
+        for key in ('sample_age_ms', 'output_delay_ms'):
+            values.update({f'{key[:-3]}_{q}_ms': f'{d[key][q]:.2f}' for q in ('p50', 'p99', 'max')})
+        values.update({'stale_samples': str(d['stale_samples']),
+                       'kept_running': str(d['kept_running']),
+                       'echo_missing': str(d['echo_missing']),
+                       'output_delay_estimate_ms': f"{d['output_delay_estimate_s'] * 1e3:.2f}"})
+        values.update({f'replans_{r.replace(" ", "_")}': str(n)
+                       for r, n in d['replan_reasons'].items()})
         per = d['period_us']
         values.update({'period_p50_us': f"{per['p50']:.1f}", 'period_p99_us': f"{per['p99']:.1f}",
                        'period_max_us': f"{per['max']:.1f}", 'late_periods': str(d['late_periods'])})
         if not d['inputs_ok']:
             level, message = ma.ERROR, f"not replanning: {d['input_problem']}"
+        elif d['stale_samples'] > self._stale_reported:
+            level, message = ma.WARN, (f"{d['stale_samples'] - self._stale_reported} COM "
+                                       f"samples older than node.max_input_age_s refused")
         elif d['plan_feasible'] is False:
             level, message = ma.WARN, 'last plan infeasible: ' + self.plan.reason
         elif d['overruns'] > self._overruns_reported:
@@ -375,5 +489,6 @@ class PlannerRuntime:
         else:
             level, message = ma.OK, 'ok'
         self._overruns_reported = d['overruns']
+        self._stale_reported = d['stale_samples']
         return ma.diagnostics_to_msg(now_s, [('footstep_planner: tick', level, message,
                                               values)])

@@ -46,6 +46,15 @@ class ReplanTrigger:
         # what a running plan is compared with, None without one:
         # (t0_s, dt_s, com (M, 2) m, com_vel (M, 2) m/s)
         self._reference = None
+        self.last_reason = ''       # why the last True of observe(): 'body shift' / 'off plan'
+
+    def snapshot(self) -> tuple:
+        """The trigger's state, for :meth:`restore` (a replan that is not adopted)."""
+        return self.origin, self._plan_end_s, self._reference
+
+    def restore(self, snapshot: tuple) -> None:
+        """Go back to a :meth:`snapshot`: the running plan is followed as before."""
+        self.origin, self._plan_end_s, self._reference = snapshot
 
     @property
     def following(self) -> bool:
@@ -114,5 +123,8 @@ class ReplanTrigger:
         if self.origin is None:
             self.origin = (float(com[0]), float(com[1]))
         if self.following:
-            return self.deviation_m(com, com_vel, time_s) > self.plan_tolerance_m
-        return self.shift_m(com) > self.body_shift_m
+            fired, self.last_reason = (self.deviation_m(com, com_vel, time_s)
+                                       > self.plan_tolerance_m), 'off plan'
+        else:
+            fired, self.last_reason = self.shift_m(com) > self.body_shift_m, 'body shift'
+        return fired

@@ -73,15 +73,19 @@ def test_recorder_delays_do_not_change_the_replay(recording, tmp_path):
 
 def test_decisions_do_not_depend_on_how_ticks_group_the_samples(recording, tmp_path):
     """Ticking every 2 ms, each tick gets two COM samples (as a late tick does live): the
-    planner judges every sample, so it replans from the same samples at the same state
-    times to the same steps; only the ticks that publish them differ."""
+    planner judges every sample, so it replans from the same samples; the plans act at
+    most a tick later (prediction to the act time) and choose the same steps within that."""
     bag, _ = recording
     every_ms = replay_bag(bag, tmp_path / 'a')
     every_2ms = replay_bag(bag, tmp_path / 'b', params={'node.tick_period_s': 0.002})
     assert every_ms.replans and len(every_2ms.replans) == len(every_ms.replans)
     for a, b in zip(every_ms.replans, every_2ms.replans):
-        assert b['state_time_s'] == a['state_time_s'] and b['steps'] == a['steps']
-        assert b['cost'] == a['cost'] and 0.0 <= b['t_s'] - a['t_s'] <= 2.5e-3
+        assert 0.0 <= b['t_s'] - a['t_s'] <= 2.5e-3
+        assert 0.0 <= b['state_time_s'] - a['state_time_s'] <= 2.5e-3
+        assert [s['side'] for s in b['steps']] == [s['side'] for s in a['steps']]
+        for sa, sb in zip(a['steps'], b['steps']):
+            assert abs(sb['x'] - sa['x']) + abs(sb['y'] - sa['y']) <= 5e-3
+            assert abs(sb['t_land_s'] - sa['t_land_s']) <= 5e-3
 
 
 #: diagnostics values that measure the machine, not the planner's decisions

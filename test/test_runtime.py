@@ -63,7 +63,10 @@ def test_push_replans_and_sends_the_first_window_in_the_same_tick(runtime):
     assert len(traj) == 1
     msg = traj[0]
     assert list(msg.joint_names) == list(hrp.JOINT_NAMES)
-    assert ma.time_to_s(msg.header.stamp) == pytest.approx(20.001, abs=1e-6)
+    # dated when it will act: after the tick, the output delay and the margin
+    act_s = 20.001 + sum(runtime.params[k] for k in ('node.tick_period_s', 'node.output_delay_s',
+                                                       'node.command_margin_s'))
+    assert ma.time_to_s(msg.header.stamp) == pytest.approx(act_s, abs=1e-6)
     times = [ma.duration_to_s(p.time_from_start) for p in msg.points]
     assert np.all(np.diff(times) > 0)
     window_s = runtime.whole_body.params['whole_body.window_s']
@@ -172,15 +175,18 @@ def _plan_when_the_zmp_arrives_late(runtime, t0, late_ticks):
 
 @pytest.mark.parametrize('late_ticks', [1, 3])
 def test_a_zmp_late_by_a_few_ticks_gives_the_decision_of_one_on_time(runtime, late_ticks):
-    """The live/replay agreement: a state is judged with the ZMP of its own stamp as long
-    as that arrives within node.pair_wait_s, so a transport delay only delays the decision."""
+    """A state is judged with the ZMP of its own stamp as long as that arrives within
+    node.pair_wait_s: the decision is taken that much later, so it acts that much later,
+    from the same sample run forward (prediction) to the same steps within the delay."""
     on_time = _plan_when_the_zmp_arrives_late(runtime, 40.0, 0)
     runtime.reset()
     runtime.inputs.clear()
     late = _plan_when_the_zmp_arrives_late(runtime, 40.0, late_ticks)
-    assert late.t0_s == on_time.t0_s and late.cost == on_time.cost
-    assert [(s.x, s.y, s.t_land_s) for s in late.footsteps] == \
-        [(s.x, s.y, s.t_land_s) for s in on_time.footsteps]
+    assert late.t0_s - on_time.t0_s == pytest.approx(late_ticks * 1e-3, abs=1e-9)
+    assert [s.side for s in late.footsteps] == [s.side for s in on_time.footsteps]
+    for a, b in zip(late.footsteps, on_time.footsteps):
+        assert math.hypot(a.x - b.x, a.y - b.y) <= 5e-3
+        assert abs(a.t_land_s - b.t_land_s) <= late_ticks * 1e-3 + 5e-3
 
 
 def test_a_zmp_later_than_pair_wait_s_is_not_waited_for(runtime):
@@ -193,8 +199,8 @@ def test_a_zmp_later_than_pair_wait_s_is_not_waited_for(runtime):
         late = _plan_when_the_zmp_arrives_late(runtime, 50.0, 4)
     finally:
         runtime.params['node.pair_wait_s'] = 0.005
-    assert late.t0_s == on_time.t0_s
-    assert late.cost != on_time.cost  # judged with the ZMP of 4 ms before
+    # decided after the 2 ms wait, before the ZMP of its stamp came 4 ms late
+    assert 1e-3 - 1e-9 <= late.t0_s - on_time.t0_s <= 3e-3 + 1e-9
 
 
 @pytest.mark.parametrize('ahead_s, budget_s', [(0.045, 0.0003), (0.01, 0.005)])

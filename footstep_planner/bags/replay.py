@@ -352,7 +352,7 @@ def _is_previous_replay(path: Path) -> bool:
 def node_inputs() -> tuple:
     """The planner node's own input table (role -> (message class, msg_adapters
     converter)) and its default topic per role."""
-    from footstep_planner.nodes.planner_node import INPUTS
+    from msg_adapters.planner_inputs import REQUIRED_INPUTS as INPUTS
     from footstep_planner.runtime import INPUT_TOPICS
     return INPUTS, INPUT_TOPICS
 
