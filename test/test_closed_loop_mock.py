@@ -67,18 +67,21 @@ def test_the_papers_push_is_recovered_with_a_single_replan(runtime, name, direct
 
 def test_the_papers_push_sideways_exceeds_what_the_configured_steps_can_capture(runtime):
     # Koolen's N-step bound with the planner's own limits (first landing >= 0.15 s, step
-    # width <= 0.45 m, no crossing): the lateral case is not recoverable by stepping, which
-    # is why the sideways pushes below are expected to fail (the planner's least-bad plan
-    # lands after 0.09 s, which the whole body cannot do without the floor pulling).
+    # width <= 0.45 m, no crossing): the lateral case is not recoverable by stepping alone.
+    # The sideways pushes below are recovered all the same since plans are dated when they
+    # act and an infeasible replan keeps the running plan: the mock's stabiliser (ZMP to
+    # the sole edge) takes the rest, which the bound leaves out.
     impulse_ns = 2.0 * PEAK_N * 0.1 / math.pi
     for deg in (90.0, 270.0):
         assert capture_bound(runtime.planner.params, deg)['impulse_ns'] < impulse_ns
     assert capture_bound(runtime.planner.params, 0.0)['impulse_ns'] > impulse_ns
 
 
-@pytest.mark.xfail(strict=True, reason='beyond the capture bound of the configured limits '
-                                       '(see the test above)')
 @pytest.mark.parametrize('direction', [(0.0, 1.0), (0.0, -1.0)])
 def test_the_papers_push_sideways(runtime, direction):
     st, bal, replans = push_recovery(runtime, direction)
-    assert not st['fallen']
+    assert not st['fallen'] and st['left_contact'] and st['right_contact'], st
+    centre = 0.5 * np.array([st['left_sole_x'] + st['right_sole_x'],
+                             st['left_sole_y'] + st['right_sole_y']])
+    assert np.linalg.norm(np.array([bal.x, bal.y]) - centre) < 0.02
+    assert math.hypot(bal.vx, bal.vy) < 0.02

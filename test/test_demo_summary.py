@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from footstep_planner import demo_summary
-from footstep_planner.recovery_report import Recording, recovered, support_centre
+from footstep_planner.recovery_report import Recording, push_verdicts, recovered, support_centre
 from footstep_planner.types import Footstep
 
 TIMING = {'t_zero_s': 0.0, 't_push_s': 1.0}
@@ -51,3 +51,59 @@ def test_support_centre_and_recovered_need_both_soles():
     assert support_centre(((0.0, 0.1), (0.2, -0.1))) == pytest.approx([0.1, 0.0])
     assert support_centre((None, (0.2, -0.1))) is None
     assert recovered(_recording(()), (None, (0.0, 0.0))) is False
+
+
+def _report(left, right, fallen=False):
+    return {'left_sole_x': str(left[0]), 'left_sole_y': str(left[1]),
+            'right_sole_x': str(right[0]), 'right_sole_y': str(right[1]),
+            'fallen': 'true' if fallen else 'false'}
+
+
+def _two_pushes(second_settles: bool, fallen_late=False) -> Recording:
+    """Push 1 at 1 s moves the COM from x 0 to rest over the soles at x 0.3 (reported at
+    2.5 s); push 2 at 4 s: the COM comes to rest over x 0.6, or is still moving at 6 s."""
+    t = np.arange(0.0, 6.0, 0.001)
+    x = np.where(t < 1.0, 0.0, np.where(t < 2.0, 0.3 * (t - 1.0), 0.3))
+    vx = np.where((t >= 1.0) & (t < 2.0), 0.3, 0.0)
+    if second_settles:
+        x, vx = np.where(t < 4.0, x, np.where(t < 5.0, 0.3 + 0.3 * (t - 4.0), 0.6)), \
+            np.where((t >= 4.0) & (t < 5.0), 0.3, vx)
+    else:
+        x, vx = np.where(t < 4.0, x, 0.3 + 0.3 * (t - 4.0)), np.where(t < 4.0, vx, 0.3)
+    com = np.column_stack([x, np.zeros_like(t), np.full_like(t, 0.8)])
+    vel = np.column_stack([vx, np.zeros_like(t), np.zeros_like(t)])
+    reports = [(0.5, _report((0.0, 0.1), (0.0, -0.1))),
+               (2.5, _report((0.3, 0.1), (0.3, -0.1))),
+               (5.5, _report((0.6, 0.1), (0.6, -0.1), fallen_late))]
+    return Recording(t_zero_s=0.0, com_t=t, com=com, com_vel=vel,
+                     driver_diagnostics=reports[-1][1], driver_reports=reports)
+
+
+def test_each_push_is_judged_where_the_previous_one_left_the_robot():
+    out = push_verdicts(_two_pushes(second_settles=True), [1.0, 4.0])
+    assert [v['recovered'] for v in out] == [True, True]
+    assert out[0]['com_error_m'] == pytest.approx(0.0, abs=1e-9)   # over x 0.3 at 4 s
+
+
+def test_a_push_the_robot_did_not_settle_from_fails_alone():
+    out = push_verdicts(_two_pushes(second_settles=False), [1.0, 4.0])
+    assert [v['recovered'] for v in out] == [True, False]
+    assert [v['fallen'] for v in out] == [False, False]
+
+
+def test_a_fall_reported_after_the_next_push_does_not_fail_the_earlier_one():
+    out = push_verdicts(_two_pushes(second_settles=True, fallen_late=True), [1.0, 4.0])
+    assert [(v['recovered'], v['fallen']) for v in out] == [(True, False), (False, True)]
+
+
+def test_the_summary_lists_the_pushes_and_recovered_means_all(tmp_path, monkeypatch):
+    rec = _two_pushes(second_settles=False)
+    monkeypatch.setattr(demo_summary, 'read_recording', lambda bag, t_zero_s: rec)
+    timing = {'t_zero_s': 0.0, 't_push_s': 1.0,
+              'pushes': [{'force_n': 597.0, 'direction_deg': 0.0, 'duration_s': 0.1, 't_s': 1.0},
+                         {'force_n': 400.0, 'direction_deg': 90.0, 'duration_s': 0.2,
+                          't_s': 4.0}]}
+    out = demo_summary.summarize('bag', timing, tmp_path, SimpleNamespace())
+    assert out['recovered'] is False
+    assert [(p['time_s'], p['duration_s'], p['recovered']) for p in out['pushes']] == [
+        (1.0, 0.1, True), (4.0, 0.2, False)]

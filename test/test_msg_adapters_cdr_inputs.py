@@ -198,8 +198,8 @@ def test_big_endian_and_xcdr2_fall_back(kind):
 
 
 def test_every_adapter_of_the_node_has_a_reader():
-    from footstep_planner.nodes.planner_node import INPUTS
-    for _, convert in INPUTS.values():
+    from msg_adapters.planner_inputs import REQUIRED_INPUTS
+    for _, convert in REQUIRED_INPUTS.values():
         assert cdr.cdr_reader_for(convert) is not None
     assert cdr.cdr_reader_for(ma.imu_to_sample) is None
 

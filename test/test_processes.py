@@ -43,3 +43,23 @@ def test_stopping_an_exited_child_reports_its_code(tmp_path):
     proc = start_python(['-c', 'import sys; sys.exit(3)'], tmp_path / 'c.log')
     proc.wait(10)
     assert stop(proc) == (3, 0.0)
+
+
+def test_sigterm_on_request(tmp_path):
+    import signal
+    script = GRACEFUL.replace('signal.SIGINT', 'signal.SIGTERM')
+    log = tmp_path / 'child.log'
+    proc = start_python(['-c', script], log)
+    _wait_for(log, 'up', proc)
+    code, seconds = stop(proc, timeout_s=5.0, sig=signal.SIGTERM)
+    assert code == 0 and seconds < 2.0
+
+
+def test_rss_of_a_live_and_of_a_gone_process(tmp_path):
+    import os
+
+    from footstep_planner.processes import rss_mb
+    assert 1.0 < rss_mb(os.getpid()) < 100000.0
+    proc = start_python(['-c', 'pass'], tmp_path / 'c.log')
+    proc.wait(10)
+    assert math.isnan(rss_mb(proc.pid))

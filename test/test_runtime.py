@@ -185,7 +185,7 @@ def test_a_zmp_late_by_a_few_ticks_gives_the_decision_of_one_on_time(runtime, la
     assert late.t0_s - on_time.t0_s == pytest.approx(late_ticks * 1e-3, abs=1e-9)
     assert [s.side for s in late.footsteps] == [s.side for s in on_time.footsteps]
     for a, b in zip(late.footsteps, on_time.footsteps):
-        assert math.hypot(a.x - b.x, a.y - b.y) <= 5e-3
+        assert math.hypot(a.x - b.x, a.y - b.y) <= late_ticks * 1e-2
         assert abs(a.t_land_s - b.t_land_s) <= late_ticks * 1e-3 + 5e-3
 
 

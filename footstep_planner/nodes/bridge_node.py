@@ -11,8 +11,10 @@ the ``frame_id`` world frame — its peak for ``push.profile: half_sine`` — an
 be empty or ``frame_id``). Publishes with sensor-data QoS: ``joint_states``,
 ``lfsensor``/``rfsensor``, ``imu``, and for the robot's state estimator ``com_state``
 (nav_msgs/Odometry, child frame ``com``) and ``zmp``; ``/diagnostics`` every
-``diagnostics_period_s``. Services: ``~/enable`` (std_srvs/SetBool: true arms, false
-disarms) and ``~/emergency_stop`` (std_srvs/Trigger: freeze, latched until disarm + arm).
+``diagnostics_period_s``; ``command_echo`` (sensor_msgs/TimeReference, RELIABLE depth 10:
+``header.stamp`` = when an accepted trajectory was taken, ``time_ref`` = its header stamp),
+so the planner knows which command the robot followed when. Services: ``~/enable``
+(std_srvs/SetBool: true arms, false disarms) and ``~/emergency_stop`` (std_srvs/Trigger: freeze, latched until disarm + arm).
 """
 from __future__ import annotations
 
@@ -27,7 +29,7 @@ from nav_msgs.msg import Odometry
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import Imu, JointState, TimeReference
 from std_srvs.srv import SetBool, Trigger
 from trajectory_msgs.msg import JointTrajectory
 
@@ -68,6 +70,9 @@ class Hrp3lBridgeNode(Node):
         self._pub_com = self.create_publisher(Odometry, 'com_state', sensor)
         self._pub_zmp = self.create_publisher(PointStamped, 'zmp', sensor)
         self._pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._pub_echo = self.create_publisher(
+            TimeReference, 'command_echo',
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.create_service(SetBool, '~/enable', self._on_enable)
         self.create_service(Trigger, '~/emergency_stop', self._on_estop)
 
@@ -99,7 +104,9 @@ class Hrp3lBridgeNode(Node):
     # --- inputs ---------------------------------------------------------------------------
     def _on_trajectory(self, msg: JointTrajectory) -> None:
         ok, reason = self.core.on_trajectory(msg, self._now_s())
-        if not ok:
+        if ok:
+            self._pub_echo.publish(ma.echo_to_time_reference(self.core.echo))
+        else:
             self.get_logger().warning(f'joint_trajectory not followed: {reason}',
                                       throttle_duration_sec=1.0)
 
@@ -170,12 +177,18 @@ class Hrp3lBridgeNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
+    """Run the bridge until SIGINT or SIGTERM: exit code 0 (1 for a bad parameter or
+    driver). The signals are ours, not rclpy's: see ``footstep_planner.nodes.shutdown``.
+    A signal during construction is only noted (so the driver, once made, is closed by
+    ``destroy_node``) and the bridge then stops without spinning."""
+    from footstep_planner.nodes.shutdown import init_ros, spin_until_stopped
     node = None
     status = 0
     try:
-        node = Hrp3lBridgeNode()
-        rclpy.spin(node)
+        stop = init_ros(args)
+        with stop.deferred():
+            node = Hrp3lBridgeNode()
+        spin_until_stopped(node, stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ConfigurationError, DriverError) as exc:

@@ -142,7 +142,10 @@ def test_push_recovery_over_dds(stack):
         ear.push_pub.publish(push)
         assert ear.spin(3.0, lambda: bool(ear.trajectories)), 'no replan after the push'
         # the trigger tick: the COM crossed 0.03 m, the replan is stamped with that tick
-        t_traj = ma.time_to_s(ear.trajectories[0][1].header.stamp)
+        # dated when it acts: the trigger tick + a tick + the assumed output delay (none
+        # is measured before the first plan) + the margin (config/planner.yaml defaults)
+        lead_s = 0.001 + 0.01 + 0.005
+        t_traj = ma.time_to_s(ear.trajectories[0][1].header.stamp) - lead_s
         crossing = next(t for t, p, _ in ear.com if np.linalg.norm(p - origin) > 0.03)
         # /com_state is best effort: the listener may miss the very sample that crossed, so
         # the crossing lies after its last sample still inside 3 cm (not before)
