@@ -5,8 +5,8 @@ import math
 
 import numpy as np
 
-from footstep_planner.recovery_report import (final_soles_xy, plot_recovery, read_recording,
-                                              recovered, support_centre)
+from footstep_planner.recovery_report import (final_soles_xy, plot_recovery, push_verdicts,
+                                              read_recording, reports_fallen, support_centre)
 
 
 def _num(values: dict, key: str, default=math.nan) -> float:
@@ -16,23 +16,41 @@ def _num(values: dict, key: str, default=math.nan) -> float:
         return default
 
 
+def _pushes(rec, timing: dict, triggers: list) -> list:
+    """Each push of ``timing['pushes']`` (epoch ``t_s``; one push at ``t_push_s`` if the
+    timing has no list) with its time (s, the recording's), the first replan after it and
+    before the next push (s, or None) and its verdict (``push_verdicts``)."""
+    pushes = timing.get('pushes') or [{'t_s': timing['t_push_s']}]
+    times = [p['t_s'] - timing['t_zero_s'] for p in pushes]
+    ends = times[1:] + [math.inf]
+    out = []
+    for push, t, end, verdict in zip(pushes, times, ends, push_verdicts(rec, times)):
+        after = [x for x in triggers if t <= x < end]
+        out.append({**{k: v for k, v in push.items() if k != 't_s'}, 'time_s': t,
+                    'trigger_time_s': after[0] if after else None, **verdict})
+    return out
+
+
 def summarize(bag, timing: dict, out_dir, args) -> dict:
-    """Summary dict (the ``--json`` output of the demo) and the PNG plots."""
+    """Summary dict (the ``--json`` output of the demo) and the PNG plots; recovered means
+    every push was (see ``push_verdicts``: the last one judged at the end)."""
     rec = read_recording(bag, t_zero_s=timing['t_zero_s'])
     steps = list(rec.footsteps)
     initial = rec.initial_soles_xy
     final = final_soles_xy(rec)
-    fallen = str(rec.driver_diagnostics.get('fallen', 'false')).lower() == 'true'
-    ok = (not fallen) and recovered(rec, final)   # False if a side is unknown
+    fallen = reports_fallen(rec.driver_diagnostics)
+    triggers = sorted(set(t for t in rec.trajectory_stamps_s if t > -1e3))
+    pushes = _pushes(rec, timing, triggers)
+    ok = (not fallen) and all(p['recovered'] for p in pushes)  # False if a side is unknown
     centre = support_centre(final)
     final_err = (float(np.linalg.norm(rec.com[-1, :2] - centre))
                  if rec.com_t.size and centre is not None else math.nan)
     plots = plot_recovery(rec, out_dir, initial, final)
     diag = rec.planner_diagnostics
-    triggers = sorted(set(t for t in rec.trajectory_stamps_s if t > -1e3))
     return {
         'recovered': ok,
         'fallen': fallen,
+        'pushes': pushes,
         'final_soles_xy': [None if xy is None else list(map(float, xy)) for xy in final],
         'push_time_s': timing['t_push_s'] - timing['t_zero_s'],
         'trigger_time_s': triggers[0] if triggers else None,

@@ -61,9 +61,10 @@ def command_zmp_pieces(zmp_meas, t_from_s: float, t_to_s: float, command=None):
     k = index(t_from_s)
     ox, oy = float(zmp_meas[0]) - ref[k, 0], float(zmp_meas[1]) - ref[k, 1]
     pieces, t = [], t_from_s
-    while t < t_to_s:
-        k = index(t)
-        end = t_to_s if k == last else min(t0 + (k + 1) * dt, t_to_s)
-        pieces.append(((ref[k, 0] + ox, ref[k, 1] + oy), end - t))
-        t = end
+    while t < t_to_s:  # one piece per command sample; k grows every pass, so this ends
+        end = t_to_s if k >= last else min(t0 + (k + 1) * dt, t_to_s)
+        if end > t:
+            pieces.append(((ref[k, 0] + ox, ref[k, 1] + oy), end - t))
+            t = end
+        k += 1
     return pieces

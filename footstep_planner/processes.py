@@ -1,7 +1,8 @@
 """Child processes we start, we stop: the demo's nodes and recorder, the DDS tests' nodes.
 
 A node started here runs ``python -m MODULE ...`` in its own session with its output in a
-log file; stopping it sends SIGINT (a clean rclpy shutdown) and kills it only if it hangs.
+log file; stopping it sends SIGINT (a clean rclpy shutdown; SIGTERM on request, which the
+nodes treat the same) and kills it only if it hangs.
 """
 from __future__ import annotations
 
@@ -25,15 +26,28 @@ def start_node(module: str, params_file, log_path, env=None, ros_args=()) -> sub
                          *ros_args], log_path, env)
 
 
-def stop(proc: subprocess.Popen, timeout_s: float = 5.0) -> tuple:
-    """SIGINT, then SIGKILL after ``timeout_s``; returns (exit code, seconds it took to
-    exit, inf if it had to be killed)."""
+def stop(proc: subprocess.Popen, timeout_s: float = 5.0, sig: int = signal.SIGINT) -> tuple:
+    """``sig`` (SIGINT by default), then SIGKILL after ``timeout_s``; returns (exit code,
+    seconds it took to exit, inf if it had to be killed)."""
     if proc.poll() is not None:
         return proc.returncode, 0.0
     t0 = time.monotonic()
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     try:
         return proc.wait(timeout_s), time.monotonic() - t0
     except subprocess.TimeoutExpired:
         proc.kill()
         return proc.wait(), math.inf
+
+
+def rss_mb(pid: int) -> float:
+    """Resident memory (MB = 2**20 bytes) of process ``pid`` from ``/proc/<pid>/status``
+    (``VmRSS``, in kB); NaN if the process is gone or the line is missing."""
+    try:
+        with open(f'/proc/{pid}/status') as status:
+            for line in status:
+                if line.startswith('VmRSS:'):
+                    return int(line.split()[1]) / 1024.0
+    except (OSError, ValueError, IndexError):
+        pass
+    return math.nan

@@ -7,6 +7,7 @@ ZMP), plus a top view of soles and steps.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -38,6 +39,7 @@ class Recording:
     trajectory_stamps_s: list = field(default_factory=list)
     planner_diagnostics: dict = field(default_factory=dict)  # the last values, by key
     driver_diagnostics: dict = field(default_factory=dict)   # the bridge's driver status
+    driver_reports: list = field(default_factory=list)       # [(t s, values)], each of them
     initial_soles_xy: tuple = ()   # (left, right) before anything moved, from FK
     decode_errors: int = 0
 
@@ -86,6 +88,7 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
                         rec.planner_diagnostics = values
                     elif name.endswith(': driver'):
                         rec.driver_diagnostics = values
+                        rec.driver_reports.append((t, values))
         except ma.AdapterError:
             rec.decode_errors += 1
     rec.com_t, rec.com, rec.com_vel = np.array(com_t), np.array(com), np.array(vel)
@@ -98,18 +101,32 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
     return rec
 
 
-def final_soles_xy(rec: Recording):
-    """(left, right) sole positions (m) at the end: the robot's own report (the bridge's
-    driver diagnostics) when it gives them, else the last planned step of each side."""
-    d = rec.driver_diagnostics
+def reported_soles_xy(driver_values: dict):
+    """(left, right) sole positions (m, world) in one report of the bridge's driver
+    diagnostics ('hrp3l_bridge: driver'), or None if it does not give them."""
+    d = driver_values
     try:
         return ((float(d['left_sole_x']), float(d['left_sole_y'])),
                 (float(d['right_sole_x']), float(d['right_sole_y'])))
-    except (KeyError, ValueError):
-        final = dict(zip(('left', 'right'), rec.initial_soles_xy))
-        for step in rec.footsteps:
-            final[step.side] = (step.x, step.y)
-        return final.get('left'), final.get('right')
+    except (KeyError, ValueError, TypeError):
+        return None
+
+
+def reports_fallen(driver_values: dict) -> bool:
+    """The driver report says the robot has fallen (the mock latches it)."""
+    return str(driver_values.get('fallen', 'false')).lower() == 'true'
+
+
+def final_soles_xy(rec: Recording):
+    """(left, right) sole positions (m) at the end: the robot's own report (the bridge's
+    driver diagnostics) when it gives them, else the last planned step of each side."""
+    reported = reported_soles_xy(rec.driver_diagnostics)
+    if reported is not None:
+        return reported
+    final = dict(zip(('left', 'right'), rec.initial_soles_xy))
+    for step in rec.footsteps:
+        final[step.side] = (step.x, step.y)
+    return final.get('left'), final.get('right')
 
 
 def support_centre(final_soles_xy):
@@ -120,16 +137,41 @@ def support_centre(final_soles_xy):
 
 
 def recovered(rec: Recording, final_soles_xy, tolerance_m: float = 0.02,
-              rest_speed_mps: float = 0.05, settle_s: float = 0.5) -> bool:
-    """COM within ``tolerance_m`` of the final support centre and at rest over the last
-    ``settle_s`` of the recording (False if a sole's final place is unknown)."""
+              rest_speed_mps: float = 0.05, settle_s: float = 0.5,
+              until_s: float | None = None) -> bool:
+    """COM within ``tolerance_m`` of the support centre of ``final_soles_xy`` and at rest
+    over the last ``settle_s`` of the recording, or of its part before ``until_s`` (s, the
+    recording's time; e.g. the next push). False if a sole's place is unknown."""
     centre = support_centre(final_soles_xy)
-    if rec.com_t.size == 0 or centre is None:
+    upto = rec.com_t < (math.inf if until_s is None else until_s)
+    if not np.any(upto) or centre is None:
         return False
-    tail = rec.com_t >= rec.com_t[-1] - settle_s
+    end_s = rec.com_t[upto][-1]
+    tail = upto & (rec.com_t >= end_s - settle_s)
     dist = np.linalg.norm(rec.com[tail, :2] - centre, axis=1)
     speed = np.linalg.norm(rec.com_vel[tail, :2], axis=1)
     return bool(np.all(dist <= tolerance_m) and np.all(speed <= rest_speed_mps))
+
+
+def push_verdicts(rec: Recording, push_times_s) -> list:
+    """Each push judged where the previous one left the robot: recovered (:func:`recovered`
+    before the next push, or at the end for the last one, on the soles the driver reported
+    last before then; False if it reported a fall by then) and the COM's distance (m) from that
+    support centre at that time. ``push_times_s`` in the recording's time, ascending."""
+    out = []
+    ends = list(push_times_s[1:]) + [math.inf]
+    for end_s in ends:
+        reports = [v for t, v in rec.driver_reports if t < end_s]
+        fallen = any(reports_fallen(v) for v in reports)
+        soles = (final_soles_xy(rec) if math.isinf(end_s)
+                 else reported_soles_xy(reports[-1]) if reports else None)
+        centre = support_centre(soles)
+        upto = rec.com_t < end_s
+        err = (float(np.linalg.norm(rec.com[upto][-1, :2] - centre))
+               if centre is not None and np.any(upto) else math.nan)
+        out.append({'recovered': (not fallen) and recovered(rec, soles, until_s=end_s),
+                    'fallen': fallen, 'com_error_m': err})
+    return out
 
 
 def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=None) -> list:

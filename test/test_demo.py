@@ -32,3 +32,33 @@ def test_nothing_to_keep(tmp_path):
     assert keep_previous(bag) is None
     bag.mkdir()
     assert keep_previous(bag) is None and bag.exists()   # empty: the recorder may use it
+
+
+def _summary(**kw):
+    push = {'force_n': 597.0, 'direction_deg': 0.0, 'duration_s': 0.1, 'time_s': 0.5,
+            'trigger_time_s': 0.62, 'recovered': True, 'fallen': False, 'com_error_m': 0.003}
+    base = {'recovered': False, 'trigger_time_s': 0.62, 'push_time_s': 0.5, 'replans': 2,
+            'replan_latency_us': 900.0, 'steps': [], 'overruns': 0, 'bag': 'b', 'plots': [],
+            'tick_us': {'p50': 30.0, 'p99': 500.0, 'max': 900.0}, 'final_com_error_m': 0.2,
+            'pushes': [push, dict(push, force_n=400.0, direction_deg=90.0, duration_s=0.2,
+                                  time_s=4.0, trigger_time_s=None, recovered=False,
+                                  fallen=True, com_error_m=0.45)],
+            'exit_codes': {'bridge': 0, 'planner': -9}}
+    return dict(base, **kw)
+
+
+def test_the_text_summary_lists_each_push_and_both_exit_codes(capsys):
+    from footstep_planner.demo import print_summary
+    print_summary(_summary())
+    text = capsys.readouterr().out
+    assert 'push 1: 597 N at 0.500 s, 0 deg, 0.1 s: recovered; replan at 0.620 s' in text
+    assert 'push 2: 400 N at 4.000 s, 90 deg, 0.2 s: fallen; no replan, COM 45.0 cm' in text
+    assert 'node exit codes: bridge 0, planner -9' in text
+
+
+def test_a_run_that_did_not_finish_still_reports_the_exit_codes(capsys):
+    from footstep_planner.demo import print_summary
+    print_summary({'recovered': False, 'error': 'the run did not finish',
+                   'exit_codes': {'bridge': 1, 'planner': 0}})
+    text = capsys.readouterr().out
+    assert 'error: the run did not finish' in text and 'bridge 1, planner 0' in text

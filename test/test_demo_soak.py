@@ -90,3 +90,19 @@ def test_summary_counts_pushes_and_writes_the_plot_and_series(tmp_path):
     assert 't_s' not in s['pushes'][0]
     assert (tmp_path / 'soak.png').stat().st_size > 0
     assert json.loads((tmp_path / 'soak_series.json').read_text())['tick_p99_us'] == [600, 700]
+
+
+def test_the_text_summary(tmp_path, capsys):
+    data = {'pushes': [dict(vars(Push(400.0, 1.0, 0.0, 0.1)), t_s=5.0, recovered=True,
+                            fallen=False, com_error_m=0.004)],
+            'error': None, 'sample_t_s': [0.0, 60.0],
+            'rss_mb': {'bridge': [250.0, 250.5], 'planner': [260.0, 262.0]},
+            'tick_t_s': [0.5, 59.5], 'tick_p99_us': [600.0, 660.0]}
+    s = dict(demo_soak.summarize(data, tmp_path, 60.0), exit_codes={'bridge': 0, 'planner': 0},
+             bag='b', recorded_topics=list(demo_soak.SOAK_TOPICS))
+    demo_soak.print_summary(s)
+    text = capsys.readouterr().out
+    assert 'recovered 1 of 1' in text
+    assert 'push 1 at 1.0 s: 400 N, 0 deg, 0.1 s: recovered, COM 0.4 cm' in text
+    assert 'RSS planner: +2.0 MB (260.0 -> 262.0 MB, peak 262.0 MB, slope +2.00 MB/min)' in text
+    assert 'slope +61.0 us/min (2 reports)' in text and 'node exit codes: bridge 0, planner 0' in text

@@ -1,13 +1,19 @@
 """``planner_node``: the footstep planner on a 1 ms timer (node name ``footstep_planner``).
 
 A thin shell over ``footstep_planner.runtime.PlannerRuntime``: it declares parameters,
-converts messages with ``msg_adapters`` and publishes what the tick returns.
+takes its inputs, and publishes what the tick returns.
 
-Subscribes (sensor-data QoS, history 100: ``INPUT_QOS``): ``com_state``
-(nav_msgs/Odometry), ``zmp`` (geometry_msgs/PointStamped), ``lfsensor``/``rfsensor``
-(geometry_msgs/WrenchStamped), ``joint_states`` (sensor_msgs/JointState). Publishes:
-``joint_trajectory`` (trajectory_msgs/JointTrajectory, RELIABLE depth 1),
-``planned_com``/``planned_zmp``/``planned_footsteps`` (nav_msgs/Path),
+Inputs are polled, not dispatched: the subscriptions sit on a helper node that no executor
+spins (``<name>_inputs``, topic names resolved and remapped by this node), and each tick
+drains them as serialised bytes, decoded by ``msg_adapters.planner_inputs``. The executor
+then only runs the timer: five 1 kHz input streams dispatched one callback each saturated
+a core on a loaded 2-core machine, and the samples reached the tick 35-250 ms late.
+
+Subscribes (best effort, history ``INPUT_DEPTH``): ``com_state`` (nav_msgs/Odometry),
+``zmp`` (geometry_msgs/PointStamped), ``lfsensor``/``rfsensor`` (geometry_msgs/WrenchStamped),
+``joint_states`` (sensor_msgs/JointState), and (reliable) the bridge's ``command_echo``
+(sensor_msgs/TimeReference). Publishes: ``joint_trajectory`` (trajectory_msgs/JointTrajectory,
+RELIABLE depth 1), ``planned_com``/``planned_zmp``/``planned_footsteps`` (nav_msgs/Path),
 ``planned_footstep_markers`` (visualization_msgs/MarkerArray), ``/diagnostics``. All names are
 remappable.
 """
@@ -19,12 +25,10 @@ import time
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PointStamped, WrenchStamped
-from nav_msgs.msg import Odometry, Path
+from nav_msgs.msg import Path
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
-from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
@@ -32,27 +36,62 @@ import msg_adapters as ma
 from footstep_planner.exceptions import ConfigurationError
 from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
 from footstep_planner.runtime import PlannerRuntime, all_param_specs
+from msg_adapters.planner_inputs import OPTIONAL_INPUTS, PLANNER_INPUTS, InputDecoder
 
-#: sensor-data QoS (best effort, volatile) with a history of 100 samples instead of 5: the
-#: trigger judges every COM sample (runtime._judge), and at 1 kHz a depth of 5 loses samples
-#: whenever this process is descheduled for more than 5 ms (measured on a loaded 2-core
-#: machine: the live planner then missed the sample that crossed the body-shift threshold,
-#: triggered one sample later than a replay of its own recording, and planned otherwise)
-INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+#: samples kept per input between two drains: 50 ms at 1 kHz; older ones are dropped by DDS
+#: (a backlog of stale samples is worse than none: node.max_input_age_s refuses them anyway)
+INPUT_DEPTH = 50
+INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=INPUT_DEPTH,
                        reliability=qos_profile_sensor_data.reliability,
                        durability=qos_profile_sensor_data.durability)
-INPUTS = {  # role -> (message type, converter to our types)
-    'com_state': (Odometry, ma.odometry_to_com_state),
-    'zmp': (PointStamped, ma.point_to_zmp),
-    'lfsensor': (WrenchStamped, ma.wrench_to_sample),
-    'rfsensor': (WrenchStamped, ma.wrench_to_sample),
-    'joint_states': (JointState, ma.joint_state_to_sample),
-}
+ECHO_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 OUTPUTS = {
     'joint_trajectory': JointTrajectory, 'planned_com': Path, 'planned_zmp': Path,
     'planned_footsteps': Path, 'planned_footstep_markers': MarkerArray,
     '/diagnostics': DiagnosticArray,
 }
+
+
+class PolledInputs:
+    """The planner's input subscriptions on a helper node no executor spins, drained as
+    serialised bytes by each tick (see the module docstring).
+
+    Args:
+        node: the planner node (its name, namespace and remappings name the topics).
+        qos: QoS of the sensor inputs; echo_qos: of the command echo.
+    """
+
+    def __init__(self, node: Node, qos: QoSProfile, echo_qos: QoSProfile):
+        self._node = rclpy.create_node(
+            f'{node.get_name()}_inputs', namespace=node.get_namespace(), context=node.context,
+            use_global_arguments=False, enable_rosout=False, start_parameter_services=False)
+        self._subs = []
+        for role, (msg_type, _) in PLANNER_INPUTS.items():
+            topic = node.resolve_topic_name(role)
+            sub = self._node.create_subscription(
+                msg_type, topic, lambda _msg: None,
+                echo_qos if role in OPTIONAL_INPUTS else qos, raw=True)
+            self._subs.append((role, sub, InputDecoder(role)))
+
+    def drain(self, runtime, now_s: float):
+        """Hand every waiting sample to ``runtime`` (received ``now_s``, s); yields
+        ``(role, problem)`` for each one refused."""
+        for role, sub, decode in self._subs:
+            while True:
+                taken = sub.handle.take_message(sub.msg_type, True)
+                if taken is None:
+                    break
+                try:
+                    sample = decode(taken[0])
+                except ma.AdapterError as exc:
+                    runtime.reject(role, str(exc))
+                    yield role, str(exc)
+                    continue
+                if not runtime.on_input(role, sample, now_s):
+                    yield role, runtime.last_rejection
+
+    def destroy(self) -> None:
+        self._node.destroy_node()
 
 
 class FootstepPlannerNode(Node):
@@ -68,9 +107,7 @@ class FootstepPlannerNode(Node):
         self.get_logger().info(f'warm-up done in {time.perf_counter() - t0:.2f} s')
         self.add_on_set_parameters_callback(validating_callback(self._specs, self._apply))
 
-        for role, (msg_type, convert) in INPUTS.items():
-            self.create_subscription(msg_type, role, self._input_callback(role, convert),
-                                     INPUT_QOS)
+        self._inputs = PolledInputs(self, INPUT_QOS, ECHO_QOS)
         reliable = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
         self._pubs = {'joint_trajectory': self.create_publisher(JointTrajectory,
                                                                 'joint_trajectory', reliable)}
@@ -87,23 +124,10 @@ class FootstepPlannerNode(Node):
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
-    def _input_callback(self, role, convert):
-        logger = self.get_logger()
-
-        def callback(msg):
-            try:
-                sample = convert(msg)
-            except ma.AdapterError as exc:
-                self.runtime.reject(role, str(exc))
-                logger.warning(f'rejected {role}: {exc}', throttle_duration_sec=1.0)
-                return
-            if not self.runtime.on_input(role, sample, self._now_s()):
-                logger.warning(f'rejected {role}: {self.runtime.last_rejection}',
-                               throttle_duration_sec=1.0)
-        return callback
-
     def _on_tick(self):
         now_s = self._now_s()
+        for role, problem in self._inputs.drain(self.runtime, now_s):
+            self.get_logger().warning(f'rejected {role}: {problem}', throttle_duration_sec=1.0)
         try:
             result = self.runtime.tick(now_s)
         except Exception as exc:  # noqa: BLE001 -- a bug must not stop the 1 ms loop
@@ -116,6 +140,10 @@ class FootstepPlannerNode(Node):
         if now_s >= self._next_gc:
             self._next_gc = now_s + 1.0
             gc.collect(0)
+
+    def destroy_node(self):
+        self._inputs.destroy()
+        super().destroy_node()
 
     def _apply(self, changes: dict) -> None:
         """Rebuild the runtime with the new values (refused as a whole if any is invalid)."""
@@ -130,21 +158,19 @@ class FootstepPlannerNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
+    """Run the node until SIGINT or SIGTERM (exit code 0; 2 for a bad parameter). The
+    signals are ours, not rclpy's: see ``footstep_planner.nodes.shutdown`` for why."""
+    from footstep_planner.nodes.shutdown import init_ros, spin_until_stopped
     node = None
     try:
-        node = FootstepPlannerNode()
-        rclpy.spin(node)
+        stop = init_ros(args)
+        node = FootstepPlannerNode()  # a signal during the warm-up (seconds) interrupts it
+        spin_until_stopped(node, stop)
     except ConfigurationError as exc:
         print(f'footstep_planner: bad parameter: {exc}', file=sys.stderr)
         return 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except RuntimeError:
-        # a SIGINT that lands inside rclpy's C++ take_message surfaces as RuntimeError;
-        # it is a normal shutdown when the signal handler has shut the context down
-        if rclpy.ok():
-            raise
     finally:
         if node is not None:
             node.destroy_node()
