@@ -26,7 +26,8 @@ from footstep_planner.resources import share_path
 
 RECORDED_TOPICS = ('/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_states', '/imu',
                    '/external_force', '/joint_trajectory', '/planned_com', '/planned_zmp',
-                   '/planned_footsteps', '/planned_footstep_markers', '/diagnostics')
+                   '/planned_footsteps', '/planned_footstep_markers', '/diagnostics',
+                   '/command_echo', '/planner_decision')
 
 
 def _run_count(text: str) -> int:

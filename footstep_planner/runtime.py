@@ -19,7 +19,9 @@ plus ``node.clock_offset_s``; plans are dated on the robot's clock. Each ``tick(
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
    trajectory and streams it in overlapping windows, each sent early enough for the
    output delay;
-5. publishes the replan's footsteps in the next tick, the planned paths one per tick once
+5. publishes each decision (``planner_decision``: the sample planned from and the act
+   time, so a replay of the recording dates its plans as live), the replan's footsteps in
+   the next tick, the planned paths one per tick once
    the whole body is done, and diagnostics (with input ages and output delays) at 1 Hz.
 
 Ticks allocate little: the outputs list and the ring buffers are reused, the trajectory
@@ -41,6 +43,7 @@ from footstep_planner.prediction import command_zmp_pieces, lipm_forward
 from footstep_planner.runtime_params import RUNTIME_PARAMS, all_param_specs  # noqa: F401
 from footstep_planner.sole_estimator import SoleEstimator
 from footstep_planner.tick_stats import TickStats
+from footstep_planner.types import DecisionRecord
 from footstep_planner.whole_body import WholeBodyGenerator
 
 #: role -> default topic name (relative, remappable in the node)
@@ -118,6 +121,9 @@ class PlannerRuntime:
         self._judge_from_s = -math.inf  # samples stamped earlier are not judged (robot clock)
         self._awaiting = None           # (plan stamp, act time) of a plan not echoed yet
         self._sent_plan = None          # the plan whose trajectory the robot follows
+        # {sample stamp (ns): act time (s)} of decisions taken live (a replay of their
+        # recording sets it), so a replan from such a sample is dated as it was live
+        self.recorded_act_times = {}
 
     def _stream_frames(self) -> int:
         return int(round(2 * self.params['node.window_period_s'] / self.dt_s)) + 1
@@ -316,7 +322,9 @@ class PlannerRuntime:
         window is feasible or nothing feasible runs, else keep the running plan."""
         reason = self.planner.trigger.last_reason
         self.replan_reasons[reason] = self.replan_reasons.get(reason, 0) + 1
-        t_exec = self.act_time_s(now_r)
+        t_exec = self.recorded_act_times.pop(stamp_key(state.time_s), None)
+        if t_exec is None:
+            t_exec = self.act_time_s(now_r)
         before = self.planner.trigger.snapshot()
         plan = self.planner.replan(self.predicted_state(state, t_exec))
         window = self.whole_body.first_window(plan)
@@ -326,7 +334,10 @@ class PlannerRuntime:
                           f'steps={len(plan.footsteps)} feasible={plan.feasible}')
         # retry only with samples taken once this plan would have acted
         self._judge_from_s = t_exec
-        if not window.feasible and self._commanding():
+        keep = not window.feasible and self._commanding()
+        res.outputs.append(('planner_decision', ma.decision_to_time_reference(DecisionRecord(
+            state.time_s, t_exec, f"{reason}: {'kept the running plan' if keep else 'adopted'}"))))
+        if keep:
             self.planner.trigger.restore(before)
             self.kept_running += 1
             res.events.append(f'kept the running plan: first window infeasible: '

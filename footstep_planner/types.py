@@ -149,3 +149,16 @@ class CommandEcho:
 
     stamp_s: float
     trajectory_stamp_s: float
+
+
+@dataclass
+class DecisionRecord:
+    """A replan as the planner took it: from the COM sample stamped ``sample_stamp_s``, a
+    plan dated ``act_time_s`` (when its first point acts; both s, robot clock); ``what``
+    says why and whether it was adopted. Published on ``planner_decision`` as a
+    ``sensor_msgs/TimeReference`` (``header.stamp`` = act time, ``time_ref`` = sample
+    stamp, ``source`` = what), so a replay of the recording dates its plans as live."""
+
+    sample_stamp_s: float
+    act_time_s: float
+    what: str = ''

@@ -10,8 +10,10 @@ from msg_adapters.diagnostics import (ERROR, OK, STALE, WARN, diagnostics_from_m
 from msg_adapters.errors import AdapterError
 from msg_adapters.inputs import (com_state_to_odometry, imu_sample_to_msg, imu_to_sample,
                                  joint_state_sample_to_msg, joint_state_to_sample,
-                                 echo_to_time_reference, odometry_to_com_state, point_to_zmp,
-                                 time_reference_to_echo, wrench_sample_to_msg,
+                                 decision_to_time_reference, echo_to_time_reference,
+                                 odometry_to_com_state, point_to_zmp,
+                                 time_reference_to_decision, time_reference_to_echo,
+                                 wrench_sample_to_msg,
                                  wrench_to_sample, zmp_to_point)
 from msg_adapters.markers import footsteps_to_markers
 from msg_adapters.paths import (SOLE_FRAMES, footsteps_to_path, path_to_arrays,
@@ -28,7 +30,8 @@ __all__ = [
     'odometry_to_com_state', 'com_state_to_odometry', 'point_to_zmp', 'zmp_to_point',
     'wrench_to_sample', 'wrench_sample_to_msg', 'joint_state_to_sample',
     'joint_state_sample_to_msg', 'imu_to_sample', 'imu_sample_to_msg',
-    'time_reference_to_echo', 'echo_to_time_reference',
+    'time_reference_to_echo', 'echo_to_time_reference', 'decision_to_time_reference',
+    'time_reference_to_decision',
     'footsteps_to_markers', 'SOLE_FRAMES', 'footsteps_to_path', 'path_to_footsteps',
     'path_to_arrays', 'plan_path_pieces', 'plan_to_com_path', 'plan_to_zmp_path',
     'RobotStateMessages', 'time_to_s', 's_to_time', 'duration_to_s', 's_to_duration',

@@ -13,8 +13,8 @@ from geometry_msgs.msg import PointStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Imu, JointState, TimeReference
 
-from footstep_planner.types import (CommandEcho, ComState, ImuSample, JointStateSample,
-                                    WrenchSample, ZmpSample)
+from footstep_planner.types import (CommandEcho, ComState, DecisionRecord, ImuSample,
+                                    JointStateSample, WrenchSample, ZmpSample)
 from msg_adapters.errors import AdapterError, require_finite, require_shape
 from msg_adapters.fields import set_xyz
 from msg_adapters.stamps import fill_stamp, time_to_s
@@ -198,3 +198,22 @@ def echo_to_time_reference(e: CommandEcho, source: str = 'joint_trajectory') -> 
     fill_stamp(msg.time_ref, e.trajectory_stamp_s)
     msg.source = source
     return msg
+
+
+# --- the planner's decision record: sensor_msgs/TimeReference ---------------------------
+
+def decision_to_time_reference(d: DecisionRecord) -> TimeReference:
+    """TimeReference of a DecisionRecord: ``header.stamp`` = act time, ``time_ref`` = the
+    stamp of the sample planned from, ``source`` = what was decided."""
+    msg = TimeReference()
+    fill_stamp(msg.header.stamp, d.act_time_s)
+    fill_stamp(msg.time_ref, d.sample_stamp_s)
+    msg.source = d.what
+    return msg
+
+
+def time_reference_to_decision(msg: TimeReference) -> DecisionRecord:
+    """DecisionRecord from its TimeReference (see ``decision_to_time_reference``)."""
+    act_s, sample_s = time_to_s(msg.header.stamp), time_to_s(msg.time_ref)
+    require_finite('planner_decision', np.array([act_s, sample_s]))
+    return DecisionRecord(sample_stamp_s=sample_s, act_time_s=act_s, what=msg.source)

@@ -454,10 +454,10 @@ def _footstep_paths(bag):
 def test_demo_recording_replays_to_the_decisions_taken_live(tmp_path):
     """The demo (bridge + planner as separate processes over DDS, recorded with
     ``footstep-planner record``) replayed offline decides the push as the live planner did:
-    same sides, positions within 1 cm, landing times within 20 ms.
+    same sides, positions within 1 mm, landing times within 1 ms.
 
-    The push's decision depends on the recorded inputs and on when it will act (the live
-    input age and output delay, which the bag does not hold exactly).
+    The push's decision depends on the recorded inputs and on when it acts (from the live
+    input age and output delay), which the live planner records on /planner_decision.
     Later ones (a healthy recovery has none) also depend on when the live node's deferred
     whole-body work went out, which its wall-clock budget set and no bag records (the
     replay counts work in pieces instead): on a machine too loaded for the live 1 kHz
@@ -479,8 +479,6 @@ def test_demo_recording_replays_to_the_decisions_taken_live(tmp_path):
         assert len(replayed) == 1, (summary, len(replayed))
     (_, steps_live), (_, steps_replay) = live[0], replayed[0]
     assert [s.side for s in steps_live] == [s.side for s in steps_replay]
-    # the live plan is predicted to the act time from the live input age and measured
-    # output delay, which the replay does not have: the same steps within a few ms of it
     for a, b in zip(steps_live, steps_replay):
-        assert np.hypot(a.x - b.x, a.y - b.y) <= 1e-2
-        assert abs(a.t_land_s - b.t_land_s) <= 2e-2
+        assert np.hypot(a.x - b.x, a.y - b.y) <= 1e-3
+        assert abs(a.t_land_s - b.t_land_s) <= 1e-3

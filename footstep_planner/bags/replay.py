@@ -19,8 +19,10 @@ Determinism: the replay itself adds nothing that varies (bag order, integer-ns c
 it runs the runtime with ``node.deterministic_work`` (the deferred whole-body work counted
 in pieces per tick instead of a wall-clock budget), so the same bag and parameters give the
 same outputs in the same ticks, every time; only the diagnostics' timing figures vary.
-The planner's state time is the COM sample's header stamp (``PlannerRuntime.state_time_s``),
-as live, so a replay plans from the same instant the live node did.
+The planner's state time is the COM sample's header stamp, as live; a live plan is dated
+when it would act (input age and measured output delay), which the replay takes from the
+recorded ``/planner_decision`` when the bag has it, so it plans from the same instant to
+the same act time as the live node did.
 
 Inputs are read from their CDR bytes by ``msg_adapters.cdr_inputs`` (the adapters' exact
 results, several times faster than rclpy messages) and copied to the output bag as read.
@@ -357,6 +359,23 @@ def node_inputs() -> tuple:
     return INPUTS, INPUT_TOPICS
 
 
+def recorded_act_times(reader: BagReader, remap: dict) -> dict:
+    """{sample stamp (ns): act time (s)} of the live planner's decisions recorded in the bag
+    (``/planner_decision``): a live plan is dated from the live input age and measured output
+    delay, which the bag does not hold, so the replay takes its dates from here."""
+    import msg_adapters as ma
+    from footstep_planner.latency import stamp_key
+    names = [n for n in reader.topics if remap.get(n, n) == '/planner_decision']
+    out = {}
+    for m in reader.messages(topics=names) if names else ():
+        try:
+            d = ma.time_reference_to_decision(reader.decode(m))
+        except (DecodeError, InputError):
+            continue
+        out[stamp_key(d.sample_stamp_s)] = d.act_time_s
+    return out
+
+
 def planner_runtime(params: dict | None):
     """(runtime, tick period s): the node's runtime, warmed up like the node does, with its
     deferred work counted in pieces per tick (``node.deterministic_work``) so that every
@@ -387,6 +406,7 @@ def replay_bag(bag, out=None, *, params: dict | None = None, remap: dict | None 
         resolve_inputs(reader, remap or {}, input_topics,
                        {r: typesupport.type_name_of(c) for r, (c, _) in inputs.items()})
         runtime, tick_period_s = planner_runtime(params)
+        runtime.recorded_act_times.update(recorded_act_times(reader, remap or {}))
     engine = ReplayEngine(reader, runtime, inputs=inputs, input_topics=input_topics,
                           remap=remap, tick_period_s=tick_period_s, rate=rate,
                           progress=progress)

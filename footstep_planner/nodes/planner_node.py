@@ -14,8 +14,9 @@ Subscribes (best effort, history ``INPUT_DEPTH``): ``com_state`` (nav_msgs/Odome
 ``joint_states`` (sensor_msgs/JointState), and (reliable) the bridge's ``command_echo``
 (sensor_msgs/TimeReference). Publishes: ``joint_trajectory`` (trajectory_msgs/JointTrajectory,
 RELIABLE depth 1), ``planned_com``/``planned_zmp``/``planned_footsteps`` (nav_msgs/Path),
-``planned_footstep_markers`` (visualization_msgs/MarkerArray), ``/diagnostics``. All names are
-remappable.
+``planned_footstep_markers`` (visualization_msgs/MarkerArray), ``planner_decision``
+(sensor_msgs/TimeReference, one per replan: ``header.stamp`` = act time, ``time_ref`` = the
+sample planned from), ``/diagnostics``. All names are remappable.
 """
 from __future__ import annotations
 
@@ -29,6 +30,7 @@ from nav_msgs.msg import Path
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from sensor_msgs.msg import TimeReference
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
@@ -48,7 +50,7 @@ ECHO_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 OUTPUTS = {
     'joint_trajectory': JointTrajectory, 'planned_com': Path, 'planned_zmp': Path,
     'planned_footsteps': Path, 'planned_footstep_markers': MarkerArray,
-    '/diagnostics': DiagnosticArray,
+    '/diagnostics': DiagnosticArray, 'planner_decision': TimeReference,
 }
 
 
