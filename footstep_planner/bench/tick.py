@@ -2,8 +2,10 @@
 node's parameter file ``config/planner.yaml``: a first window of 0.1 s).
 
 Steady tick: inputs fresh, no trigger (target median <= 50 us). Trigger tick: a pushed
-state, replan + first whole-body window + JointTrajectory message (target p99 <= 1 ms).
-Baseline in the same run: the replan alone, so the ratio shows what the tick adds.
+state, prediction to the act time + replan + first whole-body window + JointTrajectory
+message (target p99 <= 500 us). Baselines in the same run: the replan alone, so the ratio
+shows what the tick adds, and the prediction alone (standing, and 50 ms under a running
+plan's command).
 """
 from __future__ import annotations
 
@@ -48,6 +50,7 @@ def run(quick: bool = False) -> dict:
     rng = np.random.default_rng(7)
     n_trig = 30 if quick else 1000
     trigger, replan_only = np.empty(n_trig), np.empty(n_trig)
+    predict_standing, predict_command = np.empty(n_trig), np.empty(n_trig)
     for i in range(n_trig):
         speed = rng.uniform(0.2, 0.7)
         ang = rng.uniform(0, 2 * np.pi)
@@ -64,7 +67,13 @@ def run(quick: bool = False) -> dict:
             raise RuntimeError('the pushed state did not trigger a replan')
         trigger[i] = res.duration_s
         state = runtime.planner_state(t)
+        t0 = time.perf_counter()
+        runtime.predicted_state(state, state.time_s + 0.05)   # under the running plan
+        predict_command[i] = time.perf_counter() - t0
         runtime.planner.reset()
+        t0 = time.perf_counter()
+        runtime.predicted_state(state, runtime.act_time_s(t))  # standing: ZMP held
+        predict_standing[i] = time.perf_counter() - t0
         t0 = time.perf_counter()
         runtime.planner.replan(state)
         replan_only[i] = time.perf_counter() - t0
@@ -73,7 +82,9 @@ def run(quick: bool = False) -> dict:
         'tick_trigger_us': summarize_us(trigger),
         'tick_trigger_replan_only_us': summarize_us(replan_only),
         'tick_trigger_ratio_vs_replan': float(np.median(trigger) / np.median(replan_only)),
+        'tick_prediction_standing_us': summarize_us(predict_standing),
+        'tick_prediction_50ms_command_us': summarize_us(predict_command),
         'tick_targets_met': bool(np.median(steady) <= 50e-6 and
-                                 np.percentile(trigger, 99) <= 1e-3),
+                                 np.percentile(trigger, 99) <= 500e-6),
     }
 

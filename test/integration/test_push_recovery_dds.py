@@ -57,6 +57,11 @@ class Listener:
                                       QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 50)
         self.node.create_subscription(PathMsg, '/planned_footsteps', self._on_steps, reliable)
+        from sensor_msgs.msg import TimeReference
+        self.decisions = []
+        self.node.create_subscription(
+            TimeReference, '/planner_decision',
+            lambda m: self.decisions.append(ma.time_reference_to_decision(m)), reliable)
         self.push_pub = self.node.create_publisher(WrenchStamped, '/external_force', reliable)
         self.traj_pub = self.node.create_publisher(JointTrajectory, '/joint_trajectory',
                                                    QoSProfile(depth=1,
@@ -141,19 +146,21 @@ def test_push_recovery_over_dds(stack):
         push.wrench.force.x = 597.0
         ear.push_pub.publish(push)
         assert ear.spin(3.0, lambda: bool(ear.trajectories)), 'no replan after the push'
-        # the trigger tick: the COM crossed 0.03 m, the replan is stamped with that tick
-        # dated when it acts: the trigger tick + a tick + the assumed output delay (none
-        # is measured before the first plan) + the margin (config/planner.yaml defaults)
-        lead_s = 0.001 + 0.01 + 0.005
-        t_traj = ma.time_to_s(ear.trajectories[0][1].header.stamp) - lead_s
+        assert ear.spin(3.0, lambda: bool(ear.decisions)), 'no planner_decision'
+        first = ear.decisions[0]
         crossing = next(t for t, p, _ in ear.com if np.linalg.norm(p - origin) > 0.03)
         # /com_state is best effort: the listener may miss the very sample that crossed, so
         # the crossing lies after its last sample still inside 3 cm (not before)
         inside = max(t for t, p, _ in ear.com if t < crossing)
-        delay = t_traj - crossing
-        print(f'trigger tick {delay * 1e3:.2f} ms after the COM state that crossed 3 cm '
-              f'(previous sample heard {(crossing - inside) * 1e3:.2f} ms before it)')
-        assert inside - 1e-3 < t_traj <= crossing + 0.002 + 0.005  # 2 ticks + DDS slack
+        t_traj = ma.time_to_s(ear.trajectories[0][1].header.stamp)
+        print(f'decided from the sample {(first.sample_stamp_s - crossing) * 1e3:+.2f} ms '
+              f'from the first heard past 3 cm; acts '
+              f'{(first.act_time_s - first.sample_stamp_s) * 1e3:.2f} ms after it ({first.what})')
+        # the decision is the sample that crossed: a function of the samples, not of time
+        assert inside < first.sample_stamp_s <= crossing + 1e-9
+        # the first trajectory is dated at the decision's act time, later than the sample
+        assert t_traj == pytest.approx(first.act_time_s, abs=1e-6)
+        assert first.act_time_s > first.sample_stamp_s
         before = _rejections(ear.diag) or 0
         for bad in _bad_trajectories(ma):
             ear.traj_pub.publish(bad)
