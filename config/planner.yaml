@@ -57,9 +57,11 @@ footstep_planner:
       body_height_m: 0.609         # waist height, designed in advance (standing posture)
       height_gain: 1.0             # waist height corrected so the multi-link COM stays level
       floor_height_m: 0.0
-      window_s: 0.1                # first window, published in the trigger tick (0.1 s: the full
-                                   # trajectory follows within ~30 ms; keeps the tick < 1 ms)
-      horizon_s: 5.0               # whole joint trajectory, streamed over the next ticks
+      window_s: 0.2                # first window, published in the trigger tick: it must last until
+                                   # the full trajectory has arrived (on a loaded 2-core machine
+                                   # that took 60-120 ms after the trigger; 0.1 s ran out)
+      horizon_s: 2.5               # whole joint trajectory, streamed over the next ticks (the
+                                   # last landing is within 1 s; then the bridge holds the end)
       chunk_frames: 100            # frames per incremental piece (WholeBodyJob.step)
       com_alignment_passes: 4      # Newton steps matching the first frame's COM to the state
       velocity_alignment_s: 0.1    # > 0: waist lead so the multi-link COM starts at the measured velocity

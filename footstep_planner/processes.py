@@ -2,22 +2,36 @@
 
 A node started here runs ``python -m MODULE ...`` in its own session with its output in a
 log file; stopping it sends SIGINT (a clean rclpy shutdown; SIGTERM on request, which the
-nodes treat the same) and kills it only if it hangs.
+nodes treat the same) and kills it only if it hangs. On Linux a child also gets SIGTERM
+when the process that started it dies (``PR_SET_PDEATHSIG``): a killed demo or test run
+leaves no node running (five orphaned 1 kHz bridges once took 1.6 cores for 40 minutes).
 """
 from __future__ import annotations
 
+import ctypes
 import math
 import signal
 import subprocess
 import sys
 import time
 
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent() -> None:
+    """In the child, before exec: SIGTERM when the parent dies (Linux; elsewhere nothing)."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass
+
 
 def start_python(args, log_path, env=None) -> subprocess.Popen:
     """``python ARGS...`` with stdout and stderr in ``log_path``."""
     with open(log_path, 'wb') as log:  # the child keeps its own handle
         return subprocess.Popen([sys.executable, *args], env=env, stdout=log,
-                                stderr=subprocess.STDOUT, start_new_session=True)
+                                stderr=subprocess.STDOUT, start_new_session=True,
+                                preexec_fn=_die_with_parent if sys.platform == 'linux' else None)
 
 
 def start_node(module: str, params_file, log_path, env=None, ros_args=()) -> subprocess.Popen:

@@ -32,7 +32,7 @@ RUNTIME_PARAMS = (
     ParamSpec('node.window_period_s', 0.1,
               'a new overlapping window of the 5 s trajectory is sent this often (s)',
               min=0.01, max=1.0),
-    ParamSpec('node.work_budget_s', 0.0003,
+    ParamSpec('node.work_budget_s', 0.0005,
               'time a non-trigger tick may spend on the rest of the whole body (s)',
               min=0.00005, max=0.01),
     ParamSpec('node.deterministic_work', False,

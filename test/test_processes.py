@@ -63,3 +63,39 @@ def test_rss_of_a_live_and_of_a_gone_process(tmp_path):
     proc = start_python(['-c', 'pass'], tmp_path / 'c.log')
     proc.wait(10)
     assert math.isnan(rss_mb(proc.pid))
+
+
+def test_a_child_dies_with_the_process_that_started_it(tmp_path):
+    """A killed starter leaves no child behind (PR_SET_PDEATHSIG)."""
+    import os
+    import signal as sig
+    import subprocess
+    import sys
+    import time
+    pid_file = tmp_path / 'child.pid'
+    starter = subprocess.Popen([sys.executable, '-c', (
+        'import sys, time\n'
+        'from footstep_planner.processes import start_python\n'
+        f'p = start_python(["-c", "import time; time.sleep(60)"], {str(tmp_path / "c.log")!r})\n'
+        f'open({str(pid_file)!r}, "w").write(str(p.pid))\n'
+        'time.sleep(60)\n')])
+    try:
+        for _ in range(100):
+            if pid_file.exists() and pid_file.read_text():
+                break
+            time.sleep(0.05)
+        child = int(pid_file.read_text())
+        os.kill(starter.pid, sig.SIGKILL)
+        starter.wait(5)
+        for _ in range(100):
+            try:
+                os.kill(child, 0)
+            except ProcessLookupError:
+                break
+            time.sleep(0.05)
+        else:
+            os.kill(child, sig.SIGKILL)
+            raise AssertionError('the child outlived its starter')
+    finally:
+        if starter.poll() is None:
+            starter.kill()
