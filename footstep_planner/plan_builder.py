@@ -14,8 +14,6 @@ sizes of it, a 1-D interval test per axis with no hull to build.
 """
 from __future__ import annotations
 
-import math
-
 import numba
 import numpy as np
 
@@ -46,20 +44,17 @@ def _com(lq, com0, vel0, ref):
 
 def build_step_plan(prob, z, lq, t0_s: float, n_out: int, a_side: str, origin,
                     cost: float, evaluations: int, feasible: bool, reason: str,
-                    com0, vel0, swing=None) -> RecoveryPlan:
+                    com0, vel0) -> RecoveryPlan:
     """The three-step plan for search parameters ``z = (x1, y1, t1)``.
 
     ``prob`` holds the state in a local frame shifted by ``origin`` (m); outputs are
-    shifted back to the world frame. ``a_side`` is the foot that steps first; ``swing``
-    = (height m, vertical velocity m/s) when it is already in the air (its swing goes on).
+    shifted back to the world frame. ``a_side`` is the foot that steps first.
     """
     (k1, k2, k3), p1, p2, p3 = step_positions(prob, z)
     ox, oy = origin
     ref = zmp_reference(prob, z, n_out)
     com, vel = _com(lq, com0, vel0, ref)
     a_pos, _, a_contact, b_pos, _, b_contact = sole_trajectories(prob, z, n_out)
-    if swing is not None:
-        continue_swing(a_pos, a_contact, k1, swing[0], swing[1], prob[pb.STEP_H])
     for arr in (ref, com, a_pos, b_pos):
         arr[:, 0] += ox
         arr[:, 1] += oy
@@ -76,22 +71,6 @@ def build_step_plan(prob, z, lq, t0_s: float, n_out: int, a_side: str, origin,
                         right_sole=right, left_contact=lc, right_contact=rc,
                         cost=float(cost), evaluations=int(evaluations),
                         feasible=bool(feasible), reason=reason, params=params)
-
-
-def continue_swing(pos, contact, k_land: int, height_m: float, vz_mps: float,
-                   step_height_m: float) -> None:
-    """Make the first swing of ``pos`` (n, 3) m start in the air, at ``height_m`` and going
-    the way ``vz_mps`` says, instead of lifting off the floor: the height follows the rest
-    of the cycloid's ``h (1 - cos theta) / 2`` from the phase of that height to the landing
-    at sample ``k_land`` (the foot is airborne until then)."""
-    h = max(step_height_m, 1e-6)
-    theta0 = math.acos(min(max(1.0 - 2.0 * height_m / h, -1.0), 1.0))
-    if vz_mps < 0.0:
-        theta0 = 2.0 * math.pi - theta0   # on the way down
-    k = np.arange(k_land + 1)
-    theta = theta0 + (2.0 * math.pi - theta0) * k / max(k_land, 1)
-    pos[:k_land + 1, 2] = 0.5 * h * (1.0 - np.cos(theta))
-    contact[:k_land] = False
 
 
 def build_zero_step_plan(lq, t0_s: float, n_out: int, p0, target, centre, k_return: int,

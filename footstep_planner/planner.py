@@ -40,9 +40,7 @@ MAX_SPAN_M = 100.0             # largest plausible distance between COM, ZMP and
 @dataclass(frozen=True)
 class PlannerState:
     """Measured state: ZMP, COM (m), COM velocity (m/s), soles (m) in the world frame,
-    ``time_s`` (s) on the clock the plan will use, and which feet are on the floor. With one
-    foot in the air, ``swing_height_m`` (m above the floor) and ``swing_vz_mps`` (m/s) say
-    where its swing is, so a replan continues that swing instead of restarting it."""
+    ``time_s`` (s) on the clock the plan will use, and which feet are on the floor."""
 
     zmp: tuple
     com: tuple
@@ -52,8 +50,6 @@ class PlannerState:
     time_s: float
     left_contact: bool = True
     right_contact: bool = True
-    swing_height_m: float = 0.0
-    swing_vz_mps: float = 0.0
 
     def validated(self) -> 'PlannerState':
         """A copy with plain floats; InputError naming the field for bad values. A state
@@ -97,12 +93,8 @@ class PlannerState:
             if math.hypot(vals[name][0] - ref[0], vals[name][1] - ref[1]) > MAX_SPAN_M:
                 raise InputError(f'PlannerState.{name} is more than {MAX_SPAN_M} m from '
                                  'the COM: not a plausible measurement')
-        swing = (float(self.swing_height_m), float(self.swing_vz_mps))
-        if not all(math.isfinite(v) for v in swing):
-            raise InputError(f'PlannerState swing height/velocity not finite: {swing!r}')
         out = PlannerState(time_s=t, left_contact=bool(self.left_contact),
-                           right_contact=bool(self.right_contact), swing_height_m=swing[0],
-                           swing_vz_mps=swing[1], **vals)
+                           right_contact=bool(self.right_contact), **vals)
         object.__setattr__(out, '_checked', True)
         return out
 
@@ -226,11 +218,8 @@ class FootPlacementPlanner:
                     parts.append(f'leg reach exceeded by {v_reach:.3f} m')
                 reason = 'no candidate within the limits (least-bad plan): ' + '; '.join(parts)
             com0 = (s.com[0] - origin[0], s.com[1] - origin[1])
-            airborne = not (s.left_contact if side == 'left' else s.right_contact)
-            swing = (s.swing_height_m, s.swing_vz_mps) if airborne else None
             plan = build_step_plan(self.problem, z, self.lq, s.time_s, self.n_out, side,
-                                   origin, f, count, feasible, reason, com0, s.com_vel,
-                                   swing=swing)
+                                   origin, f, count, feasible, reason, com0, s.com_vel)
         self.last_plan = plan
         self.trigger.plan_started(plan)
         return plan

@@ -244,19 +244,14 @@ class PlannerRuntime:
         zmp = pieces[-1][0]
         left, right = state.left_sole, state.right_sole
         contacts = (state.left_contact, state.right_contact)
-        swing = (0.0, 0.0)
         if plan is not None:
-            k = min(max(int((t_exec_s - plan.t0_s) / plan.dt_s), 0), plan.n_samples - 2)
+            k = min(max(int((t_exec_s - plan.t0_s) / plan.dt_s), 0), plan.n_samples - 1)
             left = (float(plan.left_sole[k, 0]), float(plan.left_sole[k, 1]))
             right = (float(plan.right_sole[k, 0]), float(plan.right_sole[k, 1]))
             contacts = (bool(plan.left_contact[k]), bool(plan.right_contact[k]))
-            if contacts[0] != contacts[1]:  # one foot in the air: where its swing is
-                z = (plan.left_sole if not contacts[0] else plan.right_sole)[:, 2]
-                swing = (float(z[k]), float((z[k + 1] - z[k]) / plan.dt_s))
         return PlannerState(zmp=(float(zmp[0]), float(zmp[1])), com=com, com_vel=vel,
                             left_sole=left, right_sole=right, time_s=t_exec_s,
-                            left_contact=contacts[0], right_contact=contacts[1],
-                            swing_height_m=swing[0], swing_vz_mps=swing[1]).validated()
+                            left_contact=contacts[0], right_contact=contacts[1]).validated()
 
     def planner_state(self, now_s: float, com=None, paired=None) -> PlannerState:
         """The state of COM sample ``com`` with the ZMP and force samples ``paired``

@@ -1,7 +1,6 @@
 """Plan assembly: world frame, clock, held tail, COM from the core; the zero-step test
 against an explicit convex hull (lipm_sim)."""
 import numpy as np
-import pytest
 from hypothesis import given, settings, strategies as st
 
 from footstep_planner.lipm_sim import support_polygon
@@ -98,35 +97,3 @@ def test_last_zmp_change_is_the_start_of_the_final_stretch(rows):
     ref = np.array(rows, dtype=np.float64) * 0.01
     changes = np.flatnonzero(np.any(ref[1:] != ref[:-1], axis=1))
     assert last_zmp_change(ref) == (changes[-1] + 1 if changes.size else 0)
-
-
-def test_continue_swing_starts_in_the_air_and_lands_on_time():
-    """A swing that goes on from mid-air: the first sample at the current height, the
-    height continuous and within the step height, on the floor exactly at the landing."""
-    from footstep_planner.plan_builder import continue_swing
-    for height, vz in ((0.03, 0.4), (0.03, -0.4), (0.05, 0.0), (0.0, 0.0)):
-        pos = np.zeros((80, 3))
-        contact = np.ones(80, dtype=bool)
-        continue_swing(pos, contact, 40, height, vz, 0.05)
-        assert pos[0, 2] == pytest.approx(height, abs=1e-12)
-        assert pos[40, 2] == pytest.approx(0.0, abs=1e-12) and not pos[41:, 2].any()
-        assert np.all(pos[:, 2] <= 0.05 + 1e-12) and np.all(np.abs(np.diff(pos[:41, 2])) < 0.01)
-        assert not contact[:40].any() and contact[40:].all()
-        if vz < 0:   # on the way down it never rises again
-            assert np.all(np.diff(pos[:41, 2]) <= 1e-12)
-
-
-def test_a_replan_with_a_foot_in_the_air_continues_its_swing():
-    """PlannerState.swing_height_m: the airborne foot's plan starts where it is, in the air
-    (it used to restart from the floor: a jump the whole body turned into a floor pull)."""
-    planner = FootPlacementPlanner()
-    h = 0.5 * planner.params['limits.nominal_width_m']
-    state = PlannerState(zmp=(0.0, -h), com=(0.02, -0.05), com_vel=(0.5, 0.0),
-                         left_sole=(0.0, h), right_sole=(0.0, -h), time_s=3.0,
-                         left_contact=False, right_contact=True, swing_height_m=0.035,
-                         swing_vz_mps=0.3)
-    plan = planner.replan(state)
-    assert plan.footsteps and plan.footsteps[0].side == 'left'
-    assert plan.left_sole[0, 2] == pytest.approx(0.035, abs=1e-9) and not plan.left_contact[0]
-    k1 = int(round((plan.footsteps[0].t_land_s - plan.t0_s) / plan.dt_s))
-    assert plan.left_sole[k1, 2] == pytest.approx(0.0, abs=1e-12)

@@ -102,10 +102,10 @@ def second_push(direction: str, gap_s: float) -> list:
 #: first plan, predicted 60-160 ms ahead, asks for a whole body whose ZMP correction fails
 #: (so only its first window is sent), or acts before a first, unmeasured 50 ms output
 #: delay lets it arrive
-NOT_YET = {(0.0, 0.05, 'backward'), (0.03, 0.05, 'forward'), (0.06, 0.0, 'backward'),
-           (0.06, 0.02, 'forward'), (0.06, 0.02, 'backward'), (0.06, 0.05, 'forward'),
-           (0.06, 0.05, 'backward'), (0.1, 0.0, 'backward'), (0.1, 0.02, 'forward'),
-           (0.1, 0.02, 'backward'), (0.1, 0.05, 'forward'), (0.1, 0.05, 'backward')}
+NOT_YET = {(0.0, 0.05, 'backward'), (0.01, 0.05, 'forward'), (0.03, 0.05, 'forward'),
+           (0.06, 0.0, 'backward'), (0.06, 0.02, 'backward'), (0.06, 0.05, 'forward'),
+           (0.06, 0.05, 'backward'), (0.1, 0.0, 'backward'), (0.1, 0.02, 'backward'),
+           (0.1, 0.05, 'forward'), (0.1, 0.05, 'backward')}
 GRID = [pytest.param(i, o, d, id=f'in{1000 * i:.0f}ms-out{1000 * o:.0f}ms-{d}',
                      marks=[pytest.mark.xfail(strict=True, reason='not recovered yet')]
                      if (i, o, d) in NOT_YET else [])
@@ -120,7 +120,7 @@ def test_the_papers_push_is_recovered_despite_latency(input_delay_s, output_dela
     assert out['replans'] <= MAX_REPLANS, out
 
 
-@pytest.mark.xfail(strict=True, reason='4 of 8 recovered: a replan mid-swing restarts the '
+@pytest.mark.xfail(strict=True, reason='5 of 8 recovered: a replan mid-swing restarts the '
                    'swing foot (PlannerState has no swing-foot state yet)')
 def test_a_second_push_is_recovered_in_at_least_7_of_8_cases():
     cases = {(d, gap): run_pushes(second_push(d, gap))

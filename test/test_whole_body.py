@@ -24,7 +24,8 @@ PLANS = {
 
 @pytest.fixture(scope='module')
 def gen():
-    g = WholeBodyGenerator(load_param_file())
+    # the node's file, over the 5 s horizon these plans are written for
+    g = WholeBodyGenerator(dict(load_param_file(), **{'whole_body.horizon_s': 5.0}))
     g.warm_up()
     return g
 

@@ -406,7 +406,8 @@ def replay_bag(bag, out=None, *, params: dict | None = None, remap: dict | None 
         resolve_inputs(reader, remap or {}, input_topics,
                        {r: typesupport.type_name_of(c) for r, (c, _) in inputs.items()})
         runtime, tick_period_s = planner_runtime(params)
-        runtime.recorded_act_times.update(recorded_act_times(reader, remap or {}))
+        if hasattr(runtime, 'recorded_act_times'):   # (tests substitute scripted runtimes)
+            runtime.recorded_act_times.update(recorded_act_times(reader, remap or {}))
     engine = ReplayEngine(reader, runtime, inputs=inputs, input_topics=input_topics,
                           remap=remap, tick_period_s=tick_period_s, rate=rate,
                           progress=progress)
