@@ -112,6 +112,8 @@ class PlannerRuntime:
         self._sole_estimator = SoleEstimator()
         self.clock_offset_s = p['node.clock_offset_s']
         self.input_age = DelayStats(1000)          # COM sample ages when judged (s)
+        # the node's I/O per tick outside tick() (draining inputs, publishing; s)
+        self.io_stats = DelayStats(p['node.stats_window_ticks'])
         self.output_delay = OutputDelay(p['node.output_delay_s'])
         self.stale_samples = 0          # COM samples refused for planning: too old
         self.kept_running = 0           # infeasible replans that left the running plan
@@ -458,6 +460,7 @@ class PlannerRuntime:
                 'input_age_s': ages, 'inputs_ok': self._inputs_ok,
                 'sample_age_ms': self.input_age.summary_ms(),
                 'output_delay_ms': self.output_delay.stats.summary_ms(),
+                'io_ms': self.io_stats.summary_ms(),
                 'output_delay_estimate_s': self.output_delay.estimate_s,
                 'stale_samples': self.stale_samples, 'kept_running': self.kept_running,
                 'echo_missing': self.echo_missing, 'echoes_seen': self._echoes_seen,
@@ -476,7 +479,7 @@ class PlannerRuntime:
                   'rejected_inputs': str(sum(d['rejected_inputs'].values())),
                   'last_rejection': d['last_rejection']}
         values.update({f'input_age_{r}_s': f'{a:.4f}' for r, a in d['input_age_s'].items()})
-        for key in ('sample_age_ms', 'output_delay_ms'):
+        for key in ('sample_age_ms', 'output_delay_ms', 'io_ms'):
             values.update({f'{key[:-3]}_{q}_ms': f'{d[key][q]:.2f}' for q in ('p50', 'p99', 'max')})
         values.update({'stale_samples': str(d['stale_samples']),
                        'kept_running': str(d['kept_running']),

@@ -127,6 +127,7 @@ class FootstepPlannerNode(Node):
         return self.get_clock().now().nanoseconds * 1e-9
 
     def _on_tick(self):
+        t0 = time.perf_counter()
         now_s = self._now_s()
         for role, problem in self._inputs.drain(self.runtime, now_s):
             self.get_logger().warning(f'rejected {role}: {problem}', throttle_duration_sec=1.0)
@@ -139,6 +140,9 @@ class FootstepPlannerNode(Node):
             return
         for topic, msg in result.outputs:
             self._pubs[topic].publish(msg)
+        # the callback's own I/O (draining, publishing) beside the tick's work: a RELIABLE
+        # publisher can block while a subscriber does not acknowledge
+        self.runtime.io_stats.record(time.perf_counter() - t0 - result.duration_s)
         if now_s >= self._next_gc:
             self._next_gc = now_s + 1.0
             gc.collect(0)
