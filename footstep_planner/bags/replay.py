@@ -2,7 +2,7 @@
 
 The bag's planner inputs are fed to the same ``PlannerRuntime`` the node runs, converted
 with the results of the same ``msg_adapters`` functions the node's subscriptions use
-(``planner_node.INPUTS``). The clock is the sensors': each input arrives at its header
+(``msg_adapters.planner_inputs``). The clock is the sensors': each input arrives at its header
 stamp, in stamp order (ties in log order), and the tick runs every ``node.tick_period_s``
 after the inputs stamped up to that instant. Not the log times: they are when the recorder
 got round to a message, which on a loaded machine lags the sensor by up to tens of ms and
@@ -320,8 +320,8 @@ def _few_gc_passes():
 def _plan_record(now_s: float, plan) -> dict:
     if plan is None:
         return {'t_s': now_s}
-    # t_s: the tick that replanned (bag log time); state_time_s: the instant planned from
-    # (the COM sample's header stamp), which a live run and its replay share
+    # t_s: the tick that replanned (bag log time); state_time_s: the plan's start, the time
+    # it acts (from the recorded /planner_decision when the bag has it, as live)
     return {'t_s': now_s, 'state_time_s': float(plan.t0_s), 'cost': float(plan.cost),
             'feasible': bool(plan.feasible),
             'evaluations': int(plan.evaluations), 'reason': plan.reason,
