@@ -1,5 +1,5 @@
 # Parameters of the hardware bridge (node hrp3l_bridge), ROS 2 parameter-file form.
-# Declared with ranges in footstep_planner/bridge_params.py; units are in the names.
+# Declared with ranges in footstep_planner/bridge/params.py; units are in the names.
 #   ros2 run footstep_planner hrp3l_bridge --ros-args --params-file config/bridge.yaml
 hrp3l_bridge:
   ros__parameters:

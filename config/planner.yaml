@@ -8,7 +8,7 @@ footstep_planner:
     com_height_m: 0.62
     gravity_mps2: 9.80665
     discretization: exact      # 'euler' = paper's eq. 5; 'exact' = zero-order hold (NOTES.md)
-    # --- foot placement optimizer (paper section IV-V; footstep_planner/planner_params.py)
+    # --- foot placement optimizer (paper section IV-V; footstep_planner/optimizer/params.py)
     planner:
       horizon_samples: 300
       output_horizon_s: 5.0
@@ -47,7 +47,7 @@ footstep_planner:
       body_shift_m: 0.03
       plan_tolerance_m: 0.03
       settle_time_s: 0.5
-    # --- whole-body joint trajectories (paper III-B; footstep_planner/whole_body.py)
+    # --- whole-body joint trajectories (paper III-B; footstep_planner/whole_body/generator.py)
     whole_body:
       zmp_tolerance_m: 0.005       # ZMP correction stops within this of the planned ZMP
       max_iterations: 5            # cap on ZMP-correction iterations (then: not converged)

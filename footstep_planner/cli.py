@@ -14,8 +14,8 @@ import sys
 
 # name -> (module, one-line help)
 COMMANDS = {
-    'demo': ('footstep_planner.demo', "the paper's push-recovery experiment on the mock robot"),
-    'pushes': ('footstep_planner.push_benchmark',
+    'demo': ('footstep_planner.demo.main', "the paper's push-recovery experiment on the mock robot"),
+    'pushes': ('footstep_planner.sim.push_benchmark',
                'largest recovered push per direction vs the capturability bound'),
     'bench': ('footstep_planner.bench', 'timing benchmarks (median, p99, ratios)'),
     'replay': ('footstep_planner.bags.replay_cli', 'run the planner over a recorded bag'),

@@ -6,16 +6,15 @@ exactly as ``ros2 run ... --params-file`` flattens them.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
-
-import yaml
 
 from footstep_planner.exceptions import ConfigurationError
 from footstep_planner.resources import share_path
 from footstep_planner.types import DISCRETIZATIONS
+import yaml
 
 
 @dataclass(frozen=True)

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 def _specs(node: str):
     if node == 'planner':
-        from footstep_planner.runtime import all_param_specs
+        from footstep_planner.runtime.planner_runtime import all_param_specs
         return all_param_specs()
-    from footstep_planner.bridge_params import BRIDGE_PARAMS
+    from footstep_planner.bridge.params import BRIDGE_PARAMS
     return BRIDGE_PARAMS
 
 

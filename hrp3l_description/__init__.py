@@ -58,12 +58,16 @@ def urdf_path() -> Path:
     """
     if _PACKAGE_URDF.exists():
         return _PACKAGE_URDF
-    from footstep_planner.resources import share_path
-    try:
-        return share_path('urdf', URDF_FILE)
-    except FileNotFoundError as exc:
-        raise FileNotFoundError(f'{URDF_FILE} not found beside {__name__} ({_PACKAGE_URDF}) '
-                                f'nor in the install: {exc}') from None
+    looked = [str(_PACKAGE_URDF)]
+    try:  # an ament install keeps a copy under the package's share folder
+        from ament_index_python.packages import get_package_share_directory
+        installed = Path(get_package_share_directory('footstep_planner')) / 'urdf' / URDF_FILE
+        looked.append(str(installed))
+        if installed.exists():
+            return installed
+    except Exception:  # no ament index here, or the package is not installed in it
+        looked.append('the ament index (not set, or footstep_planner not in it)')
+    raise FileNotFoundError(f"{URDF_FILE} not found; looked in: {', '.join(looked)}")
 
 
 def load_model():

@@ -5,24 +5,22 @@ Converts measurements (Odometry, PointStamped, WrenchStamped, JointState, Imu) i
 node health into DiagnosticArray. Everything raises :class:`AdapterError` (an
 ``InputError``) on non-finite or inconsistent data. No ``rclpy.init`` is needed.
 """
-from msg_adapters.diagnostics import (ERROR, OK, STALE, WARN, diagnostics_from_msg,
-                                      diagnostics_to_msg, format_value, worst_level)
+from msg_adapters.diagnostics import (diagnostics_from_msg, diagnostics_to_msg, ERROR,
+                                      format_value, OK, STALE, WARN, worst_level)
 from msg_adapters.errors import AdapterError
-from msg_adapters.inputs import (com_state_to_odometry, imu_sample_to_msg, imu_to_sample,
+from msg_adapters.inputs import (com_state_to_odometry, decision_to_time_reference,
+                                 echo_to_time_reference, imu_sample_to_msg, imu_to_sample,
                                  joint_state_sample_to_msg, joint_state_to_sample,
-                                 decision_to_time_reference, echo_to_time_reference,
-                                 odometry_to_com_state, point_to_zmp,
-                                 time_reference_to_decision, time_reference_to_echo,
-                                 wrench_sample_to_msg,
-                                 wrench_to_sample, zmp_to_point)
+                                 odometry_to_com_state, point_to_zmp, time_reference_to_decision,
+                                 time_reference_to_echo, wrench_sample_to_msg, wrench_to_sample,
+                                 zmp_to_point)
 from msg_adapters.markers import footsteps_to_markers
-from msg_adapters.paths import (SOLE_FRAMES, footsteps_to_path, path_to_arrays,
-                                path_to_footsteps, plan_path_pieces, plan_to_com_path,
-                                plan_to_zmp_path)
+from msg_adapters.paths import (footsteps_to_path, path_to_arrays, path_to_footsteps,
+                                plan_path_pieces, plan_to_com_path, plan_to_zmp_path, SOLE_FRAMES)
 from msg_adapters.robot_state import RobotStateMessages
 from msg_adapters.stamps import duration_to_s, s_to_duration, s_to_time, time_to_s
-from msg_adapters.trajectory import (TrajectoryArrays, TrajectoryBuilder,
-                                     joint_plan_to_trajectory, trajectory_to_arrays)
+from msg_adapters.trajectory import (joint_plan_to_trajectory, trajectory_to_arrays,
+                                     TrajectoryArrays, TrajectoryBuilder)
 
 __all__ = [
     'AdapterError', 'OK', 'WARN', 'ERROR', 'STALE',

@@ -20,11 +20,10 @@ from __future__ import annotations
 
 import struct
 
-import numpy as np
-
 from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
 from msg_adapters import inputs
 from msg_adapters.errors import AdapterError, require_finite
+import numpy as np
 
 _ORIGIN = 4                       # CDR alignment starts after the encapsulation header
 _LITTLE_ENDIAN_CDR = b'\x00\x01'

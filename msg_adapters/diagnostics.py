@@ -12,11 +12,10 @@ from __future__ import annotations
 import math
 from numbers import Integral, Real
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-
 from msg_adapters.errors import AdapterError
 from msg_adapters.stamps import fill_stamp, time_to_s
+import numpy as np
 
 OK = 0
 WARN = 1

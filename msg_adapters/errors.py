@@ -7,9 +7,8 @@ while the message says exactly which field was wrong and why.
 """
 from __future__ import annotations
 
-import numpy as np
-
 from footstep_planner.exceptions import InputError
+import numpy as np
 
 
 class AdapterError(InputError):

@@ -8,16 +8,15 @@ Units are SI throughout: m, m/s, rad, rad/s, N, N m, m/s^2, s.
 """
 from __future__ import annotations
 
-import numpy as np
-from geometry_msgs.msg import PointStamped, WrenchStamped
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu, JointState, TimeReference
-
 from footstep_planner.types import (CommandEcho, ComState, DecisionRecord, ImuSample,
                                     JointStateSample, WrenchSample, ZmpSample)
+from geometry_msgs.msg import PointStamped, WrenchStamped
 from msg_adapters.errors import AdapterError, require_finite, require_shape
 from msg_adapters.fields import set_xyz
 from msg_adapters.stamps import fill_stamp, time_to_s
+from nav_msgs.msg import Odometry
+import numpy as np
+from sensor_msgs.msg import Imu, JointState, TimeReference
 
 COM_CHILD_FRAME = 'com'
 

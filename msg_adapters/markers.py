@@ -6,14 +6,12 @@ stale soles behind; then, per step, a flat cube the size of the sole and a text 
 """
 from __future__ import annotations
 
-import numpy as np
-
-import hrp3l_description as hrp
-from visualization_msgs.msg import Marker, MarkerArray
-
 from footstep_planner.types import RecoveryPlan
+import hrp3l_description as hrp
 from msg_adapters.errors import AdapterError
 from msg_adapters.stamps import fill_stamp
+import numpy as np
+from visualization_msgs.msg import Marker, MarkerArray
 
 NAMESPACE = 'footsteps'
 COLORS_RGBA = {'left': (0.15, 0.35, 0.95, 0.8), 'right': (0.95, 0.2, 0.15, 0.8)}

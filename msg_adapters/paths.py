@@ -11,13 +11,12 @@ package's convention — each pose's ``header.frame_id`` names the sole that lan
 """
 from __future__ import annotations
 
-import numpy as np
-from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Path
-
 from footstep_planner.types import Footstep, RecoveryPlan
+from geometry_msgs.msg import PoseStamped
 from msg_adapters.errors import AdapterError
 from msg_adapters.stamps import fill_stamp, time_to_s
+from nav_msgs.msg import Path
+import numpy as np
 
 SOLE_FRAMES = {'left': 'l_sole', 'right': 'r_sole'}
 SIDE_OF_FRAME = {v: k for k, v in SOLE_FRAMES.items()}

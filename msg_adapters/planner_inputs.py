@@ -9,11 +9,10 @@ message adapter, with the same results and the same ``AdapterError`` texts.
 from __future__ import annotations
 
 from geometry_msgs.msg import PointStamped, WrenchStamped
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import JointState, TimeReference
-
 from msg_adapters import inputs
 from msg_adapters.cdr_inputs import cdr_reader_for
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState, TimeReference
 
 #: role -> (message type, converter to our types); the five the planner needs
 REQUIRED_INPUTS = {

@@ -11,15 +11,14 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from geometry_msgs.msg import PointStamped, WrenchStamped
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu, JointState
-
 from msg_adapters.errors import AdapterError
 from msg_adapters.fields import doubles, set_xyz
 from msg_adapters.inputs import COM_CHILD_FRAME
 from msg_adapters.stamps import fill_stamp
+from nav_msgs.msg import Odometry
+import numpy as np
+from sensor_msgs.msg import Imu, JointState
 
 
 def _finite(what: str, *arrays_) -> None:

@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 
 from builtin_interfaces.msg import Duration, Time
-
 from msg_adapters.errors import AdapterError
 
 _INT32_MIN = -(2 ** 31)

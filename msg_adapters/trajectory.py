@@ -18,13 +18,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-
 from footstep_planner.types import JointPlan
 from msg_adapters.errors import AdapterError
 from msg_adapters.fields import doubles
 from msg_adapters.stamps import fill_stamp, time_to_s
+import numpy as np
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 # JTC compares the last velocity against float epsilon, not zero.
 END_VELOCITY_TOLERANCE = float(np.finfo(np.float32).eps)

@@ -3,21 +3,20 @@ ones: topics, counts and order agree with independent readers (the mcap library,
 unknown schemas, undecodable messages and broken bag directories are reported, not raised."""
 import shutil
 
-import pytest
-import yaml
+from footstep_planner.bags.reader import BagReader, DecodeError
+from footstep_planner.bags.writer import BagWriter
+from footstep_planner.exceptions import BagError
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from mcap.reader import make_reader
 from mcap.writer import Writer
 from nav_msgs.msg import Odometry
-from rosbags.rosbag2 import Reader as RosbagsReader
+import pytest
 from rclpy.serialization import serialize_message
-from std_msgs.msg import String
-
-from footstep_planner.bags.reader import BagReader, DecodeError
-from footstep_planner.bags.writer import BagWriter
-from footstep_planner.exceptions import BagError
 from rosbag2_bags import rosbag2_bag
+from rosbags.rosbag2 import Reader as RosbagsReader
+from std_msgs.msg import String
+import yaml
 
 T0_NS = 1_650_000_000_000_000_000
 

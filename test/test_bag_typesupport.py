@@ -1,12 +1,11 @@
 """typesupport: type names, rclpy classes, full definitions with dependencies (checked
 against two independent msg parsers: rosbags' and Foxglove's mcap_ros2) and type hashes
 (checked against rosbags' own RIHS01 computation)."""
-import pytest
+from footstep_planner.bags import typesupport as ts
 from mcap_ros2._dynamic import generate_dynamic
 from nav_msgs.msg import Odometry
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore
-
-from footstep_planner.bags import typesupport as ts
+import pytest
+from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
 TYPES = ['nav_msgs/msg/Odometry', 'geometry_msgs/msg/PointStamped',
          'geometry_msgs/msg/WrenchStamped', 'sensor_msgs/msg/JointState',

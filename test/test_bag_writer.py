@@ -2,24 +2,23 @@
 and Foxglove's mcap_ros2 schema-driven decoder), so ros2 bag and Foxglove accept it."""
 from pathlib import Path
 
-import pytest
-import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from footstep_planner.bags import typesupport
+from footstep_planner.bags.writer import BagWriter, qos_to_dict
+from footstep_planner.exceptions import BagError
 from geometry_msgs.msg import WrenchStamped
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from nav_msgs.msg import Odometry
-from rclpy.qos import QoSProfile, ReliabilityPolicy, DurabilityPolicy
+import pytest
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.rosbag2 import Reader as RosbagsReader
-from rosbags.typesys import Stores, get_typestore
+from rosbags.typesys import get_typestore, Stores
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from visualization_msgs.msg import Marker, MarkerArray
-
-from footstep_planner.bags import typesupport
-from footstep_planner.bags.writer import BagWriter, qos_to_dict
-from footstep_planner.exceptions import BagError
+import yaml
 
 T0_NS = 1_700_000_000_123_456_789
 

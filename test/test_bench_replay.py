@@ -3,15 +3,14 @@ times, and (benchmark marker) the whole section in quick mode."""
 import time
 from types import SimpleNamespace
 
-import pytest
-from geometry_msgs.msg import PointStamped
-from std_msgs.msg import String
-
-import msg_adapters as ma
 from footstep_planner.bags import reader as reader_mod
 from footstep_planner.bags.reader import BagReader
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.bench import replay as bench_replay
+from geometry_msgs.msg import PointStamped
+import msg_adapters as ma
+import pytest
+from std_msgs.msg import String
 
 
 def _bag(path, n=200):

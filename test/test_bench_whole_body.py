@@ -1,7 +1,6 @@
 """The whole-body benchmark section runs and reports every key of issue 4 (slow: timings)."""
-import pytest
-
 from footstep_planner.bench import whole_body
+import pytest
 
 
 @pytest.mark.benchmark

@@ -1,16 +1,15 @@
 """BridgeCore: validation, following, safety and the final command guard, on the mock."""
 import math
 
-import numpy as np
-import pytest
-
+from footstep_planner.bridge.core import BridgeCore
+from footstep_planner.bridge.drivers.mock.driver import MockDriver
+from footstep_planner.bridge.params import BRIDGE_PARAMS
+from footstep_planner.config import resolve
+from footstep_planner.types import JointPlan
 import hrp3l_description as hrp
 import msg_adapters as ma
-from footstep_planner.bridge_core import BridgeCore
-from footstep_planner.bridge_params import BRIDGE_PARAMS
-from footstep_planner.config import resolve
-from footstep_planner.drivers.mock import MockDriver
-from footstep_planner.types import JointPlan
+import numpy as np
+import pytest
 
 DT = 0.001
 

@@ -6,10 +6,9 @@ pytestmark = pytest.mark.ros
 
 @pytest.fixture
 def bridge():
+    from footstep_planner.nodes.bridge_node import Hrp3lBridgeNode
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-
-    from footstep_planner.nodes.bridge_node import Hrp3lBridgeNode
     context = rclpy.Context()
     rclpy.init(context=context)
     node = None

@@ -1,12 +1,11 @@
 """Bridge parameters: config/bridge.yaml against the declared specs."""
-import pytest
-import yaml
-
-from footstep_planner.bridge_params import (BRIDGE_PARAMS, NODE_NAME, RUNTIME_MUTABLE,
-                                            driver_kwargs, load_bridge_params)
-from footstep_planner.drivers.mock import MockDriver
+from footstep_planner.bridge.drivers.mock.driver import MockDriver
+from footstep_planner.bridge.params import (BRIDGE_PARAMS, driver_kwargs, load_bridge_params,
+                                            NODE_NAME, RUNTIME_MUTABLE)
 from footstep_planner.exceptions import ConfigurationError
 from footstep_planner.resources import share_path
+import pytest
+import yaml
 
 
 def test_the_packaged_file_sets_every_declared_parameter_and_nothing_else():

@@ -1,9 +1,8 @@
 """SafetySupervisor: arming, e-stop latch and watchdog."""
 import math
 
+from footstep_planner.bridge.safety import ARMED, DISARMED, ESTOPPED, SafetySupervisor
 import pytest
-
-from footstep_planner.bridge_safety import ARMED, DISARMED, ESTOPPED, SafetySupervisor
 
 
 def test_starts_disarmed_and_arms():

@@ -1,14 +1,13 @@
 """The footstep-planner command line: help, sub-commands, bench JSON, the Makefile's set-up."""
 import importlib
 import json
+from pathlib import Path
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
+from footstep_planner.cli import build_parser, COMMANDS, main
 import pytest
-
-from footstep_planner.cli import COMMANDS, build_parser, main
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -1,11 +1,10 @@
 """Closed-loop recoveries on the independent LIPM: planner + stabiliser + trigger."""
 import math
 
+from footstep_planner.optimizer.planner import FootPlacementPlanner
+from footstep_planner.sim.closed_loop import half_sine_force, simulate_push
+from footstep_planner.sim.push_benchmark import capture_bound
 import pytest
-
-from footstep_planner.closed_loop import half_sine_force, simulate_push
-from footstep_planner.planner import FootPlacementPlanner
-from footstep_planner.push_benchmark import capture_bound
 
 PLANNER = FootPlacementPlanner()
 

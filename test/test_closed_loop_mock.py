@@ -9,13 +9,12 @@ must not chase the motion it commanded (at most 2 replans, 1 expected).
 """
 import math
 
+from footstep_planner.config import load_param_file
+from footstep_planner.runtime.planner_runtime import PlannerRuntime
+from footstep_planner.sim.push_benchmark import capture_bound
+from footstep_planner.sim.robot_loop import SimulatedRobotLoop
 import numpy as np
 import pytest
-
-from footstep_planner.config import load_param_file
-from footstep_planner.push_benchmark import capture_bound
-from footstep_planner.runtime import PlannerRuntime
-from footstep_planner.sim_loop import SimulatedRobotLoop
 
 PEAK_N = 597.0
 PUSH_AT_S = 0.5

@@ -1,13 +1,12 @@
 """CommandBuffer: JTC-like interpolation and hold, against scipy's Hermite spline."""
-import numpy as np
-import pytest
+from footstep_planner.bridge.command_buffer import CommandBuffer
+from footstep_planner.exceptions import InputError
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.interpolate import CubicHermiteSpline
-
-from footstep_planner.command_buffer import CommandBuffer
-from footstep_planner.exceptions import InputError
 from msg_adapters import TrajectoryArrays
+import numpy as np
+import pytest
+from scipy.interpolate import CubicHermiteSpline
 
 J = 12
 

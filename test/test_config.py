@@ -1,8 +1,7 @@
 """Parameter files and ParamSpec validation."""
-import pytest
-
-from footstep_planner.config import MODEL_PARAMS, ParamSpec, flatten, load_param_file, resolve
+from footstep_planner.config import flatten, load_param_file, MODEL_PARAMS, ParamSpec, resolve
 from footstep_planner.exceptions import ConfigurationError
+import pytest
 
 
 def test_packaged_file_loads_with_model_parameters():

@@ -1,12 +1,12 @@
 """The compiled evaluation equals the brute-force reference; limits are penalised."""
+from footstep_planner.optimizer import problem as pb
+from footstep_planner.optimizer.cost import evaluate, evaluate_parts, reference_cost
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.optimizer.steps import step_positions
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
-
-from footstep_planner import problem as pb
-from footstep_planner.cost import evaluate, evaluate_parts, reference_cost
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
-from footstep_planner.steps import step_positions
 
 PLANNERS = {d: FootPlacementPlanner({'discretization': d}) for d in ('euler', 'exact')}
 

@@ -1,12 +1,11 @@
 """DelayLine: the FIFO that gives the simulated loop its transport latency."""
 import math
 
-import numpy as np
-import pytest
+from footstep_planner.sim.delay_line import DelayLine, DUE_TOLERANCE_S
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from footstep_planner.delay_line import DUE_TOLERANCE_S, DelayLine
+import numpy as np
+import pytest
 
 DT_S = 0.001
 #: the two clocks the loop is driven with: ``t += DT_S`` from 100 s (the closed-loop tests)

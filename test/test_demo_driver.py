@@ -3,8 +3,8 @@ only for a push whose duration differs, before that push and never right after t
 previous one; a refused duration stops the run. A fake operator on a fake clock."""
 from types import SimpleNamespace
 
-from footstep_planner import demo_driver
-from footstep_planner.demo_pushes import Push
+from footstep_planner.demo import operator as demo_driver
+from footstep_planner.demo.pushes import Push
 
 
 class FakeOperator:

@@ -3,10 +3,9 @@
 import argparse
 from types import SimpleNamespace
 
-import pytest
-
 from footstep_planner import cli
-from footstep_planner.demo_pushes import Push, parse_push, pushes_from_args
+from footstep_planner.demo.pushes import parse_push, Push, pushes_from_args
+import pytest
 
 
 def test_the_parts_of_a_push():

@@ -3,9 +3,10 @@ rate and the exit codes per run, one JSON document; exit code 0 only if all reco
 ``run_once`` (one whole demo over DDS) is replaced by a stand-in."""
 import json
 
+from footstep_planner import cli
+from footstep_planner.demo import main as demo
+from footstep_planner.demo import repeat as demo_repeat
 import pytest
-
-from footstep_planner import cli, demo, demo_repeat
 
 
 def _fake_runs(monkeypatch, verdicts, codes=None):

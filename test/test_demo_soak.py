@@ -3,11 +3,10 @@ and the trend figures (RSS growth, tick p99 slope and first/last window) it repo
 import json
 import math
 
+from footstep_planner.demo import soak as demo_soak
+from footstep_planner.demo.pushes import Push
 import numpy as np
 import pytest
-
-from footstep_planner import demo_soak
-from footstep_planner.demo_pushes import Push
 
 SOLES = {'left_sole_x': '0.0', 'left_sole_y': '0.1', 'right_sole_x': '0.2',
          'right_sole_y': '-0.1', 'fallen': 'false'}

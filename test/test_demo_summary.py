@@ -3,12 +3,12 @@ recording that does not say where one of the soles ended up."""
 import math
 from types import SimpleNamespace
 
+from footstep_planner.demo import summary as demo_summary
+from footstep_planner.demo.recovery_report import (push_verdicts, Recording, recovered,
+                                                   support_centre)
+from footstep_planner.types import Footstep
 import numpy as np
 import pytest
-
-from footstep_planner import demo_summary
-from footstep_planner.recovery_report import Recording, push_verdicts, recovered, support_centre
-from footstep_planner.types import Footstep
 
 TIMING = {'t_zero_s': 0.0, 't_push_s': 1.0}
 

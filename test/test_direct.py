@@ -1,14 +1,12 @@
 """Our compiled DIRECT reaches scipy.optimize.direct's minima (Jones 1993 test set, our cost)."""
 # objectives.py holds the test functions, so its own test lives here too (DIRECT's inputs)
+from footstep_planner.optimizer import objectives as ob
+from footstep_planner.optimizer.cost import evaluate
+from footstep_planner.optimizer.direct import DirectWorkspace
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
 import numpy as np
 import pytest
 from scipy.optimize import direct
-
-from footstep_planner.cost import evaluate
-from footstep_planner import objectives as ob
-from footstep_planner.direct import DirectWorkspace
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
-
 
 NAMES = {ob.BRANIN: 'branin', ob.GOLDSTEIN_PRICE: 'goldstein_price',
          ob.SIX_HUMP_CAMEL: 'six_hump_camel', ob.HARTMANN3: 'hartmann3'}

@@ -1,10 +1,9 @@
 """Driver selection, the MotorDriver contract and the real-robot placeholder."""
+from footstep_planner.bridge.drivers import (DriverError, DRIVERS, DriverUnavailableError,
+                                             make_driver, MotorDriver)
+from footstep_planner.bridge.drivers.hrp3l import Hrp3lDriver
 import numpy as np
 import pytest
-
-from footstep_planner.drivers import (DRIVERS, DriverError, DriverUnavailableError,
-                                      MotorDriver, make_driver)
-from footstep_planner.drivers.hrp3l import Hrp3lDriver
 
 
 def test_the_real_driver_says_what_is_missing():

@@ -1,15 +1,14 @@
 """MockDriver: the simulated HRP3L-JSK (servo lag, LIPM balance, contacts, sensors)."""
 import math
 
+from footstep_planner.bridge.drivers import DriverError, make_driver
+from footstep_planner.bridge.drivers.mock.driver import MockDriver
+from footstep_planner.bridge.drivers.mock.sensors import zmp_from_wrenches
+from footstep_planner.lipm.simulator import clip_to_polygon
+import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
-from footstep_planner.drivers import DriverError, make_driver
-from footstep_planner.drivers.mock import MockDriver
-from footstep_planner.drivers.mock_sensors import zmp_from_wrenches
-from footstep_planner.lipm_sim import clip_to_polygon
 
 DT = 0.001
 

@@ -1,12 +1,11 @@
-"""ScalarBalance against the reference implementation in footstep_planner.lipm_sim."""
-import numpy as np
-import pytest
+"""ScalarBalance against the reference implementation in footstep_planner.lipm.simulator."""
+from footstep_planner.bridge.drivers.mock.balance import ScalarBalance
+from footstep_planner.lipm.simulator import (clip_to_polygon, DcmStabilizer, LipmSimulator,
+                                             support_polygon)
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from footstep_planner.drivers.mock_balance import ScalarBalance
-from footstep_planner.lipm_sim import (DcmStabilizer, LipmSimulator, clip_to_polygon,
-                                       support_polygon)
+import numpy as np
+import pytest
 
 coord = st.floats(-0.5, 0.5)
 POLYGONS = [support_polygon([(0.0, 0.09), (0.0, -0.09)], 0.22, 0.12),

@@ -1,10 +1,9 @@
 """AnchoredKinematics: world placement from the anchor sole, landing and lift-off."""
+from footstep_planner.bridge.drivers.mock.kinematics import AnchoredKinematics
+import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
-from footstep_planner.drivers.mock_kinematics import AnchoredKinematics
 
 
 @pytest.fixture(scope='module')

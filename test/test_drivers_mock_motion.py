@@ -1,12 +1,11 @@
 """CommandedMotion: the commanded motion's COM rates and multi-link ZMP, against Pinocchio."""
 import math
 
+from footstep_planner.bridge.drivers.mock.motion import CommandedMotion
+import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
-from footstep_planner.drivers.mock_motion import CommandedMotion
 
 G = 9.80665
 DT = 0.001

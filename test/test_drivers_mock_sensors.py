@@ -1,12 +1,12 @@
 """Mock force sensors and IMU: the wrenches reproduce the ZMP and the load."""
+from footstep_planner.bridge.drivers.mock.sensors import (imu_reading, split_ground_reaction,
+                                                          wrench_in_sensor_frame,
+                                                          zmp_from_wrenches)
+from hypothesis import given
+from hypothesis import strategies as st
 import numpy as np
 import pinocchio as pin
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
-
-from footstep_planner.drivers.mock_sensors import (imu_reading, split_ground_reaction,
-                                                   wrench_in_sensor_frame, zmp_from_wrenches)
 
 small = st.floats(-0.1, 0.1)
 

@@ -3,13 +3,12 @@ own Writer (the reference), for any messages, chunk sizes and compressions, and 
 library's readers read them back."""
 import io
 
-import pytest
+from footstep_planner.bags.fast_mcap import FastWriter
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer
-
-from footstep_planner.bags.fast_mcap import FastWriter
+import pytest
 
 message = st.tuples(st.integers(0, 2), st.integers(0, 2 ** 63 - 1), st.binary(max_size=300),
                     st.integers(0, 2 ** 63 - 1), st.integers(0, 2 ** 32 - 1))

@@ -3,12 +3,11 @@ import os
 import shutil
 import xml.etree.ElementTree as ET
 
+from footstep_planner import resources
+import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
-from footstep_planner import resources
 
 
 @pytest.fixture(scope='module')

@@ -1,11 +1,10 @@
 """InputBuffer: freshness on receive time, pairing on the samples' own stamps."""
-import numpy as np
-import pytest
+from footstep_planner.runtime.input_buffer import INPUT_ROLES, InputBuffer
+from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from footstep_planner.input_buffer import INPUT_ROLES, InputBuffer
-from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
+import numpy as np
+import pytest
 
 JOINTS = ('a', 'b')
 

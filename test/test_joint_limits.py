@@ -1,10 +1,9 @@
 """The URDF-limit check of joint trajectories: first violation found, velocities sent."""
-import numpy as np
-import pytest
+from footstep_planner.whole_body import joint_limits as jl
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from footstep_planner import joint_limits as jl
+import numpy as np
+import pytest
 
 DT = 0.005
 LOWER, UPPER, VLIM = np.full(3, -1.0), np.full(3, 1.0), np.full(3, 2.0)

@@ -1,11 +1,10 @@
 """Compiled FK / COM / centroidal momentum against Pinocchio."""
+from footstep_planner.whole_body.kinematics import (com_and_momentum, frame_com, frame_state,
+                                                    RobotKinematics, rotation_rate)
+import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
-from footstep_planner.kinematics import (RobotKinematics, com_and_momentum, frame_com,
-                                         frame_state, rotation_rate)
 
 MODEL = hrp.load_model()
 

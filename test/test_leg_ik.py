@@ -1,13 +1,12 @@
 """Closed-form leg IK: round trips against Pinocchio forward kinematics, unreachable flagged."""
+from footstep_planner.exceptions import InfeasibleTargetError
+from footstep_planner.whole_body.leg_ik import IK_OK, IK_TOO_CLOSE, IK_TOO_FAR, LegIK
+import hrp3l_description as hrp
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pinocchio as pin
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
-import hrp3l_description as hrp
-from footstep_planner.exceptions import InfeasibleTargetError
-from footstep_planner.leg_ik import IK_OK, IK_TOO_CLOSE, IK_TOO_FAR, LegIK
 
 MODEL = hrp.load_model()
 DATA = MODEL.createData()

@@ -1,12 +1,11 @@
 """The independent LIPM simulation against the pendulum's closed-form solution."""
 import math
 
-import numpy as np
+from footstep_planner.lipm.simulator import (clip_to_polygon, convex_hull, DcmStabilizer,
+                                             LipmSimulator, support_polygon)
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from footstep_planner.lipm_sim import (DcmStabilizer, LipmSimulator, clip_to_polygon,
-                                       convex_hull, support_polygon)
+import numpy as np
 
 
 @settings(max_examples=30, deadline=None)

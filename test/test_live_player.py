@@ -1,21 +1,20 @@
 """``footstep-planner replay --live`` over real DDS: a separate player process publishes a
 bag with /clock on this run's isolated domain; a subscriber here checks what arrives."""
 import json
+from pathlib import Path
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
-
-import pytest
-import rclpy
-from nav_msgs.msg import Odometry
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
 
 from footstep_planner.bags.live_player import _qos_for
 from footstep_planner.bags.writer import BagWriter
+from nav_msgs.msg import Odometry
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
 
 REPO = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.ros

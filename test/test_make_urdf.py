@@ -1,10 +1,9 @@
 """The URDF generator: the file in the tree is its output; the solved waist COM is right."""
+import hrp3l_description as hrp
+from hrp3l_description import make_urdf
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
-from hrp3l_description import make_urdf
 
 
 def test_urdf_file_is_what_the_generator_writes():

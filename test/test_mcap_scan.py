@@ -2,15 +2,14 @@
 inside chunks, summary cut off. The scan never raises, keeps every message it can prove
 intact, and reports where the damage starts. Chunk positions come from the mcap library's
 own index of the good file, not from the code under test."""
-import pytest
-from hypothesis import HealthCheck, given, settings
+from footstep_planner.bags import mcap_scan
+from footstep_planner.bags.writer import BagWriter
+from hypothesis import given, HealthCheck, settings
 from hypothesis import strategies as st
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 from nav_msgs.msg import Odometry
-
-from footstep_planner.bags import mcap_scan
-from footstep_planner.bags.writer import BagWriter
+import pytest
 
 T0_NS = 1_600_000_000_000_000_000
 

@@ -3,17 +3,16 @@ rclpy deserialisation followed by the message adapters (the independent referenc
 samples bit for bit, or the same AdapterError text; anything unusual falls back (None)."""
 import math
 
-import numpy as np
-import pytest
 from geometry_msgs.msg import PointStamped, WrenchStamped
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, HealthCheck, settings
 from hypothesis import strategies as st
-from nav_msgs.msg import Odometry
-from rclpy.serialization import deserialize_message, serialize_message
-from sensor_msgs.msg import JointState
-
 import msg_adapters as ma
 from msg_adapters import cdr_inputs as cdr
+from nav_msgs.msg import Odometry
+import numpy as np
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
 
 # every float64 including NaN, inf, -0.0 and subnormals: the adapters must refuse the same
 any_float = st.floats(allow_nan=True, allow_infinity=True)

@@ -1,13 +1,12 @@
 """msg_adapters.diagnostics: status tuples <-> DiagnosticArray."""
 import math
 
-import numpy as np
-import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 from hypothesis import given
 from hypothesis import strategies as st
-
 import msg_adapters as ma
+import numpy as np
+import pytest
 
 
 def test_levels_are_the_message_constants():

@@ -1,12 +1,12 @@
 """Shared field fillers: exact values, float64 arrays rclpy accepts as they are."""
 import array
 
-import numpy as np
 from geometry_msgs.msg import Vector3
-from hypothesis import given, strategies as st
-from sensor_msgs.msg import JointState
-
+from hypothesis import given
+from hypothesis import strategies as st
 from msg_adapters.fields import doubles, set_xyz
+import numpy as np
+from sensor_msgs.msg import JointState
 
 
 @given(st.lists(st.floats(allow_nan=False, allow_infinity=False, width=64), min_size=3,

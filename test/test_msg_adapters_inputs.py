@@ -1,18 +1,16 @@
 """msg_adapters.inputs: measurement messages <-> our sample types (round trips, refusals)."""
 import math
 
-import numpy as np
-import pytest
+from footstep_planner.exceptions import InputError
+from footstep_planner.types import ComState, ImuSample, JointStateSample, WrenchSample, ZmpSample
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu, JointState
-
 import msg_adapters as ma
-from footstep_planner.exceptions import InputError
-from footstep_planner.types import (ComState, ImuSample, JointStateSample, WrenchSample,
-                                    ZmpSample)
+from nav_msgs.msg import Odometry
+import numpy as np
+import pytest
+from sensor_msgs.msg import Imu, JointState
 
 finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False)
 vec3 = arrays(np.float64, 3, elements=finite)

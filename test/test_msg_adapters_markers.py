@@ -1,11 +1,10 @@
 """msg_adapters.markers: footsteps as a MarkerArray."""
 import math
 
+from footstep_planner.types import Footstep
+import msg_adapters as ma
 import pytest
 from visualization_msgs.msg import Marker
-
-import msg_adapters as ma
-from footstep_planner.types import Footstep
 
 STEPS = (Footstep('right', 0.1, -0.1, 0.8), Footstep('left', 0.25, 0.12, 1.3))
 

@@ -1,13 +1,12 @@
 """msg_adapters.paths: planned COM/ZMP and footsteps as nav_msgs/Path."""
 import math
 
-import numpy as np
-import pytest
+from footstep_planner.types import Footstep, RecoveryPlan
 from hypothesis import given
 from hypothesis import strategies as st
-
 import msg_adapters as ma
-from footstep_planner.types import Footstep, RecoveryPlan
+import numpy as np
+import pytest
 
 
 def make_plan(n=101, t0=2.0, dt=0.005, steps=()):

@@ -1,15 +1,13 @@
 """RobotStateMessages: reused messages carry exactly what the one-shot adapters do."""
 import math
 
-import numpy as np
-import pytest
+from footstep_planner.types import ComState, ImuSample, JointStateSample, WrenchSample, ZmpSample
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-
 import msg_adapters as ma
-from footstep_planner.types import (ComState, ImuSample, JointStateSample, WrenchSample,
-                                    ZmpSample)
+import numpy as np
+import pytest
 
 NAMES = tuple(f'j{i}' for i in range(12))
 vec = lambda n: arrays(np.float64, n, elements=st.floats(-1e3, 1e3))  # noqa: E731

@@ -1,13 +1,12 @@
 """msg_adapters.stamps: float seconds <-> builtin_interfaces Time/Duration."""
 import math
 
-import pytest
 from builtin_interfaces.msg import Time
 from hypothesis import given
 from hypothesis import strategies as st
-
 from msg_adapters import AdapterError, duration_to_s, s_to_duration, s_to_time, time_to_s
 from msg_adapters.stamps import fill_stamp
+import pytest
 
 seconds = st.floats(min_value=-2.0e9, max_value=2.0e9, allow_nan=False)
 

@@ -1,16 +1,15 @@
 """msg_adapters.trajectory: JointPlan -> JointTrajectory (JTC rules) and validation back."""
 import math
 
-import numpy as np
-import pytest
+from footstep_planner.types import JointPlan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-
 import msg_adapters as ma
-from footstep_planner.types import JointPlan
 from msg_adapters.stamps import s_to_duration, s_to_time
+import numpy as np
+import pytest
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 NAMES = tuple(f'{s}_{j}' for s in ('l', 'r') for j in
               ('hip_y', 'hip_r', 'hip_p', 'knee', 'ankle_p', 'ankle_r'))

@@ -1,12 +1,11 @@
 """Multi-link ZMP from momentum: against Pinocchio, a point-mass identity and RNEA."""
+from footstep_planner.exceptions import InfeasibleTargetError
+from footstep_planner.lipm.singular_lq import SingularLQ
+from footstep_planner.whole_body.multilink_zmp import MultiLinkZmp
+import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
-from footstep_planner.exceptions import InfeasibleTargetError
-from footstep_planner.multilink_zmp import MultiLinkZmp
-from footstep_planner.singular_lq import SingularLQ
 
 MODEL = hrp.load_model()
 ZMP = MultiLinkZmp(MODEL)

@@ -1,10 +1,9 @@
 """DIRECT's objectives: the test set at its published minimisers, and the dispatch."""
+from footstep_planner.optimizer import objectives as ob
+from footstep_planner.optimizer.cost import evaluate
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
 import numpy as np
 import pytest
-
-from footstep_planner import objectives as ob
-from footstep_planner.cost import evaluate
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
 
 
 @pytest.mark.parametrize('kind, x_star', [

@@ -1,12 +1,11 @@
 """The offline demo recording (bridge core + mock robot + planner runtime in one loop) and
 its replay: the replay through the real planner takes exactly the decisions taken while
 recording, and twice the same."""
-import pytest
-
-from footstep_planner.bags.offline_demo import PERIOD_NS, T0_NS, record_offline_demo, steps_close
+from footstep_planner.bags.offline_demo import PERIOD_NS, record_offline_demo, steps_close, T0_NS
 from footstep_planner.bags.reader import BagReader
 from footstep_planner.bags.replay import replay_bag
 from footstep_planner.bags.writer import BagWriter
+import pytest
 
 DURATION_S = 1.5
 

@@ -1,9 +1,9 @@
 """The ROS-install path: colcon builds the package and everything lands where ros2 expects."""
 import os
+from pathlib import Path
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 

@@ -16,7 +16,7 @@ def test_readme_tables_match_the_declared_parameters():
 
 def test_every_planner_yaml_key_is_a_declared_parameter():
     from footstep_planner.config import load_param_file
-    from footstep_planner.runtime import all_param_specs
+    from footstep_planner.runtime.planner_runtime import all_param_specs
     declared = {s.name for s in all_param_specs()}
     unknown = set(load_param_file()) - declared
     assert not unknown, f'config/planner.yaml has undeclared keys: {sorted(unknown)}'

@@ -1,13 +1,13 @@
 """Plan assembly: world frame, clock, held tail, COM from the core; the zero-step test
 against an explicit convex hull (lipm_sim)."""
+from footstep_planner.lipm.simulator import support_polygon
+from footstep_planner.lipm.singular_lq import SingularLQ
+from footstep_planner.optimizer.plan_builder import (build_zero_step_plan, inside_double_support,
+                                                     zero_step_target)
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
-from hypothesis import given, settings, strategies as st
-
-from footstep_planner.lipm_sim import support_polygon
-from footstep_planner.plan_builder import (build_zero_step_plan, inside_double_support,
-                                           zero_step_target)
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
-from footstep_planner.singular_lq import SingularLQ
 
 
 def test_step_plan_is_shifted_back_to_the_world_and_held():
@@ -93,7 +93,7 @@ def test_zero_step_target_zeroes_eq30():
 @settings(max_examples=80, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 2), st.integers(0, 2)), min_size=1, max_size=40))
 def test_last_zmp_change_is_the_start_of_the_final_stretch(rows):
-    from footstep_planner.plan_builder import last_zmp_change
+    from footstep_planner.optimizer.plan_builder import last_zmp_change
     ref = np.array(rows, dtype=np.float64) * 0.01
     changes = np.flatnonzero(np.any(ref[1:] != ref[:-1], axis=1))
     assert last_zmp_change(ref) == (changes[-1] + 1 if changes.size else 0)

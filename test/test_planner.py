@@ -1,14 +1,14 @@
 """Public API of FootPlacementPlanner: plans, zero-step plans, infeasible pushes, bad input."""
 import math
 
+from footstep_planner.exceptions import ConfigurationError, InputError
+from footstep_planner.lipm.singular_lq import SingularLQ
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.types import Footstep, RecoveryPlan
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
-
-from footstep_planner.exceptions import ConfigurationError, InputError
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
-from footstep_planner.singular_lq import SingularLQ
-from footstep_planner.types import Footstep, RecoveryPlan
 
 PLANNER = FootPlacementPlanner.from_yaml()
 P = PLANNER.params

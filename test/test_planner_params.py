@@ -1,10 +1,9 @@
 """Parameter specs: one declaration, packaged YAML agrees, bad values refused by name."""
-import pytest
-
 from footstep_planner.config import load_param_file
 from footstep_planner.exceptions import ConfigurationError
-from footstep_planner.planner_params import (OPTIMIZER_PARAMS, PLANNER_PARAMS, STRICT_PREFIXES,
-                                             resolve_planner_params)
+from footstep_planner.optimizer.params import (OPTIMIZER_PARAMS, PLANNER_PARAMS,
+                                               resolve_planner_params, STRICT_PREFIXES)
+import pytest
 
 
 def test_every_spec_is_declared_once_with_unit_and_range():

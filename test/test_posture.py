@@ -1,12 +1,11 @@
 """Per-frame posture: waist from the COM, both legs by IK, COM alignment by Newton steps."""
+from footstep_planner.whole_body.kinematics import RobotKinematics
+from footstep_planner.whole_body.leg_ik import IK_OK, IK_TOO_FAR
+from footstep_planner.whole_body.posture import leg_parameters, pose_frames
+import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
-from footstep_planner.kinematics import RobotKinematics
-from footstep_planner.leg_ik import IK_OK, IK_TOO_FAR
-from footstep_planner.posture import leg_parameters, pose_frames
 
 MODEL = hrp.load_model()
 KIN = RobotKinematics(MODEL)

@@ -1,12 +1,11 @@
 """prediction: the LIPM run forward under a command's ZMP plus the measured offset."""
 import math
 
-import numpy as np
+from footstep_planner.lipm.prediction import command_zmp_pieces, lipm_forward
+from footstep_planner.lipm.simulator import LipmSimulator
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from footstep_planner.lipm_sim import LipmSimulator
-from footstep_planner.prediction import command_zmp_pieces, lipm_forward
+import numpy as np
 
 OMEGA = math.sqrt(9.80665 / 0.62)
 

@@ -1,11 +1,10 @@
 """The packed problem array: constants, tables and state where the kernels read them."""
 import math
 
+from footstep_planner.lipm.singular_lq import SingularLQ
+from footstep_planner.optimizer import problem as pb
+from footstep_planner.optimizer.params import resolve_planner_params
 import numpy as np
-
-from footstep_planner import problem as pb
-from footstep_planner.planner_params import resolve_planner_params
-from footstep_planner.singular_lq import SingularLQ
 
 
 def test_layout_and_tables():

@@ -1,7 +1,7 @@
 """Child processes: SIGINT first, SIGKILL only for one that hangs; output in the log."""
 import math
 
-from footstep_planner.processes import start_python, stop
+from footstep_planner.demo.processes import start_python, stop
 
 GRACEFUL = ('import signal, sys, time\n'
             "signal.signal(signal.SIGINT, lambda *a: sys.exit(0))\n"
@@ -58,7 +58,7 @@ def test_sigterm_on_request(tmp_path):
 def test_rss_of_a_live_and_of_a_gone_process(tmp_path):
     import os
 
-    from footstep_planner.processes import rss_mb
+    from footstep_planner.demo.processes import rss_mb
     assert 1.0 < rss_mb(os.getpid()) < 100000.0
     proc = start_python(['-c', 'pass'], tmp_path / 'c.log')
     proc.wait(10)
@@ -75,7 +75,7 @@ def test_a_child_dies_with_the_process_that_started_it(tmp_path):
     pid_file = tmp_path / 'child.pid'
     starter = subprocess.Popen([sys.executable, '-c', (
         'import sys, time\n'
-        'from footstep_planner.processes import start_python\n'
+        'from footstep_planner.demo.processes import start_python\n'
         f'p = start_python(["-c", "import time; time.sleep(60)"], {str(tmp_path / "c.log")!r})\n'
         f'open({str(pid_file)!r}, "w").write(str(p.pid))\n'
         'time.sleep(60)\n')])

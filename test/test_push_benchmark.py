@@ -1,10 +1,9 @@
 """The push benchmark: capturability bound, the paper's case, the bisection."""
 import math
 
+from footstep_planner.optimizer.planner import FootPlacementPlanner
+from footstep_planner.sim.push_benchmark import capture_bound, largest_recovered, paper_case
 import pytest
-
-from footstep_planner.planner import FootPlacementPlanner
-from footstep_planner.push_benchmark import capture_bound, largest_recovered, paper_case
 
 PLANNER = FootPlacementPlanner()
 

@@ -2,21 +2,20 @@
 isolated domain (test/conftest.py), messages published from here, then SIGINT or SIGTERM;
 the bag must be closed properly and hold exactly what was sent."""
 import contextlib
+from pathlib import Path
 import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
-
-import pytest
-import rclpy
-from nav_msgs.msg import Odometry
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rosbags.rosbag2 import Reader as RosbagsReader
-from std_msgs.msg import String
 
 from footstep_planner.bags.reader import BagReader
 from footstep_planner.bags.record_cli import adapted_qos
+from nav_msgs.msg import Odometry
+import pytest
+import rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosbags.rosbag2 import Reader as RosbagsReader
+from std_msgs.msg import String
 
 REPO = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.ros

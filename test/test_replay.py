@@ -8,30 +8,28 @@ planner over the demo's own recording."""
 import argparse
 import io
 import json
+from pathlib import Path
 import re
 import subprocess
 import sys
-from pathlib import Path
 from types import SimpleNamespace
 
-import numpy as np
-import pytest
-from geometry_msgs.msg import PointStamped, WrenchStamped
-from nav_msgs.msg import Odometry
-from rosbags.rosbag2 import Reader as RosbagsReader
-from sensor_msgs.msg import JointState
-
-import msg_adapters as ma
 from footstep_planner.bags import replay as replay_mod
 from footstep_planner.bags import replay_cli
 from footstep_planner.bags.reader import BagReader
-from footstep_planner.bags.replay import (MissingInputsError, ReplayEngine, parse_remaps,
-                                          replay_bag)
+from footstep_planner.bags.replay import MissingInputsError, parse_remaps, replay_bag, ReplayEngine
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError
-from rosbag2_bags import rosbag2_bag
 from footstep_planner.types import (ComState, Footstep, JointStateSample, RecoveryPlan,
                                     WrenchSample, ZmpSample)
+from geometry_msgs.msg import PointStamped, WrenchStamped
+import msg_adapters as ma
+from nav_msgs.msg import Odometry
+import numpy as np
+import pytest
+from rosbag2_bags import rosbag2_bag
+from rosbags.rosbag2 import Reader as RosbagsReader
+from sensor_msgs.msg import JointState
 
 REPO = Path(__file__).resolve().parents[1]
 T0_NS = 1_700_000_000_000_000_000

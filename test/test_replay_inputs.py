@@ -2,14 +2,13 @@
 type; a bag lacking one is refused with a message that lists what it has and needs."""
 from types import SimpleNamespace
 
-import pytest
-from hypothesis import given
-from hypothesis import strategies as st
-
 from footstep_planner.bags.reader import TopicInfo
-from footstep_planner.bags.replay_inputs import (MissingInputsError, absolute, parse_remaps,
+from footstep_planner.bags.replay_inputs import (absolute, MissingInputsError, parse_remaps,
                                                  resolve_inputs)
 from footstep_planner.exceptions import BagError
+from hypothesis import given
+from hypothesis import strategies as st
+import pytest
 
 INPUT_TOPICS = {'com_state': 'com_state', 'zmp': '/zmp'}
 INPUT_TYPES = {'com_state': 'nav_msgs/msg/Odometry', 'zmp': 'geometry_msgs/msg/PointStamped'}

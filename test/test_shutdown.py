@@ -12,11 +12,10 @@ import random
 import signal
 import time
 
-import pytest
-
+from footstep_planner.demo.processes import start_node, stop
 from footstep_planner.nodes.shutdown import StopSignals
-from footstep_planner.processes import start_node, stop
 from footstep_planner.resources import share_path
+import pytest
 
 NODES = {'bridge': ('footstep_planner.nodes.bridge_node', 'bridge.yaml', 'bridge ready'),
          'planner': ('footstep_planner.nodes.planner_node', 'planner.yaml',

@@ -1,8 +1,7 @@
 """SimulatedRobotLoop: the bridge, the mock and the planner on one simulated clock."""
+from footstep_planner.runtime.planner_runtime import PlannerRuntime
+from footstep_planner.sim.robot_loop import _copy_message, SimulatedRobotLoop
 import pytest
-
-from footstep_planner.runtime import PlannerRuntime
-from footstep_planner.sim_loop import SimulatedRobotLoop, _copy_message
 
 
 @pytest.fixture(scope='module')

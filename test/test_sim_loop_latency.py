@@ -17,12 +17,11 @@ seconds, so that each case gives the same result however loaded the machine is.
 import math
 import time
 
+from footstep_planner.config import load_param_file
+from footstep_planner.runtime.planner_runtime import PlannerRuntime
+from footstep_planner.sim.robot_loop import SimulatedRobotLoop
 import numpy as np
 import pytest
-
-from footstep_planner.config import load_param_file
-from footstep_planner.runtime import PlannerRuntime
-from footstep_planner.sim_loop import SimulatedRobotLoop
 
 DT_S = 0.001
 T0_S = 100.0

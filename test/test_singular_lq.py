@@ -1,13 +1,12 @@
 """The singular-LQ core against independent references (DARE, continuous LIPM, brute force)."""
 import math
 
+from footstep_planner.lipm.singular_lq import SingularLQ
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
 import scipy.linalg
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
-from footstep_planner.singular_lq import SingularLQ
 
 DTS = (0.001, 0.005, 0.01)
 HEIGHTS = (0.5, 0.62, 0.9)

@@ -1,10 +1,10 @@
 """Start-up sole positions from joints and COM: geometry of the standing robot."""
-import numpy as np
-from hypothesis import given, settings, strategies as st
-
-import hrp3l_description as hrp
-from footstep_planner.sole_estimator import SoleEstimator
+from footstep_planner.runtime.sole_estimator import SoleEstimator
 from footstep_planner.types import JointStateSample
+import hrp3l_description as hrp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import numpy as np
 
 EST = SoleEstimator()
 

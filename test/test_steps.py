@@ -1,12 +1,13 @@
 """Step parameterisation: eq. 30 elimination, ZMP reference shape, first-foot rule."""
+from footstep_planner.lipm.singular_lq import SingularLQ
+from footstep_planner.optimizer import problem as pb
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.optimizer.steps import (first_foot, landing_samples, step_positions,
+                                              zmp_reference)
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
-
-from footstep_planner import problem as pb
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
-from footstep_planner.singular_lq import SingularLQ
-from footstep_planner.steps import first_foot, landing_samples, step_positions, zmp_reference
 
 PLANNER = FootPlacementPlanner()
 W = PLANNER.params['limits.nominal_width_m']

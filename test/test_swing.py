@@ -1,12 +1,12 @@
 """Cycloid swing: rest at both ends on the right soles, derivatives consistent."""
+from footstep_planner.optimizer import problem as pb
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.optimizer.steps import step_positions
+from footstep_planner.optimizer.swing import sole_trajectories, swing_segment, TWO_PI
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
-
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
-from footstep_planner import problem as pb
-from footstep_planner.steps import step_positions
-from footstep_planner.swing import TWO_PI, sole_trajectories, swing_segment
 
 
 def cycloid(tau, distance_m, height_m: float, duration_s: float):

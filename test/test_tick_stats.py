@@ -1,8 +1,7 @@
 """TickStats: ring-buffer statistics of work and period."""
+from footstep_planner.timing.tick_stats import TickStats
 import numpy as np
 import pytest
-
-from footstep_planner.tick_stats import TickStats
 
 
 def test_percentiles_match_numpy_over_the_kept_window():

@@ -1,9 +1,8 @@
 """Replanning trigger: 0.03 m body shift, then only when the state leaves the plan."""
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.optimizer.trigger import ReplanTrigger
 import numpy as np
 import pytest
-
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
-from footstep_planner.trigger import ReplanTrigger
 
 W = 0.18
 

@@ -1,15 +1,15 @@
 """RecoveryPlan -> JointPlan: limits, soles and COM checked with Pinocchio, infeasible flagged."""
 import dataclasses
 
+from footstep_planner.config import load_param_file
+from footstep_planner.exceptions import ConfigurationError, InputError
+from footstep_planner.whole_body.generator import (standing_plan, WHOLE_BODY_PARAMS,
+                                                   WholeBodyGenerator)
+import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
 import pytest
-
-import hrp3l_description as hrp
 import wb_plans
-from footstep_planner.config import load_param_file
-from footstep_planner.exceptions import ConfigurationError, InputError
-from footstep_planner.whole_body import WHOLE_BODY_PARAMS, WholeBodyGenerator, standing_plan
 
 MODEL = hrp.load_model()
 LOWER, UPPER, VEL = hrp.joint_limits(MODEL)
@@ -186,7 +186,7 @@ def test_the_commanded_com_is_the_robots_and_ends_where_the_plan_ends(gen, name)
 
 def test_gravity_is_the_planners():
     """One ``gravity_mps2`` parameter drives the planner's pendulum and the correction."""
-    from footstep_planner.runtime import PlannerRuntime
+    from footstep_planner.runtime.planner_runtime import PlannerRuntime
     rt = PlannerRuntime({'gravity_mps2': 9.0})
     assert rt.whole_body.gravity_mps2 == 9.0 == rt.planner.lq.gravity_mps2
     assert WholeBodyGenerator().gravity_mps2 == 9.80665

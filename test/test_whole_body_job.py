@@ -1,9 +1,8 @@
 """The incremental full-horizon job: same result as one call, in many small pieces."""
+from footstep_planner.whole_body.generator import standing_plan, WholeBodyGenerator
 import numpy as np
 import pytest
-
 import wb_plans
-from footstep_planner.whole_body import WholeBodyGenerator, standing_plan
 
 
 @pytest.fixture(scope='module')

@@ -1,11 +1,10 @@
 """Iterative ZMP correction (Fig. 1): nondivergence kept, error fed back, convergence."""
+from footstep_planner.lipm.singular_lq import SingularLQ
+from footstep_planner.whole_body import zmp_correction as zc
+from footstep_planner.whole_body.generator import _Problem, WholeBodyGenerator
 import numpy as np
 import pytest
-
 import wb_plans
-from footstep_planner import zmp_correction as zc
-from footstep_planner.singular_lq import SingularLQ
-from footstep_planner.whole_body import WholeBodyGenerator, _Problem
 
 LQ = SingularLQ(0.005, 0.62, discretization='euler')
 
@@ -128,7 +127,7 @@ def test_a_shaped_shift_removes_the_residual_and_leaves_the_rest_alone():
 def paper_push_plan():
     """The planner's plan for the paper's push (597 N forward), as the bench makes it."""
     from footstep_planner.bench.whole_body import PAPER_PUSH, push_state
-    from footstep_planner.planner import FootPlacementPlanner
+    from footstep_planner.optimizer.planner import FootPlacementPlanner
     planner = FootPlacementPlanner.from_yaml()
     state = push_state(PAPER_PUSH['direction'], PAPER_PUSH['peak_n'],
                        planner.params['limits.nominal_width_m'])

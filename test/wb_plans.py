@@ -4,10 +4,9 @@ Three steps after a push: the ZMP is a step function (eq. 30 made to hold by sol
 step scale on each axis with ``SingularLQ.nondivergence_residual``), the COM comes from
 ``SingularLQ.com_trajectory``, swing soles follow a cycloid.
 """
-import numpy as np
-
-from footstep_planner.singular_lq import SingularLQ
+from footstep_planner.lipm.singular_lq import SingularLQ
 from footstep_planner.types import Footstep, RecoveryPlan
+import numpy as np
 
 HIP_Y = 0.09
 

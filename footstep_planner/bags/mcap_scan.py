@@ -14,17 +14,17 @@ loaded for iteration, so a scan costs one pass over the file and little memory.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from io import BytesIO
 import mmap
 import struct
 import zlib
-from dataclasses import dataclass, field
-from io import BytesIO
 
 import lz4.frame
-import zstandard
 from mcap.data_stream import ReadDataStream
 from mcap.opcode import Opcode
 from mcap.records import Channel, Chunk, Footer, Schema
+import zstandard
 
 MAGIC = b'\x89MCAP0\r\n'
 _RECORD_HEAD = struct.Struct('<BQ')          # opcode, length

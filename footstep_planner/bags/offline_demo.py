@@ -15,11 +15,10 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
-
-import msg_adapters as ma
 from footstep_planner.bags.replay import absolute
 from footstep_planner.bags.writer import BagWriter
+import msg_adapters as ma
+import numpy as np
 
 #: epoch of the simulated clock: a recent date, so stamps look like a real recording's
 T0_NS = 1_765_000_000_000_000_000
@@ -37,8 +36,8 @@ def record_offline_demo(path, duration_s: float = 5.0, push_time_s: float = 0.5,
     """
     from footstep_planner.bags.replay import _plan_record
     from footstep_planner.config import load_param_file
-    from footstep_planner.runtime import PlannerRuntime
-    from footstep_planner.sim_loop import SimulatedRobotLoop
+    from footstep_planner.runtime.planner_runtime import PlannerRuntime
+    from footstep_planner.sim.robot_loop import SimulatedRobotLoop
 
     runtime = PlannerRuntime(planner_params if planner_params is not None
                              else load_param_file())

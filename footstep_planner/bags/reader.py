@@ -11,19 +11,18 @@ uses the installed type of that name either way), message encoding ``cdr``.
 """
 from __future__ import annotations
 
-import heapq
-import re
 from dataclasses import dataclass
+import heapq
 from pathlib import Path
+import re
 from typing import NamedTuple
 
-import yaml
-
 from footstep_planner.bags import typesupport
-from footstep_planner.bags.mcap_scan import (Damage, chunk_messages, load_chunk, open_buffer,
+from footstep_planner.bags.mcap_scan import (chunk_messages, Damage, load_chunk, open_buffer,
                                              read_chunk, scan_file)
 from footstep_planner.bags.writer import qos_to_dict
 from footstep_planner.exceptions import BagError
+import yaml
 
 SCHEMA_ENCODINGS = ('ros2msg', 'ros2idl')
 

@@ -41,8 +41,7 @@ def add_arguments(parser) -> None:
 
 def adapted_qos(publishers):
     """Subscription QoS that matches every offered publisher QoS (rosbag2's rule)."""
-    from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile,
-                           ReliabilityPolicy)
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     reliable = bool(publishers) and all(
         p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
     latched = bool(publishers) and all(
@@ -117,10 +116,9 @@ class Recorder:
 
 
 def run(args) -> int:
+    from footstep_planner.bags.writer import BagWriter
     import rclpy
     from rclpy.signals import SignalHandlerOptions
-
-    from footstep_planner.bags.writer import BagWriter
 
     def log(text):
         if not args.quiet:

@@ -33,21 +33,20 @@ from __future__ import annotations
 
 import bisect
 import contextlib
-import gc
-import time
-from operator import itemgetter
 from dataclasses import dataclass, field
+import gc
+from operator import itemgetter
 from pathlib import Path
-
-import yaml
+import time
 
 from footstep_planner.bags import typesupport
 from footstep_planner.bags.reader import BagReader, DecodeError, RawMessage
-from footstep_planner.bags.replay_inputs import (  # noqa: F401 (re-exported)
-    MissingInputsError, absolute, parse_remaps, resolve_inputs)
+from footstep_planner.bags.replay_inputs import absolute  # noqa: F401 (re-exported)
+from footstep_planner.bags.replay_inputs import MissingInputsError, parse_remaps, resolve_inputs
 from footstep_planner.bags.writer import BagWriter, default_qos
 from footstep_planner.exceptions import BagError, InputError
 from msg_adapters.cdr_inputs import cdr_reader_for, header_stamp_ns
+import yaml
 
 #: a header stamp further than this from its log time is on another clock (ns); also how far
 #: back in log time the replay looks for messages stamped earlier than later-logged ones
@@ -354,8 +353,8 @@ def _is_previous_replay(path: Path) -> bool:
 def node_inputs() -> tuple:
     """The planner node's own input table (role -> (message class, msg_adapters
     converter)) and its default topic per role."""
+    from footstep_planner.runtime.planner_runtime import INPUT_TOPICS
     from msg_adapters.planner_inputs import REQUIRED_INPUTS as INPUTS
-    from footstep_planner.runtime import INPUT_TOPICS
     return INPUTS, INPUT_TOPICS
 
 
@@ -363,8 +362,8 @@ def recorded_act_times(reader: BagReader, remap: dict) -> dict:
     """{sample stamp (ns): act time (s)} of the live planner's decisions recorded in the bag
     (``/planner_decision``): a live plan is dated from the live input age and measured output
     delay, which the bag does not hold, so the replay takes its dates from here."""
+    from footstep_planner.timing.latency import stamp_key
     import msg_adapters as ma
-    from footstep_planner.latency import stamp_key
     names = [n for n in reader.topics if remap.get(n, n) == '/planner_decision']
     out = {}
     for m in reader.messages(topics=names) if names else ():
@@ -380,7 +379,7 @@ def planner_runtime(params: dict | None):
     """(runtime, tick period s): the node's runtime, warmed up like the node does, with its
     deferred work counted in pieces per tick (``node.deterministic_work``) so that every
     output goes out in the same tick on every replay."""
-    from footstep_planner.runtime import PlannerRuntime
+    from footstep_planner.runtime.planner_runtime import PlannerRuntime
     params = dict(params or {})
     params['node.deterministic_work'] = True
     runtime = PlannerRuntime(params)

@@ -17,9 +17,9 @@ import functools
 import importlib
 import json
 import os
+from pathlib import Path
 import re
 import sys
-from pathlib import Path
 
 from footstep_planner.exceptions import BagError
 

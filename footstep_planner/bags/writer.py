@@ -19,12 +19,11 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import yaml
-from mcap.writer import CompressionType
-
 from footstep_planner.bags import typesupport
 from footstep_planner.bags.fast_mcap import FastWriter
 from footstep_planner.exceptions import BagError
+from mcap.writer import CompressionType
+import yaml
 
 METADATA_VERSION = 9
 ROS_DISTRO = 'jazzy'

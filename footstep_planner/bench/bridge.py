@@ -14,14 +14,13 @@ Figures (medians and p99 over many calls, us):
 """
 from __future__ import annotations
 
-import numpy as np
-
 from footstep_planner.bench.stats import summarize_us, time_calls
+import numpy as np
 
 
 def _plan(n: int):
-    import hrp3l_description as hrp
     from footstep_planner.types import JointPlan
+    import hrp3l_description as hrp
     rng = np.random.default_rng(0)
     q = hrp.standing_leg_angles() + 0.05 * rng.standard_normal((n, 12))
     return JointPlan(0.0, 0.005, hrp.JOINT_NAMES, q, 0.1 * rng.standard_normal((n, 12)),
@@ -29,12 +28,12 @@ def _plan(n: int):
 
 
 def run(quick: bool = False) -> dict:
+    from footstep_planner.bridge.core import BridgeCore
+    from footstep_planner.bridge.drivers.mock.driver import MockDriver
+    from footstep_planner.bridge.params import BRIDGE_PARAMS
+    from footstep_planner.config import resolve
     import hrp3l_description as hrp
     import msg_adapters as ma
-    from footstep_planner.bridge_core import BridgeCore
-    from footstep_planner.bridge_params import BRIDGE_PARAMS
-    from footstep_planner.config import resolve
-    from footstep_planner.drivers.mock import MockDriver
 
     runs = 300 if quick else 5000
     plan = _plan(1000)

@@ -3,11 +3,10 @@ from __future__ import annotations
 
 import time
 
+from footstep_planner.bench.stats import summarize_us, time_calls
+from footstep_planner.lipm.singular_lq import com_kernel, residual_kernel, SingularLQ
 import numba
 import numpy as np
-
-from footstep_planner.bench.stats import summarize_us, time_calls
-from footstep_planner.singular_lq import SingularLQ, com_kernel, residual_kernel
 
 
 @numba.njit(cache=True)

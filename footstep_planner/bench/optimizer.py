@@ -16,13 +16,12 @@ from __future__ import annotations
 import math
 import time
 
+from footstep_planner.bench.stats import summarize_us
+from footstep_planner.optimizer.cost import evaluate
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
 import numba
 import numpy as np
 from scipy.optimize import direct
-
-from footstep_planner.bench.stats import summarize_us
-from footstep_planner.cost import evaluate
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
 
 TARGETS = {'evaluation_us_median': 1.0, 'optimization_us_median': 100.0,
            'optimization_us_p99': 300.0, 'speedup_vs_scipy': 3.0, 'within_1pct_of_scipy': 0.95}

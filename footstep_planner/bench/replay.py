@@ -21,10 +21,10 @@ the same samples from the bytes); the replay's ratio to the latter says how much
 """
 from __future__ import annotations
 
+from pathlib import Path
 import statistics
 import tempfile
 import time
-from pathlib import Path
 
 TARGET_FACTOR = 20.0
 INPUT_TOPICS = ('/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_states')
@@ -45,8 +45,8 @@ def _baselines(bag: Path, duration_s: float) -> dict:
         for log_ns, pub_ns, topic, data in batch:
             reader.decode(RawMessage(topic, types[topic], log_ns, pub_ns, data))
     decode_s = time.perf_counter() - t0
-    from msg_adapters.cdr_inputs import (com_state_from_cdr, joint_state_from_cdr,
-                                         wrench_from_cdr, zmp_from_cdr)
+    from msg_adapters.cdr_inputs import (com_state_from_cdr, joint_state_from_cdr, wrench_from_cdr,
+                                         zmp_from_cdr)
     fast = dict(zip(INPUT_TOPICS, (com_state_from_cdr, zmp_from_cdr, wrench_from_cdr,
                                    wrench_from_cdr, joint_state_from_cdr)))
     t0 = time.perf_counter()

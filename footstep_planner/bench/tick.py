@@ -11,11 +11,10 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
 from footstep_planner.bench.stats import summarize_us
-from footstep_planner.runtime import PlannerRuntime
+from footstep_planner.runtime.planner_runtime import PlannerRuntime
 from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
+import numpy as np
 
 
 def standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),

@@ -12,14 +12,13 @@ from __future__ import annotations
 import math
 import time
 
-import numpy as np
-
 from footstep_planner.bench.stats import summarize_us, time_calls
-from footstep_planner.leg_ik import LegIK
-from footstep_planner.lipm_sim import DcmStabilizer, LipmSimulator
-from footstep_planner.multilink_zmp import MultiLinkZmp
-from footstep_planner.planner import FootPlacementPlanner, PlannerState
-from footstep_planner.whole_body import WholeBodyGenerator
+from footstep_planner.lipm.simulator import DcmStabilizer, LipmSimulator
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.whole_body.generator import WholeBodyGenerator
+from footstep_planner.whole_body.leg_ik import LegIK
+from footstep_planner.whole_body.multilink_zmp import MultiLinkZmp
+import numpy as np
 
 TARGETS = {'whole_body_first_200ms_us_median': 500.0, 'whole_body_5s_ms_median': 20.0,
            'ilc_zmp_error_mm': 5.0, 'ilc_iterations': 5}

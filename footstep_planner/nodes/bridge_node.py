@@ -1,6 +1,6 @@
 """``hrp3l_bridge``: the hardware bridge between the planner and a motor driver.
 
-A thin shell over :class:`footstep_planner.bridge_core.BridgeCore` (all decisions live
+A thin shell over :class:`footstep_planner.bridge.core.BridgeCore` (all decisions live
 there and are unit-tested without ROS); this file only does parameters, QoS, timers,
 services and message conversion (``msg_adapters``).
 
@@ -22,25 +22,23 @@ import gc
 import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
+from footstep_planner.bridge.core import BridgeCore
+from footstep_planner.bridge.drivers import DriverError, make_driver
+from footstep_planner.bridge.params import BRIDGE_PARAMS, driver_kwargs, NODE_NAME, RUNTIME_MUTABLE
+from footstep_planner.exceptions import ConfigurationError
+from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
 from geometry_msgs.msg import PointStamped, WrenchStamped
+import hrp3l_description as hrp
+import msg_adapters as ma
 from nav_msgs.msg import Odometry
+import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState, TimeReference
 from std_srvs.srv import SetBool, Trigger
 from trajectory_msgs.msg import JointTrajectory
-
-import hrp3l_description as hrp
-import msg_adapters as ma
-from footstep_planner.bridge_core import BridgeCore
-from footstep_planner.bridge_params import (BRIDGE_PARAMS, NODE_NAME, RUNTIME_MUTABLE,
-                                            driver_kwargs)
-from footstep_planner.drivers import DriverError, make_driver
-from footstep_planner.exceptions import ConfigurationError
-from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
 
 
 class Hrp3lBridgeNode(Node):

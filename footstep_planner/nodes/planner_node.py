@@ -1,6 +1,6 @@
 """``planner_node``: the footstep planner on a 1 ms timer (node name ``footstep_planner``).
 
-A thin shell over ``footstep_planner.runtime.PlannerRuntime``: it declares parameters,
+A thin shell over ``footstep_planner.runtime.planner_runtime.PlannerRuntime``: it declares parameters,
 takes its inputs, and publishes what the tick returns.
 
 Inputs are polled, not dispatched: the subscriptions sit on a helper node that no executor
@@ -24,21 +24,20 @@ import gc
 import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
+from footstep_planner.exceptions import ConfigurationError
+from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
+from footstep_planner.runtime.planner_runtime import all_param_specs, PlannerRuntime
+import msg_adapters as ma
+from msg_adapters.planner_inputs import InputDecoder, OPTIONAL_INPUTS, PLANNER_INPUTS
 from nav_msgs.msg import Path
+import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import HistoryPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import TimeReference
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
-
-import msg_adapters as ma
-from footstep_planner.exceptions import ConfigurationError
-from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
-from footstep_planner.runtime import PlannerRuntime, all_param_specs
-from msg_adapters.planner_inputs import OPTIONAL_INPUTS, PLANNER_INPUTS, InputDecoder
 
 #: samples kept per input between two drains: 50 ms at 1 kHz; older ones are dropped by DDS
 #: (a backlog of stale samples is worse than none: node.max_input_age_s refuses them anyway)

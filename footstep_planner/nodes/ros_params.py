@@ -1,10 +1,9 @@
 """Declare ROS parameters from our ParamSpecs (descriptors with ranges) and validate changes."""
 from __future__ import annotations
 
+from footstep_planner.exceptions import ConfigurationError
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
-
-from footstep_planner.exceptions import ConfigurationError
 
 
 def descriptor(spec) -> ParameterDescriptor:

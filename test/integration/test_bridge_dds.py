@@ -52,16 +52,15 @@ def bridge_process():
 
 
 def test_bridge_over_dds(bridge_process):
-    import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
-    from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+    from footstep_planner.types import JointPlan
+    import hrp3l_description as hrp
+    import msg_adapters as ma
+    import rclpy
+    from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
     from std_srvs.srv import SetBool
     from trajectory_msgs.msg import JointTrajectory
-
-    import hrp3l_description as hrp
-    import msg_adapters as ma
-    from footstep_planner.types import JointPlan
 
     context = rclpy.Context()
     rclpy.init(context=context)

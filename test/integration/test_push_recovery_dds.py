@@ -6,13 +6,12 @@ recover, listens to the watchdog on the silence after the plan, and stops both w
 SIGINT.
 """
 import os
-import time
 from pathlib import Path
+import time
 
+from footstep_planner.demo.processes import start_node, stop
 import numpy as np
 import pytest
-
-from footstep_planner.processes import start_node, stop
 
 pytestmark = pytest.mark.ros
 
@@ -36,15 +35,15 @@ def stack(tmp_path_factory):
 
 class Listener:
     def __init__(self):
-        import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import WrenchStamped
-        from nav_msgs.msg import Odometry, Path as PathMsg
-        from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+        import msg_adapters as ma
+        from nav_msgs.msg import Odometry
+        from nav_msgs.msg import Path as PathMsg
+        import rclpy
+        from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
         from std_srvs.srv import SetBool
         from trajectory_msgs.msg import JointTrajectory
-
-        import msg_adapters as ma
         self.ma, self.rclpy = ma, rclpy
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
@@ -99,8 +98,8 @@ class Listener:
 
 
 def _bad_trajectories(ma):
-    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
     import hrp3l_description as hrp
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
     wrong = JointTrajectory()
     wrong.joint_names = ['not_a_joint'] * 12
     nan = JointTrajectory()
@@ -148,6 +147,12 @@ def test_push_recovery_over_dds(stack):
         assert ear.spin(3.0, lambda: bool(ear.trajectories)), 'no replan after the push'
         assert ear.spin(3.0, lambda: bool(ear.decisions)), 'no planner_decision'
         first = ear.decisions[0]
+
+        def crossed():
+            return any(np.linalg.norm(p - origin) > 0.03 for _, p, _ in ear.com)
+        # the decision and the COM samples come on different topics: on a loaded machine the
+        # listener may hear the decision before the samples that led to it
+        assert ear.spin(3.0, crossed), 'the COM never heard 3 cm from where it stood'
         crossing = next(t for t, p, _ in ear.com if np.linalg.norm(p - origin) > 0.03)
         # /com_state is best effort: the listener may miss the very sample that crossed, so
         # the crossing lies after its last sample still inside 3 cm (not before)

@@ -1,0 +1,108 @@
+"""The motor-driver interface the hardware bridge talks to (numpy only, no rclpy).
+
+Shaped like upkie's ``Backend``: the bridge owns the loop and, once per control period,
+writes the joint position targets, advances the driver by the elapsed time and reads the
+sensors back. A driver is either a simulation (:class:`~footstep_planner.bridge.drivers.mock.driver.MockDriver`)
+or real hardware behind a vendor SDK; the bridge cannot tell them apart.
+
+Conventions: joints in ``joint_names`` order (rad, rad/s); force sensors report the wrench
+the ground exerts on each foot, expressed in the sensor frame (N, N m); the IMU reports the
+waist orientation (x, y, z, w), angular velocity (rad/s, IMU frame) and specific force
+(m/s^2, IMU frame: +g upwards when standing still). Reads return our own dataclasses
+(``footstep_planner.types``) stamped with the driver's clock (s).
+"""
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+from footstep_planner.exceptions import FootstepPlannerError
+from footstep_planner.types import ComState, ImuSample, JointStateSample, WrenchSample, ZmpSample
+import numpy as np
+
+PUSH_PROFILES = ('half_sine', 'constant')
+
+
+class DriverError(FootstepPlannerError, RuntimeError):
+    """The driver cannot do what was asked (hardware fault, bad command, wrong state)."""
+
+
+class DriverUnavailableError(DriverError):
+    """The driver cannot be constructed here (e.g. the robot's SDK is not installed)."""
+
+
+class MotorDriver(ABC):
+    """Servo enable/disable, joint position commands, joint/force/IMU readings.
+
+    Subclasses must never move a joint while disabled, and must refuse (DriverError) a
+    command that is not finite or has the wrong length, whatever the caller checked before.
+    """
+
+    #: joint names (tuple of str), the order of every joint array
+    joint_names: tuple = ()
+
+    # --- servo power --------------------------------------------------------------------
+    @abstractmethod
+    def enable(self) -> None:
+        """Power the servos; they hold the current measured position until commanded."""
+
+    @abstractmethod
+    def disable(self) -> None:
+        """Cut servo power (the joints go limp on a real robot)."""
+
+    @property
+    @abstractmethod
+    def enabled(self) -> bool:
+        """Whether the servos are powered."""
+
+    # --- the control period --------------------------------------------------------------
+    @abstractmethod
+    def write_positions(self, positions_rad: np.ndarray) -> None:
+        """Joint position targets (rad), ``joint_names`` order; ignored while disabled."""
+
+    @abstractmethod
+    def step(self, dt_s: float) -> None:
+        """Advance by ``dt_s`` (s): a simulation integrates, hardware exchanges one cycle."""
+
+    # --- sensors ------------------------------------------------------------------------
+    @abstractmethod
+    def read_joints(self) -> JointStateSample:
+        """Measured joint positions (rad) and velocities (rad/s)."""
+
+    @abstractmethod
+    def read_wrenches(self) -> tuple:
+        """``(left, right)`` WrenchSample of the ankle force sensors (sensor frames)."""
+
+    @abstractmethod
+    def read_imu(self) -> ImuSample:
+        """Waist IMU sample."""
+
+    def read_estimate(self) -> tuple | None:
+        """``(ComState, ZmpSample)`` from the robot's state estimator, or None if it has none
+        (then the bridge does not publish ``com_state`` / ``zmp``)."""
+        return None
+
+    def apply_push(self, force_n, duration_s: float, profile: str = 'half_sine') -> None:
+        """An external push on the COM (simulations only; real drivers refuse it)."""
+        raise DriverError(f'{type(self).__name__} cannot apply simulated pushes')
+
+    def status(self) -> dict:
+        """Driver-specific figures for diagnostics ({key: number or str})."""
+        return {}
+
+    def close(self) -> None:
+        """Release the hardware (disables the servos by default)."""
+        self.disable()
+
+    # --- helpers for subclasses ---------------------------------------------------------
+    def _checked_command(self, positions_rad) -> np.ndarray:
+        q = np.asarray(positions_rad, dtype=np.float64)
+        if q.shape != (len(self.joint_names),):
+            raise DriverError(f'position command of shape {q.shape}, expected '
+                              f'({len(self.joint_names)},)')
+        if not np.isfinite(q).all():
+            raise DriverError('non-finite position command refused')
+        return q
+
+
+__all__ = ['ComState', 'DriverError', 'DriverUnavailableError', 'ImuSample', 'JointStateSample',
+           'MotorDriver', 'PUSH_PROFILES', 'WrenchSample', 'ZmpSample']

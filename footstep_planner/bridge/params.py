@@ -1,0 +1,73 @@
+"""Parameters of the hardware bridge (node ``hrp3l_bridge``), declared once as ParamSpecs.
+
+The node declares ROS parameters (with descriptors and ranges) from these specs, and
+``config/bridge.yaml`` sets them. Units are in the names. Only the ``push.*`` parameters and
+the watchdog timeout may change while the node runs; the rest shape the driver and the
+buffers at start-up.
+"""
+from __future__ import annotations
+
+from footstep_planner.bridge.drivers.base import PUSH_PROFILES
+from footstep_planner.config import load_param_file, ParamSpec, resolve
+
+NODE_NAME = 'hrp3l_bridge'
+STRICT_PREFIXES = ('push.', 'mock.')
+
+BRIDGE_PARAMS = (
+    ParamSpec('driver', 'mock', "motor driver: 'mock' (simulated robot) or 'hrp3l' (the real "
+              'robot; needs its SDK)', choices=('mock', 'hrp3l')),
+    ParamSpec('rate_hz', 1000.0, 'control rate: interpolation, driver cycle, state topics (Hz)',
+              min=10.0, max=2000.0),
+    ParamSpec('state_divider', 1, 'publish the state topics every n-th tick (1 = at rate_hz); '
+              'the control loop itself always runs at rate_hz', min=1, max=100),
+    ParamSpec('watchdog_timeout_s', 0.5, 'hold the posture when no valid joint_trajectory '
+              'arrived for this long, counted from the last message (s)', min=0.005, max=60.0),
+    ParamSpec('max_trajectory_points', 10000, 'longest joint_trajectory accepted (points)',
+              min=2, max=100000),
+    ParamSpec('frame_id', 'odom', 'world frame of com_state, zmp and external_force'),
+    ParamSpec('max_step_s', 0.02, 'longest time step handed to the driver in one tick (s); a '
+              'longer stall of the executor is simulated as this', min=0.001, max=0.1),
+    ParamSpec('diagnostics_period_s', 1.0, 'period of /diagnostics (s)', min=0.1, max=10.0),
+    ParamSpec('stats_window_ticks', 2000, 'ticks kept for the tick p50/p99/max', min=100,
+              max=100000),
+    ParamSpec('push.duration_s', 0.1, 'duration of a push received on external_force (s)',
+              min=0.001, max=10.0),
+    ParamSpec('push.profile', 'half_sine', 'time profile of a push: the force is its peak '
+              "('half_sine') or its value ('constant')", choices=PUSH_PROFILES),
+    ParamSpec('push.max_force_n', 3000.0, 'pushes stronger than this are refused (N)',
+              min=0.0, max=100000.0),
+    ParamSpec('mock.servo_time_constant_s', 0.01, 'first-order servo lag of the mock joints (s)',
+              min=0.0001, max=1.0),
+    ParamSpec('mock.stabilizer_gain_per_s', 2.0, 'DCM stabiliser gain k of the mock (1/s)',
+              min=0.0, max=50.0),
+    ParamSpec('mock.stabilizer_max_offset_x_m', 0.08, 'largest stabiliser ZMP offset, x (m)',
+              min=0.0, max=1.0),
+    ParamSpec('mock.stabilizer_max_offset_y_m', 0.04, 'largest stabiliser ZMP offset, y (m)',
+              min=0.0, max=1.0),
+    ParamSpec('mock.contact_height_m', 0.005, 'a mock sole within this of the floor is in '
+              'contact (m)', min=0.0001, max=0.05),
+    ParamSpec('mock.fall_distance_m', 0.3, 'the mock has fallen when its COM is this far '
+              'outside the support polygon (m)', min=0.01, max=2.0),
+)
+
+RUNTIME_MUTABLE = ('watchdog_timeout_s', 'push.duration_s', 'push.profile', 'push.max_force_n')
+
+
+def load_bridge_params(path=None) -> dict:
+    """Resolved bridge parameters from a parameter file (default: ``config/bridge.yaml``)."""
+    from footstep_planner.resources import share_path
+    path = path if path is not None else share_path('config', 'bridge.yaml')
+    return resolve(BRIDGE_PARAMS, load_param_file(path, NODE_NAME), STRICT_PREFIXES)
+
+
+def driver_kwargs(values: dict) -> dict:
+    """Constructor arguments of the selected driver from resolved parameters."""
+    if values['driver'] != 'mock':
+        return {}
+    return {'servo_time_constant_s': values['mock.servo_time_constant_s'],
+            'stabilizer_gain_per_s': values['mock.stabilizer_gain_per_s'],
+            'stabilizer_max_offset_m': (values['mock.stabilizer_max_offset_x_m'],
+                                        values['mock.stabilizer_max_offset_y_m']),
+            'contact_height_m': values['mock.contact_height_m'],
+            'fall_distance_m': values['mock.fall_distance_m'],
+            'max_substep_s': min(0.001, 1.0 / values['rate_hz'])}

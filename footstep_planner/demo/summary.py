@@ -1,0 +1,70 @@
+"""The demo's verdict and figures, computed from its bag (what really went over DDS)."""
+from __future__ import annotations
+
+import math
+
+from footstep_planner.demo.recovery_report import (final_soles_xy, plot_recovery, push_verdicts,
+                                                   read_recording, reports_fallen, support_centre)
+import numpy as np
+
+
+def _num(values: dict, key: str, default=math.nan) -> float:
+    try:
+        return float(values[key])
+    except (KeyError, TypeError, ValueError):
+        return default
+
+
+def _pushes(rec, timing: dict, triggers: list) -> list:
+    """Each push of ``timing['pushes']`` (epoch ``t_s``; one push at ``t_push_s`` if the
+    timing has no list) with its time (s, the recording's), the first replan after it and
+    before the next push (s, or None) and its verdict (``push_verdicts``)."""
+    pushes = timing.get('pushes') or [{'t_s': timing['t_push_s']}]
+    times = [p['t_s'] - timing['t_zero_s'] for p in pushes]
+    ends = times[1:] + [math.inf]
+    out = []
+    for push, t, end, verdict in zip(pushes, times, ends, push_verdicts(rec, times)):
+        after = [x for x in triggers if t <= x < end]
+        out.append({**{k: v for k, v in push.items() if k != 't_s'}, 'time_s': t,
+                    'trigger_time_s': after[0] if after else None, **verdict})
+    return out
+
+
+def summarize(bag, timing: dict, out_dir, args) -> dict:
+    """Summary dict (the ``--json`` output of the demo) and the PNG plots; recovered means
+    every push was (see ``push_verdicts``: the last one judged at the end)."""
+    rec = read_recording(bag, t_zero_s=timing['t_zero_s'])
+    steps = list(rec.footsteps)
+    initial = rec.initial_soles_xy
+    final = final_soles_xy(rec)
+    fallen = reports_fallen(rec.driver_diagnostics)
+    triggers = sorted(set(t for t in rec.trajectory_stamps_s if t > -1e3))
+    pushes = _pushes(rec, timing, triggers)
+    ok = (not fallen) and all(p['recovered'] for p in pushes)  # False if a side is unknown
+    centre = support_centre(final)
+    final_err = (float(np.linalg.norm(rec.com[-1, :2] - centre))
+                 if rec.com_t.size and centre is not None else math.nan)
+    plots = plot_recovery(rec, out_dir, initial, final)
+    diag = rec.planner_diagnostics
+    return {
+        'recovered': ok,
+        'fallen': fallen,
+        'pushes': pushes,
+        'final_soles_xy': [None if xy is None else list(map(float, xy)) for xy in final],
+        'push_time_s': timing['t_push_s'] - timing['t_zero_s'],
+        'trigger_time_s': triggers[0] if triggers else None,
+        'replans': int(_num(diag, 'replans', 0)),
+        'replan_latency_us': _num(diag, 'replan_latency_us'),
+        'steps': [{'side': s.side, 'x': s.x, 'y': s.y,
+                   't_land_s': s.t_land_s - timing['t_zero_s']} for s in steps],
+        'tick_us': {'p50': _num(diag, 'tick_p50_us'), 'p99': _num(diag, 'tick_p99_us'),
+                    'max': _num(diag, 'tick_max_us')},
+        'period_us': {'p50': _num(diag, 'period_p50_us'), 'p99': _num(diag, 'period_p99_us'),
+                      'max': _num(diag, 'period_max_us')},
+        'overruns': int(_num(diag, 'overruns', 0)),
+        'final_com_error_m': final_err,
+        'bag': str(bag),
+        'plots': plots,
+        'decode_errors': rec.decode_errors,
+    }
+

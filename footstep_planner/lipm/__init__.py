@@ -1,0 +1,5 @@
+"""The linear inverted pendulum.
+
+The singular-LQ preview regulator (paper eq. 1-30), its continuous simulator, and the forward
+prediction to a command's act time.
+"""

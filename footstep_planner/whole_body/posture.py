@@ -1,0 +1,73 @@
+"""Whole-body posture per frame: waist pose from the COM, both legs by closed-form IK.
+
+The paper designs the swing-leg and body z-axis trajectories in advance (III-B); only the
+horizontal waist position follows the (LIPM) COM: the waist is put at ``COM + offset_k``.
+``com_passes`` Newton steps on ``offset_k`` put the robot's own COM on the target COM
+(the legs' mass moves less than the waist). The whole-body generator does this for the
+first frame only, so that the trajectory starts at the measured COM, and keeps that offset:
+tracking the LIPM COM on every frame makes the waist counter-swing against the swing leg,
+adding angular momentum the ZMP correction must absorb, and costs 4 more COM evaluations a
+frame. Measured with the shipped defaults (4 passes a frame against none): the corrected
+error is 45.8 instead of 36.9 mm on the paper's push (x1.24) and x0.72-1.07 on the test
+step plans; before the body was levelled and the start velocity-aligned it was x1.8-50.
+
+Array layouts (N frames): ``com``/``offset`` (2, N) m; ``waist_z`` (N,) m; ``waist_R``,
+``sole_R`` (N,3,3); ``sole_p`` (N,3) m; joint angles ``q`` (N,12) rad, left leg then right;
+``status`` (N,2) ``leg_ik`` codes, left then right.
+"""
+from __future__ import annotations
+
+from footstep_planner.whole_body.kinematics import frame_com
+from footstep_planner.whole_body.leg_ik import IK_OK, leg_ik_kernel
+import hrp3l_description as hrp
+import numba
+import numpy as np
+
+
+def leg_parameters() -> tuple:
+    """``(hip_left (3,), hip_right (3,), thigh_m, shank_m, ankle_h_m)`` of the robot."""
+    return (np.array([0.0, hrp.HIP_OFFSET_Y_M, hrp.HIP_OFFSET_Z_M]),
+            np.array([0.0, -hrp.HIP_OFFSET_Y_M, hrp.HIP_OFFSET_Z_M]),
+            hrp.THIGH_LENGTH_M, hrp.SHANK_LENGTH_M, hrp.ANKLE_HEIGHT_M)
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
+def _legs(k, base_p, waist_R, lp, lr, rp, rr, legs, hip, q, status):
+    hip_l, hip_r, thigh, shank, ankle_h = legs
+    wr = waist_R[k]
+    for i in range(3):
+        hip[i] = base_p[k, i] + wr[i, 0] * hip_l[0] + wr[i, 1] * hip_l[1] + wr[i, 2] * hip_l[2]
+    status[k, 0] = leg_ik_kernel(hip, wr, lp[k], lr[k], thigh, shank, ankle_h, q[k, 0:6])
+    for i in range(3):
+        hip[i] = base_p[k, i] + wr[i, 0] * hip_r[0] + wr[i, 1] * hip_r[1] + wr[i, 2] * hip_r[2]
+    status[k, 1] = leg_ik_kernel(hip, wr, rp[k], rr[k], thigh, shank, ankle_h, q[k, 6:12])
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def pose_frames(start, stop, com, offset, trajectory, legs, com_passes, com_gain, arrays,
+                scratch, base_p, q, status):
+    """Waist position ``base_p[k] = scale_k COM_k + offset_k`` (horizontal) and joint angles
+    ``q[k]`` for frames start..stop-1.
+
+    ``trajectory = (waist_z, waist_R, l_sole_p, l_sole_R, r_sole_p, r_sole_R, scale)``,
+    ``legs = leg_parameters()``; ``com_passes`` COM corrections of ``offset`` per frame
+    with step ``com_gain`` (about the inverse of dCOM/dwaist). Returns the number of legs
+    the IK could not reach.
+    """
+    waist_z, waist_R, lp, lr, rp, rr, scale = trajectory
+    hip = np.empty(3)
+    c = np.empty(3)
+    failures = 0
+    for k in range(start, stop):
+        for p in range(com_passes + 1):
+            base_p[k, 0] = scale[k] * com[0, k] + offset[0, k]
+            base_p[k, 1] = scale[k] * com[1, k] + offset[1, k]
+            base_p[k, 2] = waist_z[k]
+            _legs(k, base_p, waist_R, lp, lr, rp, rr, legs, hip, q, status)
+            if p == com_passes or status[k, 0] != IK_OK or status[k, 1] != IK_OK:
+                break
+            frame_com(base_p[k], waist_R[k], q[k], arrays, scratch, c)
+            offset[0, k] += com_gain * (com[0, k] - c[0])
+            offset[1, k] += com_gain * (com[1, k] - c[1])
+        failures += (status[k, 0] != IK_OK) + (status[k, 1] != IK_OK)
+    return failures
