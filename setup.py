@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """ament_python package: footstep_planner (with msg_adapters and hrp3l_description)."""
 from glob import glob
 

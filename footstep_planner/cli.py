@@ -1,4 +1,7 @@
-"""``footstep-planner``: the command-line tool (where ROS users would type ros2 bag/launch).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``footstep-planner``: the command-line tool (where ROS users would type ros2 bag/launch).
 
 Each sub-command lives in its own module, which provides ``add_arguments(parser)`` and
 ``run(args) -> int`` (the exit code). Building the parser imports every one of them (for its

@@ -1,4 +1,7 @@
-"""Parameters: one declaration (ParamSpec) drives the library, the ROS node and the CLI.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Parameters: one declaration (ParamSpec) drives the library, the ROS node and the CLI.
 
 Files are ROS 2 parameter files (``node_name: ros__parameters: {...}``); nested mappings
 become dotted names (``limits: {step_length_max_m: 0.4}`` -> ``limits.step_length_max_m``),
@@ -34,7 +37,7 @@ class ParamSpec:
         return type(self.default)
 
     def validate(self, value: Any) -> Any:
-        """The value converted to the spec's type, or ConfigurationError naming the parameter."""
+        """Return the value converted to the spec's type, or ConfigurationError naming the parameter."""
         kind = self.kind
         if kind is bool:
             if not isinstance(value, bool):
@@ -80,7 +83,8 @@ def default_param_file() -> Path:
 
 
 def load_param_file(path: str | Path | None = None, node_name: str = 'footstep_planner') -> dict:
-    """Flat ``{dotted name: value}`` of ``node_name``'s ``ros__parameters`` in a file.
+    """
+    Flat ``{dotted name: value}`` of ``node_name``'s ``ros__parameters`` in a file.
 
     ``path`` None means the packaged ``config/planner.yaml``. A ``/**`` wildcard section
     applies too (its values first, the node's own override them).
@@ -114,7 +118,8 @@ def load_param_file(path: str | Path | None = None, node_name: str = 'footstep_p
 
 def resolve(specs: Sequence[ParamSpec], values: Mapping | None = None,
             strict_prefixes: Iterable[str] = ()) -> dict:
-    """Validated ``{name: value}`` for ``specs``: defaults filled in, given values checked.
+    """
+    Validate ``{name: value}`` for ``specs``: defaults filled in, given values checked.
 
     Names in ``values`` that are not in ``specs`` are ignored unless they start with one of
     ``strict_prefixes`` (a section the caller owns), where they are refused as unknown:

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Exceptions raised by footstep_planner (one small hierarchy, as in pink)."""
 
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """``footstep-planner params``: every parameter of both nodes, as declared (name, default,
 range, description), so the documentation is generated from the code, never copied."""
 from __future__ import annotations
@@ -20,7 +22,7 @@ def _range(spec) -> str:
 
 
 def markdown_table(node: str) -> str:
-    """The parameters of ``node`` ('planner' or 'bridge') as a Markdown table."""
+    """Return the parameters of ``node`` ('planner' or 'bridge') as a Markdown table."""
     rows = ['| parameter | default | range | meaning |', '| --- | --- | --- | --- |']
     for s in _specs(node):
         default = str(s.default).lower() if isinstance(s.default, bool) else f'{s.default}'

@@ -1,4 +1,7 @@
-"""Locate the package's data files (config, URDF, launch) from a source tree or an install.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Locate the package's data files (config, URDF, launch) from a source tree or an install.
 
 Source tree (editable install, tests): files sit beside the Python packages.
 Installed (colcon / ament): they are under ``share/footstep_planner`` of the install prefix,
@@ -13,7 +16,8 @@ _SOURCE_ROOT = Path(__file__).resolve().parent.parent
 
 
 def share_path(*parts: str) -> Path:
-    """Path of a data file, e.g. ``share_path('config', 'planner.yaml')``.
+    """
+    Path of a data file, e.g. ``share_path('config', 'planner.yaml')``.
 
     Raises FileNotFoundError naming every place that was looked at.
     """

@@ -1,4 +1,7 @@
-"""Our own data types: plain dataclasses of numpy arrays in SI units.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Our own data types: plain dataclasses of numpy arrays in SI units.
 
 They cross every boundary (planner, whole body, nodes, bags); ROS messages never do
 (``msg_adapters`` converts). World frame: the planner's fixed frame (``odom`` by default),
@@ -26,7 +29,8 @@ class Footstep:
 
 @dataclass
 class RecoveryPlan:
-    """What the footstep optimizer decides (paper section IV).
+    """
+    What the footstep optimizer decides (paper section IV).
 
     Arrays have N samples spaced ``dt_s``; sample k is at time ``t0_s + k dt_s``.
     ``zmp_ref``, ``com`` (m) and ``com_vel`` (m/s) are (N, 2) world x, y;
@@ -63,7 +67,8 @@ class RecoveryPlan:
 
 @dataclass
 class JointPlan:
-    """Whole-body joint trajectory for the 12 leg joints (paper section III-B).
+    """
+    Whole-body joint trajectory for the 12 leg joints (paper section III-B).
 
     ``positions`` (M, 12) rad and ``velocities`` (M, 12) rad/s at ``t0_s + k dt_s``, columns
     in ``joint_names`` order. ``zmp_multilink`` (M, 2) m is the multi-link model's ZMP of the

@@ -1,4 +1,7 @@
-"""HRP3L-JSK robot description: the URDF and a small API around it (paper Table II).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+HRP3L-JSK robot description: the URDF and a small API around it (paper Table II).
 
 The robot is a legs-only biped: a waist (``base_link``, carrying ``imu_link``) and two
 6-joint legs (hip yaw, hip roll, hip pitch, knee pitch, ankle pitch, ankle roll), a 6-axis

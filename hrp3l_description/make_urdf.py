@@ -1,4 +1,7 @@
-"""Writes ``urdf/hrp3l_jsk.urdf`` from the figures below (paper Table II + our assumptions).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Writes ``urdf/hrp3l_jsk.urdf`` from the figures below (paper Table II + our assumptions).
 
 ``python -m hrp3l_description.make_urdf [path]``; test_hrp3l_description.py checks that the
 file in the tree is what this produces. The waist COM is not an input: it is solved so

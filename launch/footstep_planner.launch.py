@@ -1,4 +1,7 @@
-"""Start the footstep planner and the HRP3L-JSK bridge on a full ROS 2 Jazzy install.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Start the footstep planner and the HRP3L-JSK bridge on a full ROS 2 Jazzy install.
 
     ros2 launch footstep_planner footstep_planner.launch.py driver:=mock
 

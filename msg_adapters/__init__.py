@@ -1,4 +1,7 @@
-"""msg_adapters: the only code that knows ROS message types.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+msg_adapters: the only code that knows ROS message types.
 
 Converts measurements (Odometry, PointStamped, WrenchStamped, JointState, Imu) into
 ``footstep_planner.types`` and back, plans into JointTrajectory / Path / MarkerArray, and

@@ -1,4 +1,7 @@
-"""The planner's five inputs read straight from their CDR bytes, without rclpy messages.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The planner's five inputs read straight from their CDR bytes, without rclpy messages.
 
 A bag replay spends most of its time building rclpy message objects only to read a dozen
 numbers out of them (~22 us a message against ~2 us here). These functions take the
@@ -323,7 +326,7 @@ def _keep_joint_layout(data: bytes, names_end: int, ends: tuple, counts: list,
 
 
 def header_stamp_ns(data: bytes) -> int | None:
-    """The header stamp (ns, exact) of a message that starts with a ``std_msgs/Header``
+    """Return the header stamp (ns, exact) of a message that starts with a ``std_msgs/Header``
     (all five inputs do), from its bytes; None if they are not little-endian CDR."""
     if len(data) < 12 or data[:2] != _LITTLE_ENDIAN_CDR:
         return None
@@ -341,6 +344,6 @@ CDR_READERS = {
 
 
 def cdr_reader_for(convert):
-    """The CDR reader equivalent to the message adapter ``convert`` (called with its
+    """Return the CDR reader equivalent to the message adapter ``convert`` (called with its
     defaults), or None if there is none."""
     return CDR_READERS.get(convert)

@@ -1,4 +1,7 @@
-"""Node health as ``diagnostic_msgs/DiagnosticArray`` (the ``/diagnostics`` topic).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Node health as ``diagnostic_msgs/DiagnosticArray`` (the ``/diagnostics`` topic).
 
 Nodes describe their state as plain tuples ``(name, level, message, {key: value})`` and
 never touch the message types. ``level`` is one of :data:`OK`, :data:`WARN`, :data:`ERROR`,
@@ -26,7 +29,7 @@ _LEVEL_BYTES = {level: bytes([level]) for level in LEVEL_NAMES}
 
 
 def format_value(value) -> str:
-    """The string shown for one diagnostic value."""
+    """Return the string shown for one diagnostic value."""
     if isinstance(value, (bool, np.bool_)):
         return 'true' if value else 'false'
     if isinstance(value, Integral):
@@ -38,7 +41,8 @@ def format_value(value) -> str:
 
 
 def diagnostics_to_msg(now_s: float, statuses, hardware_id: str = '') -> DiagnosticArray:
-    """DiagnosticArray stamped ``now_s`` (s) from ``(name, level, message, values)`` tuples.
+    """
+    Diagnosticarray stamped ``now_s`` (s) from ``(name, level, message, values)`` tuples.
 
     Raises AdapterError for an unknown level or a malformed entry (a programming error in the
     caller, reported clearly rather than published wrong).
@@ -76,5 +80,5 @@ def diagnostics_from_msg(msg: DiagnosticArray) -> tuple:
 
 
 def worst_level(statuses) -> int:
-    """The most severe level among ``(name, level, ...)`` entries (OK for none)."""
+    """Return the most severe level among ``(name, level, ...)`` entries (OK for none)."""
     return max((entry[1] for entry in statuses), default=OK)

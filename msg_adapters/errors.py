@@ -1,4 +1,7 @@
-"""The one error type of the message adapters.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The one error type of the message adapters.
 
 A message that is non-finite, malformed or inconsistent with what the receiver expects
 raises :class:`AdapterError`. It subclasses ``footstep_planner.exceptions.InputError`` (a
@@ -16,7 +19,8 @@ class AdapterError(InputError):
 
 
 def require_finite(what: str, values) -> np.ndarray:
-    """``values`` as a float64 array, or AdapterError naming ``what`` if any entry is NaN/Inf.
+    """
+    ``values`` as a float64 array, or AdapterError naming ``what`` if any entry is NaN/Inf.
 
     Returns a new array (never a view of message storage), so callers may keep it.
     """
@@ -28,7 +32,7 @@ def require_finite(what: str, values) -> np.ndarray:
 
 
 def require_shape(what: str, arr: np.ndarray, shape: tuple) -> np.ndarray:
-    """AdapterError unless ``arr.shape`` matches ``shape`` (None entries match any size)."""
+    """Adaptererror unless ``arr.shape`` matches ``shape`` (None entries match any size)."""
     if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
         raise AdapterError(f'{what}: expected shape {shape}, got {arr.shape}')
     return arr

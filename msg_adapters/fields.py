@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Filling message fields from numpy arrays, shared by the adapters that build messages."""
 from __future__ import annotations
 

@@ -1,4 +1,7 @@
-"""Measurements: ROS messages <-> our sample types (``footstep_planner.types``).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Measurements: ROS messages <-> our sample types (``footstep_planner.types``).
 
 Forward direction (planner side) validates: every number finite, arrays of consistent
 length, the expected frame where the convention fixes one (COM odometry has
@@ -32,7 +35,8 @@ def _vec3(what: str, values) -> np.ndarray:
 # --- COM state: nav_msgs/Odometry -------------------------------------------------------
 
 def odometry_to_com_state(msg: Odometry, frame_id: str | None = None) -> ComState:
-    """COM position (m) and linear velocity (m/s) from an Odometry with child frame ``com``.
+    """
+    COM position (m) and linear velocity (m/s) from an Odometry with child frame ``com``.
 
     The twist is read as expressed in the header frame (the world), because the estimator
     reports the COM velocity there; ``frame_id``, when given, must match the header.
@@ -71,7 +75,7 @@ def point_to_zmp(msg: PointStamped) -> ZmpSample:
 
 
 def zmp_to_point(s: ZmpSample, frame_id: str = 'odom') -> PointStamped:
-    """PointStamped of a ZMP sample in ``frame_id``."""
+    """Pointstamped of a ZMP sample in ``frame_id``."""
     position = _vec3('ZmpSample.position', s.position)
     msg = PointStamped()
     fill_stamp(msg.header.stamp, s.stamp_s)
@@ -90,7 +94,7 @@ def wrench_to_sample(msg: WrenchStamped) -> WrenchSample:
 
 
 def wrench_sample_to_msg(s: WrenchSample) -> WrenchStamped:
-    """WrenchStamped of a force-sensor sample (frame ``s.frame_id``)."""
+    """Wrenchstamped of a force-sensor sample (frame ``s.frame_id``)."""
     force = _vec3('WrenchSample.force', s.force)
     torque = _vec3('WrenchSample.torque', s.torque)
     msg = WrenchStamped()
@@ -104,7 +108,8 @@ def wrench_sample_to_msg(s: WrenchSample) -> WrenchStamped:
 # --- joints: sensor_msgs/JointState -----------------------------------------------------
 
 def joint_state_to_sample(msg: JointState, require_velocity: bool = True) -> JointStateSample:
-    """Joint positions (rad) and velocities (rad/s) by name.
+    """
+    Joint positions (rad) and velocities (rad/s) by name.
 
     ``velocity`` may be empty only with ``require_velocity=False`` (then it reads as zeros,
     which the caller asked for knowingly); ``effort`` is ignored. Duplicate names are refused
@@ -128,7 +133,7 @@ def joint_state_to_sample(msg: JointState, require_velocity: bool = True) -> Joi
 
 
 def joint_state_sample_to_msg(s: JointStateSample) -> JointState:
-    """JointState with names, positions and velocities (no effort) of ``s``."""
+    """Jointstate with names, positions and velocities (no effort) of ``s``."""
     n = len(s.names)
     positions = require_shape('JointStateSample.positions',
                               require_finite('JointStateSample.positions', s.positions), (n,))
@@ -145,7 +150,8 @@ def joint_state_sample_to_msg(s: JointStateSample) -> JointState:
 # --- IMU: sensor_msgs/Imu ---------------------------------------------------------------
 
 def imu_to_sample(msg: Imu) -> ImuSample:
-    """Orientation (unit quaternion x, y, z, w), angular velocity (rad/s), acceleration (m/s^2).
+    """
+    Orientation (unit quaternion x, y, z, w), angular velocity (rad/s), acceleration (m/s^2).
 
     REP-145: ``orientation_covariance[0] == -1`` means "no orientation estimate"; the
     quaternion is then returned as given (identity by convention) and the caller must not use
@@ -191,7 +197,7 @@ def time_reference_to_echo(msg: TimeReference) -> CommandEcho:
 
 
 def echo_to_time_reference(e: CommandEcho, source: str = 'joint_trajectory') -> TimeReference:
-    """TimeReference of a CommandEcho (``source`` names what is echoed)."""
+    """Timereference of a CommandEcho (``source`` names what is echoed)."""
     msg = TimeReference()
     fill_stamp(msg.header.stamp, e.stamp_s)
     fill_stamp(msg.time_ref, e.trajectory_stamp_s)
@@ -202,7 +208,7 @@ def echo_to_time_reference(e: CommandEcho, source: str = 'joint_trajectory') -> 
 # --- the planner's decision record: sensor_msgs/TimeReference ---------------------------
 
 def decision_to_time_reference(d: DecisionRecord) -> TimeReference:
-    """TimeReference of a DecisionRecord: ``header.stamp`` = act time, ``time_ref`` = the
+    """Timereference of a DecisionRecord: ``header.stamp`` = act time, ``time_ref`` = the
     stamp of the sample planned from, ``source`` = what was decided."""
     msg = TimeReference()
     fill_stamp(msg.header.stamp, d.act_time_s)
@@ -212,7 +218,7 @@ def decision_to_time_reference(d: DecisionRecord) -> TimeReference:
 
 
 def time_reference_to_decision(msg: TimeReference) -> DecisionRecord:
-    """DecisionRecord from its TimeReference (see ``decision_to_time_reference``)."""
+    """Decisionrecord from its TimeReference (see ``decision_to_time_reference``)."""
     act_s, sample_s = time_to_s(msg.header.stamp), time_to_s(msg.time_ref)
     require_finite('planner_decision', np.array([act_s, sample_s]))
     return DecisionRecord(sample_stamp_s=sample_s, act_time_s=act_s, what=msg.source)

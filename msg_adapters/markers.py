@@ -1,4 +1,7 @@
-"""Footsteps as ``visualization_msgs/MarkerArray`` for RViz and Foxglove.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Footsteps as ``visualization_msgs/MarkerArray`` for RViz and Foxglove.
 
 Each published array starts with a DELETEALL marker so a replan with fewer steps leaves no
 stale soles behind; then, per step, a flat cube the size of the sole and a text label
@@ -22,7 +25,8 @@ LABEL_HEIGHT_M = 0.04
 def footsteps_to_markers(plan_or_steps, frame_id: str = 'odom', stamp_s: float = 0.0,
                          sole_length_m: float = hrp.FOOT_LENGTH_M,
                          sole_width_m: float = hrp.FOOT_WIDTH_M) -> MarkerArray:
-    """Markers for the footsteps of a RecoveryPlan (or a sequence of Footstep).
+    """
+    Markers for the footsteps of a RecoveryPlan (or a sequence of Footstep).
 
     ``sole_length_m`` / ``sole_width_m`` (m) size the cubes; ``stamp_s`` (s) stamps every
     marker (0 = "latest transform", which RViz accepts for a fixed frame).

@@ -1,4 +1,7 @@
-"""Plans as ``nav_msgs/Path``: planned COM, planned ZMP and the footsteps.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Plans as ``nav_msgs/Path``: planned COM, planned ZMP and the footsteps.
 
 COM and ZMP paths hold one pose per plan sample (optionally every ``stride``-th, since a 5 s
 plan at 5 ms has 1000 samples and each ``PoseStamped`` costs a few us to build), stamped

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The planner's input topics as messages: their types, their converters, and one decoder
 from serialised bytes (what a polled subscription or a bag gives) to our sample types.
 
@@ -30,8 +32,11 @@ PLANNER_INPUTS = {**REQUIRED_INPUTS, **OPTIONAL_INPUTS}
 
 
 class InputDecoder:
-    """Serialised CDR bytes of one input role -> our sample type (``AdapterError`` on bad
-    content). Args: role: a key of ``PLANNER_INPUTS``."""
+    """
+    Serialised CDR bytes of one input role -> our sample type (``AdapterError`` on bad content).
+
+    Args: role: a key of ``PLANNER_INPUTS``.
+    """
 
     def __init__(self, role: str):
         self.msg_type, self.convert = PLANNER_INPUTS[role]

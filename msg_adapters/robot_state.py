@@ -1,4 +1,7 @@
-"""Preallocated state messages for a publisher running at the control rate.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Preallocated state messages for a publisher running at the control rate.
 
 Building a fresh ``Odometry`` or ``Imu`` costs 15-30 us in rclpy (covariance arrays, nested
 sub-messages); at 1 kHz with six topics that alone would eat a tenth of the period.
@@ -45,7 +48,7 @@ class RobotStateMessages:
         self._zmp.header.frame_id = frame_id
 
     def joint_state(self, s) -> JointState:
-        """JointState of a JointStateSample whose names are this object's, in order."""
+        """Jointstate of a JointStateSample whose names are this object's, in order."""
         if tuple(s.names) != tuple(self._joints.name):
             raise AdapterError('joint_state: names differ from the preallocated message')
         _finite('joint_state', s.positions, s.velocities)
@@ -58,7 +61,7 @@ class RobotStateMessages:
         return msg
 
     def wrench(self, s) -> WrenchStamped:
-        """WrenchStamped of a WrenchSample (one reusable message per sensor frame)."""
+        """Wrenchstamped of a WrenchSample (one reusable message per sensor frame)."""
         _finite(f'wrench {s.frame_id}', s.force, s.torque)
         msg = self._wrenches.get(s.frame_id)
         if msg is None:
@@ -92,7 +95,7 @@ class RobotStateMessages:
         return msg
 
     def zmp(self, s) -> PointStamped:
-        """PointStamped of a ZmpSample, in ``frame_id``."""
+        """Pointstamped of a ZmpSample, in ``frame_id``."""
         _finite('zmp', s.position)
         if not math.isfinite(s.stamp_s):
             raise AdapterError('zmp: non-finite stamp')

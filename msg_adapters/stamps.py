@@ -1,4 +1,7 @@
-"""Conversions between ROS time messages and float seconds.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Conversions between ROS time messages and float seconds.
 
 ``builtin_interfaces/Time`` and ``Duration`` hold ``sec`` (int32) and ``nanosec`` (uint32,
 always in [0, 1e9)); a negative time is ``sec < 0`` with a positive ``nanosec``. We carry

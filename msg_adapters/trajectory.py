@@ -1,4 +1,7 @@
-"""Joint trajectories: ``JointPlan`` -> ``trajectory_msgs/JointTrajectory`` and back, validated.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Joint trajectories: ``JointPlan`` -> ``trajectory_msgs/JointTrajectory`` and back, validated.
 
 Outgoing messages obey ros2_control's JointTrajectoryController (JTC) rules so they can drive
 one directly: every joint named once, ``time_from_start`` strictly increasing, positions and
@@ -32,7 +35,8 @@ _NS_PER_S = 1_000_000_000
 
 @dataclass(frozen=True)
 class TrajectoryArrays:
-    """A validated trajectory with columns in the receiver's joint order.
+    """
+    A validated trajectory with columns in the receiver's joint order.
 
     ``start_s``: header stamp (s), 0.0 meaning "start on receipt" (JTC convention).
     ``times_s`` (n,) time_from_start (s), strictly increasing, >= 0.
@@ -50,7 +54,7 @@ class TrajectoryArrays:
 # --- outgoing ----------------------------------------------------------------------------
 
 def _window(plan: JointPlan, start: int, stop: int | None, stamp_s: float):
-    """Checked slice bounds, time_from_start split into (sec, nanosec) lists, and data."""
+    """Check slice bounds, time_from_start split into (sec, nanosec) lists, and data."""
     n_frames = plan.n_frames
     n_joints = len(plan.joint_names)
     if plan.positions.shape != (n_frames, n_joints) or plan.velocities.shape != (n_frames,
@@ -105,7 +109,8 @@ def _fill(msg: JointTrajectory, points: list, plan: JointPlan, window, stamp_s: 
 
 def joint_plan_to_trajectory(plan: JointPlan, start: int = 0, stop: int | None = None,
                              stamp_s: float = 0.0) -> JointTrajectory:
-    """A new JointTrajectory of frames ``[start, stop)`` of ``plan``.
+    """
+    Return a new JointTrajectory of frames ``[start, stop)`` of ``plan``.
 
     ``stamp_s == 0``: header stamp 0 and ``time_from_start`` counted from frame ``start``
     (publish it at that frame's time). Otherwise the stamp is ``stamp_s`` (s, e.g. the plan's
@@ -119,7 +124,8 @@ def joint_plan_to_trajectory(plan: JointPlan, start: int = 0, stop: int | None =
 
 
 class TrajectoryBuilder:
-    """Builds JointTrajectory messages into a pool of preallocated messages.
+    """
+    Builds JointTrajectory messages into a pool of preallocated messages.
 
     The message returned by :meth:`build` is overwritten ``n_buffers`` calls later: publish
     (rclpy serialises synchronously) or copy it before then. Windows longer than
@@ -137,7 +143,7 @@ class TrajectoryBuilder:
 
     def build(self, plan: JointPlan, start: int = 0, stop: int | None = None,
               stamp_s: float = 0.0) -> JointTrajectory:
-        """Same contract as :func:`joint_plan_to_trajectory`, reusing pooled messages."""
+        """Return same contract as :func:`joint_plan_to_trajectory`, reusing pooled messages."""
         window = _window(plan, start, stop, stamp_s)
         if window[1] > self.max_points:
             raise AdapterError(f'TrajectoryBuilder: {window[1]} points > max_points '
@@ -185,7 +191,8 @@ def _check_names(names: list, expected: tuple) -> np.ndarray:
 def trajectory_to_arrays(msg: JointTrajectory, expected_names, position_limits=None,
                          velocity_limits=None, now_s: float | None = None,
                          allow_nonzero_end_velocity: bool = False) -> TrajectoryArrays:
-    """Validate ``msg`` like JointTrajectoryController and return it in our joint order.
+    """
+    Validate ``msg`` like JointTrajectoryController and return it in our joint order.
 
     ``expected_names`` (J,) the receiver's joints; ``position_limits`` (J, 2) rad lower and
     upper; ``velocity_limits`` (J,) rad/s absolute; ``now_s`` (s, receiver clock) enables

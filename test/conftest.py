@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Shared test set-up: each test run gets its own ROS domain, discovery stays on localhost."""
 import os
 import random

@@ -1,8 +1,12 @@
-"""Where the tests find the rosbag2-written bags: ``test/data/rosbag2`` in the repository.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Where the tests find the rosbag2-written bags: ``test/data/rosbag2`` in the repository.
 
 The bags are copied into the repository (origin and licence in its ``README.md``) so the tests
 need nothing beside the clone; the path is derived from this file's location, so it holds
-wherever the repository is cloned."""
+wherever the repository is cloned.
+"""
 from pathlib import Path
 
 import pytest

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """BagReader on bags written by rosbag2 itself (test/data/rosbag2) and on generated
 ones: topics, counts and order agree with independent readers (the mcap library, rosbags);
 unknown schemas, undecodable messages and broken bag directories are reported, not raised."""

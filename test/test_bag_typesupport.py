@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """typesupport: type names, rclpy classes, full definitions with dependencies (checked
 against two independent msg parsers: rosbags' and Foxglove's mcap_ros2) and type hashes
 (checked against rosbags' own RIHS01 computation)."""

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """BagWriter: what it writes is read back by independent readers (rosbags, the mcap library
 and Foxglove's mcap_ros2 schema-driven decoder), so ros2 bag and Foxglove accept it."""
 from pathlib import Path

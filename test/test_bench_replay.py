@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Bench section ``replay``: the same-run baselines it reports, what its headline factor
 times, and (benchmark marker) the whole section in quick mode."""
 import time

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The tick benchmark runs the node's own PlannerRuntime and reports what the issue asks."""
 from footstep_planner.bench import tick
 

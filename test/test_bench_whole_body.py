@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The whole-body benchmark section runs and reports every key of issue 4 (slow: timings)."""
 from footstep_planner.bench import whole_body
 import pytest

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """BridgeCore: validation, following, safety and the final command guard, on the mock."""
 import math
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The bridge node in-process: parameters with ranges, run-time changes, services."""
 import pytest
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Bridge parameters: config/bridge.yaml against the declared specs."""
 from footstep_planner.bridge.drivers.mock.driver import MockDriver
 from footstep_planner.bridge.params import (BRIDGE_PARAMS, driver_kwargs, load_bridge_params,

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """SafetySupervisor: arming, e-stop latch and watchdog."""
 import math
 

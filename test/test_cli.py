@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The footstep-planner command line: help, sub-commands, bench JSON, the Makefile's set-up."""
 import importlib
 import json

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Closed-loop recoveries on the independent LIPM: planner + stabiliser + trigger."""
 import math
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """CommandBuffer: JTC-like interpolation and hold, against scipy's Hermite spline."""
 from footstep_planner.bridge.command_buffer import CommandBuffer
 from footstep_planner.exceptions import InputError

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Parameter files and ParamSpec validation."""
 from footstep_planner.config import flatten, load_param_file, MODEL_PARAMS, ParamSpec, resolve
 from footstep_planner.exceptions import ConfigurationError

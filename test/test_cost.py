@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The compiled evaluation equals the brute-force reference; limits are penalised."""
 from footstep_planner.optimizer import problem as pb
 from footstep_planner.optimizer.cost import evaluate, evaluate_parts, reference_cost

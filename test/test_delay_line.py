@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """DelayLine: the FIFO that gives the simulated loop its transport latency."""
 import math
 

@@ -1,9 +1,13 @@
-"""``footstep-planner demo`` bookkeeping: a second run keeps the first run's recording.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``footstep-planner demo`` bookkeeping: a second run keeps the first run's recording.
 
-(The experiment itself runs over DDS in ``test_replay.py``, which replays its bag.)"""
+(The experiment itself runs over DDS in ``test_replay.py``, which replays its bag.)
+"""
 import os
 
-from footstep_planner.demo.main import keep_previous
+from footstep_planner.demo.session import keep_previous
 
 
 def _recording(path, text):
@@ -48,7 +52,7 @@ def _summary(**kw):
 
 
 def test_the_text_summary_lists_each_push_and_both_exit_codes(capsys):
-    from footstep_planner.demo.main import print_summary
+    from footstep_planner.demo.session import print_summary
     print_summary(_summary())
     text = capsys.readouterr().out
     assert 'push 1: 597 N at 0.500 s, 0 deg, 0.1 s: recovered; replan at 0.620 s' in text
@@ -57,7 +61,7 @@ def test_the_text_summary_lists_each_push_and_both_exit_codes(capsys):
 
 
 def test_a_run_that_did_not_finish_still_reports_the_exit_codes(capsys):
-    from footstep_planner.demo.main import print_summary
+    from footstep_planner.demo.session import print_summary
     print_summary({'recovered': False, 'error': 'the run did not finish',
                    'exit_codes': {'bridge': 1, 'planner': 0}})
     text = capsys.readouterr().out

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The operator's push delivery: the bridge's push duration is set (its parameter service)
 only for a push whose duration differs, before that push and never right after the
 previous one; a refused duration stops the run. A fake operator on a fake clock."""

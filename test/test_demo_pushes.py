@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """``--push FORCE_N@TIME_S[:DIRECTION_DEG[:DURATION_S]]``: what parses, what is refused
 (argparse error, exit code 2), and the parts left out taken from the old flags."""
 import argparse

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The soak's schedule, its verdict on one push from the live COM tail and driver report,
 and the trend figures (RSS growth, tick p99 slope and first/last window) it reports."""
 import json

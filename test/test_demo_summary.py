@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The demo's verdict from its recording: recovered or not, the final COM error, and a
 recording that does not say where one of the soles ended up."""
 import math

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Our compiled DIRECT reaches scipy.optimize.direct's minima (Jones 1993 test set, our cost)."""
 # objectives.py holds the test functions, so its own test lives here too (DIRECT's inputs)
 from footstep_planner.optimizer import objectives as ob

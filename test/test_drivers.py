@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Driver selection, the MotorDriver contract and the real-robot placeholder."""
 from footstep_planner.bridge.drivers import (DriverError, DRIVERS, DriverUnavailableError,
                                              make_driver, MotorDriver)

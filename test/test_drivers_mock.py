@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """MockDriver: the simulated HRP3L-JSK (servo lag, LIPM balance, contacts, sensors)."""
 import math
 

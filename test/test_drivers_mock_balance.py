@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """ScalarBalance against the reference implementation in footstep_planner.lipm.simulator."""
 from footstep_planner.bridge.drivers.mock.balance import ScalarBalance
 from footstep_planner.lipm.simulator import (clip_to_polygon, DcmStabilizer, LipmSimulator,

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """AnchoredKinematics: world placement from the anchor sole, landing and lift-off."""
 from footstep_planner.bridge.drivers.mock.kinematics import AnchoredKinematics
 import hrp3l_description as hrp

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """CommandedMotion: the commanded motion's COM rates and multi-link ZMP, against Pinocchio."""
 import math
 

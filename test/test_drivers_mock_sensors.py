@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Mock force sensors and IMU: the wrenches reproduce the ZMP and the load."""
 from footstep_planner.bridge.drivers.mock.sensors import (imu_reading, split_ground_reaction,
                                                           wrench_in_sensor_frame,

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """fast_mcap.FastWriter: the files it writes are byte for byte those of the mcap library's
 own Writer (the reference), for any messages, chunk sizes and compressions, and the
 library's readers read them back."""

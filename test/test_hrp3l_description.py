@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The HRP3L-JSK URDF: loads with Pinocchio, matches the paper's Table II, is physical."""
 import os
 import shutil

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """InputBuffer: freshness on receive time, pairing on the samples' own stamps."""
 from footstep_planner.runtime.input_buffer import INPUT_ROLES, InputBuffer
 from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
@@ -69,9 +71,12 @@ def test_pairing_waits_for_a_zmp_of_the_com_instant():
 @given(zmp_delay_ms=st.integers(0, 12), wait_ms=st.integers(0, 10))
 def test_a_com_sample_waits_for_its_zmp_as_long_as_pair_wait_s_and_no_longer(zmp_delay_ms,
                                                                             wait_ms):
-    """The COM of 1.001 s arrives on time; its ZMP and forces ``zmp_delay_ms`` later. Polled
-    every 1 ms tick, the COM is paired with its own ZMP if that arrives within the wait,
-    else judged with the 1.000 s ZMP once the wait is over -- never earlier, never later."""
+    """
+    The COM of 1.001 s arrives on time; its ZMP and forces ``zmp_delay_ms`` later.
+
+    Polled every 1 ms tick, the COM is paired with its own ZMP if that arrives within the wait,
+    else judged with the 1.000 s ZMP once the wait is over -- never earlier, never later.
+    """
     buf = InputBuffer(JOINTS, timeout_s=10.0)
     _fill(buf, 1.000)
     assert buf.next_com(1.000, wait_ms * 1e-3)[0].stamp_s == 1.000

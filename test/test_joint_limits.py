@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The URDF-limit check of joint trajectories: first violation found, velocities sent."""
 from footstep_planner.whole_body import joint_limits as jl
 from hypothesis import given, settings

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Compiled FK / COM / centroidal momentum against Pinocchio."""
 from footstep_planner.whole_body.kinematics import (com_and_momentum, frame_com, frame_state,
                                                     RobotKinematics, rotation_rate)

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The launch file names executables and parameter files that the package really installs."""
 import ast
 from pathlib import Path

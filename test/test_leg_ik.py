@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Closed-form leg IK: round trips against Pinocchio forward kinematics, unreachable flagged."""
 from footstep_planner.exceptions import InfeasibleTargetError
 from footstep_planner.whole_body.leg_ik import IK_OK, IK_TOO_CLOSE, IK_TOO_FAR, LegIK

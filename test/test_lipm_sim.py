@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The independent LIPM simulation against the pendulum's closed-form solution."""
 import math
 

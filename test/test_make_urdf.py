@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The URDF generator: the file in the tree is its output; the solved waist COM is right."""
 import hrp3l_description as hrp
 from hrp3l_description import make_urdf

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Damaged MCAP files, generated from a good one: truncated at random offsets, bytes flipped
 inside chunks, summary cut off. The scan never raises, keeps every message it can prove
 intact, and reports where the damage starts. Chunk positions come from the mcap library's

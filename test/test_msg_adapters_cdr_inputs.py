@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """msg_adapters.cdr_inputs: reading the planner inputs from CDR bytes agrees exactly with
 rclpy deserialisation followed by the message adapters (the independent reference): same
 samples bit for bit, or the same AdapterError text; anything unusual falls back (None)."""

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Shared field fillers: exact values, float64 arrays rclpy accepts as they are."""
 import array
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """msg_adapters.inputs: measurement messages <-> our sample types (round trips, refusals)."""
 import math
 

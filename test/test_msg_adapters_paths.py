@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """msg_adapters.paths: planned COM/ZMP and footsteps as nav_msgs/Path."""
 import math
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """RobotStateMessages: reused messages carry exactly what the one-shot adapters do."""
 import math
 

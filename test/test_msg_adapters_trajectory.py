@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """msg_adapters.trajectory: JointPlan -> JointTrajectory (JTC rules) and validation back."""
 import math
 

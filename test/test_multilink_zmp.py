@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Multi-link ZMP from momentum: against Pinocchio, a point-mass identity and RNEA."""
 from footstep_planner.exceptions import InfeasibleTargetError
 from footstep_planner.lipm.singular_lq import SingularLQ
@@ -13,8 +15,11 @@ Q0 = hrp.standing_configuration()
 
 
 def _wiggle(t):
-    """A smooth whole-body motion: waist sways and bobs, every joint oscillates.
-    Returns q (19,), v (18,), a (18,) at time t (waist upright, so local = world axes)."""
+    """
+    A smooth whole-body motion: waist sways and bobs, every joint oscillates.
+
+    Returns q (19,), v (18,), a (18,) at time t (waist upright, so local = world axes).
+    """
     w = np.linspace(3.0, 7.0, 12)
     amp = np.linspace(0.05, 0.15, 12)
     p = np.array([0.03 * np.sin(2 * t), 0.02 * np.sin(3 * t), -0.02 * np.sin(4 * t)])
@@ -43,8 +48,12 @@ def test_compiled_equals_pinocchio_reference():
 
 
 def test_point_mass_following_eq28_gives_the_reference_exactly():
-    """A rigid robot (joints frozen) moved by eq. 28 has its ZMP equal to pref, sample by
-    sample: the difference quotients are aligned with the reference (no delay left)."""
+    """
+    A rigid robot (joints frozen) moved by eq.
+
+    28 has its ZMP equal to pref, sample by sample: the difference quotients are aligned with the
+    reference (no delay left).
+    """
     lq = SingularLQ(0.005, hrp.NOMINAL_COM_HEIGHT_M, discretization='euler')
     n = 200
     pref = np.where(np.arange(n) < 60, 0.0, 0.1)

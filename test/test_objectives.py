@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """DIRECT's objectives: the test set at its published minimisers, and the dispatch."""
 from footstep_planner.optimizer import objectives as ob
 from footstep_planner.optimizer.cost import evaluate

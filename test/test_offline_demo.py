@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The offline demo recording (bridge core + mock robot + planner runtime in one loop) and
 its replay: the replay through the real planner takes exactly the decisions taken while
 recording, and twice the same."""

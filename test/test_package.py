@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The ROS-install path: colcon builds the package and everything lands where ros2 expects."""
 import os
 from pathlib import Path

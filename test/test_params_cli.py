@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The README's parameter tables are generated from the declared specs and kept in sync."""
 from pathlib import Path
 

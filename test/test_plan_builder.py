@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Plan assembly: world frame, clock, held tail, COM from the core; the zero-step test
 against an explicit convex hull (lipm_sim)."""
 from footstep_planner.lipm.simulator import support_polygon

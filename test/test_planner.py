@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Public API of FootPlacementPlanner: plans, zero-step plans, infeasible pushes, bad input."""
 import math
 

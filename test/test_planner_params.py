@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Parameter specs: one declaration, packaged YAML agrees, bad values refused by name."""
 from footstep_planner.config import load_param_file
 from footstep_planner.exceptions import ConfigurationError

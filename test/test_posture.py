@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Per-frame posture: waist from the COM, both legs by IK, COM alignment by Newton steps."""
 from footstep_planner.whole_body.kinematics import RobotKinematics
 from footstep_planner.whole_body.leg_ik import IK_OK, IK_TOO_FAR

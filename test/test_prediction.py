@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """prediction: the LIPM run forward under a command's ZMP plus the measured offset."""
 import math
 

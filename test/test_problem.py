@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The packed problem array: constants, tables and state where the kernels read them."""
 import math
 

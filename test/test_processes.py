@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Child processes: SIGINT first, SIGKILL only for one that hangs; output in the log."""
 import math
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The push benchmark: capturability bound, the paper's case, the bisection."""
 import math
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """``footstep-planner record`` over real DDS: a separate recorder process on this test run's
 isolated domain (test/conftest.py), messages published from here, then SIGINT or SIGTERM;
 the bag must be closed properly and hold exactly what was sent."""

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Replay engine and ``footstep-planner replay``: inputs in header-stamp order on a simulated
 sensor clock (log time only for stamps on another clock), outputs in a finished bag,
 deterministic, clear failures on bags it cannot use.

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """replay_inputs: a bag's topics mapped to the planner's inputs by name (after --remap) and
 type; a bag lacking one is refused with a message that lists what it has and needs."""
 from types import SimpleNamespace

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The planner node's tick without ROS: inputs, trigger, replan, streaming, diagnostics."""
 import math
 

@@ -1,4 +1,7 @@
-"""Both nodes exit 0 on SIGINT and on SIGTERM, every time; the stop-signal handler itself.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Both nodes exit 0 on SIGINT and on SIGTERM, every time; the stop-signal handler itself.
 
 The node tests start five processes of one node at once, each on a ROS domain of its own
 (201..232: above the 1..200 that conftest and the demo draw from, so they meet no other

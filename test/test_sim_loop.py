@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """SimulatedRobotLoop: the bridge, the mock and the planner on one simulated clock."""
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
 from footstep_planner.sim.robot_loop import _copy_message, SimulatedRobotLoop

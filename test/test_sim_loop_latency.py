@@ -1,4 +1,7 @@
-"""Push recovery through the real chain with transport latency (``SimulatedRobotLoop``).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Push recovery through the real chain with transport latency (``SimulatedRobotLoop``).
 
 A live planner sees the robot late (DDS, the network and its executor delay every sensor
 message) and the robot follows its commands late (the trajectory crosses the same
@@ -46,10 +49,13 @@ def planner_params() -> dict:
 
 
 def run_pushes(pushes, input_delay_s=0.0, output_delay_s=0.0, run_s=RUN_S) -> dict:
-    """Stand, push, watch: ``pushes`` [(start s from the run's start, force N (x, y))].
-    A fresh runtime each case: nothing a previous case received is left in its inputs.
-    Returns the outcome: ``recovered`` and why not, ``fallen``, ``replans``, the final COM
-    error from the support centre (m) and speed (m/s), and ``wall_s`` the case took."""
+    """
+    Stand, push, watch: ``pushes`` [(start s from the run's start, force N (x, y))].
+
+    A fresh runtime each case: nothing a previous case received is left in its inputs. Returns the
+    outcome: ``recovered`` and why not, ``fallen``, ``replans``, the final COM error from the
+    support centre (m) and speed (m/s), and ``wall_s`` the case took.
+    """
     wall0 = time.perf_counter()
     rt = PlannerRuntime(planner_params())
     rt.warm_up()

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The singular-LQ core against independent references (DARE, continuous LIPM, brute force)."""
 import math
 

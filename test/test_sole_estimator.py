@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Start-up sole positions from joints and COM: geometry of the standing robot."""
 from footstep_planner.runtime.sole_estimator import SoleEstimator
 from footstep_planner.types import JointStateSample

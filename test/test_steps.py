@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Step parameterisation: eq. 30 elimination, ZMP reference shape, first-foot rule."""
 from footstep_planner.lipm.singular_lq import SingularLQ
 from footstep_planner.optimizer import problem as pb

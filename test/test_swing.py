@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Cycloid swing: rest at both ends on the right soles, derivatives consistent."""
 from footstep_planner.optimizer import problem as pb
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """TickStats: ring-buffer statistics of work and period."""
 from footstep_planner.timing.tick_stats import TickStats
 import numpy as np

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Replanning trigger: 0.03 m body shift, then only when the state leaves the plan."""
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
 from footstep_planner.optimizer.trigger import ReplanTrigger

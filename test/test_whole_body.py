@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """RecoveryPlan -> JointPlan: limits, soles and COM checked with Pinocchio, infeasible flagged."""
 import dataclasses
 

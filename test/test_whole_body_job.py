@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The incremental full-horizon job: same result as one call, in many small pieces."""
 from footstep_planner.whole_body.generator import standing_plan, WholeBodyGenerator
 import numpy as np

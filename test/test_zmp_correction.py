@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Iterative ZMP correction (Fig. 1): nondivergence kept, error fed back, convergence."""
 from footstep_planner.lipm.singular_lq import SingularLQ
 from footstep_planner.whole_body import zmp_correction as zc

@@ -1,4 +1,7 @@
-"""Recovery plans for the whole-body tests, built independently of the optimizer.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Recovery plans for the whole-body tests, built independently of the optimizer.
 
 Three steps after a push: the ZMP is a step function (eq. 30 made to hold by solving the
 step scale on each axis with ``SingularLQ.nondivergence_residual``), the COM comes from

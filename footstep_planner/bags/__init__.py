@@ -1,4 +1,7 @@
-"""rosbag2 MCAP bags: read, write, record, and replay through the planner.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+rosbag2 MCAP bags: read, write, record, and replay through the planner.
 
 * :mod:`.reader` -- :class:`~.reader.BagReader`: bag directories (split bags in order) or bare
   ``.mcap`` files as rosbag2 writes them; messages as CDR bytes in log-time order; damage

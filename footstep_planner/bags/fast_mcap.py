@@ -1,4 +1,7 @@
-"""The ``mcap`` library's Writer with a faster ``add_message`` for chunked files.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The ``mcap`` library's Writer with a faster ``add_message`` for chunked files.
 
 A replay writes every input of the bag again (5000 messages per second of a 1 kHz robot).
 The library spends ~4.5 us on each: a ``Message`` dataclass, five ``struct.pack`` calls and
@@ -122,7 +125,7 @@ class FastWriter(Writer):
             self._Writer__maybe_finalize_chunk()
 
     def _account(self, chunk, records, first: int, end: int, lo: int, hi: int) -> None:
-        """The statistics ``add_message`` keeps, for ``records[first:end]`` (log times
+        """Count the statistics ``add_message`` keeps, for ``records[first:end]`` (log times
         ``lo`` .. ``hi`` ns) just added to ``chunk``."""
         stats = self._Writer__statistics
         if stats.message_count == 0 or lo < stats.message_start_time:

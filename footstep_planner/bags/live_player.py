@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """``footstep-planner replay BAG --live``: publish a bag on DDS at its recorded pace, with
 ``/clock``, for a planner node running elsewhere (like ``ros2 bag play --clock``).
 
@@ -17,7 +19,7 @@ CLOCK_TOPIC = '/clock'
 
 
 def _qos_for(profiles):
-    """Publisher QoS like the recorded publisher's (reliable + volatile, depth 10 if the
+    """Publish QoS like the recorded publisher's (reliable + volatile, depth 10 if the
     bag does not say)."""
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     profile = profiles[0] if profiles else {}
@@ -32,8 +34,11 @@ def _qos_for(profiles):
 
 def play_live(reader, *, remap: dict | None = None, rate: float = 1.0,
               clock_hz: float = 100.0, start_delay_s: float = 1.0, progress=None) -> dict:
-    """Publish every readable message of ``reader``; returns counts as plain data. Ctrl-C
-    stops it (``interrupted`` in the result)."""
+    """
+    Publish every readable message of ``reader``; returns counts as plain data.
+
+    Ctrl-C stops it (``interrupted`` in the result).
+    """
     import rclpy
     from rclpy.duration import Duration
     from rclpy.qos import QoSProfile, ReliabilityPolicy

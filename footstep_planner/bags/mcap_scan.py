@@ -1,4 +1,7 @@
-"""Tolerant scanning of one MCAP file: every record that can be read, and where damage starts.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Tolerant scanning of one MCAP file: every record that can be read, and where damage starts.
 
 The ``mcap`` library's readers stop at the first bad byte with an exception and no position,
 and its indexed reader trusts a summary that a crashed recorder never wrote. A bag from a
@@ -77,7 +80,7 @@ def _stream(body) -> ReadDataStream:
 
 
 def decompress(compression: str, data, uncompressed_size: int) -> bytes:
-    """A chunk's records; raises ValueError on anything unexpected."""
+    """Return a chunk's records; raises ValueError on anything unexpected."""
     if uncompressed_size > MAX_CHUNK_BYTES:
         raise ValueError(f'chunk claims {uncompressed_size} bytes uncompressed')
     if compression == '':
@@ -154,7 +157,7 @@ def iter_chunk_messages(data: bytes):
 
 
 def chunk_summary(data: bytes) -> tuple:
-    """What the scan keeps of one chunk's records (from :func:`read_chunk`), with no payload
+    """Return what the scan keeps of one chunk's records (from :func:`read_chunk`), with no payload
     copied out: ({channel id: messages}, (first, last) log time in ns or None if no message,
     [the Schema and Channel records, in order], (offset in chunk, reason) of the first
     malformed record or None). Stops where :func:`iter_chunk_messages` does, for the same
@@ -195,8 +198,11 @@ def chunk_summary(data: bytes) -> tuple:
 
 
 def _read_summary(buf, scan: FileScan) -> None:
-    """Schemas and channels repeated in the summary, if the file has an intact footer. They
-    name channels whose defining chunk may be the damaged one."""
+    """
+    Schemas and channels repeated in the summary, if the file has an intact footer.
+
+    They name channels whose defining chunk may be the damaged one.
+    """
     size = len(buf)
     if size < 8 + _FOOTER_SIZE + 8 or buf[size - 8:] != MAGIC:
         return
@@ -310,8 +316,11 @@ def _scan_buffer(buf, scan: FileScan) -> None:
 
 
 def load_chunk(buf, ref: ChunkRef) -> list:
-    """The messages of one chunk found readable by the scan, sorted by log time (stable).
-    ``buf`` is the file's bytes (an mmap)."""
+    """
+    Return the messages of one chunk found readable by the scan, sorted by log time (stable).
+
+    ``buf`` is the file's bytes (an mmap).
+    """
     data, error = read_chunk(buf, ref)
     if error:
         return []
@@ -327,7 +336,7 @@ def open_buffer(path):
 
 
 def chunk_messages(data: bytes, wanted) -> tuple:
-    """What :func:`load_chunk` gives, for a replay's hot loop: ([(log, publish,
+    """Return what :func:`load_chunk` gives, for a replay's hot loop: ([(log, publish,
     ``wanted[channel id]``, payload)] of the channels in ``wanted`` (a dict: channel id ->
     what to put in the tuple, e.g. its topic), sorted by log time (stable), {channel id:
     messages} of every channel) of one chunk's records (from :func:`read_chunk`). The

@@ -1,4 +1,7 @@
-"""A recording of the push-recovery demo made offline, without DDS, at full rate.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+A recording of the push-recovery demo made offline, without DDS, at full rate.
 
 The demo's pair of processes in one loop on a simulated clock: the bridge's ``BridgeCore``
 with the mock robot publishes the five planner inputs every millisecond, the planner's

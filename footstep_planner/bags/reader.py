@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Read rosbag2 MCAP bags: a bag directory (``metadata.yaml`` + one or more ``.mcap`` files,
 split bags in order) or a bare ``.mcap``, as ``ros2 bag record`` writes them.
 
@@ -33,8 +35,12 @@ class DecodeError(BagError):
 
 @dataclass
 class TopicInfo:
-    """One topic of a bag. ``message_count`` counts messages that can be read (from the
-    files, not from ``metadata.yaml``); ``problem`` says why they cannot be decoded, if so."""
+    """
+    One topic of a bag.
+
+    ``message_count`` counts messages that can be read (from the files, not from
+    ``metadata.yaml``); ``problem`` says why they cannot be decoded, if so.
+    """
 
     name: str
     type_name: str
@@ -214,7 +220,7 @@ class BagReader:
 
     # -- messages -------------------------------------------------------------------------
     def messages(self, topics=None):
-        """RawMessage of every readable message (of ``topics`` if given), in log-time order;
+        """Rawmessage of every readable message (of ``topics`` if given), in log-time order;
         ties in file order. Chunks are loaded lazily and merged, so memory holds only the
         chunks that overlap in time."""
         wanted = None if topics is None else set(topics)
@@ -272,7 +278,7 @@ class BagReader:
                 heapq.heappush(heap, (out[pos].log_time_ns, index, k, pos, out))
 
     def batches(self, topics=None, counts=None, batch_size: int = 4096):
-        """The messages of :meth:`messages` (of ``topics`` if given) as lists of (log ns,
+        """Return the messages of :meth:`messages` (of ``topics`` if given) as lists of (log ns,
         publish ns, topic, CDR bytes) tuples, in the same order when concatenated; each
         message of any topic read adds 1 to ``counts[topic]`` (a dict) if given.
 
@@ -331,7 +337,7 @@ class BagReader:
             yield batch
 
     def decode(self, message: RawMessage):
-        """The rclpy message of one RawMessage; DecodeError if its type is unknown here or
+        """Return the rclpy message of one RawMessage; DecodeError if its type is unknown here or
         its bytes are not a valid CDR encoding of that type."""
         from rclpy.serialization import deserialize_message
         try:

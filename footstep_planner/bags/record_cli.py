@@ -1,4 +1,7 @@
-"""``footstep-planner record OUT [topics...]``: record live topics to a rosbag2 MCAP bag.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``footstep-planner record OUT [topics...]``: record live topics to a rosbag2 MCAP bag.
 
 Like ``ros2 bag record -s mcap`` for the topics we need (all topics if none are named),
 without a full ROS install: raw (serialised) subscriptions, so messages are stored exactly

@@ -1,4 +1,7 @@
-"""Replay a recorded bag through the planner on a simulated clock.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Replay a recorded bag through the planner on a simulated clock.
 
 The bag's planner inputs are fed to the same ``PlannerRuntime`` the node runs, converted
 with the results of the same ``msg_adapters`` functions the node's subscriptions use
@@ -102,8 +105,12 @@ class ReplaySummary:
 
 
 class ReplayEngine:
-    """One pass of a bag through a runtime. ``inputs`` maps role -> (message class,
-    converter), as the node's; ``runtime`` has ``on_input``, ``reject``, ``tick``."""
+    """
+    One pass of a bag through a runtime.
+
+    ``inputs`` maps role -> (message class, converter), as the node's; ``runtime`` has
+    ``on_input``, ``reject``, ``tick``.
+    """
 
     MAX_REASONS = 10
 
@@ -227,8 +234,9 @@ class ReplayEngine:
         return arrival_time_ns(stamp_ns, log_ns), role, sample, None
 
     def _release(self, due: list) -> None:
-        """Deliver inputs (sorted by arrival) at their arrival, each after the ticks due
-        before it."""
+        """
+        Deliver inputs (sorted by arrival) at their arrival, each after the ticks due before it.
+        """
         next_tick_ns, period_ns = self._next_tick_ns, self.period_ns
         on_input, tick = self.runtime.on_input, self._tick
         unwritten = self._unwritten if self.writer is not None else None
@@ -351,7 +359,7 @@ def _is_previous_replay(path: Path) -> bool:
 
 
 def node_inputs() -> tuple:
-    """The planner node's own input table (role -> (message class, msg_adapters
+    """Return the planner node's own input table (role -> (message class, msg_adapters
     converter)) and its default topic per role."""
     from footstep_planner.runtime.planner_runtime import INPUT_TOPICS
     from msg_adapters.planner_inputs import REQUIRED_INPUTS as INPUTS

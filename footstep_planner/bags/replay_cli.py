@@ -1,4 +1,7 @@
-"""``footstep-planner replay BAG``: run the planner over a recorded bag, or play it on DDS.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``footstep-planner replay BAG``: run the planner over a recorded bag, or play it on DDS.
 
 Exit codes: 0 replayed cleanly; 2 the bag cannot be replayed (not a bag, planner inputs
 missing, bad parameters or arguments: nothing was run); 3 replayed, but the bag is damaged
@@ -118,7 +121,7 @@ def _progress(args, reader):
 
 
 def format_summary(s) -> str:
-    """The human-readable summary (times relative to the bag's first message)."""
+    """Return the human-readable summary (times relative to the bag's first message)."""
     t0 = s.start_time_s
     lines = [f'bag: {s.bag}', f'output bag: {s.out}']
     rate = f' ({s.duration_s / s.wall_time_s:.1f}x real time)' if s.wall_time_s > 0 else ''

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Which topics of a bag are the planner's inputs: ``--remap`` parsing, topic-name
 resolution as a node in the root namespace does it, and the refusal of a bag that lacks some
 input, with a message that lists what the bag has and what the planner needs (the replay
@@ -37,7 +39,7 @@ def parse_remaps(items) -> dict:
 
 def resolve_inputs(reader: BagReader, remap: dict, input_topics: dict, input_types: dict,
                    required=None) -> dict:
-    """bag topic -> role for every planner input found; MissingInputsError if a required
+    """Bag topic -> role for every planner input found; MissingInputsError if a required
     role (default: all) has no topic of the right type."""
     wanted = {absolute(topic): role for role, topic in input_topics.items()}
     found, wrong_type = {}, []

@@ -1,4 +1,7 @@
-"""Message types by name: the rclpy class, the full ``ros2msg`` definition and the type hash.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Message types by name: the rclpy class, the full ``ros2msg`` definition and the type hash.
 
 A bag names its types as ``pkg/msg/Type`` and has to carry each type's complete definition
 (the type's own ``.msg`` text followed by every type it uses, recursively) so that tools
@@ -38,8 +41,11 @@ class UnknownTypeError(BagError):
 
 
 def split_type_name(type_name: str) -> tuple:
-    """``'geometry_msgs/msg/Point'`` (or ``'geometry_msgs/Point'``) -> ``('geometry_msgs',
-    'Point')``. Raises UnknownTypeError for anything else (services, actions, junk)."""
+    """
+    ``'geometry_msgs/msg/Point'`` (or ``'geometry_msgs/Point'``) -> ``('geometry_msgs', 'Point')``.
+
+    Raises UnknownTypeError for anything else (services, actions, junk).
+    """
     parts = str(type_name).strip('/').split('/')
     if len(parts) == 2:
         parts = [parts[0], 'msg', parts[1]]
@@ -49,7 +55,7 @@ def split_type_name(type_name: str) -> tuple:
 
 
 def normalize_type_name(type_name: str) -> str:
-    """The canonical ``pkg/msg/Type`` spelling."""
+    """Return the canonical ``pkg/msg/Type`` spelling."""
     pkg, name = split_type_name(type_name)
     return f'{pkg}/msg/{name}'
 
@@ -102,7 +108,7 @@ def _interface_file(pkg: str, name: str, suffix: str) -> Path:
 
 
 def msg_text(type_name: str) -> str:
-    """The type's own ``.msg`` file, as installed."""
+    """Return the type's own ``.msg`` file, as installed."""
     pkg, name = split_type_name(type_name)
     return _interface_file(pkg, name, '.msg').read_text(encoding='utf-8')
 

@@ -1,4 +1,7 @@
-"""Write rosbag2 bags (MCAP storage, ``metadata.yaml`` version 9) that ROS tools accept.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Write rosbag2 bags (MCAP storage, ``metadata.yaml`` version 9) that ROS tools accept.
 
 Why the ``mcap`` library (Foxglove's reference Python writer) plus rclpy serialisation rather
 than ``rosbags``: the messages we write are rclpy objects built by ``msg_adapters`` and
@@ -87,7 +90,7 @@ def qos_to_dict(profile) -> dict:
 
 
 def default_qos() -> dict:
-    """What an rclpy publisher with depth 10 offers: reliable, volatile, keep last 10."""
+    """Return what an rclpy publisher with depth 10 offers: reliable, volatile, keep last 10."""
     return qos_to_dict({'history': 'keep_last', 'depth': 10, 'reliability': 'reliable',
                         'durability': 'volatile', 'liveliness': 'automatic',
                         'deadline': _duration_dict(_INFINITE_NS),
@@ -107,7 +110,8 @@ class _Topic:
 
 
 class BagWriter:
-    """A rosbag2 MCAP bag being written; use as a context manager or call :meth:`close`.
+    """
+    A rosbag2 MCAP bag being written; use as a context manager or call :meth:`close`.
 
     ``path`` is the bag directory (created; an existing non-empty one is refused unless
     ``overwrite``, which only removes a previous bag's ``.mcap`` files and
@@ -197,7 +201,7 @@ class BagWriter:
     # -- public API -----------------------------------------------------------------------
     @property
     def topics(self) -> dict:
-        """topic name -> (type name, message count so far)."""
+        """Topic name -> (type name, message count so far)."""
         return {t.name: (t.type_name, t.count) for t in self._topics.values()}
 
     @property
@@ -207,9 +211,12 @@ class BagWriter:
     def add_topic(self, name: str, type_name: str, *, offered_qos_profiles=None,
                   definition: str | None = None, encoding: str = 'ros2msg',
                   type_hash: str | None = None) -> None:
-        """Declare a topic. The definition defaults to the installed one (with
-        dependencies); pass the bag's own for a type not installed here. Declaring the same
-        topic again with the same type does nothing."""
+        """
+        Declare a topic.
+
+        The definition defaults to the installed one (with dependencies); pass the bag's own for a
+        type not installed here. Declaring the same topic again with the same type does nothing.
+        """
         self._check_open()
         type_name = typesupport.normalize_type_name(type_name)
         existing = self._topics.get(name)

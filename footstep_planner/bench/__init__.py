@@ -1,4 +1,7 @@
-"""``footstep-planner bench``: every benchmark section in one run, text or ``--json``.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``footstep-planner bench``: every benchmark section in one run, text or ``--json``.
 
 Each section is a module ``footstep_planner.bench.<name>`` with ``run(quick) -> dict``.
 Figures are medians and p99 over many runs, each with a baseline measured in the same run

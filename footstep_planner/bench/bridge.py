@@ -1,4 +1,7 @@
-"""Benchmarks of the message adapters and the hardware bridge's tick (no DDS).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Benchmarks of the message adapters and the hardware bridge's tick (no DDS).
 
 Figures (medians and p99 over many calls, us):
 - ``trajectory_build_40x12_us``: JointPlan window -> JointTrajectory, fresh messages

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Benchmarks of the singular-LQ core (paper Table I: COM generation 0.48 us, N = 300)."""
 from __future__ import annotations
 

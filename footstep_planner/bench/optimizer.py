@@ -1,4 +1,7 @@
-"""Benchmarks of the foot placement optimizer (paper Table I and section IV).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Benchmarks of the foot placement optimizer (paper Table I and section IV).
 
 Paper: 1.9 us per evaluation, about 330 us per optimization of about 175 evaluations on
 an Intel E8600. Here, over >= 1000 replans from varied pushed states: one evaluation, one

@@ -1,4 +1,7 @@
-"""Bench section ``replay``: offline replay throughput as a multiple of real time.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Bench section ``replay``: offline replay throughput as a multiple of real time.
 
 The recording is the demo at full rate (1 kHz bridge, five planner inputs plus the IMU every
 millisecond, the planner's own outputs), made offline by

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Timing statistics for benchmarks: medians and tail percentiles, never single runs."""
 from __future__ import annotations
 

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Benchmarks of the planner node's tick (the same PlannerRuntime the node runs, with the
 node's parameter file ``config/planner.yaml``: a first window of 0.1 s).
 

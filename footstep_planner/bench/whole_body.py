@@ -1,4 +1,7 @@
-"""Benchmarks of the whole-body generation (paper III-B; issue 4 targets).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Benchmarks of the whole-body generation (paper III-B; issue 4 targets).
 
 Plans come from the real planner (``FootPlacementPlanner``) after pushes simulated on the
 independent LIPM (``lipm_sim``, DCM stabiliser, trigger at 0.03 m body shift as in the
@@ -26,7 +29,7 @@ PAPER_PUSH = dict(direction=(1.0, 0.0), peak_n=597.0)
 
 
 def push_state(direction, peak_n, width_m, duration_s=0.1, trigger_m=0.03) -> PlannerState:
-    """The state when a standing robot pushed by a half-sine force has moved ``trigger_m``."""
+    """Return the state when a standing robot pushed by a half-sine force has moved ``trigger_m``."""
     sim = LipmSimulator(dt_s=0.001)
     stab = DcmStabilizer(sim.omega)
     d = np.asarray(direction, float) / np.linalg.norm(direction)

@@ -1,4 +1,7 @@
-"""The bridge's joint command: the current trajectory, interpolated at the control rate.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The bridge's joint command: the current trajectory, interpolated at the control rate.
 
 Semantics follow ros2_control's JointTrajectoryController (JTC), which is what the
 planner's messages are written for:
@@ -89,7 +92,7 @@ class CommandBuffer:
 
     # --- the control-rate call ------------------------------------------------------------
     def sample(self, t_s: float) -> np.ndarray:
-        """The command at ``t_s`` (s) into ``self.position`` / ``self.velocity``; returns
+        """Return the command at ``t_s`` (s) into ``self.position`` / ``self.velocity``; returns
         ``self.position`` (overwritten by the next call)."""
         n = self._n
         if n == 0:

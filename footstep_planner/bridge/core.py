@@ -1,4 +1,7 @@
-"""Everything the hardware bridge decides, without ROS: the node is a thin shell around it.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Everything the hardware bridge decides, without ROS: the node is a thin shell around it.
 
 Per tick (``rate_hz``): check the watchdog, sample the command (the trajectory or a held
 posture), check it once more (finite, inside the joint limits, and no faster than the
@@ -28,7 +31,8 @@ NAME = 'hrp3l_bridge'
 
 
 class BridgeCore:
-    """Trajectory in, motor commands out, under the safety state machine.
+    """
+    Trajectory in, motor commands out, under the safety state machine.
 
     ``driver``: a MotorDriver; ``params``: resolved ``bridge_params.BRIDGE_PARAMS``;
     ``limits``: ``(lower (J,), upper (J,), velocity (J,))`` rad and rad/s, driver joint order.
@@ -130,10 +134,12 @@ class BridgeCore:
 
     # --- the control period ---------------------------------------------------------------
     def tick(self, now_s: float, measure: bool = True) -> None:
-        """One control period at ``now_s`` (s, bridge clock). Never raises for bad data.
+        """
+        One control period at ``now_s`` (s, bridge clock). Never raises for bad data.
 
         ``measure=False`` when the caller times a larger unit (the node's whole callback,
-        publishing included) and records it in ``self.stats`` itself."""
+        publishing included) and records it in ``self.stats`` itself.
+        """
         t0 = time.perf_counter()
         safety = self.safety
         if safety.check_watchdog(now_s):

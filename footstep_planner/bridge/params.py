@@ -1,4 +1,7 @@
-"""Parameters of the hardware bridge (node ``hrp3l_bridge``), declared once as ParamSpecs.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Parameters of the hardware bridge (node ``hrp3l_bridge``), declared once as ParamSpecs.
 
 The node declares ROS parameters (with descriptors and ranges) from these specs, and
 ``config/bridge.yaml`` sets them. Units are in the names. Only the ``push.*`` parameters and
@@ -54,14 +57,14 @@ RUNTIME_MUTABLE = ('watchdog_timeout_s', 'push.duration_s', 'push.profile', 'pus
 
 
 def load_bridge_params(path=None) -> dict:
-    """Resolved bridge parameters from a parameter file (default: ``config/bridge.yaml``)."""
+    """Resolve bridge parameters from a parameter file (default: ``config/bridge.yaml``)."""
     from footstep_planner.resources import share_path
     path = path if path is not None else share_path('config', 'bridge.yaml')
     return resolve(BRIDGE_PARAMS, load_param_file(path, NODE_NAME), STRICT_PREFIXES)
 
 
 def driver_kwargs(values: dict) -> dict:
-    """Constructor arguments of the selected driver from resolved parameters."""
+    """Return constructor arguments of the selected driver from resolved parameters."""
     if values['driver'] != 'mock':
         return {}
     return {'servo_time_constant_s': values['mock.servo_time_constant_s'],

@@ -1,4 +1,7 @@
-"""The bridge's safety state machine: arming, emergency stop, command watchdog.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The bridge's safety state machine: arming, emergency stop, command watchdog.
 
 States:
 
@@ -79,7 +82,7 @@ class SafetySupervisor:
         return True, 'emergency stop: posture frozen, latched until disarm + arm'
 
     def command_received(self, now_s: float) -> None:
-        """A valid command arrived (call only for accepted trajectories)."""
+        """Note that a valid command arrived (call only for accepted trajectories)."""
         self.last_command_s = now_s
         self.tripped = False
 
@@ -88,7 +91,7 @@ class SafetySupervisor:
         return now_s - max(self.last_command_s, self.armed_at_s)
 
     def check_watchdog(self, now_s: float) -> bool:
-        """True exactly once when the watchdog trips (the caller then holds the posture)."""
+        """Return True exactly once when the watchdog trips (the caller then holds the posture)."""
         if self.state != ARMED or self.tripped:
             return False
         if self.silence_s(now_s) > self.watchdog_timeout_s:

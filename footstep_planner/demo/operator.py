@@ -1,4 +1,7 @@
-"""The operator of the demo: waits for both nodes, records, arms, pushes, waits, stops.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The operator of the demo: waits for both nodes, records, arms, pushes, waits, stops.
 
 Runs in the demo's own process as a small rclpy node on its own rclpy context (a process
 can init the default context only once, and ``--repeat`` runs several demos); the planner
@@ -95,7 +98,7 @@ class Operator:
         return predicate()
 
     def _call(self, client, request, timeout_s: float):
-        """The response of a service call, or None if there was none within ``timeout_s``."""
+        """Return the response of a service call, or None if there was none within ``timeout_s``."""
         if not client.wait_for_service(timeout_sec=timeout_s):
             return None
         future = client.call_async(request)
@@ -203,7 +206,7 @@ def _stop_recorder(recorder) -> None:
 
 
 def operate(env, procs, bag, topics, out, progress, duration_s: float, body):
-    """The operator's frame of a run: bring up, record ``topics`` into ``bag``, then
+    """Return the operator's frame of a run: bring up, record ``topics`` into ``bag``, then
     ``body(op)``; stops the recorder and closes the operator however it ends.
     ``duration_s``: the bridge's ``push.duration_s`` at start (s). Returns what ``body``
     returned, or None when the nodes or the recorder did not come up."""

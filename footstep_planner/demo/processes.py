@@ -1,4 +1,7 @@
-"""Child processes we start, we stop: the demo's nodes and recorder, the DDS tests' nodes.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Child processes we start, we stop: the demo's nodes and recorder, the DDS tests' nodes.
 
 A node started here runs ``python -m MODULE ...`` in its own session with its output in a
 log file; stopping it sends SIGINT (a clean rclpy shutdown; SIGTERM on request, which the
@@ -35,7 +38,7 @@ def start_python(args, log_path, env=None) -> subprocess.Popen:
 
 
 def start_node(module: str, params_file, log_path, env=None, ros_args=()) -> subprocess.Popen:
-    """A ROS node module (``footstep_planner.nodes.planner_node``) with a parameter file."""
+    """Return a ROS node module (``footstep_planner.nodes.planner_node``) with a parameter file."""
     return start_python(['-m', module, '--ros-args', '--params-file', str(params_file),
                          *ros_args], log_path, env)
 

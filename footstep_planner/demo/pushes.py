@@ -1,4 +1,7 @@
-"""The pushes of one demo run: ``--push FORCE_N@TIME_S[:DIRECTION_DEG[:DURATION_S]]``.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The pushes of one demo run: ``--push FORCE_N@TIME_S[:DIRECTION_DEG[:DURATION_S]]``.
 
 A push is what the bridge takes on ``/external_force`` (geometry_msgs/WrenchStamped: the
 peak force of a half-sine, in N, in the world frame) plus its duration, which the message
@@ -42,7 +45,7 @@ def _number(text: str, what: str) -> float:
 
 
 def duration_s(text: str) -> float:
-    """argparse type: a push duration (s) inside the bridge's ``push.duration_s`` range."""
+    """Argparse type: a push duration (s) inside the bridge's ``push.duration_s`` range."""
     from footstep_planner.bridge.params import BRIDGE_PARAMS
     spec = next(s for s in BRIDGE_PARAMS if s.name == 'push.duration_s')
     value = _number(text, 'push duration')
@@ -53,7 +56,7 @@ def duration_s(text: str) -> float:
 
 
 def parse_push(text: str) -> Push:
-    """argparse type of ``--push``: ``597@0.5``, ``400@1.5:90``, ``500@3:45:0.2``."""
+    """Argparse type of ``--push``: ``597@0.5``, ``400@1.5:90``, ``500@3:45:0.2``."""
     force, at, rest = text.partition('@')
     if not at:
         raise argparse.ArgumentTypeError(f'{text!r}: expected {FORMAT}')
@@ -73,7 +76,7 @@ def parse_push(text: str) -> Push:
 
 
 def pushes_from_args(args) -> list:
-    """The run's pushes in time order: every ``--push`` (parts left out taken from
+    """Return the run's pushes in time order: every ``--push`` (parts left out taken from
     ``--direction-deg`` and ``--duration-s``), or the single push of the old flags."""
     given = getattr(args, 'push', None) or [Push(args.force_n, args.push_time_s)]
     full = [replace(p, direction_deg=args.direction_deg if p.direction_deg is None

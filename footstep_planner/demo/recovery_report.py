@@ -1,4 +1,7 @@
-"""What a recorded push recovery shows: time series from a bag, a verdict, and plots.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+What a recorded push recovery shows: time series from a bag, a verdict, and plots.
 
 Reads a bag written by ``footstep-planner record`` (or ``ros2 bag record``) through the
 bag reader and ``msg_adapters``, so the figures come from what was really on the wire.
@@ -112,7 +115,7 @@ def reported_soles_xy(driver_values: dict):
 
 
 def reports_fallen(driver_values: dict) -> bool:
-    """The driver report says the robot has fallen (the mock latches it)."""
+    """Return the driver report says the robot has fallen (the mock latches it)."""
     return str(driver_values.get('fallen', 'false')).lower() == 'true'
 
 
@@ -174,8 +177,11 @@ def push_verdicts(rec: Recording, push_times_s) -> list:
 
 
 def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=None) -> list:
-    """Write push_force.png, com_zmp.png and top_view.png into ``out_dir``; return paths.
-    ``final_soles`` is :func:`final_soles_xy` of ``rec`` if the caller has it already."""
+    """
+    Write push_force.png, com_zmp.png and top_view.png into ``out_dir``; return paths.
+
+    ``final_soles`` is :func:`final_soles_xy` of ``rec`` if the caller has it already.
+    """
     import matplotlib
     matplotlib.use('Agg')
     from footstep_planner.lipm.simulator import sole_corners

@@ -1,4 +1,7 @@
-"""``footstep-planner demo --repeat N``: the demo N times, and how often the robot recovered.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``footstep-planner demo --repeat N``: the demo N times, and how often the robot recovered.
 
 Each run is a whole demo (``demo.run_once``: fresh bridge and planner processes, its own
 bag and plots) in ``OUT/run-01``, ``OUT/run-02``, ... on a ROS domain of its own (distinct
@@ -17,7 +20,7 @@ NODES = ('bridge', 'planner')
 
 
 def aggregate(runs: list) -> dict:
-    """The report of ``runs`` (summaries of ``run_once``, in order): recovered k ``of`` N,
+    """Return the report of ``runs`` (summaries of ``run_once``, in order): recovered k ``of`` N,
     replans per run, exit codes per run and, per node, how many runs it exited 0."""
     codes = [r.get('exit_codes', {}) for r in runs]
     return {'runs': runs,
@@ -29,7 +32,7 @@ def aggregate(runs: list) -> dict:
 
 
 def print_report(report: dict) -> None:
-    """The closing lines of a repeated demo (text)."""
+    """Print the closing lines of a repeated demo (text)."""
     n = report['of']
     print(f"recovered {report['recovered']} of {n}")
     print('replans per run: ' + ', '.join('?' if r is None else str(r)
@@ -43,8 +46,8 @@ def print_report(report: dict) -> None:
 
 def run_repeat(args) -> int:
     """``args.repeat`` demo runs; 0 if all recovered, else 1."""
-    from footstep_planner.demo.main import print_summary, run_once
     from footstep_planner.demo.pushes import pushes_from_args
+    from footstep_planner.demo.session import print_summary, run_once
     out = Path(args.out).resolve()
     pushes = pushes_from_args(args)
     domains = random.SystemRandom().sample(range(1, 201), args.repeat)

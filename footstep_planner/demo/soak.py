@@ -1,4 +1,7 @@
-"""``footstep-planner demo --soak-s 600``: one long live run, a push every 10 s.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``footstep-planner demo --soak-s 600``: one long live run, a push every 10 s.
 
 Pushes (:func:`schedule`): every ``PERIOD_S`` from ``FIRST_PUSH_S`` after the start while at
 least ``MIN_RECOVER_S`` remain; the direction turns by 45 deg each push and the peak force
@@ -40,7 +43,7 @@ SOAK_TOPICS = ('/external_force', '/planned_footsteps', '/diagnostics')
 
 
 def schedule(soak_s: float) -> list:
-    """The soak's pushes (times s after the start)."""
+    """Return the soak's pushes (times s after the start)."""
     count = max(int(math.floor((soak_s - MIN_RECOVER_S - FIRST_PUSH_S) / PERIOD_S)) + 1, 0)
     return [Push(float(FORCES_N[k % len(FORCES_N)]), FIRST_PUSH_S + k * PERIOD_S,
                  (k * TURN_DEG) % 360.0, DURATION_S) for k in range(count)]
@@ -176,7 +179,7 @@ def plot(data: dict, out: Path) -> str:
 
 
 def summarize(data: dict, out: Path, soak_s: float) -> dict:
-    """The soak's summary (``--json`` output) from :func:`soak_loop`'s data; writes the
+    """Return the soak's summary (``--json`` output) from :func:`soak_loop`'s data; writes the
     plot and the raw series."""
     (out / 'soak_series.json').write_text(json.dumps(
         {k: data[k] for k in ('sample_t_s', 'rss_mb', 'tick_t_s', 'tick_p99_us')}))
@@ -190,7 +193,7 @@ def summarize(data: dict, out: Path, soak_s: float) -> dict:
 
 
 def print_summary(s: dict) -> None:
-    """The soak's summary as text."""
+    """Print the soak's summary as text."""
     print(f"soak: {s['soak_s']:.0f} s, a push every {s['period_s']:.0f} s: "
           f"recovered {s['recovered']} of {s['of']}")
     for k, p in enumerate(s['pushes']):
@@ -216,9 +219,9 @@ def print_summary(s: dict) -> None:
 
 def run_soak(args) -> int:
     """``--soak-s``: 0 if every push recovered and the soak ran to its end, else 1."""
-    from footstep_planner.demo.main import (default_domain, keep_previous, progress, ros_env,
-                                            with_nodes)
     from footstep_planner.demo.operator import operate
+    from footstep_planner.demo.session import (default_domain, keep_previous, progress, ros_env,
+                                               with_nodes)
     out = Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     bag = out / 'soak'

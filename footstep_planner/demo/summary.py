@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The demo's verdict and figures, computed from its bag (what really went over DDS)."""
 from __future__ import annotations
 

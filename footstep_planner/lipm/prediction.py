@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Where the robot will be when a new command acts: the LIPM run forward from a measured
 sample to the execution time of the replan's first trajectory point.
 
@@ -16,13 +18,15 @@ import math
 
 
 def lipm_forward(com, com_vel, zmp_pieces, omega: float):
-    """``(com (x, y), com_vel (x, y))`` after the ZMP pieces ``[((px, py), duration_s)]``.
+    """
+    ``(com (x, y), com_vel (x, y))`` after the ZMP pieces ``[((px, py), duration_s)]``.
 
     Args:
         com: COM position (x, y) m at the start.
         com_vel: COM velocity (x, y) m/s at the start.
         zmp_pieces: ZMP (x, y) m held for duration s, in order.
         omega: LIPM natural frequency sqrt(g / z_h) (1/s).
+
     """
     x, y = float(com[0]), float(com[1])
     vx, vy = float(com_vel[0]), float(com_vel[1])
@@ -37,7 +41,7 @@ def lipm_forward(com, com_vel, zmp_pieces, omega: float):
 
 
 def command_zmp_pieces(zmp_meas, t_from_s: float, t_to_s: float, command=None):
-    """The ZMP pieces from ``t_from_s`` to ``t_to_s`` (s): the command's ZMP plus the
+    """Return the ZMP pieces from ``t_from_s`` to ``t_to_s`` (s): the command's ZMP plus the
     offset measured at ``t_from_s``.
 
     Args:

@@ -1,4 +1,7 @@
-"""An independent continuous-time LIPM with a DCM stabiliser, for push benchmarks and the mock.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+An independent continuous-time LIPM with a DCM stabiliser, for push benchmarks and the mock.
 
 Not the planner's model: the COM obeys ``m x'' = m omega^2 (x - p) + F`` integrated by RK4
 (zero-order hold of the ZMP over each step), so a plan made with the planner's discrete
@@ -61,7 +64,8 @@ class LipmSimulator:
 
 
 class DcmStabilizer:
-    """``p = p_plan + (1 + k / omega)(xi - xi_plan)``, offset clipped to a box (m).
+    """
+    ``p = p_plan + (1 + k / omega)(xi - xi_plan)``, offset clipped to a box (m).
 
     Gain ``k`` (1/s) > 0 makes the DCM error decay like e^(-k t) while the ZMP stays inside
     the sole; the box keeps the correction within the foot around the planned ZMP.
@@ -82,7 +86,7 @@ class DcmStabilizer:
 
 def sole_corners(center_xy, yaw_rad: float = 0.0, length_m: float = FOOT_LENGTH_M,
                  width_m: float = FOOT_WIDTH_M) -> np.ndarray:
-    """The 4 corners (4, 2) m of a rectangular sole centred on ``center_xy``."""
+    """Return the 4 corners (4, 2) m of a rectangular sole centred on ``center_xy``."""
     c, s = math.cos(yaw_rad), math.sin(yaw_rad)
     hl, hw = 0.5 * length_m, 0.5 * width_m
     local = np.array([[hl, hw], [-hl, hw], [-hl, -hw], [hl, -hw]])

@@ -1,4 +1,7 @@
-"""Singular LQ preview regulation of the linear inverted pendulum (paper section III-A).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Singular LQ preview regulation of the linear inverted pendulum (paper section III-A).
 
 State ``s = [p, x, xdot]`` (ZMP in m, COM in m, COM velocity in m/s) on one horizontal
 axis; input ``u`` = ZMP velocity in m/s. The explicit R -> 0 limit of the preview-control
@@ -62,7 +65,8 @@ def _check_reference(name: str, zmp_ref, min_len: int = 1) -> np.ndarray:
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def residual_kernel(p0, xi0, pref, rho):
-    """Eq. 30 residual for one axis: ``p0 - xi0 + sum_i rho^(i+1) (q_(i+1) - q_i)``.
+    """
+    Eq. 30 residual for one axis: ``p0 - xi0 + sum_i rho^(i+1) (q_(i+1) - q_i)``.
 
     ``q_0 = p0`` and ``q_i = pref[i]`` for i >= 1; the tail after the last sample is held,
     so it adds nothing. Units: m.
@@ -87,7 +91,8 @@ def residual_rows_kernel(p0, xi0, prefs, rho, out):
 
 @numba.njit(cache=True, fastmath={'contract'}, nogil=True)
 def com_kernel(x0, xdot0, pref, a, lam, mu, residual_tol, x_out, xdot_out):
-    """COM position/velocity (m, m/s) of eq. 28 for every sample, stably.
+    """
+    COM position/velocity (m, m/s) of eq. 28 for every sample, stably.
 
     ``xi_k = rho (xi_(k+1) + (lam - 1) pref_k)`` backward from ``xi_N = pref_(N-1)``
     (eq. 25-27 in divergent-component form), ``eta_(k+1) = mu eta_k + (1 - mu) pref_k``
@@ -126,7 +131,8 @@ def com_kernel(x0, xdot0, pref, a, lam, mu, residual_tol, x_out, xdot_out):
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def feedforward_kernel(pref, a, dt, lam, out):
-    """u_ff_k = sum_(i>=1) f*_i pref_(k+i) (eq. 24) by the recurrence of eq. 25-27.
+    """
+    u_ff_k = sum_(i>=1) f*_i pref_(k+i) (eq. 24) by the recurrence of eq. 25-27.
 
     ``S_k = sum_(j>=0) rho^j pref_(k+1+j)``, so ``S_(k-1) = pref_k + S_k / lam`` (eq. 25),
     ``S_(N-1) = pref_(N-1) lam / (a dt)`` for the held tail (eq. 27) and
@@ -145,7 +151,8 @@ def feedforward_kernel(pref, a, dt, lam, out):
 
 
 class SingularLQ:
-    """Explicit R -> 0 preview regulator of the LIPM on one axis (paper eq. 5-30).
+    """
+    Explicit R -> 0 preview regulator of the LIPM on one axis (paper eq. 5-30).
 
     Args:
         dt_s: sample period in s (> 0).
@@ -155,6 +162,7 @@ class SingularLQ:
             continuous pendulum) for the nondivergence condition and the COM.
         residual_tol_m: an eq. 30 residual at or below this (m) is rounding and is not
             propagated by ``com_trajectory``.
+
     """
 
     def __init__(self, dt_s: float = 0.005, com_height_m: float = 0.62,
@@ -222,7 +230,8 @@ class SingularLQ:
 
     # ------------------------------------------------------------ feedforward
     def feedforward(self, zmp_ref) -> np.ndarray:
-        """Preview feed-forward u_ff_k (m/s) for every sample of ``zmp_ref`` (m).
+        """
+        Preview feed-forward u_ff_k (m/s) for every sample of ``zmp_ref`` (m).
 
         Eq. 24 evaluated by the recurrence eq. 25-27; the reference is held at its last
         value after the end (the constant tail of eq. 27).
@@ -235,7 +244,8 @@ class SingularLQ:
 
     # ----------------------------------------------------- nondivergence (eq. 30)
     def nondivergence_residual(self, p0, x0, xdot0, zmp_ref):
-        """Right-hand side of eq. 30 in m; zero means the COM will not diverge.
+        """
+        Right-hand side of eq. 30 in m; zero means the COM will not diverge.
 
         ``p0`` current ZMP (m), ``x0`` COM (m), ``xdot0`` COM velocity (m/s) on one axis.
         ``zmp_ref`` (N,) or (M, N) candidate references (m): sample 0 is the current ZMP
@@ -253,7 +263,8 @@ class SingularLQ:
 
     # ------------------------------------------------------------------ COM
     def com_trajectory(self, x0, xdot0, zmp_ref):
-        """COM position (m) and velocity (m/s) of eq. 28 for every reference sample.
+        """
+        COM position (m) and velocity (m/s) of eq. 28 for every reference sample.
 
         Returns ``(x, xdot)``, each shaped like ``zmp_ref``, with ``x[..., 0] == x0``:
         ``x[k]`` is the state at the start of sample k, driven by ``zmp_ref[k]``.

@@ -1,4 +1,7 @@
-"""``hrp3l_bridge``: the hardware bridge between the planner and a motor driver.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``hrp3l_bridge``: the hardware bridge between the planner and a motor driver.
 
 A thin shell over :class:`footstep_planner.bridge.core.BridgeCore` (all decisions live
 there and are unit-tested without ROS); this file only does parameters, QoS, timers,
@@ -175,10 +178,13 @@ class Hrp3lBridgeNode(Node):
 
 
 def main(args=None) -> int:
-    """Run the bridge until SIGINT or SIGTERM: exit code 0 (1 for a bad parameter or
-    driver). The signals are ours, not rclpy's: see ``footstep_planner.nodes.shutdown``.
-    A signal during construction is only noted (so the driver, once made, is closed by
-    ``destroy_node``) and the bridge then stops without spinning."""
+    """
+    Run the bridge until SIGINT or SIGTERM: exit code 0 (1 for a bad parameter or driver).
+
+    The signals are ours, not rclpy's: see ``footstep_planner.nodes.shutdown``. A signal during
+    construction is only noted (so the driver, once made, is closed by ``destroy_node``) and the
+    bridge then stops without spinning.
+    """
     from footstep_planner.nodes.shutdown import init_ros, spin_until_stopped
     node = None
     status = 0

@@ -1,4 +1,7 @@
-"""``planner_node``: the footstep planner on a 1 ms timer (node name ``footstep_planner``).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``planner_node``: the footstep planner on a 1 ms timer (node name ``footstep_planner``).
 
 A thin shell over ``footstep_planner.runtime.planner_runtime.PlannerRuntime``: it declares parameters,
 takes its inputs, and publishes what the tick returns.
@@ -163,8 +166,11 @@ class FootstepPlannerNode(Node):
 
 
 def main(args=None):
-    """Run the node until SIGINT or SIGTERM (exit code 0; 2 for a bad parameter). The
-    signals are ours, not rclpy's: see ``footstep_planner.nodes.shutdown`` for why."""
+    """
+    Run the node until SIGINT or SIGTERM (exit code 0; 2 for a bad parameter).
+
+    The signals are ours, not rclpy's: see ``footstep_planner.nodes.shutdown`` for why.
+    """
     from footstep_planner.nodes.shutdown import init_ros, spin_until_stopped
     node = None
     try:

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Declare ROS parameters from our ParamSpecs (descriptors with ranges) and validate changes."""
 from __future__ import annotations
 
@@ -7,7 +9,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 
 
 def descriptor(spec) -> ParameterDescriptor:
-    """A descriptor with the spec's description and, for numbers, its inclusive range."""
+    """Return a descriptor with the spec's description and, for numbers, its inclusive range."""
     d = ParameterDescriptor(description=spec.description)
     if spec.choices:
         d.additional_constraints = 'one of: ' + ', '.join(spec.choices)
@@ -23,7 +25,8 @@ def descriptor(spec) -> ParameterDescriptor:
 
 
 def declare_from_specs(node, specs) -> dict:
-    """Declare every spec on ``node``; values come from --params-file or the defaults.
+    """
+    Declare every spec on ``node``; values come from --params-file or the defaults.
 
     Returns ``{name: value}``. A value out of its range raises ConfigurationError naming it
     (rclpy refuses it at declaration).
@@ -39,7 +42,7 @@ def declare_from_specs(node, specs) -> dict:
 
 
 def validating_callback(specs, apply):
-    """An on-set-parameters callback: each value is checked against its spec, then
+    """Return an on-set-parameters callback: each value is checked against its spec, then
     ``apply(changes)`` may refuse the whole set by raising ConfigurationError."""
     by_name = {s.name: s for s in specs}
 

@@ -1,4 +1,7 @@
-"""How our nodes stop: SIGINT and SIGTERM end the spin in the main thread, exit code 0.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+How our nodes stop: SIGINT and SIGTERM end the spin in the main thread, exit code 0.
 
 Why not rclpy's own handlers (``rclpy.init`` installs them for SIGINT *and* SIGTERM on
 the default context in Jazzy): on a signal they shut the context down at once, from
@@ -56,7 +59,7 @@ class StopSignals:
 
     @contextlib.contextmanager
     def deferred(self):
-        """A signal inside this block only sets ``signum`` (the block runs to its end and
+        """Return a signal inside this block only sets ``signum`` (the block runs to its end and
         the spin then does not start)."""
         self._deferring = True
         try:

@@ -1,4 +1,7 @@
-"""Evaluation of one candidate (paper section IV): ZMP reference -> swing -> COM -> cost.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Evaluation of one candidate (paper section IV): ZMP reference -> swing -> COM -> cost.
 
 The cost is the paper's heuristic: the maximum over the horizon of the acceleration of
 each foot relative to the COM (m/s^2), plus a penalty when a kinematic limit is broken
@@ -45,12 +48,16 @@ VECTOR = {'contract', 'nsz', 'nnan', 'ninf', 'reassoc'}
 @numba.njit(cache=True, nogil=True, fastmath=VECTOR)
 def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy,
              sw_dx, sw_dy, w2, acc2, reach2):
-    """Samples k0 .. k_end-1 with constant ZMP q (m), the stance foot at (fx, fy) (hip
-    lateral offset ``hip_fy``) and the other foot swinging by (sw_dx, sw_dy) m.
+    """
+    Sample k0 ..
+
+    k_end-1 with constant ZMP q (m), the stance foot at (fx, fy) (hip lateral offset ``hip_fy``)
+    and the other foot swinging by (sw_dx, sw_dy) m.
 
     ``ex, ey`` = eta_k0 - q (convergent component); returns the updated eta error at
     k_end and the running maxima of the squared relative acceleration and hip-ankle
-    horizontal distance."""
+    horizontal distance.
+    """
     m = k_end - k0
     n = int(prob[pb.N_SAMPLES])
     t_sw = m * prob[pb.DT]
@@ -244,8 +251,11 @@ def evaluate(z, prob):
 
 
 def reference_cost(prob: np.ndarray, z, lq) -> tuple:
-    """Brute-force ``evaluate_parts``: whole arrays, the core's ``com_trajectory`` (eq.
-    28) and every sample of the horizon. ``lq`` is the SingularLQ of the same model."""
+    """
+    Brute-force ``evaluate_parts``: whole arrays, the core's ``com_trajectory`` (eq.
+
+    28) and every sample of the horizon. ``lq`` is the SingularLQ of the same model.
+    """
     n = int(prob[pb.N_SAMPLES])
     ref = zmp_reference(prob, z, n)
     x0 = 0.5 * (prob[[pb.XI0X, pb.XI0Y]] + prob[[pb.ETA0X, pb.ETA0Y]])

@@ -1,4 +1,7 @@
-"""DIRECT global optimisation (Jones, Perttunen, Stuckman 1993), compiled, fixed budget.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+DIRECT global optimisation (Jones, Perttunen, Stuckman 1993), compiled, fixed budget.
 
 The box is scaled to the unit cube. Every rectangle is stored as its centre, the number
 of trisections of each side (its "levels") and the cost at the centre. Each iteration:
@@ -252,7 +255,7 @@ class DirectWorkspace:
         self.third = np.zeros(MAX_LEVEL + 2)
 
     def buffers(self) -> tuple:
-        """The preallocated arrays, in ``direct_kernel``'s argument order."""
+        """Return the preallocated arrays, in ``direct_kernel``'s argument order."""
         return (self.centres, self.levels, self.fvals, self.xbuf, self.size_best,
                 self.size_idx, self.selected, self.order, self.perm, self.wbuf, self.x_best,
                 self.tsum, self.third)

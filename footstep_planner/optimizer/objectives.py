@@ -1,4 +1,7 @@
-"""The objectives DIRECT can minimise, selected by a compile-time-free integer.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The objectives DIRECT can minimise, selected by a compile-time-free integer.
 
 numba cannot cache a compiled function that receives another compiled function as an
 argument (its cache index would pickle that function's type, and the machine code embeds a

@@ -1,4 +1,7 @@
-"""Every parameter of the foot placement optimizer, declared once (ParamSpec).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Every parameter of the foot placement optimizer, declared once (ParamSpec).
 
 The library (``FootPlacementPlanner.from_yaml``), the ROS node (which declares ROS
 parameters from these same specs) and the CLI all read this list; values come from
@@ -95,7 +98,8 @@ PLANNER_PARAMS = tuple(MODEL_PARAMS) + OPTIMIZER_PARAMS
 
 
 def resolve_planner_params(values: dict | None = None) -> dict:
-    """Validated parameters (defaults filled); ConfigurationError names a bad one.
+    """
+    Validate parameters (defaults filled); ConfigurationError names a bad one.
 
     Cross-parameter rules are checked too, since each alone cannot see them.
     """

@@ -1,4 +1,7 @@
-"""Turn the optimiser's answer, or a zero-step decision, into a RecoveryPlan.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Turn the optimiser's answer, or a zero-step decision, into a RecoveryPlan.
 
 The optimised horizon (N samples) is extended by holding the final ZMP until the output
 horizon (>= 5 s, paper section V: "the joint trajectory for the succeeding five seconds"),
@@ -24,7 +27,7 @@ import numpy as np
 
 @numba.njit(cache=True, nogil=True)
 def last_zmp_change(zmp_ref) -> int:
-    """The first sample (index) of the last constant stretch of ``zmp_ref`` (N, 2) m: the
+    """Return the first sample (index) of the last constant stretch of ``zmp_ref`` (N, 2) m: the
     sample after its last ZMP change, 0 if it never changes. Scanned from the end, where a
     plan's final support is (a few us for a 5 s plan; ``np.flatnonzero`` took 16 us)."""
     for k in range(zmp_ref.shape[0] - 1, 0, -1):
@@ -44,7 +47,8 @@ def _com(lq, com0, vel0, ref):
 def build_step_plan(prob, z, lq, t0_s: float, n_out: int, a_side: str, origin,
                     cost: float, evaluations: int, feasible: bool, reason: str,
                     com0, vel0) -> RecoveryPlan:
-    """The three-step plan for search parameters ``z = (x1, y1, t1)``.
+    """
+    Return the three-step plan for search parameters ``z = (x1, y1, t1)``.
 
     ``prob`` holds the state in a local frame shifted by ``origin`` (m); outputs are
     shifted back to the world frame. ``a_side`` is the foot that steps first.
@@ -96,7 +100,7 @@ def build_zero_step_plan(lq, t0_s: float, n_out: int, p0, target, centre, k_retu
 
 def inside_double_support(point, left_xy, right_xy, sole_length_m: float,
                           sole_width_m: float, margin_m: float = 0.0) -> bool:
-    """True when ``point`` (m) lies in the double-support polygon shrunk by ``margin_m``."""
+    """Return True when ``point`` (m) lies in the double-support polygon shrunk by ``margin_m``."""
     half = (0.5 * sole_length_m - margin_m, 0.5 * sole_width_m - margin_m)
     if half[0] < 0.0 or half[1] < 0.0:
         return False

@@ -1,4 +1,7 @@
-"""FootPlacementPlanner: the public entry point of the foot placement optimizer.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+FootPlacementPlanner: the public entry point of the foot placement optimizer.
 
 ``replan(state)`` takes the measured state (ZMP, COM position and velocity, both soles,
 contacts, time) and returns a RecoveryPlan (paper section IV): three recovery steps chosen
@@ -51,9 +54,12 @@ class PlannerState:
     right_contact: bool = True
 
     def validated(self) -> 'PlannerState':
-        """A copy with plain floats; InputError naming the field for bad values. A state
-        that came out of here is returned as it is (the runtime checks once per sample and
-        hands the same state to ``should_replan`` and ``replan``)."""
+        """
+        Return a copy with plain floats; InputError naming the field for bad values.
+
+        A state that came out of here is returned as it is (the runtime checks once per sample and
+        hands the same state to ``should_replan`` and ``replan``).
+        """
         if getattr(self, '_checked', False):
             return self
         vals = {}
@@ -99,11 +105,13 @@ class PlannerState:
 
 
 class FootPlacementPlanner:
-    """Online foot placement (paper section IV) with the parameters of ``PLANNER_PARAMS``.
+    """
+    Online foot placement (paper section IV) with the parameters of ``PLANNER_PARAMS``.
 
     Args:
         params: flat ``{dotted name: value}``; missing names take their defaults, bad
             values raise ConfigurationError naming the parameter.
+
     """
 
     def __init__(self, params: dict | None = None):
@@ -133,7 +141,7 @@ class FootPlacementPlanner:
 
     # ------------------------------------------------------------------ trigger
     def should_replan(self, state: PlannerState) -> bool:
-        """True when ``state`` calls for a new plan (body shift, or off the running plan)."""
+        """Return True when ``state`` calls for a new plan (body shift, or off the running plan)."""
         s = state.validated()
         return self.trigger.observe(s.com, s.com_vel, s.time_s)
 
@@ -174,7 +182,7 @@ class FootPlacementPlanner:
         return z, f, count
 
     def _zero_step(self, s: PlannerState):
-        """The zero-step plan when it suffices, else None: the ZMP moves to a target inside
+        """Return the zero-step plan when it suffices, else None: the ZMP moves to a target inside
         the support at sample 2 and back to the support centre at the end of the optimised
         horizon, so the COM is caught and returns to the centre (eq. 30 holds)."""
         if not (s.left_contact and s.right_contact):
@@ -195,7 +203,8 @@ class FootPlacementPlanner:
                                     'zero-step: the divergent component is inside the support')
 
     def replan(self, state: PlannerState) -> RecoveryPlan:
-        """A RecoveryPlan from ``state`` (see the module docstring); never NaN.
+        """
+        Return a RecoveryPlan from ``state`` (see the module docstring); never NaN.
 
         Raises InputError (a ValueError) for a non-finite or implausible state, before any
         work. An unrecoverable push gives the least-bad plan with ``feasible=False``.

@@ -1,4 +1,7 @@
-"""The packed description of one replan that the compiled evaluation reads.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The packed description of one replan that the compiled evaluation reads.
 
 A numba kernel cannot take a Python object cheaply, so everything the cost needs for one
 replan (measured state, model constants, limits and power tables) lives in one flat float64
@@ -67,7 +70,7 @@ def problem_size(n: int) -> int:
 
 
 def new_problem(params: dict, omega: float, lam: float, mu: float) -> np.ndarray:
-    """A problem array with the model, limits and tables filled in; the state is set later
+    """Return a problem array with the model, limits and tables filled in; the state is set later
     by ``set_state`` (once per replan, no allocation)."""
     n = int(params['planner.horizon_samples'])
     prob = np.zeros(problem_size(n))

@@ -1,4 +1,7 @@
-"""Parameterisation of the three recovery steps (paper section IV-V).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Parameterisation of the three recovery steps (paper section IV-V).
 
 The paper's five search parameters are x, y of the first two steps and the first landing
 time. The ZMP reference is a step function (m): ``p0`` for samples 0, 1 (section IV fixes
@@ -27,7 +30,8 @@ import numpy as np
 
 def first_foot(xi_y: float, left_y: float, right_y: float, left_contact: bool = True,
                right_contact: bool = True, deadband_m: float = 0.0) -> str:
-    """'left' or 'right': the foot that takes the first recovery step.
+    """
+    'left' or 'right': the foot that takes the first recovery step.
 
     A foot already in the air steps first. In double support, the foot on the side the
     DCM ``xi_y`` (m) lies towards, measured from the centre of the soles; within
@@ -111,7 +115,7 @@ def step_positions(prob: np.ndarray, z) -> tuple:
 
 
 def zmp_reference(prob: np.ndarray, z, n_out: int) -> np.ndarray:
-    """The stepped ZMP reference (n_out, 2) m for ``z``; held after the third landing."""
+    """Return the stepped ZMP reference (n_out, 2) m for ``z``; held after the third landing."""
     (k1, k2, k3), p1, p2, p3 = step_positions(prob, z)
     ref = np.empty((n_out, 2))
     ref[:] = 0.5 * (np.asarray(p2) + np.asarray(p3))

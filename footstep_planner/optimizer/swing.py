@@ -1,4 +1,7 @@
-"""Cycloid swing-foot trajectories (paper section IV: "a cycloid pattern is used").
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Cycloid swing-foot trajectories (paper section IV: "a cycloid pattern is used").
 
 Over a swing of duration T from S to E (m), with phase ``tau = t / T`` and
 ``theta = 2 pi tau``:
@@ -26,9 +29,13 @@ TWO_PI = 2.0 * math.pi
 @numba.njit(cache=True, nogil=True)
 def fill_swing(pos, acc, contact, sx, sy, ex, ey, k_start, k_end, dt_s, height_m,
                k_from, k_to):
-    """Write one swing into rows k_from .. k_to-1 of ``pos``/``acc`` (n, 3) and ``contact``
-    (n,): the foot rests at (sx, sy) up to ``k_start``, follows the cycloid, rests at
-    (ex, ey) from ``k_end`` on; in the air (contact False) strictly between the two."""
+    """
+    Write one swing into rows k_from ..
+
+    k_to-1 of ``pos``/``acc`` (n, 3) and ``contact`` (n,): the foot rests at (sx, sy) up to
+    ``k_start``, follows the cycloid, rests at (ex, ey) from ``k_end`` on; in the air (contact
+    False) strictly between the two.
+    """
     length = k_end - k_start
     t_sw = length * dt_s
     dx, dy = ex - sx, ey - sy
@@ -67,7 +74,8 @@ def swing_segment(start_xy, end_xy, k_start: int, k_end: int, dt_s: float,
 
 
 def sole_trajectories(prob: np.ndarray, z, n: int):
-    """Both soles over the plan for search parameters ``z = (x1, y1, t1)``.
+    """
+    Both soles over the plan for search parameters ``z = (x1, y1, t1)``.
 
     Returns ``(a_pos, a_acc, a_contact, b_pos, b_acc, b_contact)`` for foot A (steps
     first: lifts at sample 2, lands at P1 at k1, swings again P1 -> P3 over k2..k3) and foot

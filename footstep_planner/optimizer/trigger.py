@@ -1,4 +1,7 @@
-"""When to replan (paper section V): a body shift trigger, then plan-following tolerance.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+When to replan (paper section V): a body shift trigger, then plan-following tolerance.
 
 * Standing (no plan running): replan when the COM has moved more than ``body_shift_m``
   (0.03 m in the paper) from its original position, horizontally.
@@ -26,13 +29,15 @@ from footstep_planner.optimizer.plan_builder import last_zmp_change
 
 
 class ReplanTrigger:
-    """Stateful trigger; ``observe`` returns True when the planner should replan now.
+    """
+    Stateful trigger; ``observe`` returns True when the planner should replan now.
 
     Args:
         body_shift_m: COM displacement from the original position that triggers (m).
         plan_tolerance_m: DCM deviation from the running plan that triggers (m).
         settle_time_s: a plan runs until this long after its last landing (s).
         omega: LIPM natural frequency sqrt(g / z_h) (1/s).
+
     """
 
     def __init__(self, body_shift_m: float, plan_tolerance_m: float, settle_time_s: float,
@@ -49,7 +54,7 @@ class ReplanTrigger:
         self.last_reason = ''       # why the last True of observe(): 'body shift' / 'off plan'
 
     def snapshot(self) -> tuple:
-        """The trigger's state, for :meth:`restore` (a replan that is not adopted)."""
+        """Return the trigger's state, for :meth:`restore` (a replan that is not adopted)."""
         return self.origin, self._plan_end_s, self._reference
 
     def restore(self, snapshot: tuple) -> None:
@@ -114,7 +119,7 @@ class ReplanTrigger:
         return math.hypot(com[0] - self.origin[0], com[1] - self.origin[1])
 
     def observe(self, com, com_vel, time_s: float) -> bool:
-        """True when a replan is due for the measured COM (m), velocity (m/s) at ``time_s``."""
+        """Return True when a replan is due for the measured COM (m), velocity (m/s) at ``time_s``."""
         if self.following and not self.running(time_s):
             # executed: the robot now stands where the command (else the plan) ended
             final = self._reference[2][-1]

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The planner's inputs between ticks: the newest sample of each, when it arrived, what
 was rejected, and the COM samples the trigger has not judged yet.
 
@@ -19,11 +21,13 @@ OPTIONAL_ROLES = ('command_echo',)
 
 
 class InputBuffer:
-    """Latest samples by role, receive times, rejection counts, and the COM backlog.
+    """
+    Latest samples by role, receive times, rejection counts, and the COM backlog.
 
     Args:
         joint_names: joints a ``joint_states`` sample must contain.
         timeout_s: an input older than this (receive time) is stale.
+
     """
 
     def __init__(self, joint_names, timeout_s: float):

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Parameters of the planner node's tick (``node.*``), and every spec the node declares."""
 from __future__ import annotations
 

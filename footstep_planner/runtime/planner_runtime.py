@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """The planner node's 1 ms tick, free of rclpy: the node, the bag replay and the benchmarks
 all call this same code, so a figure measured offline is the figure of the live node.
 
@@ -52,7 +54,7 @@ INPUT_TOPICS = {role: role for role in INPUT_ROLES}
 
 
 def _once(build, *args):
-    """A one-piece job in the form of ``msg_adapters.plan_path_pieces``."""
+    """Return a one-piece job in the form of ``msg_adapters.plan_path_pieces``."""
     yield build(*args)
 
 
@@ -68,13 +70,15 @@ class TickResult:
 
 
 class PlannerRuntime:
-    """Latest inputs -> trigger -> replan -> whole body -> messages, one tick at a time.
+    """
+    Latest inputs -> trigger -> replan -> whole body -> messages, one tick at a time.
 
     Takes the bridge's ``command_echo`` input (``accepts_command_echo``) when it comes.
 
     Args:
         params: flat dotted parameters (``config.load_param_file``); every module's specs
             validate their own section.
+
     """
 
     accepts_command_echo = True
@@ -181,9 +185,12 @@ class PlannerRuntime:
         self._soles = None
 
     def adopt_inputs(self, other: 'PlannerRuntime') -> None:
-        """Carry the latest inputs and counters over from the runtime this one replaces.
-        Not the soles: ``other``'s estimate dates from before its plans moved the feet, and
-        this runtime has no plan to read them from, so it estimates them afresh."""
+        """
+        Carry the latest inputs and counters over from the runtime this one replaces.
+
+        Not the soles: ``other``'s estimate dates from before its plans moved the feet, and this
+        runtime has no plan to read them from, so it estimates them afresh.
+        """
         self.inputs.adopt(other.inputs)
 
     def _contact(self, role: str, sample=None) -> bool:
@@ -257,7 +264,7 @@ class PlannerRuntime:
                             left_contact=contacts[0], right_contact=contacts[1]).validated()
 
     def planner_state(self, now_s: float, com=None, paired=None) -> PlannerState:
-        """The state of COM sample ``com`` with the ZMP and force samples ``paired``
+        """Return the state of COM sample ``com`` with the ZMP and force samples ``paired``
         ({role: sample}; default: the latest of each)."""
         com = self.latest['com_state'] if com is None else com
         paired = paired or {}
@@ -358,7 +365,7 @@ class PlannerRuntime:
         self._adopt(plan, window, now_r, res)
 
     def _commanding(self) -> bool:
-        """True while the robot follows a feasible trajectory of the running plan."""
+        """Return True while the robot follows a feasible trajectory of the running plan."""
         return self.plan is not None and self._sent_plan is self.plan
 
     def _adopt(self, plan, window, now_r, res) -> None:
@@ -440,7 +447,7 @@ class PlannerRuntime:
         return False
 
     def _follow(self, sent) -> None:
-        """The trigger compares the measured state with the motion just sent to the robot
+        """Make the trigger compare the measured state with the motion just sent to the robot
         (its multi-link COM), not with the plan's point mass (``trigger``)."""
         if getattr(sent, 'com_multilink', None) is not None and len(sent.com_multilink):
             self.planner.trigger.follow_command(sent.t0_s, sent.dt_s, sent.com_multilink,

@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Where the soles are in the world when the planner starts, from joints and COM."""
 from __future__ import annotations
 
@@ -5,7 +7,8 @@ import numpy as np
 
 
 class SoleEstimator:
-    """World sole positions from the joint angles and the estimated COM, once at start.
+    """
+    World sole positions from the joint angles and the estimated COM, once at start.
 
     Forward kinematics (Pinocchio) gives COM and soles relative to the waist; with the waist
     upright, ``sole_world = com_world + (sole - com)_waist``. Afterwards the running plan

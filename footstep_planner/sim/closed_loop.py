@@ -1,4 +1,7 @@
-"""One push recovery in closed loop: planner + DCM stabiliser on the independent LIPM.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+One push recovery in closed loop: planner + DCM stabiliser on the independent LIPM.
 
 The simulation (footstep_planner.lipm.simulator) is a continuous pendulum integrated by RK4 at
 1 kHz, not the planner's discrete model. Every millisecond the measured state goes to the

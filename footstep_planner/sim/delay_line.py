@@ -1,4 +1,7 @@
-"""A FIFO delay line: what goes in at ``now_s`` comes out ``delay_s`` (+ jitter) later, in order.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+A FIFO delay line: what goes in at ``now_s`` comes out ``delay_s`` (+ jitter) later, in order.
 
 Why: ``SimulatedRobotLoop`` hands messages between the bridge and the planner within the
 tick that produced them, but a real transport (DDS, the network, the executors' queues)

@@ -1,4 +1,7 @@
-"""``footstep-planner pushes``: largest recovered push per direction vs the capturability bound.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``footstep-planner pushes``: largest recovered push per direction vs the capturability bound.
 
 For 12 push directions (0 deg = forward, 90 deg = left) the largest half-sine impulse at
 the COM that is recovered in closed loop (footstep_planner.sim.closed_loop: independent RK4

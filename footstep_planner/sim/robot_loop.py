@@ -1,4 +1,7 @@
-"""The demo's two nodes in one process on a simulated clock, without DDS.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The demo's two nodes in one process on a simulated clock, without DDS.
 
 Each ``step(now_s)`` is one millisecond of the live system: the bridge (``BridgeCore`` with
 the mock robot) ticks and publishes its state, the planner receives the five inputs,
@@ -37,7 +40,8 @@ ECHO_TOPIC, ECHO_ROLE = '/command_echo', 'command_echo'
 
 
 class SimulatedRobotLoop:
-    """Bridge + mock robot + ``runtime`` on a shared simulated clock (s).
+    """
+    Bridge + mock robot + ``runtime`` on a shared simulated clock (s).
 
     Args:
         runtime: a (warmed-up) ``PlannerRuntime``.
@@ -48,6 +52,7 @@ class SimulatedRobotLoop:
         input_jitter_s, output_jitter_s: extra latency (s) per message, uniform in
             ``[0, jitter]``; a message never overtakes an earlier one of its topic.
         rng: ``numpy.random.Generator`` (or seed) drawing the jitter; default seed 0.
+
     """
 
     def __init__(self, runtime, bridge_params_path=None, input_delay_s: float = 0.0,
@@ -78,7 +83,7 @@ class SimulatedRobotLoop:
             raise RuntimeError(f'the bridge refused to arm: {why}')
 
     def push(self, force_n) -> None:
-        """A push on the mock's COM (N, world frame), with the bridge's duration/profile."""
+        """Push the mock's COM (N, world frame), with the bridge's duration/profile."""
         ok, why = self.core.push(np.asarray(force_n, dtype=np.float64))
         if not ok:
             raise RuntimeError(f'push refused: {why}')
@@ -109,8 +114,9 @@ class SimulatedRobotLoop:
         return sensors, result
 
     def in_flight(self) -> tuple:
-        """``(messages on their way to the planner, trajectories on their way to the
-        bridge)``."""
+        """
+        ``(messages on their way to the planner, trajectories on their way to the bridge)``.
+        """
         return sum(len(line) for line in self._inputs.values()), len(self._output)
 
     # ------------------------------------------------------------------ transport
@@ -134,7 +140,7 @@ class SimulatedRobotLoop:
             self.runtime.on_input(role, sample, now_s)
 
     def _to_bridge(self, msg, now_s: float, sent: list) -> None:
-        """The bridge receives a trajectory at ``now_s``; it echoes one it accepts."""
+        """Hand the bridge a trajectory at ``now_s``; it echoes one it accepts."""
         accepted, _ = self.core.on_trajectory(msg, now_s)
         if not accepted:
             return
@@ -166,6 +172,6 @@ class SimulatedRobotLoop:
 
 
 def _copy_message(msg):
-    """A copy of an rclpy message, by the serialisation a publish does."""
+    """Return a copy of an rclpy message, by the serialisation a publish does."""
     from rclpy.serialization import deserialize_message, serialize_message
     return deserialize_message(serialize_message(msg), type(msg))

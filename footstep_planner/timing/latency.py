@@ -1,3 +1,5 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
 """Measured delays of the live loop: how old the inputs are when the planner judges them,
 and how long a published trajectory takes to be followed by the bridge.
 
@@ -14,7 +16,7 @@ import numpy as np
 
 
 def stamp_key(stamp_s: float) -> int:
-    """A stamp (s) as whole ns, as a message header carries it: the key that matches a
+    """Return a stamp (s) as whole ns, as a message header carries it: the key that matches a
     trajectory with its echo."""
     return int(round(stamp_s * 1e9))
 
@@ -49,12 +51,13 @@ class DelayStats:
 
 
 class OutputDelay:
-    """Publication-to-execution delay of the planner's trajectories, from the bridge's
-    command echoes.
+    """
+    Publication-to-execution delay of the planner's trajectories, from the bridge's command echoes.
 
     Args:
         assumed_s: the delay used until echoes have measured it (s).
         window: the estimate is the largest of the last ``window`` measured delays.
+
     """
 
     def __init__(self, assumed_s: float, window: int = 20):
@@ -64,7 +67,7 @@ class OutputDelay:
         self._sent = {}             # trajectory stamp (s) -> our publication time (s)
 
     def sent(self, trajectory_stamp_s: float, published_s: float) -> None:
-        """The first trajectory of a plan stamped ``trajectory_stamp_s`` went out at
+        """Note that the first trajectory of a plan stamped ``trajectory_stamp_s`` went out at
         ``published_s`` (both on the robot's clock)."""
         if len(self._sent) > 32:
             self._sent.pop(next(iter(self._sent)))

@@ -1,4 +1,7 @@
-"""Self-measurement of a periodic callback: work duration and period, in a ring buffer.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Self-measurement of a periodic callback: work duration and period, in a ring buffer.
 
 A timer tick records when it started and how long its work took. The period (start to
 start) shows the executor's and the operating system's jitter; the work shows our own

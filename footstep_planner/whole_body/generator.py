@@ -1,4 +1,7 @@
-"""RecoveryPlan -> JointPlan: whole-body joint trajectories for HRP3L-JSK (paper III-B).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+RecoveryPlan -> JointPlan: whole-body joint trajectories for HRP3L-JSK (paper III-B).
 
 Per frame: the waist follows the COM (height and orientation designed in advance: upright,
 at ``whole_body.body_height_m``), the soles follow the plan's swing trajectories (flat),
@@ -165,11 +168,15 @@ class _Problem:
 
 
 class WholeBodyGenerator:
-    """Whole-body trajectories from recovery plans. ``params``: ``whole_body.*`` values
-    (defaults from WHOLE_BODY_PARAMS); ``model``: a Pinocchio model (default HRP3L-JSK);
-    ``gravity_mps2`` (m/s^2): the planner's, read from ``params['gravity_mps2']`` when given
-    there (a node's parameters carry it once for both). Call ``warm_up()`` before the first tick.
-    Not thread-safe: one generator per thread (calls share work arrays)."""
+    """
+    Whole-body trajectories from recovery plans.
+
+    ``params``: ``whole_body.*`` values (defaults from WHOLE_BODY_PARAMS); ``model``: a Pinocchio
+    model (default HRP3L-JSK); ``gravity_mps2`` (m/s^2): the planner's, read from
+    ``params['gravity_mps2']`` when given there (a node's parameters carry it once for both). Call
+    ``warm_up()`` before the first tick. Not thread-safe: one generator per thread (calls share
+    work arrays).
+    """
 
     def __init__(self, params: dict | None = None, model=None,
                  gravity_mps2: float | None = None):
@@ -233,7 +240,7 @@ class WholeBodyGenerator:
         return min(int(m), plan.n_samples)
 
     def problem(self, plan: RecoveryPlan, m: int, work=None) -> '_Problem':
-        """The kernels' inputs for ``plan``, its first ``m`` frames filled."""
+        """Return the kernels' inputs for ``plan``, its first ``m`` frames filled."""
         return _Problem(self, plan, m, work)
 
     def _kernel_args(self, prob: _Problem):
@@ -249,7 +256,7 @@ class WholeBodyGenerator:
 
     # -------------------------------------------------------------- public
     def first_window(self, plan: RecoveryPlan, n_frames: int | None = None) -> JointPlan:
-        """The first ``n_frames`` (default ``window_s`` worth) corrected, in one call."""
+        """Return the first ``n_frames`` (default ``window_s`` worth) corrected, in one call."""
         self._check(plan)
         self._checked_plan = plan
         m = self._frames(plan, self.params['whole_body.window_s'], n_frames)
@@ -260,13 +267,13 @@ class WholeBodyGenerator:
         return self._solve(plan, prob, m)
 
     def full(self, plan: RecoveryPlan) -> JointPlan:
-        """The whole horizon (``horizon_s``, at most the plan) corrected, in one call."""
+        """Return the whole horizon (``horizon_s``, at most the plan) corrected, in one call."""
         self._check(plan)
         m = self._frames(plan, self.params['whole_body.horizon_s'], None)
         return self._solve(plan, _Problem(self, plan, m), m)
 
     def job(self, plan: RecoveryPlan) -> 'WholeBodyJob':
-        """The whole horizon as a resumable job (``step(budget_s)`` until it returns True)."""
+        """Return the whole horizon as a resumable job (``step(budget_s)`` until it returns True)."""
         self._check(plan, follows_window=True)
         return WholeBodyJob(self, plan, self._frames(plan, self.params['whole_body.horizon_s'],
                                                      None))
@@ -378,7 +385,7 @@ class WholeBodyPlan(JointPlan):
 
 
 def standing_plan(n_samples: int = 1000, dt_s: float = 0.005, t0_s: float = 0.0) -> RecoveryPlan:
-    """A plan that stands still in the nominal posture (warm-up, tests, benchmarks)."""
+    """Return a plan that stands still in the nominal posture (warm-up, tests, benchmarks)."""
     n = int(n_samples)
     y = hrp.HIP_OFFSET_Y_M
     zeros2 = np.zeros((n, 2))

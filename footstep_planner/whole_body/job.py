@@ -1,4 +1,7 @@
-"""The full-horizon whole-body correction in small pieces, for a 1 ms tick (issue 5).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The full-horizon whole-body correction in small pieces, for a 1 ms tick (issue 5).
 
 ``WholeBodyGenerator.job(plan)`` returns a ``WholeBodyJob``; ``step(budget_s)`` does pieces
 until the budget would be exceeded (always at least one): the problem set-up, the COM

@@ -1,4 +1,7 @@
-"""Joint trajectories against the URDF limits: the first frame and joint outside them.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Joint trajectories against the URDF limits: the first frame and joint outside them.
 
 Every frame a whole-body plan sends must be within the position range and the velocity
 limit of every joint (HRP3L-JSK: 1000 deg/s, ``hrp3l_description``); the first one that is

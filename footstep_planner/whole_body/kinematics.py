@@ -1,4 +1,7 @@
-"""Compiled forward kinematics, COM and centroidal momentum of the robot, per frame.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Compiled forward kinematics, COM and centroidal momentum of the robot, per frame.
 
 Pinocchio is the reference; it is too slow to call 1000 times per ILC iteration from
 Python (~10 us per frame), so this module reads the kinematic tree (revolute joints about
@@ -23,7 +26,8 @@ _AXES = {'JointModelRX': 0, 'JointModelRY': 1, 'JointModelRZ': 2}
 
 
 class RobotKinematics:
-    """The robot's tree as flat arrays for the numba kernels (link 0 is the waist).
+    """
+    The robot's tree as flat arrays for the numba kernels (link 0 is the waist).
 
     Attributes: ``n_joints``, ``joint_names``, ``total_mass_kg`` and ``arrays``, the tuple
     ``(parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place)`` the
@@ -98,7 +102,8 @@ def _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s):
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com, out_h):
-    """COM (3,) m and centroidal momentum ``[P, L]`` (6,) of one frame into the outputs.
+    """
+    COM (3,) m and centroidal momentum ``[P, L]`` (6,) of one frame into the outputs.
 
     ``base_p`` (3,) m, ``base_R`` (3,3), ``q`` (n,) rad; ``base_v`` (3,) m/s and ``base_w``
     (3,) rad/s of the waist origin in world axes; ``qd`` (n,) rad/s. ``scratch`` from
@@ -167,8 +172,9 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def rotation_rate(r0, r1, dt_s, out):
-    """World angular velocity (rad/s) taking ``r0`` to ``r1`` in ``dt_s``:
-    ``r0 log(r0^T r1) / dt``."""
+    """
+    World angular velocity (rad/s) taking ``r0`` to ``r1`` in ``dt_s``: ``r0 log(r0^T r1) / dt``.
+    """
     m00 = r0[0, 0] * r1[0, 0] + r0[1, 0] * r1[1, 0] + r0[2, 0] * r1[2, 0]
     m11 = r0[0, 1] * r1[0, 1] + r0[1, 1] * r1[1, 1] + r0[2, 1] * r1[2, 1]
     m22 = r0[0, 2] * r1[0, 2] + r0[1, 2] * r1[1, 2] + r0[2, 2] * r1[2, 2]
@@ -189,7 +195,8 @@ def rotation_rate(r0, r1, dt_s, out):
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def trajectory_momentum(base_p, base_R, q, dt_s, start, stop, arrays, scratch, out_com, out_h):
-    """COM and momentum (forward-difference velocities) for frames ``start..stop-1``.
+    """
+    COM and momentum (forward-difference velocities) for frames ``start..stop-1``.
 
     Needs frame ``k + 1`` for frame k, so ``stop <= N - 1`` for N frames. Writes
     ``out_com[k]`` (3,) m and ``out_h[k]`` (6,) ``[P, L]``.
@@ -208,7 +215,8 @@ def trajectory_momentum(base_p, base_R, q, dt_s, start, stop, arrays, scratch, o
 
 
 def com_and_momentum(kin: RobotKinematics, base_p, base_R, q, dt_s: float):
-    """COM (N-1, 3) m and momentum (N-1, 6) of an N-frame trajectory (forward differences).
+    """
+    COM (N-1, 3) m and momentum (N-1, 6) of an N-frame trajectory (forward differences).
 
     ``base_p`` (N,3) m, ``base_R`` (N,3,3), ``q`` (N, n_joints) rad, ``dt_s`` > 0.
     """

@@ -1,4 +1,7 @@
-"""Closed-form inverse kinematics of HRP3L-JSK's 6-joint legs (paper III-B, per frame).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Closed-form inverse kinematics of HRP3L-JSK's 6-joint legs (paper III-B, per frame).
 
 Each leg is hip yaw (z) - hip roll (x) - hip pitch (y) meeting at the hip centre, a thigh of
 length A to the knee pitch (y), a shank of length B to ankle pitch (y) - ankle roll (x)
@@ -49,7 +52,8 @@ def _q_row(body_R, sole_R, i, cr, sr, cp, sp):
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def leg_ik_kernel(hip_p, body_R, sole_p, sole_R, thigh_m, shank_m, ankle_h_m, out):
-    """Joint angles (rad) of one leg into ``out[0:6]``; returns an ``IK_*`` status.
+    """
+    Joint angles (rad) of one leg into ``out[0:6]``; returns an ``IK_*`` status.
 
     ``hip_p`` (3,) hip centre (m, world), ``body_R`` (3,3) waist orientation, ``sole_p``
     (3,) and ``sole_R`` (3,3) the sole frame's pose (world).
@@ -133,7 +137,8 @@ def _frames(name: str, value, tail: tuple) -> np.ndarray:
 
 
 class LegIK:
-    """Closed-form IK of one HRP3L-JSK leg (``side`` 'left' or 'right'), all frames at once.
+    """
+    Closed-form IK of one HRP3L-JSK leg (``side`` 'left' or 'right'), all frames at once.
 
     Geometry defaults to ``hrp3l_description``: thigh and shank 0.3 m, ankle 0.08 m above
     the sole, hip centre at (0, +-0.09, -0.09) m in the waist frame.
@@ -153,9 +158,12 @@ class LegIK:
         self.joint_names = hrp.LEFT_LEG_JOINTS if side == 'left' else hrp.RIGHT_LEG_JOINTS
 
     def solve(self, waist_pos, waist_rot, sole_pos, sole_rot, raise_on_unreachable=True):
-        """Angles (N, 6) rad and status (N,) int for N frames (or one frame, shapes (3,),
-        (3,3)). Raises InfeasibleTargetError naming the first failing frame unless
-        ``raise_on_unreachable`` is False, in which case the status array reports it."""
+        """
+        Angles (N, 6) rad and status (N,) int for N frames (or one frame, shapes (3,), (3,3)).
+
+        Raises InfeasibleTargetError naming the first failing frame unless ``raise_on_unreachable``
+        is False, in which case the status array reports it.
+        """
         wp = _frames('waist_pos', waist_pos, (3,))
         wr = _frames('waist_rot', waist_rot, (3, 3))
         sp = _frames('sole_pos', sole_pos, (3,))

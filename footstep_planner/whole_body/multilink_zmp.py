@@ -1,4 +1,7 @@
-"""ZMP of the multi-link model from its linear and angular momentum (paper III-B).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+ZMP of the multi-link model from its linear and angular momentum (paper III-B).
 
 For a joint trajectory, the momentum ``h_k = [P_k, L_k]`` (``kinematics``; L about the COM)
 is differentiated numerically, ``hdot_k = (h_(k+1) - h_k) / dt``, and the contact force and
@@ -57,11 +60,13 @@ def zmp_from_momentum(com, h, dt_s, start, stop, total_mass_kg, gravity_mps2, fl
 
 
 class MultiLinkZmp:
-    """Multi-link ZMP of whole joint trajectories (compiled; ``pinocchio_reference`` checks it).
+    """
+    Multi-link ZMP of whole joint trajectories (compiled; ``pinocchio_reference`` checks it).
 
     Args:
         model: ``pinocchio.Model`` with a free-flyer root (``hrp3l_description.load_model()``).
         gravity_mps2: g (> 0). floor_z_m: height of the floor plane the ZMP lies on (m).
+
     """
 
     def __init__(self, model, gravity_mps2: float = GRAVITY_MPS2, floor_z_m: float = 0.0):
@@ -91,7 +96,7 @@ class MultiLinkZmp:
         return out[:, :-1].T.copy()
 
     def pinocchio_reference(self, base_p, base_R, q, dt_s: float) -> np.ndarray:
-        """The same ZMP computed with Pinocchio (slow; for tests and benchmarks):
+        """Return the same ZMP computed with Pinocchio (slow; for tests and benchmarks):
         ``pinocchio.computeCentroidalMomentum`` with forward-difference velocities."""
         model, data = self.model, self.model.createData()
         n = q.shape[0]

@@ -1,4 +1,7 @@
-"""Whole-body posture per frame: waist pose from the COM, both legs by closed-form IK.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Whole-body posture per frame: waist pose from the COM, both legs by closed-form IK.
 
 The paper designs the swing-leg and body z-axis trajectories in advance (III-B); only the
 horizontal waist position follows the (LIPM) COM: the waist is put at ``COM + offset_k``.

@@ -1,4 +1,7 @@
-"""Iterative ZMP correction, LIPM -> multi-link model (paper III-B, Fig. 1).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Iterative ZMP correction, LIPM -> multi-link model (paper III-B, Fig. 1).
 
 Each iteration: the COM is regenerated from the reference ZMP by the singular-LQ recurrence
 (eq. 28, stable form ``com_kernel``), the waist follows it, the legs follow the soles (IK),
@@ -90,9 +93,12 @@ STOP_TEXT = {STOP_CONVERGED: 'converged', STOP_ITERATION_CAP: 'iteration cap rea
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape):
-    """COM (2,N) m and velocity (2,N) m/s from ``pref`` (2,N) by eq. 28, after removing the
-    eq. 30 residual from ``pref`` (shifted in place by a multiple of ``shape`` (N,); all
-    ones: a constant shift). Returns the largest shift (m)."""
+    """
+    COM (2,N) m and velocity (2,N) m/s from ``pref`` (2,N) by eq.
+
+    28, after removing the eq. 30 residual from ``pref`` (shifted in place by a multiple of
+    ``shape`` (N,); all ones: a constant shift). Returns the largest shift (m).
+    """
     biggest = 0.0
     rho = 1.0 / lam
     per_unit = residual_kernel(shape[0], 0.0, shape, rho)  # eq. 30 is linear in the shift
@@ -109,7 +115,8 @@ def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape):
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def evaluate(start, stop, trajectory, legs, com_ik, arrays, scratch, work, dt_s, gravity_mps2,
              floor_z_m, total_mass_kg):
-    """Posture, momentum and multi-link ZMP of frames start..stop-1 (posture up to stop+1).
+    """
+    Posture, momentum and multi-link ZMP of frames start..stop-1 (posture up to stop+1).
 
     Frames ``start - 2, start - 1`` must already be posed if start > 0 (chunked use).
     ``com_ik = (passes, gain)`` of ``posture.pose_frames``. Returns ``(ik_failures, min
@@ -187,8 +194,11 @@ def level_body(work, waist_z, m_frames, height_gain):
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def zmp_offset(pplan, work, m_frames, rho):
-    """The eq. 30-weighted mean ZMP error (m, x and y), weights ``(1 - rho) rho^k``
-    normalised over frames < M: what no reference correction can remove.
+    """
+    Return the eq.
+
+    30-weighted mean ZMP error (m, x and y), weights ``(1 - rho) rho^k`` normalised over frames <
+    M: what no reference correction can remove.
 
     The multi-link COM starts at the measured state and stays bounded, so (eq. 30 applied
     to it) the weighted sum of its ZMP is its initial DCM plus the weighted angular
@@ -196,7 +206,8 @@ def zmp_offset(pplan, work, m_frames, rho):
     measured DCM. The difference is this offset, and since the weights are positive and
     sum to one, ``max_k |e_k| >= |offset|``: a lower bound on ``zmp_error``. (The bound
     holds for any M; that the correction cannot lower it needs M dt >> 1/omega, e.g. the
-    full horizon: a short window's weights stop before the motion does.)"""
+    full horizon: a short window's weights stop before the motion does.)
+    """
     zmp = work[9]
     sx, sy, ws, wk = 0.0, 0.0, 0.0, 1.0 - rho
     for k in range(m_frames):
@@ -235,7 +246,7 @@ def beyond_offset(pplan, work, m_frames, rho):
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def at_offset(pplan, work, m_frames, rho, tolerance_m):
-    """True when iterating on cannot bring the error within ``tolerance_m``: it is within
+    """Return True when iterating on cannot bring the error within ``tolerance_m``: it is within
     that of the fixed point (``beyond_offset``), and the fixed point's error is larger.
     Only over windows that hold 95 % of the eq. 30 weight (M dt >~ 3 / omega): over a
     short one the correction still moves the weighted mean (the projection weighs the
@@ -250,7 +261,8 @@ def at_offset(pplan, work, m_frames, rho, tolerance_m):
 def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, trajectory,
             legs, com_ik, arrays, scratch, work, dt_s, gravity_mps2, floor_z_m, total_mass_kg,
             history, stall_ratio=1.0, height_gain=0.0):
-    """The whole Fig. 1 loop over the first M frames, in one compiled call.
+    """
+    Return the whole Fig. 1 loop over the first M frames, in one compiled call.
 
     ``lq = (a, lam, mu)`` of the Euler singular-LQ model. ``history`` (>= max_iterations + 1,)
     receives the ZMP error (m) of every evaluation. When an iteration makes the error grow

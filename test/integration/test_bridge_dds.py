@@ -1,4 +1,7 @@
-"""The bridge (mock robot) as a separate OS process over real DDS.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The bridge (mock robot) as a separate OS process over real DDS.
 
 Arms it, sends a good trajectory (followed), a malformed and a NaN one (rejected while the
 good one keeps running), then a long one followed by silence (the watchdog freezes the

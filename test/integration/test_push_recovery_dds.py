@@ -1,4 +1,7 @@
-"""Planner and bridge (mock robot) as separate processes over real DDS: the paper's push.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Planner and bridge (mock robot) as separate processes over real DDS: the paper's push.
 
 One scenario, in order: both nodes come up, the test arms the bridge, kicks the robot,
 sends a malformed and a NaN trajectory while the planner's is running, lets the robot

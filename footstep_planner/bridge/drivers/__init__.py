@@ -1,4 +1,7 @@
-"""Motor drivers behind the hardware bridge: the interface, the simulated robot, real ones.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Motor drivers behind the hardware bridge: the interface, the simulated robot, real ones.
 
 ``make_driver(name, **params)`` picks one by the bridge's ``driver`` parameter.
 """
@@ -13,7 +16,8 @@ DRIVERS = {
 
 
 def make_driver(name: str, **params) -> MotorDriver:
-    """The driver called ``name`` ('mock' | 'hrp3l') built with ``params``.
+    """
+    The driver called ``name`` ('mock' | 'hrp3l') built with ``params``.
 
     Raises DriverError for an unknown name, DriverUnavailableError when it cannot run here.
     """

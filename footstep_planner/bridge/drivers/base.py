@@ -1,4 +1,7 @@
-"""The motor-driver interface the hardware bridge talks to (numpy only, no rclpy).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The motor-driver interface the hardware bridge talks to (numpy only, no rclpy).
 
 Shaped like upkie's ``Backend``: the bridge owns the loop and, once per control period,
 writes the joint position targets, advances the driver by the elapsed time and reads the
@@ -31,7 +34,8 @@ class DriverUnavailableError(DriverError):
 
 
 class MotorDriver(ABC):
-    """Servo enable/disable, joint position commands, joint/force/IMU readings.
+    """
+    Servo enable/disable, joint position commands, joint/force/IMU readings.
 
     Subclasses must never move a joint while disabled, and must refuse (DriverError) a
     command that is not finite or has the wrong length, whatever the caller checked before.
@@ -82,7 +86,7 @@ class MotorDriver(ABC):
         return None
 
     def apply_push(self, force_n, duration_s: float, profile: str = 'half_sine') -> None:
-        """An external push on the COM (simulations only; real drivers refuse it)."""
+        """Apply an external push on the COM (simulations only; real drivers refuse it)."""
         raise DriverError(f'{type(self).__name__} cannot apply simulated pushes')
 
     def status(self) -> dict:

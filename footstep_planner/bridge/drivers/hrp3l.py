@@ -1,4 +1,7 @@
-"""Placeholder for the real HRP3L-JSK driver (``driver: hrp3l``).
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Placeholder for the real HRP3L-JSK driver (``driver: hrp3l``).
 
 The robot is driven through its vendor control software (the JSK/Kawada real-time
 controller: servo power, 1 kHz joint position references, 6-axis force sensors at the

@@ -1,4 +1,7 @@
-"""The mock robot's balance loop on Python floats: stabiliser, support clip, LIPM step.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The mock robot's balance loop on Python floats: stabiliser, support clip, LIPM step.
 
 Same mathematics as ``footstep_planner.lipm.simulator`` (``DcmStabilizer``, ``clip_to_polygon``,
 ``LipmSimulator.step``: RK4 of the paper's eq. 1 plus the push, ``x'' = omega^2 (x - p) +
@@ -30,7 +33,7 @@ class ScalarBalance:
         self._edges = []
 
     def set_polygon(self, polygon) -> None:
-        """The support polygon, corners (K, 2) counter-clockwise."""
+        """Set the support polygon, corners (K, 2) counter-clockwise."""
         pts = [(float(p[0]), float(p[1])) for p in polygon]
         self._edges = []
         for i, (x0, y0) in enumerate(pts):

@@ -1,4 +1,7 @@
-"""``MockDriver``: a simulated HRP3L-JSK standing in for the robot in tests and the demo.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``MockDriver``: a simulated HRP3L-JSK standing in for the robot in tests and the demo.
 
 What it models, per control period (all SI: m, s, rad, N):
 

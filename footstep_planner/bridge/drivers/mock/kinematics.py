@@ -1,4 +1,7 @@
-"""Where the simulated robot is: leg forward kinematics with a stance sole anchored.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Where the simulated robot is: leg forward kinematics with a stance sole anchored.
 
 The mock has no floor contact solver. Instead, one sole in contact (the *anchor*) is fixed
 in the world; the waist pose follows from the leg joints by forward kinematics
@@ -37,7 +40,8 @@ def yaw_of(pose) -> float:
 
 
 class AnchoredKinematics:
-    """Forward kinematics of the 12 leg joints with the anchor sole fixed on the floor.
+    """
+    Forward kinematics of the 12 leg joints with the anchor sole fixed on the floor.
 
     ``update(joints)`` recomputes everything for new joint angles (rad, JOINT_NAMES order):
     waist pose, COM (3,) m, both soles, force-sensor and IMU poses in the world, and updates
@@ -79,7 +83,7 @@ class AnchoredKinematics:
         self._rel_imu = pin.SE3(self.data.oMf[self._imu_id])
 
     def update(self, joints) -> bool:
-        """New joint angles (12,) rad -> world poses and contacts; True if contacts changed."""
+        """Return new joint angles (12,) rad -> world poses and contacts; True if contacts changed."""
         self._forward(joints)
         changed = self._update_contacts()
         self._place()

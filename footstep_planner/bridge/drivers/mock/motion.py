@@ -1,4 +1,7 @@
-"""What the mock's commanded joint motion asks of the floor: COM, its rates, multi-link ZMP.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+What the mock's commanded joint motion asks of the floor: COM, its rates, multi-link ZMP.
 
 The mock robot follows its joint commands: forward kinematics with the anchor sole fixed
 (:mod:`~footstep_planner.bridge.drivers.mock.kinematics`) gives the commanded waist pose and COM.
@@ -80,7 +83,7 @@ class CommandedMotion:
         self._valid = 2   # standing still is a continuous motion
 
     def update(self, waist_p, waist_R, q, dt_s: float) -> bool:
-        """New commanded pose after ``dt_s`` s; returns True when it was a discontinuity."""
+        """Return new commanded pose after ``dt_s`` s; returns True when it was a discontinuity."""
         qd = self._qd
         np.subtract(q, self._q_prev, out=qd)
         qd /= dt_s

@@ -1,4 +1,7 @@
-"""What the mock robot's sensors read: force sensors consistent with the ZMP, and the IMU.
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+What the mock robot's sensors read: force sensors consistent with the ZMP, and the IMU.
 
 Force sensors: the ground reaction on the robot is ``F = (m omega^2 (c - p), m g)`` (N) for
 a LIPM at constant height with ZMP ``p`` (paper eq. 1 times the mass: the horizontal part is
@@ -20,7 +23,8 @@ def _cross(a, b) -> np.ndarray:
 
 
 def split_ground_reaction(zmp_xy, force_xyz, centres_xy: dict) -> dict:
-    """``{side: (force (3,) N, cop (3,) m)}`` for the soles in ``centres_xy`` (side -> (2,)).
+    """
+    ``{side: (force (3,) N, cop (3,) m)}`` for the soles in ``centres_xy`` (side -> (2,)).
 
     ``zmp_xy`` (2,) m must lie in the support polygon; ``force_xyz`` (3,) N is the total
     ground reaction. One sole takes it all; two share it so the combined CoP is ``zmp_xy``.
@@ -52,7 +56,8 @@ def wrench_in_sensor_frame(force_w, cop_w, sensor_pose) -> tuple:
 
 
 def zmp_from_wrenches(wrenches) -> np.ndarray:
-    """ZMP (2,) m on the floor z = 0 from ``[(force_s, torque_s, sensor_pose), ...]``.
+    """
+    ZMP (2,) m on the floor z = 0 from ``[(force_s, torque_s, sensor_pose), ...]``.
 
     Each wrench is brought to the world and its moment about the floor point under the
     sensor is taken; the ZMP is where the total horizontal moment vanishes. Raises

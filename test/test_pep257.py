@@ -1,0 +1,18 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""ament_pep257 with the ament convention, as ``ros2 pkg create`` sets it up.
+
+One code is added to the ignored ones: D407 asks for numpy's dashed underline under a
+section heading, and the docstrings here use Google's ``Args:`` sections (as pink does).
+"""
+from ament_pep257.main import main
+from lint_paths import CHECKED, ROOT
+import pytest
+
+
+@pytest.mark.linter
+@pytest.mark.pep257
+def test_pep257(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    rc = main(argv=['--add-ignore', 'D407', *CHECKED])
+    assert rc == 0, 'Found code style errors / warnings (printed above)'
