@@ -40,6 +40,9 @@
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-mypy</test_depend>
+  <!-- not in rosdep's Debian keys: installed with pip (see requirements.txt) -->
+  <test_depend>python3-import-linter-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
