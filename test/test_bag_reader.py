@@ -18,6 +18,7 @@ from footstep_planner.bags.reader import BagReader, DecodeError
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError
 from rosbag2_bags import rosbag2_bag
+from sqlite_bags import DATA_BAGS, older_layout, write_db3
 
 T0_NS = 1_650_000_000_000_000_000
 
@@ -165,8 +166,9 @@ def test_bag_directory_problems(tmp_path):
     with pytest.raises(BagError, match='not a bag'):
         BagReader(tmp_path / 'empty')
     (tmp_path / 'old.db3').write_bytes(b'SQLite format 3\0')
-    with pytest.raises(BagError, match='sqlite3'):
-        BagReader(tmp_path / 'old.db3')
+    reader = BagReader(tmp_path / 'old.db3')   # an sqlite3 bag, cut inside its header
+    assert reader.storage == 'sqlite3' and reader.topics == {} and not reader.complete
+    assert 'ends inside its header' in reader.describe_damage()
     # metadata.yaml lost: the .mcap files alone are read, in numeric order
     bag = tmp_path / 'bag'
     _write_bag(bag, {'/a': list(range(0, 3000, 10))}, max_file_bytes=1000, chunk_bytes=300)
@@ -212,3 +214,156 @@ def test_any_metadata_yaml_gives_a_reader_or_a_bag_error(tmp_path_factory, field
         return
     assert [m.log_time_ns - T0_NS for m in reader.messages()] in ([1, 2, 3], [])
     reader.describe_topics()
+
+
+# -- sqlite3 bags ---------------------------------------------------------------------------
+def _stored(reader, topics=None):
+    return [(m.topic, m.type_name, m.log_time_ns, bytes(m.data))
+            for m in reader.messages(topics=topics)]
+
+
+@pytest.mark.parametrize('name', sorted(DATA_BAGS))
+def test_sqlite3_forms_of_the_rosbag2_bags_read_as_their_mcap_originals(name):
+    """test/data/rosbag2/sqlite3: the same messages as the MCAP bags, written by rosbags;
+    read here as there, and as rosbags reads them."""
+    sqlite_bag, original = rosbag2_bag(DATA_BAGS[name]), BagReader(rosbag2_bag(name))
+    reader = BagReader(sqlite_bag)
+    assert reader.storage == 'sqlite3' and reader.complete and reader.damage == []
+    assert reader.files == [next(sqlite_bag.glob('*.db3'))]
+    assert {n: (t.type_name, t.message_count, t.offered_qos_profiles, t.definition)
+            for n, t in reader.topics.items()} == \
+        {n: (t.type_name, t.message_count, t.offered_qos_profiles, t.definition)
+         for n, t in original.topics.items()}
+    assert _stored(reader) == _stored(original)
+    assert [m.publish_time_ns for m in reader.messages()] == \
+        [m.log_time_ns for m in reader.messages()]   # one time per message in sqlite3
+    assert reader.time_range_ns() == original.time_range_ns()
+    with RosbagsReader(sqlite_bag) as other:
+        assert sorted((c.topic, t, bytes(d)) for c, t, d in other.messages()) == \
+            sorted((m.topic, m.log_time_ns, bytes(m.data)) for m in reader.messages())
+    _assert_batches_are_the_messages(reader)
+    bare = BagReader(reader.files[0])
+    assert bare.storage == 'sqlite3' and _stored(bare) == _stored(reader)
+    assert {n: t.message_count for n, t in bare.topics.items()} == \
+        {n: t.message_count for n, t in reader.topics.items()}
+
+
+def test_sqlite3_talker_decodes_with_rclpy():
+    reader = BagReader(rosbag2_bag(DATA_BAGS['talker']))
+    assert [reader.decode(m).data for m in reader.messages(topics=['/topic'])] == \
+        [f'Hello, world! {i}' for i in range(10)]
+    assert reader.topics['/rosout'].offered_qos_profiles[0]['durability'] == 'transient_local'
+
+
+@pytest.mark.parametrize('schema_version', [3, 2, 1])
+def test_older_sqlite3_layouts_read_the_same(tmp_path, schema_version):
+    """Humble's schema 3 (no definitions, no type hash), Foxy's (no schema table) and the
+    first one (no QoS column either): same topics, types and messages."""
+    source = rosbag2_bag(DATA_BAGS['talker'])
+    db3 = tmp_path / 'old.db3'
+    shutil.copy(next(source.glob('*.db3')), db3)
+    older_layout(db3, max(schema_version, 2))
+    if schema_version == 1:
+        import sqlite3
+        conn = sqlite3.connect(db3)
+        conn.execute('ALTER TABLE topics DROP COLUMN offered_qos_profiles')
+        conn.commit()
+        conn.close()
+    reader, new = BagReader(db3), BagReader(source)
+    assert reader.complete and _stored(reader) == _stored(new)
+    assert {n: (t.type_name, t.message_count) for n, t in reader.topics.items()} == \
+        {n: (t.type_name, t.message_count) for n, t in new.topics.items()}
+    assert reader.topics['/topic'].definition == ''
+    qos = reader.topics['/topic'].offered_qos_profiles
+    assert (qos == []) if schema_version == 1 else qos[0]['reliability'] == 'reliable'
+
+
+def test_split_sqlite3_bag_is_merged_in_log_time_order(tmp_path):
+    """Two .db3 files whose times interleave, listed in metadata.yaml: one time order."""
+    mcap = tmp_path / 'mcap'
+    _write_bag(mcap, {'/a': list(range(0, 400, 2)), '/b': list(range(1, 400, 2))})
+    bag = tmp_path / 'split'
+    bag.mkdir()
+    for i, topic in enumerate(['/a', '/b']):
+        part = write_db3(mcap, tmp_path / f'part{i}', topics=[topic])
+        shutil.move(part / f'part{i}.db3', bag / f'split_{i}.db3')
+    meta = yaml.safe_load((part / 'metadata.yaml').read_text())
+    meta['rosbag2_bagfile_information']['relative_file_paths'] = ['split_0.db3', 'split_1.db3']
+    meta['rosbag2_bagfile_information']['topics_with_message_count'] = []
+    (bag / 'metadata.yaml').write_text(yaml.safe_dump(meta))
+    reader = BagReader(bag)
+    assert reader.storage == 'sqlite3' and len(reader.files) == 2 and reader.complete
+    assert [m.log_time_ns - T0_NS for m in reader.messages()] == list(range(400))
+    _assert_batches_are_the_messages(reader)
+    (bag / 'metadata.yaml').unlink()   # without metadata.yaml: the .db3 files alone
+    assert _stored(BagReader(bag)) == _stored(reader)
+
+
+def _db3_copy(tmp_path, name='bag'):
+    """A bag directory holding a .db3 copy of a generated 400-message bag."""
+    mcap = tmp_path / f'{name}_mcap'
+    _write_bag(mcap, {'/a': list(range(0, 4000, 20)), '/b': list(range(10, 4000, 20))})
+    return write_db3(mcap, tmp_path / name), BagReader(mcap)
+
+
+def test_damaged_sqlite3_bags_give_what_can_be_read_and_say_where(tmp_path):
+    bag, original = _db3_copy(tmp_path)
+    db3 = next(bag.glob('*.db3'))
+    data = db3.read_bytes()
+    db3.write_bytes(data[:len(data) * 4 // 5])   # its last leaf and index pages lost
+    reader = BagReader(bag)
+    assert not reader.complete and 0 < reader.message_count < 400
+    got = _stored(reader)
+    assert got == [m for m in _stored(original) if m in got]   # in order, none altered
+    assert 'truncated' in reader.describe_damage()
+    _assert_batches_are_the_messages(reader)
+    # a missing messages table: the topics are there, with no message
+    import sqlite3
+    db3.write_bytes(data)
+    conn = sqlite3.connect(db3)
+    conn.execute('DROP TABLE messages')
+    conn.commit()
+    conn.close()
+    reader = BagReader(bag)
+    assert sorted(reader.topics) == ['/a', '/b'] and reader.message_count == 0
+    assert 'no messages table' in reader.describe_damage() and not reader.complete
+    assert list(reader.messages()) == []
+
+
+def test_sqlite3_rows_of_unknown_topics_or_formats_are_reported(tmp_path):
+    import sqlite3
+    bag, _ = _db3_copy(tmp_path)
+    db3 = next(bag.glob('*.db3'))
+    conn = sqlite3.connect(db3)
+    conn.execute("UPDATE topics SET serialization_format = 'json' WHERE name = '/b'")
+    conn.execute('UPDATE messages SET topic_id = 9 WHERE id <= 3')
+    conn.commit()
+    conn.close()
+    reader = BagReader(bag)
+    assert reader.topics['/b'].problem == "serialization format 'json' is not cdr"
+    assert '3 messages of topic ids that are not in its topics table' in \
+        reader.describe_damage()
+    assert reader.message_count == 397
+
+
+def test_sqlite3_storage_in_metadata_and_refusals(tmp_path):
+    bag, _ = _db3_copy(tmp_path)
+    meta_path = bag / 'metadata.yaml'
+    meta = yaml.safe_load(meta_path.read_text())
+    assert meta['rosbag2_bagfile_information']['storage_identifier'] == 'sqlite3'
+    for mode in ('message', 'file'):
+        meta['rosbag2_bagfile_information']['compression_mode'] = mode
+        meta_path.write_text(yaml.safe_dump(meta))
+        with pytest.raises(BagError, match=f'{mode}-compressed bags are not supported'):
+            BagReader(bag)
+    meta['rosbag2_bagfile_information']['compression_mode'] = ''
+    meta['rosbag2_bagfile_information']['storage_identifier'] = 'rosbag_v1'
+    meta_path.write_text(yaml.safe_dump(meta))
+    with pytest.raises(BagError, match="storage 'rosbag_v1' is not supported, only mcap and "
+                                       'sqlite3'):
+        BagReader(bag)
+    meta_path.unlink()
+    for f in bag.glob('*.db3'):
+        f.unlink()
+    with pytest.raises(BagError, match='not a bag'):
+        BagReader(bag)

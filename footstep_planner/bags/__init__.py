@@ -1,8 +1,9 @@
-"""rosbag2 MCAP bags: read, write, record, and replay through the planner.
+"""rosbag2 bags: read (MCAP and sqlite3), write (MCAP), record, and replay through the planner.
 
 * :mod:`.reader` -- :class:`~.reader.BagReader`: bag directories (split bags in order) or bare
-  ``.mcap`` files as rosbag2 writes them; messages as CDR bytes in log-time order; damage
-  reported with its position (:mod:`.mcap_scan` does the tolerant record walk).
+  ``.mcap``/``.db3`` files as rosbag2 writes them; messages as CDR bytes in log-time order;
+  damage reported with its position (:mod:`.mcap_scan` does the tolerant record walk,
+  :mod:`.sqlite_scan` the tolerant row walk and page salvage of sqlite3 files).
 * :mod:`.writer` -- :class:`~.writer.BagWriter`: bags ``ros2 bag info/play`` and Foxglove accept
   (metadata.yaml v9, profile ros2, full definitions from :mod:`.typesupport`).
 * :mod:`.record_cli` -- ``footstep-planner record OUT [topics...]``.

@@ -1,13 +1,18 @@
-"""Read rosbag2 MCAP bags: a bag directory (``metadata.yaml`` + one or more ``.mcap`` files,
-split bags in order) or a bare ``.mcap``, as ``ros2 bag record`` writes them.
+"""Read rosbag2 bags: a bag directory (``metadata.yaml`` + one or more ``.mcap`` or ``.db3``
+files, split bags in order) or a bare ``.mcap`` or ``.db3``, as ``ros2 bag record`` writes
+them -- MCAP storage (Iron and later's default) or sqlite3 (Humble and earlier's).
 
 Messages come out as serialised CDR bytes in log-time order; :meth:`BagReader.decode` turns
 one into the rclpy message with ``rclpy.serialization``, the exact decoder the live node's
 subscriptions use, so a replay sees what the node would have seen. Damaged files give up
 everything readable; :attr:`BagReader.damage` says where the damage starts and why (see
-:mod:`mcap_scan`). Supported: profile ``ros2``, schemas ``ros2msg``/``ros2idl`` (decoding
-uses the installed type of that name either way), message encoding ``cdr``.
-:meth:`BagReader.batches` gives the same messages a chunk at a time, for a replay's loop.
+:mod:`mcap_scan` and :mod:`sqlite_scan`). Supported: MCAP profile ``ros2``, schemas
+``ros2msg``/``ros2idl`` (decoding uses the installed type of that name either way), message
+encoding ``cdr``; sqlite3 schema versions 1 to 4 (their ``topics`` name each type, which is
+decoded with the installed type; a definition is kept when the file has one), ``cdr``.
+:meth:`BagReader.batches` gives the same messages a chunk (MCAP) or a block of rows (sqlite3)
+at a time, for a replay's loop. An sqlite3 bag has one time per message, its receive time: it
+is the log and the publish time both.
 """
 from __future__ import annotations
 
@@ -19,13 +24,15 @@ from typing import NamedTuple
 
 import yaml
 
-from footstep_planner.bags import typesupport
+from footstep_planner.bags import sqlite_scan, typesupport
 from footstep_planner.bags.mcap_scan import (Damage, chunk_messages, load_chunk, open_buffer,
                                              read_chunk, scan_file)
 from footstep_planner.bags.writer import qos_to_dict
 from footstep_planner.exceptions import BagError
 
 SCHEMA_ENCODINGS = ('ros2msg', 'ros2idl')
+#: storage identifier (metadata.yaml) -> file suffix
+STORAGES = {'mcap': '.mcap', 'sqlite3': '.db3'}
 
 
 class DecodeError(BagError):
@@ -79,8 +86,10 @@ class BagReader:
         self.path = Path(path)
         self.damage: list = []
         self.metadata: dict | None = None
+        self.storage = 'mcap'          # or 'sqlite3', from metadata.yaml or the files
         self.files = self._resolve_files()
-        self._scans = [scan_file(f) for f in self.files]
+        scan = sqlite_scan.scan_file if self.storage == 'sqlite3' else scan_file
+        self._scans = [scan(f) for f in self.files]
         for scan in self._scans:
             self.damage.extend(scan.damage)
         self._channels = {}            # (file index, channel id) -> (topic, type, problem)
@@ -89,11 +98,10 @@ class BagReader:
     # -- locating the files ---------------------------------------------------------------
     def _resolve_files(self) -> list:
         if not self.path.exists():
-            raise BagError(f'{self.path}: no such bag (directory or .mcap file)')
+            raise BagError(f'{self.path}: no such bag (directory, .mcap or .db3 file)')
         if self.path.is_file():
-            if self.path.suffix == '.db3':
-                raise BagError(f'{self.path}: sqlite3 bags are not supported, only MCAP '
-                               '(ros2 bag convert can turn it into one)')
+            if self.path.suffix == '.db3' or sqlite_scan.is_sqlite(self.path):
+                self.storage = 'sqlite3'
             return [self.path]
         meta_path = self.path / 'metadata.yaml'
         if meta_path.is_file():
@@ -102,16 +110,18 @@ class BagReader:
                 self.metadata = info['rosbag2_bagfile_information']
                 if not isinstance(self.metadata, dict):
                     raise ValueError('rosbag2_bagfile_information is not a mapping')
-                storage = self.metadata.get('storage_identifier', 'mcap')
+                storage = self.metadata.get('storage_identifier') or self._storage_of_files()
                 names = [str(n) for n in self.metadata.get('relative_file_paths') or []]
             except Exception as exc:  # a broken metadata.yaml: fall back to the files
                 self.damage.append(Damage(str(meta_path), 0, f'unreadable: {exc}'))
-                self.metadata, storage, names = None, 'mcap', []
-            if storage != 'mcap':
+                self.metadata, storage, names = None, self._storage_of_files(), []
+            if not isinstance(storage, str) or storage not in STORAGES:
                 raise BagError(f'{self.path}: storage {storage!r} is not supported, only '
-                               'mcap')
-            if self.metadata is not None and self.metadata.get('compression_mode') == 'file':
-                raise BagError(f'{self.path}: file-compressed bags are not supported '
+                               + ' and '.join(STORAGES))
+            self.storage = storage
+            mode = (self.metadata or {}).get('compression_mode')
+            if mode in ('file', 'message'):
+                raise BagError(f'{self.path}: {mode}-compressed bags are not supported '
                                '(ros2 bag decompress it first)')
             files = []
             for name in names:
@@ -123,10 +133,19 @@ class BagReader:
                                               'but missing'))
             if files:
                 return files
-        files = sorted(self.path.glob('*.mcap'), key=_natural_key)
+        if self.metadata is None:
+            self.storage = self._storage_of_files()
+        files = sorted(self.path.glob('*' + STORAGES[self.storage]), key=_natural_key)
         if not files:
-            raise BagError(f'{self.path}: not a bag (no metadata.yaml and no .mcap file)')
+            raise BagError(f'{self.path}: not a bag (no metadata.yaml and no '
+                           f'{STORAGES[self.storage]} file)')
         return files
+
+    def _storage_of_files(self) -> str:
+        """A bag directory's storage as its files say: mcap unless it has only .db3 files."""
+        if not any(self.path.glob('*.mcap')) and any(self.path.glob('*.db3')):
+            return 'sqlite3'
+        return 'mcap'
 
     # -- topics ---------------------------------------------------------------------------
     def _collect_topics(self) -> dict:
@@ -137,40 +156,29 @@ class BagReader:
             if isinstance(tm, dict) and tm.get('name'):
                 meta_topics[tm['name']] = tm
         topics: dict = {}
+        channels_of = self._sqlite_channels if self.storage == 'sqlite3' else \
+            self._mcap_channels
         for index, scan in enumerate(self._scans):
-            if scan.profile and scan.profile != 'ros2':
-                self.damage.append(Damage(scan.path, 8, f'profile {scan.profile!r}, not ros2;'
-                                          ' decoding may fail'))
-            for channel_id, channel in scan.channels.items():
-                schema = scan.schemas.get(channel.schema_id)
-                meta = meta_topics.get(channel.topic, {})
-                type_name = schema.name if schema else str(meta.get('type', ''))
-                problem = ''
-                if schema is None:
-                    problem = 'no schema for this channel'
-                elif schema.encoding not in SCHEMA_ENCODINGS:
-                    problem = f'schema encoding {schema.encoding!r} is not supported'
-                elif channel.message_encoding != 'cdr':
-                    problem = f'message encoding {channel.message_encoding!r} is not cdr'
+            channels = channels_of(scan, meta_topics)
+            for channel_id, (name, type_name, problem, qos, definition, encoding,
+                             type_hash) in channels.items():
                 try:
                     type_name = typesupport.normalize_type_name(type_name)
                 except typesupport.UnknownTypeError:
                     problem = problem or f'schema name {type_name!r} is not a ROS type'
-                self._channels[(index, channel_id)] = (channel.topic, type_name, problem)
-                info = topics.get(channel.topic)
+                self._channels[(index, channel_id)] = (name, type_name, problem)
+                info = topics.get(name)
                 if info is None:
-                    qos = meta.get('offered_qos_profiles',
-                                   channel.metadata.get('offered_qos_profiles', ''))
-                    info = TopicInfo(
-                        channel.topic, type_name, 'cdr', _parse_qos(qos), 0,
-                        schema.data.decode('utf-8', 'replace') if schema else '',
-                        schema.encoding if schema else '',
-                        str(meta.get('type_description_hash')
-                            or channel.metadata.get('topic_type_hash', '')), problem)
-                    topics[channel.topic] = info
+                    info = TopicInfo(name, type_name, 'cdr', _parse_qos(qos), 0, definition,
+                                     encoding, type_hash, problem)
+                    topics[name] = info
                 info.message_count += scan.counts.get(channel_id, 0)
-            orphans = sum(n for cid, n in scan.counts.items() if cid not in scan.channels)
-            if orphans:
+            orphans = sum(n for cid, n in scan.counts.items() if cid not in channels)
+            if orphans and self.storage == 'sqlite3':
+                self.damage.append(sqlite_scan.Damage(
+                    scan.path, None, f'{orphans} messages of topic ids that are not in its '
+                    'topics table'))
+            elif orphans:
                 self.damage.append(Damage(scan.path, 0, f'{orphans} messages on channels '
                                           'that are not defined (their record is damaged)'))
         for name, tm in meta_topics.items():  # declared topics that had no channel (0 msgs)
@@ -180,6 +188,47 @@ class BagReader:
                                          _parse_qos(tm.get('offered_qos_profiles', '')), 0,
                                          '', '', str(tm.get('type_description_hash', '')))
         return dict(sorted(topics.items()))
+
+    def _mcap_channels(self, scan, meta_topics: dict) -> dict:
+        """channel id -> (topic, type name, problem, QoS, definition, its encoding, type
+        hash) of one MCAP file's channels."""
+        if scan.profile and scan.profile != 'ros2':
+            self.damage.append(Damage(scan.path, 8, f'profile {scan.profile!r}, not ros2;'
+                                      ' decoding may fail'))
+        out = {}
+        for channel_id, channel in scan.channels.items():
+            schema = scan.schemas.get(channel.schema_id)
+            meta = meta_topics.get(channel.topic, {})
+            problem = ''
+            if schema is None:
+                problem = 'no schema for this channel'
+            elif schema.encoding not in SCHEMA_ENCODINGS:
+                problem = f'schema encoding {schema.encoding!r} is not supported'
+            elif channel.message_encoding != 'cdr':
+                problem = f'message encoding {channel.message_encoding!r} is not cdr'
+            out[channel_id] = (
+                channel.topic, schema.name if schema else str(meta.get('type', '')), problem,
+                meta.get('offered_qos_profiles',
+                         channel.metadata.get('offered_qos_profiles', '')),
+                schema.data.decode('utf-8', 'replace') if schema else '',
+                schema.encoding if schema else '',
+                str(meta.get('type_description_hash')
+                    or channel.metadata.get('topic_type_hash', '')))
+        return out
+
+    @staticmethod
+    def _sqlite_channels(scan, meta_topics: dict) -> dict:
+        """What :meth:`_mcap_channels` gives, of one sqlite3 file's ``topics`` rows."""
+        out = {}
+        for topic_id, topic in scan.topics.items():
+            meta = meta_topics.get(topic.name, {})
+            problem = ('' if topic.serialization_format == 'cdr' else
+                       f'serialization format {topic.serialization_format!r} is not cdr')
+            out[topic_id] = (topic.name, topic.type_name, problem,
+                             meta.get('offered_qos_profiles', topic.offered_qos_profiles),
+                             topic.definition, topic.definition_encoding,
+                             str(meta.get('type_description_hash') or topic.type_hash))
+        return out
 
     # -- summary properties ---------------------------------------------------------------
     @property
@@ -245,12 +294,7 @@ class BagReader:
             while next_run < len(runs) and (not heap or runs[next_run][0] <= heap[0][0]):
                 _, index, k, ref, _ = runs[next_run]
                 next_run += 1
-                if k < 0:
-                    items = ref
-                else:
-                    if index not in buffers:
-                        buffers[index] = open_buffer(self.files[index])
-                    items = load_chunk(buffers[index], ref)
+                items = ref if k < 0 else self._load(buffers, index, ref)
                 out = []
                 for log_ns, pub_ns, channel_id, _, data in items:
                     topic, type_name, _ = channels.get((index, channel_id), (None, '', ''))
@@ -305,10 +349,7 @@ class BagReader:
                         if cid in keep:
                             items.append((log_ns, pub_ns, keep[cid], payload))
                 else:
-                    if index not in buffers:
-                        buffers[index] = open_buffer(self.files[index])
-                    data, error = read_chunk(buffers[index], ref)
-                    items, per_channel = chunk_messages(data, keep) if not error else ([], {})
+                    items, per_channel = self._select(buffers, index, ref, keep)
                 for cid, n in per_channel.items():
                     topic = names.get((index, cid))
                     if topic is not None:
@@ -318,6 +359,42 @@ class BagReader:
         finally:
             for buf in buffers.values():
                 buf.close()
+
+    # -- one chunk (MCAP) or block of rows (sqlite3) ---------------------------------------
+    def _handle(self, handles: dict, index: int):
+        """The open file ``index`` (an mmap, or an sqlite3 connection), opened once per
+        iteration; the caller closes ``handles``."""
+        if index not in handles:
+            handles[index] = (sqlite_scan.open_database(self.files[index])
+                              if self.storage == 'sqlite3' else open_buffer(self.files[index]))
+        return handles[index]
+
+    def _load(self, handles: dict, index: int, ref) -> list:
+        """(log, publish, channel id, sequence, bytes) of one chunk or block, by log time."""
+        handle = self._handle(handles, index)
+        if self.storage != 'sqlite3':
+            return load_chunk(handle, ref)
+        items, error = sqlite_scan.load_block(handle, ref)
+        self._late_damage(index, error)
+        return items
+
+    def _select(self, handles: dict, index: int, ref, keep: dict) -> tuple:
+        """([(log, publish, keep[channel id], bytes)], {channel id: messages}) of one chunk
+        or block (see ``mcap_scan.chunk_messages``)."""
+        handle = self._handle(handles, index)
+        if self.storage != 'sqlite3':
+            data, error = read_chunk(handle, ref)
+            return chunk_messages(data, keep) if not error else ([], {})
+        items, per_channel, error = sqlite_scan.block_messages(handle, ref, keep)
+        self._late_damage(index, error)
+        return items, per_channel
+
+    def _late_damage(self, index: int, error) -> None:
+        """A block the scan read that could not be read again (the file changed since)."""
+        if error:
+            damage = sqlite_scan.Damage(str(self.files[index]), None, error)
+            if all(str(d) != str(damage) for d in self.damage):
+                self.damage.append(damage)
 
     def _merged_batches(self, wanted, counts, batch_size):
         batch = []

@@ -19,7 +19,8 @@ PROGRESS_MIN_DURATION_S = 10.0
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument('bag', help='bag directory (metadata.yaml + .mcap files) or .mcap file')
+    parser.add_argument('bag', help='bag directory (metadata.yaml + .mcap or .db3 files), or '
+                                    'one .mcap or .db3 file')
     parser.add_argument('--out', help='output bag directory (default: <bag>_replay beside it)')
     parser.add_argument('--params', metavar='FILE',
                         help='ROS 2 parameter file for the planner (default: the packaged '
