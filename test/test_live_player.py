@@ -16,6 +16,7 @@ from rosgraph_msgs.msg import Clock
 
 from footstep_planner.bags.live_player import _qos_for
 from footstep_planner.bags.writer import BagWriter
+from sqlite_bags import write_db3
 
 REPO = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.ros
@@ -33,8 +34,11 @@ def _bag(path):
     return path
 
 
-def test_live_play_publishes_remapped_topics_and_clock(tmp_path):
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+def test_live_play_publishes_remapped_topics_and_clock(tmp_path, storage):
     bag = _bag(tmp_path / 'bag')
+    if storage == 'sqlite3':   # the same messages, as one bare .db3 file
+        bag = next(write_db3(bag, tmp_path / 'db').glob('*.db3'))
     context = rclpy.Context()
     rclpy.init(context=context)
     node = rclpy.create_node('live_player_test', context=context)

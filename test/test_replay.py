@@ -30,6 +30,7 @@ from footstep_planner.bags.replay import (MissingInputsError, ReplayEngine, pars
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError
 from rosbag2_bags import rosbag2_bag
+from sqlite_bags import DATA_BAGS, write_db3
 from footstep_planner.types import (ComState, Footstep, JointStateSample, RecoveryPlan,
                                     WrenchSample, ZmpSample)
 
@@ -428,7 +429,7 @@ def test_engine_refuses_bad_rate_and_period(input_bag):
                      tick_period_s=0.0)
 
 
-@pytest.mark.parametrize('bag', ['talker', 'cdr_test'])
+@pytest.mark.parametrize('bag', ['talker', 'cdr_test', 'sqlite3/talker', 'sqlite3/cdr_test'])
 def test_rosbag2_bags_without_inputs_exit_2_listing_topics(bag):
     out = subprocess.run([sys.executable, '-m', 'footstep_planner', 'replay',
                           str(rosbag2_bag(bag))], capture_output=True, text=True,
@@ -437,10 +438,111 @@ def test_rosbag2_bags_without_inputs_exit_2_listing_topics(bag):
     assert 'Traceback' not in out.stderr
     assert 'lacks planner inputs' in out.stderr
     expected = {'talker': ['/topic', 'std_msgs/msg/String', '/rosout'],
-                'cdr_test': ['/test_topic', 'test_msgs/msg/BasicTypes', '/array_topic']}[bag]
+                'cdr_test': ['/test_topic', 'test_msgs/msg/BasicTypes', '/array_topic']
+                }[bag.split('/')[-1]]
     for word in expected + ['/com_state', 'nav_msgs/msg/Odometry', '/joint_states',
                             'sensor_msgs/msg/JointState', 'geometry_msgs/msg/WrenchStamped']:
         assert word in out.stderr
+
+
+# -- sqlite3 bags ---------------------------------------------------------------------------
+def _db3(mcap_bag, out):
+    """The .db3 file of a sqlite3 copy of ``mcap_bag`` written at ``out``."""
+    return next(write_db3(mcap_bag, out).glob('*.db3'))
+
+
+def _comparable(summary):
+    return {k: v for k, v in summary.to_dict().items()
+            if k not in ('bag', 'out', 'wall_time_s', 'realtime_factor')}
+
+
+def test_sqlite3_bag_replays_as_its_mcap_form_with_the_same_refusals(tmp_path):
+    """Rejected (non-finite COM, wrong frame) and undecodable inputs, counted alike; the
+    whole summary is the MCAP replay's, from the bag directory or the bare .db3."""
+    def extra(writer, k):
+        if k == 10:   # an estimator glitch: non-finite COM
+            bad = ma.com_state_to_odometry(ComState(1.0, np.zeros(3), np.zeros(3)))
+            bad.pose.pose.position.x = float('nan')
+            writer.write_message('/com_state', bad, T0_NS + 1_000_000 * k + 500_000)
+        if k == 20:
+            bad = ma.com_state_to_odometry(ComState(1.0, np.zeros(3), np.zeros(3)))
+            bad.child_frame_id = 'base_link'
+            writer.write_message('/com_state', bad, T0_NS + 1_000_000 * k + 500_000)
+        if k == 30:
+            writer.write('/zmp', b'\x00\x01\x00\x00\x01', T0_NS + 1_000_000 * k + 500_000)
+    mcap = make_input_bag(tmp_path / 'mcap', n_ms=300, push_k=100, extra=extra)
+    db3 = _db3(mcap, tmp_path / 'db')
+    from_mcap, _ = _replay(mcap, tmp_path / 'out_mcap')
+    for bag in (db3.parent, db3):
+        summary, rt = _replay(bag, tmp_path / f'out_{bag.name}')
+        assert _comparable(summary) == _comparable(from_mcap)
+    assert summary.rejected == {'com_state': 2, 'zmp': 1} and summary.undecodable == 1
+    assert 'non-finite' in summary.rejection_reasons[0]
+    assert "child_frame_id is 'base_link'" in summary.rejection_reasons[1]
+    assert summary.replans and not summary.ok
+    assert BagReader(tmp_path / f'out_{db3.name}').complete   # the output bag is MCAP
+
+
+def test_sqlite3_bag_lacking_or_mistyping_inputs_is_refused(tmp_path):
+    from std_msgs.msg import String
+
+    def extra(writer, k):
+        writer.write_message('/zmp_text', String(data='x'), T0_NS + 1_000_000 * k)
+    mcap = make_input_bag(tmp_path / 'mcap', n_ms=5, rename={'/zmp': '/zmp_raw'}, extra=extra)
+    db3 = _db3(mcap, tmp_path / 'db')
+    with pytest.raises(MissingInputsError, match='/zmp_text is std_msgs/msg/String, the zmp'):
+        _replay(db3, tmp_path / 'out', remap={'/zmp_text': '/zmp'})
+    with pytest.raises(MissingInputsError, match=r'(?s)lacks planner inputs: zmp.*'
+                                                 r'/zmp_raw +geometry_msgs/msg/PointStamped'):
+        _replay(db3.parent, tmp_path / 'out')
+    assert not (tmp_path / 'out').exists()
+
+
+@pytest.mark.parametrize('cut_fraction', [0.3, 0.7])
+def test_truncated_db3_replays_what_it_can_and_exits_3(tmp_path, monkeypatch, capsys,
+                                                       cut_fraction):
+    db3 = _db3(make_input_bag(tmp_path / 'mcap'), tmp_path / 'db')
+    data = db3.read_bytes()
+    db3.write_bytes(data[:int(len(data) * cut_fraction)])
+    monkeypatch.setattr(replay_mod, 'node_inputs', lambda: (INPUTS, INPUT_TOPICS))
+    monkeypatch.setattr(replay_mod, 'planner_runtime', lambda params: (ScriptedRuntime(), 1e-3))
+    code = replay_cli.run(_args(str(db3.parent), '--json', '--out', str(tmp_path / 'out')))
+    out = json.loads(capsys.readouterr().out)
+    assert code == 3 and not out['ok']
+    assert 0 < out['messages_total'] < 2000
+    assert any('truncated' in d for d in out['damage'])
+    # what was read is all in the output bag, each message as it was recorded
+    replayed = BagReader(tmp_path / 'out')
+    assert replayed.complete
+    original = {(m.topic, bytes(m.data)) for m in BagReader(tmp_path / 'mcap').messages()}
+    inputs = [(m.topic, bytes(m.data))
+              for m in replayed.messages(topics=[f'/{t}' for t in INPUT_TOPICS.values()])]
+    assert len(inputs) == out['messages_total'] and set(inputs) <= original
+
+
+def test_db3_with_a_table_missing_is_a_clean_error(tmp_path, monkeypatch, capsys):
+    """No messages table: the topics are known (the inputs are there), nothing is replayed,
+    exit 3 naming the damage. No topics table in a bare .db3: nothing says what the messages
+    are, the bag is refused (exit 2) with the damage listed."""
+    import sqlite3
+    monkeypatch.setattr(replay_mod, 'node_inputs', lambda: (INPUTS, INPUT_TOPICS))
+    monkeypatch.setattr(replay_mod, 'planner_runtime', lambda params: (ScriptedRuntime(), 1e-3))
+    db3 = _db3(make_input_bag(tmp_path / 'mcap', n_ms=50), tmp_path / 'db')
+    good = db3.read_bytes()
+    for table, bag, expected_code, said in [
+            ('messages', db3.parent, 3, 'DAMAGED BAG: read 0 messages'),
+            ('topics', db3, 2, 'lacks planner inputs')]:
+        db3.write_bytes(good)
+        conn = sqlite3.connect(db3)
+        conn.execute(f'DROP TABLE {table}')
+        conn.commit()
+        conn.close()
+        code = replay_cli.run(_args(str(bag), '--out', str(tmp_path / f'out_{table}')))
+        captured = capsys.readouterr()
+        text = captured.out + captured.err
+        assert code == expected_code, text
+        assert 'Traceback' not in text
+        assert f'no {table} table' in text and said in text
 
 
 def _footstep_paths(bag):
@@ -482,3 +584,32 @@ def test_demo_recording_replays_to_the_decisions_taken_live(tmp_path):
     for a, b in zip(steps_live, steps_replay):
         assert np.hypot(a.x - b.x, a.y - b.y) <= 1e-3
         assert abs(a.t_land_s - b.t_land_s) <= 1e-3
+
+
+def _planner_outputs(bag):
+    """(topic, log time ns, decoded text) of the plans a replay published (not the
+    diagnostics, whose timing figures vary)."""
+    reader = BagReader(bag)
+    topics = ['/planned_footsteps', '/planned_com', '/planned_zmp', '/joint_trajectory',
+              '/planner_decision']
+    return [(m.topic, m.log_time_ns, str(reader.decode(m)))
+            for m in reader.messages(topics=topics)]
+
+
+def test_db3_of_a_demo_recording_replays_to_the_decisions_of_its_mcap_form(tmp_path):
+    """The offline demo's recording (the planner's inputs at 1 kHz, its outputs and
+    /planner_decision) copied to a .db3: the real planner replayed over it decides as over
+    the MCAP bag -- same replans, same outputs in the same ticks -- and as while recording."""
+    from footstep_planner.bags.offline_demo import record_offline_demo, steps_close
+    mcap = tmp_path / 'demo'
+    recorded = record_offline_demo(mcap, duration_s=1.5, push_time_s=0.3)
+    db3 = _db3(mcap, tmp_path / 'demo_db3')
+    assert BagReader(db3).message_count == BagReader(mcap).message_count
+    from_mcap = replay_bag(mcap, tmp_path / 'replay_mcap')
+    from_db3 = replay_bag(db3, tmp_path / 'replay_db3')
+    assert from_db3.ok and from_db3.rejected == {} and from_db3.replans
+    assert from_db3.replans == from_mcap.replans
+    assert steps_close(recorded['replans'], from_db3.replans, 0.0, 0.0)
+    assert from_db3.published == from_mcap.published
+    assert from_db3.messages_read == from_mcap.messages_read
+    assert _planner_outputs(tmp_path / 'replay_db3') == _planner_outputs(tmp_path / 'replay_mcap')
