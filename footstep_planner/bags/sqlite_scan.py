@@ -1,11 +1,12 @@
 """Tolerant scanning of one rosbag2 sqlite3 file (``.db3``): every message that can be read,
 and where damage starts.
 
-rosbag2 stored bags in SQLite up to Humble: a ``topics`` table (id, name, type,
-serialization_format, offered_qos_profiles since Foxy, type_description_hash since Iron), a
-``messages`` table (id, topic_id, timestamp = receive time in ns, data = CDR bytes), from
-schema version 3 a ``schema`` and a ``metadata`` table, from 4 ``message_definitions``. The
-file is opened read-only with Python's own ``sqlite3``; nothing is ever written to it.
+SQLite was rosbag2's default storage up to Humble: a ``topics`` table (id, name, type,
+serialization_format, then offered_qos_profiles, and type_description_hash from schema
+version 4), a ``messages`` table (id, topic_id, timestamp = receive time in ns, data = CDR
+bytes), from schema version 3 a ``schema`` and a ``metadata`` table, from 4
+``message_definitions``. The file is opened read-only with Python's own ``sqlite3``;
+nothing is ever written to it.
 
 SQLite has no checksums and stops at the first bad page ("database disk image is
 malformed"). A bag from a robot that fell over (power cut, disk full, copied half-way) must
@@ -20,11 +21,12 @@ still give up everything before the damage, so:
   rows are grouped in blocks of ``BLOCK_ROWS`` that a later read gets again by row range;
 * when the file is truncated (SQLite reads the missing end of it as zeros, with no error),
   or the walk stops on a bad page or gives a malformed row, SQLite is not asked for the
-  messages again: every row is taken from the file's pages directly (:func:`salvage_messages`: SQLite's record format, every table-leaf
-  cell shaped like a ``messages`` row, overflow chains followed). A truncated file can lose
-  its B-tree's upper pages (they are allocated as the table grows), which hides from SQLite
-  rows whose own pages are intact. Salvaged rows are kept whole in memory, like MCAP's
-  messages outside chunks: a damaged file costs memory of its size.
+  messages again: every row is taken from the file's pages directly
+  (:func:`salvage_messages`: SQLite's record format, every table-leaf cell shaped like a
+  ``messages`` row, overflow chains followed). A truncated file can lose its B-tree's upper
+  pages (they are allocated as the table grows), which hides from SQLite rows whose own
+  pages are intact. Salvaged rows are kept whole in memory, like MCAP's messages outside
+  chunks: a damaged file costs memory of its size.
 
 Damage is reported with the row it follows (``Damage.row``), there being no meaningful byte
 offset in a B-tree file.
@@ -306,7 +308,13 @@ def block_messages(conn, ref: BlockRef, wanted: dict) -> tuple:
     """What :func:`load_block` gives, for a replay's loop (as ``mcap_scan.chunk_messages``):
     ([(log, publish, ``wanted[topic id]``, bytes)] of the topics in ``wanted``, sorted by log
     time (stable), {topic id: messages} of every topic, error text or None). The payloads
-    of other topics are not read."""
+    of other topics are not read.
+
+    Args:
+        conn: from :func:`open_database`.
+        ref: a block of the scan (row ids, times in ns).
+        wanted: topic id -> what to put in each tuple (e.g. the topic name).
+    """
     out, counts, error, ordered, last = [], {}, None, True, -1
     ids = ','.join(str(int(t)) for t in wanted)
     # the bytes of the wanted topics only; NULL for the others, which are only counted
@@ -377,9 +385,14 @@ def _message_row(payload: bytes):
 
 
 def salvage_messages(path, after_id=None) -> tuple:
-    """([(row id, topic id, timestamp ns, data)] of every ``messages`` row found in the
-    table-leaf pages of the file with a row id above ``after_id``, by row id; rows whose
-    overflow pages are missing). Never raises for damaged content."""
+    """([(row id, topic id, timestamp ns, data)] of every ``messages`` row found whole in
+    the table-leaf pages of the file, by row id; how many rows shaped like messages lost
+    bytes of their overflow pages). Never raises for damaged content.
+
+    Args:
+        path: the ``.db3`` file.
+        after_id: only rows with a larger row id (all if None).
+    """
     try:
         with open(path, 'rb') as fh:
             data = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ)
