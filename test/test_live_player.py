@@ -17,6 +17,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+from sqlite_bags import write_db3
 
 REPO = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.ros
@@ -34,8 +35,11 @@ def _bag(path):
     return path
 
 
-def test_live_play_publishes_remapped_topics_and_clock(tmp_path):
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+def test_live_play_publishes_remapped_topics_and_clock(tmp_path, storage):
     bag = _bag(tmp_path / 'bag')
+    if storage == 'sqlite3':   # the same messages, as one bare .db3 file
+        bag = next(write_db3(bag, tmp_path / 'db').glob('*.db3'))
     context = rclpy.Context()
     rclpy.init(context=context)
     node = rclpy.create_node('live_player_test', context=context)
