@@ -3,11 +3,10 @@
 """The MuJoCo model generated from the URDF against Pinocchio's model of the same URDF."""
 from footstep_planner.bridge.drivers.mujoco import model as mjmodel
 import hrp3l_description as hrp
+import mujoco
 import numpy as np
+import pinocchio as pin
 import pytest
-
-mujoco = pytest.importorskip('mujoco')
-pin = pytest.importorskip('pinocchio')
 
 
 @pytest.fixture(scope='module')

@@ -12,6 +12,7 @@ from footstep_planner.bridge.drivers.base import DriverError, DriverUnavailableE
 DRIVERS = {
     'mock': ('footstep_planner.bridge.drivers.mock.driver', 'MockDriver'),
     'hrp3l': ('footstep_planner.bridge.drivers.hrp3l', 'Hrp3lDriver'),
+    'mujoco': ('footstep_planner.bridge.drivers.mujoco.driver', 'MujocoDriver'),
 }
 
 

@@ -58,8 +58,9 @@ def urdf_spec():
     """
     Return the URDF parsed into a ``mujoco.MjSpec`` with the static frames kept as bodies.
 
-    Returns:
+    Return:
         mujoco.MjSpec: the robot as the URDF describes it, waist not yet free.
+
     """
     import mujoco
     text = hrp.urdf_path().read_text()
@@ -138,8 +139,9 @@ def build_spec(options: ModelOptions | None = None):
     Args:
         options: what the model is made of; the defaults when None.
 
-    Returns:
+    Return:
         mujoco.MjSpec: the robot with a free waist, floor, soles, servos and sensor sites.
+
     """
     opt = options if options is not None else ModelOptions()
     spec = urdf_spec()
@@ -158,8 +160,9 @@ def build_model(options: ModelOptions | None = None):
     Args:
         options: what the model is made of; the defaults when None.
 
-    Returns:
+    Return:
         mujoco.MjModel: the compiled model.
+
     """
     return build_spec(options).compile()
 
@@ -171,9 +174,10 @@ def standing_qpos(model) -> np.ndarray:
     Args:
         model: a model from :func:`build_model`.
 
-    Returns:
+    Return:
         (nq,) array: waist position (m) and quaternion (w, x, y, z), then the joint angles
         (rad) at their MuJoCo addresses.
+
     """
     q_pin = hrp.standing_configuration()
     return qpos_from_pinocchio(model, q_pin)
@@ -187,8 +191,9 @@ def qpos_from_pinocchio(model, q_pin) -> np.ndarray:
         model: a model from :func:`build_model`.
         q_pin: (19,) waist position (m), quaternion (x, y, z, w), 12 joints (rad).
 
-    Returns:
+    Return:
         (nq,) array in MuJoCo's layout (quaternion w, x, y, z; joints by name).
+
     """
     q_pin = np.asarray(q_pin, dtype=np.float64)
     qpos = np.zeros(model.nq)

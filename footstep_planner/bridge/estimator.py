@@ -1,0 +1,220 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+A state estimator from the robot's own sensors: COM and ZMP without the simulator's truth.
+
+For any driver that reads joint encoders, ankle force/torque sensors and a waist IMU (the
+MuJoCo robot, later the real one). Each update runs these steps:
+
+1. contact: a foot is in contact when its sensor's normal force exceeds a threshold;
+2. attitude: roll and pitch of the waist from the IMU orientation, the heading from the
+   stance sole's known heading through the leg kinematics (an IMU's yaw drifts);
+3. position: the stance sole is flat on the floor at a known place (where it landed), so
+   the waist sits where the leg kinematics from that sole put it (both soles: the mean);
+4. velocity: the stance sole does not move, so the waist's linear velocity is what cancels
+   the sole's velocity from the IMU's angular rate and the joint velocities;
+5. COM position and velocity by the kinematics of ``hrp3l_description.load_model()``
+   (Pinocchio), and the ZMP from the ankle wrenches (the point where their horizontal
+   moment vanishes, the paper's measured ZMP);
+6. a sole that touches down is placed flat on the floor where the estimate puts it.
+
+World frame: REP-103, floor at z = 0. SI units throughout (m, m/s, rad, N).
+"""
+from __future__ import annotations
+
+import math
+
+from footstep_planner.types import ComState, ImuSample, JointStateSample, ZmpSample
+import hrp3l_description as hrp
+import numpy as np
+
+SIDES = ('left', 'right')
+
+
+def _yaw(rot) -> float:
+    """Return the heading (rad) of a rotation matrix's x axis in the floor plane."""
+    return math.atan2(rot[1, 0], rot[0, 0])
+
+
+def _rot_z(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _quat_xyzw_to_matrix(q) -> np.ndarray:
+    x, y, z, w = (float(v) for v in q)
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / n, y / n, z / n, w / n
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def _cross(a, b) -> np.ndarray:
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
+class KinematicEstimator:
+    """
+    COM and ZMP of the biped from encoders, ankle force sensors and the IMU.
+
+    Starts standing: both soles on the floor where ``hrp3l_description.standing_configuration()``
+    puts them.
+
+    Args:
+        contact_threshold_n: a sole whose sensor reads more normal force (N) is in contact.
+        model: a Pinocchio model of ``hrp3l_description.load_model()`` (loaded if None).
+
+    """
+
+    def __init__(self, contact_threshold_n: float = 30.0, model=None):
+        import pinocchio as pin
+        if not (math.isfinite(contact_threshold_n) and contact_threshold_n > 0.0):
+            raise ValueError(f'contact_threshold_n must be finite and > 0 N, got '
+                             f'{contact_threshold_n!r}')
+        self._pin = pin
+        self.model = model if model is not None else hrp.load_model()
+        self.data = self.model.createData()
+        self.contact_threshold_n = float(contact_threshold_n)
+        fid = self.model.getFrameId
+        self._sole_ids = [fid(f) for f in hrp.SOLE_FRAMES]
+        self._sensor_ids = [fid(f) for f in hrp.FORCE_SENSOR_FRAMES]
+        self._imu_id = fid(hrp.IMU_FRAME)
+        self._q = hrp.standing_configuration()
+        self._v = np.zeros(self.model.nv)
+        self._relative(hrp.standing_leg_angles(), np.zeros(hrp.N_JOINTS), np.zeros(3))
+        # the sole plane in the force-sensor frame (both on the rigid foot): z = this (m)
+        p_sensor, r_sensor = self._rel_sensor[0]
+        self._sole_z_in_sensor_m = float((r_sensor.T @ (self._rel_sole[0][0] - p_sensor))[2])
+        # standing: the waist of standing_configuration() is upright at the origin's x, y
+        self.base_rotation = np.eye(3)
+        self.base_position = self._q[:3].copy()
+        self.sole_position = [self.base_position + p for p, _ in self._rel_sole]
+        self.sole_yaw = [_yaw(r) for _, r in self._rel_sole]
+        for p in self.sole_position:
+            p[2] = 0.0
+        self.in_contact = [True, True]
+        self.com = self.base_position + self._com_rel
+        self.com_velocity = np.zeros(3)
+        self.zmp = self.com[:2].copy()
+
+    def _relative(self, joints, joint_velocities, gyro_base) -> None:
+        """Run the leg kinematics with the waist at the origin (the waist frame's view)."""
+        pin = self._pin
+        q, v = self._q, self._v
+        q[:6] = 0.0
+        q[6] = 1.0
+        q[7:] = joints
+        v[:3] = 0.0
+        v[3:6] = gyro_base
+        v[6:] = joint_velocities
+        self._com_rel = pin.centerOfMass(self.model, self.data, q, v, False).copy()
+        self._vcom_rel = self.data.vcom[0].copy()
+        pin.updateFramePlacements(self.model, self.data)
+        oMf = self.data.oMf
+        self._rel_sole = [(oMf[i].translation.copy(), oMf[i].rotation.copy())
+                          for i in self._sole_ids]
+        self._rel_sensor = [(oMf[i].translation.copy(), oMf[i].rotation.copy())
+                            for i in self._sensor_ids]
+        self._imu_in_base = oMf[self._imu_id].rotation.copy()
+
+    def update(self, joints: JointStateSample, wrenches, imu: ImuSample) -> tuple:
+        """
+        Estimate the COM state and the ZMP from one set of sensor readings.
+
+        Args:
+            joints: encoder positions (rad) and velocities (rad/s), ``JOINT_NAMES`` order.
+            wrenches: ``(left, right)`` WrenchSample, the ground on each foot, sensor frames.
+            imu: the waist IMU sample (orientation x, y, z, w; gyro rad/s, IMU frame).
+
+        Return:
+            ``(ComState, ZmpSample)`` stamped with the joints' stamp (s), world frame.
+
+        """
+        contact = [float(w.force[2]) > self.contact_threshold_n for w in wrenches]
+        gyro_base = self._imu_in_base @ np.asarray(imu.angular_velocity, dtype=np.float64)
+        self._relative(joints.positions, joints.velocities, gyro_base)
+        stance = [i for i in range(2) if contact[i] and self.in_contact[i]]
+        if stance:
+            self._place_base(imu.orientation_xyzw, stance)
+        self._com_from_base(wrenches, stance)
+        self._zmp_from_wrenches(wrenches, contact)
+        self._touchdowns(contact)
+        stamp = joints.stamp_s
+        return (ComState(stamp, self.com.copy(), self.com_velocity.copy()),
+                ZmpSample(stamp, np.array([self.zmp[0], self.zmp[1], 0.0])))
+
+    def _place_base(self, imu_quat_xyzw, stance: list) -> None:
+        """Place the waist: attitude from the IMU and the stance soles, then position (2-3)."""
+        rot_imu = _quat_xyzw_to_matrix(imu_quat_xyzw) @ self._imu_in_base.T
+        tilt = _rot_z(-_yaw(rot_imu)) @ rot_imu
+        # heading: a turn about the vertical adds to every heading, so the waist's is what
+        # turns the tilted waist's view of the stance sole onto the sole's known heading
+        yaws = [self.sole_yaw[i] - _yaw(tilt @ self._rel_sole[i][1]) for i in stance]
+        yaw = math.atan2(sum(math.sin(a) for a in yaws), sum(math.cos(a) for a in yaws))
+        self.base_rotation = _rot_z(yaw) @ tilt
+        positions = [self.sole_position[i] - self.base_rotation @ self._rel_sole[i][0]
+                     for i in stance]
+        self.base_position = sum(positions) / len(positions)
+
+    def _com_from_base(self, wrenches, stance: list) -> None:
+        """Set the COM state from the waist and its velocity from the stance soles (4-5)."""
+        rot = self.base_rotation
+        self.com = self.base_position + rot @ self._com_rel
+        if not stance:
+            return  # no sole on the floor: no velocity reference, keep the last one
+        pin = self._pin
+        frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        # with the waist's linear velocity zero, the point of a stance sole under its centre
+        # of pressure would move at u (waist frame); a sole rocks about that point rather
+        # than about its origin, so it is the point held still: the waist moves at -u
+        # (the mean over the stance soles, weighted by their normal forces)
+        drift = np.zeros(3)
+        total_n = 0.0
+        for i in stance:
+            vel = pin.getFrameVelocity(self.model, self.data, self._sole_ids[i], frame)
+            lever = self._cop_rel(i, wrenches[i]) - self._rel_sole[i][0]
+            weight_n = float(wrenches[i].force[2])
+            drift += weight_n * (vel.linear + _cross(vel.angular, lever))
+            total_n += weight_n
+        self.com_velocity = rot @ (self._vcom_rel - drift / total_n)
+
+    def _cop_rel(self, i: int, wrench) -> np.ndarray:
+        """Return foot ``i``'s centre of pressure on its sole plane (m, waist frame)."""
+        f, tau = wrench.force, wrench.torque
+        d = self._sole_z_in_sensor_m
+        cop_s = np.array([(d * f[0] - tau[1]) / f[2], (tau[0] + d * f[1]) / f[2], d])
+        p_rel, r_rel = self._rel_sensor[i]
+        return p_rel + r_rel @ cop_s
+
+    def _zmp_from_wrenches(self, wrenches, contact: list) -> None:
+        """Set the ZMP: the point of z = 0 where the feet's horizontal moment vanishes (5)."""
+        force = np.zeros(3)
+        moment = np.zeros(3)
+        for i, wrench in enumerate(wrenches):
+            if not contact[i]:
+                continue
+            p_rel, r_rel = self._rel_sensor[i]
+            rot = self.base_rotation @ r_rel
+            origin = self.base_position + self.base_rotation @ p_rel
+            f = rot @ np.asarray(wrench.force, dtype=np.float64)
+            force += f
+            moment += rot @ np.asarray(wrench.torque, dtype=np.float64) + _cross(origin, f)
+        if force[2] > 1e-6:
+            self.zmp = np.array([-moment[1] / force[2], moment[0] / force[2]])
+        else:
+            self.zmp = self.com[:2].copy()  # nothing on the floor: the ZMP is undefined
+
+    def _touchdowns(self, contact: list) -> None:
+        """Place a sole that lands flat on the floor where the estimate puts it (step 6)."""
+        for i in range(2):
+            if contact[i] and not self.in_contact[i] and any(self.in_contact):
+                p_rel, r_rel = self._rel_sole[i]
+                self.sole_position[i] = self.base_position + self.base_rotation @ p_rel
+                self.sole_position[i][2] = 0.0
+                self.sole_yaw[i] = _yaw(self.base_rotation @ r_rel)
+            self.in_contact[i] = contact[i]
+        if not any(contact):
+            self.in_contact = [False, False]
