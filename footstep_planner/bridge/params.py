@@ -17,8 +17,9 @@ NODE_NAME = 'hrp3l_bridge'
 STRICT_PREFIXES = ('push.', 'mock.')
 
 BRIDGE_PARAMS = (
-    ParamSpec('driver', 'mock', "motor driver: 'mock' (simulated robot) or 'hrp3l' (the real "
-              'robot; needs its SDK)', choices=('mock', 'hrp3l')),
+    ParamSpec('driver', 'mock', "motor driver: 'mock' (simulated robot), 'mujoco' (rigid-body "
+              "simulation) or 'hrp3l' (the real robot; needs its SDK)",
+              choices=('mock', 'mujoco', 'hrp3l')),
     ParamSpec('rate_hz', 1000.0, 'control rate: interpolation, driver cycle, state topics (Hz)',
               min=10.0, max=2000.0),
     ParamSpec('state_divider', 1, 'publish the state topics every n-th tick (1 = at rate_hz); '
