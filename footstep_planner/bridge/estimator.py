@@ -67,6 +67,9 @@ class KinematicEstimator:
         contact_threshold_n: a sole whose sensor reads more normal force (N) is in contact.
         model: a Pinocchio model of ``hrp3l_description.load_model()`` (loaded if None).
 
+    Raise:
+        ValueError: a contact threshold that is not finite and > 0 N.
+
     """
 
     def __init__(self, contact_threshold_n: float = 30.0, model=None):

@@ -25,7 +25,7 @@ SIDES = ('left', 'right')
 
 
 def _cross(a, b) -> np.ndarray:
-    # np.cross costs tens of us per call in numpy 2 (axis handling); this costs ~1 us
+    # np.cross is slow on single 3-vectors (doc/design/mujoco.md)
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
                      a[0] * b[1] - a[1] * b[0]])
 
