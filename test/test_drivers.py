@@ -17,8 +17,8 @@ def test_the_real_driver_says_what_is_missing():
 
 
 def test_known_drivers_and_unknown_names():
-    assert set(DRIVERS) == {'mock', 'hrp3l'}
-    with pytest.raises(DriverError, match='known: mock, hrp3l'):
+    assert set(DRIVERS) == {'mock', 'hrp3l', 'mujoco'}
+    with pytest.raises(DriverError, match='known: mock, hrp3l, mujoco'):
         make_driver('gazebo')
 
 

@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 """ament_pep257 with the ament convention, as ``ros2 pkg create`` sets it up.
 
-One code is added to the ignored ones: D407 asks for numpy's dashed underline under a
-section heading, and the docstrings here use Google's ``Args:`` sections (as pink does).
+Two codes are added to the ignored ones: D406 and D407 ask for numpy's section headings
+(no colon, a dashed underline), and the docstrings here use Google's ``Args:``,
+``Returns:`` and ``Raises:`` sections (as pink does).
 """
 from ament_pep257.main import main
 from lint_paths import CHECKED, ROOT
@@ -14,5 +15,5 @@ import pytest
 @pytest.mark.pep257
 def test_pep257(monkeypatch):
     monkeypatch.chdir(ROOT)
-    rc = main(argv=['--add-ignore', 'D407', *CHECKED])
+    rc = main(argv=['--add-ignore', 'D406', 'D407', *CHECKED])
     assert rc == 0, 'Found code style errors / warnings (printed above)'

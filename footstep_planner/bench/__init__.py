@@ -14,7 +14,7 @@ import json
 import platform
 import sys
 
-SECTIONS = ('core', 'optimizer', 'whole_body', 'tick', 'bridge', 'replay')
+SECTIONS = ('core', 'optimizer', 'whole_body', 'tick', 'bridge', 'replay', 'mujoco')
 
 
 def add_arguments(parser) -> None:

@@ -31,7 +31,7 @@ def run(quick: bool = False) -> dict:
     Args:
         quick: fewer runs (a smoke test).
 
-    Return:
+    Returns:
         ``{'mujoco': {figure: value}}`` with the figures of the module docstring.
 
     """

@@ -67,7 +67,7 @@ class KinematicEstimator:
         contact_threshold_n: a sole whose sensor reads more normal force (N) is in contact.
         model: a Pinocchio model of ``hrp3l_description.load_model()`` (loaded if None).
 
-    Raise:
+    Raises:
         ValueError: a contact threshold that is not finite and > 0 N.
 
     """
@@ -132,7 +132,7 @@ class KinematicEstimator:
             wrenches: ``(left, right)`` WrenchSample, the ground on each foot, sensor frames.
             imu: the waist IMU sample (orientation x, y, z, w; gyro rad/s, IMU frame).
 
-        Return:
+        Returns:
             ``(ComState, ZmpSample)`` stamped with the joints' stamp (s), world frame.
 
         """

@@ -82,7 +82,7 @@ class MujocoDriver(MotorDriver):
         fall_height_m: the robot has fallen when its waist is lower than this (m).
         model: a Pinocchio model of ``hrp3l_description.load_model()`` for the estimator.
 
-    Raise:
+    Raises:
         DriverError: a parameter out of range.
 
     """
@@ -163,7 +163,7 @@ class MujocoDriver(MotorDriver):
         """
         Set the joint position targets (rad, ``joint_names`` order); ignored while disabled.
 
-        Raise:
+        Raises:
             DriverError: a non-finite command or one of the wrong length.
 
         """
@@ -180,7 +180,7 @@ class MujocoDriver(MotorDriver):
             duration_s: how long the push lasts (s).
             profile: ``'half_sine'`` (``force_n`` is the peak) or ``'constant'``.
 
-        Raise:
+        Raises:
             DriverError: a force, duration or profile that is not valid.
 
         """
@@ -191,7 +191,7 @@ class MujocoDriver(MotorDriver):
         """
         Advance the simulation by ``dt_s`` (s) with the current targets, then estimate.
 
-        Raise:
+        Raises:
             DriverError: ``dt_s`` not finite and > 0.
 
         """

@@ -58,7 +58,7 @@ def urdf_spec():
     """
     Return the URDF parsed into a ``mujoco.MjSpec`` with the static frames kept as bodies.
 
-    Return:
+    Returns:
         mujoco.MjSpec: the robot as the URDF describes it, waist not yet free.
 
     """
@@ -139,7 +139,7 @@ def build_spec(options: ModelOptions | None = None):
     Args:
         options: what the model is made of; the defaults when None.
 
-    Return:
+    Returns:
         mujoco.MjSpec: the robot with a free waist, floor, soles, servos and sensor sites.
 
     """
@@ -160,7 +160,7 @@ def build_model(options: ModelOptions | None = None):
     Args:
         options: what the model is made of; the defaults when None.
 
-    Return:
+    Returns:
         mujoco.MjModel: the compiled model.
 
     """
@@ -174,7 +174,7 @@ def standing_qpos(model) -> np.ndarray:
     Args:
         model: a model from :func:`build_model`.
 
-    Return:
+    Returns:
         (nq,) array: waist position (m) and quaternion (w, x, y, z), then the joint angles
         (rad) at their MuJoCo addresses.
 
@@ -191,7 +191,7 @@ def qpos_from_pinocchio(model, q_pin) -> np.ndarray:
         model: a model from :func:`build_model`.
         q_pin: (19,) waist position (m), quaternion (x, y, z, w), 12 joints (rad).
 
-    Return:
+    Returns:
         (nq,) array in MuJoCo's layout (quaternion w, x, y, z; joints by name).
 
     """

@@ -85,7 +85,7 @@ class SensorReader:
         """
         Return the wrench the ground exerts on foot ``index`` (0 left, 1 right).
 
-        Return:
+        Returns:
             ``(force (3,) N, torque (3,) N m)`` in the sensor frame, about its origin.
 
         """
@@ -101,7 +101,7 @@ class SensorReader:
         """
         Return the IMU's reading.
 
-        Return:
+        Returns:
             ``(quaternion x, y, z, w (4,), gyro (3,) rad/s, specific force (3,) m/s^2)``.
 
         """
@@ -118,7 +118,7 @@ def contact_wrenches(model, data) -> dict:
         model: the compiled model.
         data: its ``MjData`` after ``mj_forward`` (or a step).
 
-    Return:
+    Returns:
         ``{side: (force (3,) N, moment (3,) N m about the world origin)}``, world frame, for
         the soles touching the floor.
 
@@ -150,7 +150,7 @@ def zmp_of_wrenches(wrenches: dict) -> np.ndarray:
     Args:
         wrenches: ``{side: (force (3,) N, moment (3,) N m about the world origin)}``.
 
-    Raise:
+    Raises:
         ValueError: nothing pushes on the floor.
 
     """
