@@ -37,7 +37,7 @@ def record_offline_demo(path, duration_s: float = 5.0, push_time_s: float = 0.5,
     ``duration_s`` of simulated time (s); the push (``force_n``, N, world frame) starts at
     ``push_time_s`` with the bridge's configured duration and profile.
     """
-    from footstep_planner.bags.replay import _plan_record
+    from footstep_planner.bags.replay_summary import _plan_record
     from footstep_planner.config import load_param_file
     from footstep_planner.runtime.planner_runtime import PlannerRuntime
     from footstep_planner.sim.robot_loop import SimulatedRobotLoop

@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import bisect
 import contextlib
-from dataclasses import dataclass, field
 import gc
 from operator import itemgetter
 from pathlib import Path
@@ -44,8 +43,10 @@ import time
 
 from footstep_planner.bags import typesupport
 from footstep_planner.bags.reader import BagReader, DecodeError, RawMessage
-from footstep_planner.bags.replay_inputs import absolute  # noqa: F401 (re-exported)
-from footstep_planner.bags.replay_inputs import MissingInputsError, parse_remaps, resolve_inputs
+from footstep_planner.bags.replay_inputs import absolute, resolve_inputs
+# re-exported: the replay's public names, as the command line and the tests import them
+from footstep_planner.bags.replay_inputs import MissingInputsError, parse_remaps  # noqa: F401
+from footstep_planner.bags.replay_summary import _plan_record, ReplaySummary
 from footstep_planner.bags.writer import BagWriter, default_qos
 from footstep_planner.exceptions import BagError, InputError
 from msg_adapters.cdr_inputs import cdr_reader_for, header_stamp_ns
@@ -68,40 +69,6 @@ def arrival_time_ns(stamp_ns: int, log_ns: int) -> int:
     if -MAX_RECORDER_LAG_NS <= stamp_ns - log_ns <= MAX_RECORDER_LAG_NS:
         return (stamp_ns + 500) // 1000 * 1000
     return log_ns
-
-
-@dataclass
-class ReplaySummary:
-    """What a replay did, as printed and as ``--json``. Times in s of bag time."""
-
-    bag: str
-    out: str = ''
-    duration_s: float = 0.0
-    start_time_s: float = 0.0
-    messages_read: dict = field(default_factory=dict)      # bag topic -> count
-    ticks: int = 0
-    triggers_s: list = field(default_factory=list)
-    replans: list = field(default_factory=list)            # dicts: t_s, cost, steps, ...
-    rejected: dict = field(default_factory=dict)           # role -> count
-    rejection_reasons: list = field(default_factory=list)  # first few, verbatim
-    published: dict = field(default_factory=dict)          # output topic -> count
-    events: list = field(default_factory=list)
-    damage: list = field(default_factory=list)
-    undecodable: int = 0
-    interrupted: bool = False
-    wall_time_s: float = 0.0
-
-    @property
-    def ok(self) -> bool:
-        return not (self.damage or self.undecodable or self.interrupted)
-
-    def to_dict(self) -> dict:
-        out = dict(self.__dict__)
-        out['ok'] = self.ok
-        out['messages_total'] = sum(self.messages_read.values())
-        out['realtime_factor'] = (self.duration_s / self.wall_time_s
-                                  if self.wall_time_s > 0 else None)
-        return out
 
 
 class ReplayEngine:
@@ -322,18 +289,6 @@ def _few_gc_passes():
         gc.set_threshold(*threshold)
         if not frozen_before:
             gc.unfreeze()
-
-
-def _plan_record(now_s: float, plan) -> dict:
-    if plan is None:
-        return {'t_s': now_s}
-    # t_s: the tick that replanned (bag log time); state_time_s: the plan's start, the time
-    # it acts (from the recorded /planner_decision when the bag has it, as live)
-    return {'t_s': now_s, 'state_time_s': float(plan.t0_s), 'cost': float(plan.cost),
-            'feasible': bool(plan.feasible),
-            'evaluations': int(plan.evaluations), 'reason': plan.reason,
-            'steps': [{'side': f.side, 'x': float(f.x), 'y': float(f.y),
-                       't_land_s': float(f.t_land_s)} for f in plan.footsteps]}
 
 
 REPLAY_MARK = 'footstep_planner_replay_of'
