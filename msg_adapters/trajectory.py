@@ -190,13 +190,29 @@ def _check_names(names: list, expected: tuple) -> np.ndarray:
 
 def trajectory_to_arrays(msg: JointTrajectory, expected_names, position_limits=None,
                          velocity_limits=None, now_s: float | None = None,
-                         allow_nonzero_end_velocity: bool = False) -> TrajectoryArrays:
+                         allow_nonzero_end_velocity: bool = False,
+                         ) -> TrajectoryArrays:  # noqa: D406
     """
     Validate ``msg`` like JointTrajectoryController and return it in our joint order.
 
-    ``expected_names`` (J,) the receiver's joints; ``position_limits`` (J, 2) rad lower and
-    upper; ``velocity_limits`` (J,) rad/s absolute; ``now_s`` (s, receiver clock) enables
-    the stale-end check for non-zero stamps. Raises AdapterError naming the first problem.
+    JTC's ``validate_trajectory_msg`` checks, plus NaN/Inf and the joint limits; the first
+    problem found raises.
+
+    Args:
+        msg: the incoming trajectory.
+        expected_names: (J,) the receiver's joints, in the order of the result's columns.
+        position_limits: (J, 2) lower and upper position limits (rad), or None.
+        velocity_limits: (J,) absolute velocity limits (rad/s), or None.
+        now_s: receiver clock (s); enables the check that a non-zero-stamped trajectory
+            does not end in the past.
+        allow_nonzero_end_velocity: accept a last point that is not at rest.
+
+    Returns:
+        The :class:`TrajectoryArrays` (s, rad, rad/s).
+
+    Raises:
+        AdapterError: naming the first problem (point, joint, value).
+
     """
     expected = tuple(expected_names)
     n_joints = len(expected)
@@ -205,6 +221,25 @@ def trajectory_to_arrays(msg: JointTrajectory, expected_names, position_limits=N
     if len(points) == 0:
         raise AdapterError('empty trajectory (no points)')
     start_s = time_to_s(msg.header.stamp)
+    times_ns = _check_times(points, start_s, now_s)
+    n_vel = _check_point_sizes(points, n_joints)
+    positions = _stack(points, 'positions', n_joints)[:, order]
+    velocities = _stack(points, 'velocities', n_joints)[:, order] if n_vel else None
+    _check_values('positions', positions, expected)
+    if velocities is not None:
+        _check_values('velocities', velocities, expected)
+    for i, p in enumerate(points):
+        if len(p.accelerations) and not np.isfinite(np.asarray(p.accelerations)).all():
+            raise AdapterError(f'non-finite accelerations at point #{i}')
+    _check_limits(positions, velocities, expected, position_limits, velocity_limits)
+    if velocities is not None and not allow_nonzero_end_velocity:
+        _check_end_at_rest(velocities, expected)
+    return TrajectoryArrays(start_s=start_s, times_s=np.array(times_ns, dtype=np.float64) * 1e-9,
+                            positions=positions, velocities=velocities, order=order)
+
+
+def _check_times(points, start_s: float, now_s: float | None) -> list:
+    """Return ``time_from_start`` of every point (ns), checked >= 0, increasing, not stale."""
     times_ns = [_duration_ns(p.time_from_start) for p in points]
     if start_s != 0.0 and now_s is not None and start_s + times_ns[-1] * 1e-9 < now_s:
         raise AdapterError(f'trajectory with non-zero start time {start_s:.6f} s ends in the '
@@ -215,6 +250,11 @@ def trajectory_to_arrays(msg: JointTrajectory, expected_names, position_limits=N
         if times_ns[i] <= times_ns[i - 1]:
             raise AdapterError(f'time between points {i - 1} and {i} is not strictly increasing '
                                f'({times_ns[i - 1] * 1e-9:.9f} s, {times_ns[i] * 1e-9:.9f} s)')
+    return times_ns
+
+
+def _check_point_sizes(points, n_joints: int) -> int:
+    """Check every point's field lengths against the joints; return the velocities' (0 or J)."""
     n_vel = len(points[0].velocities)
     for i, p in enumerate(points):
         if len(p.positions) != n_joints:
@@ -228,36 +268,36 @@ def trajectory_to_arrays(msg: JointTrajectory, expected_names, position_limits=N
                                f'({len(p.accelerations)}) at point #{i}')
         if len(p.effort) != 0:
             raise AdapterError('trajectories with effort fields are not supported')
-    positions = _stack(points, 'positions', n_joints)[:, order]
-    velocities = _stack(points, 'velocities', n_joints)[:, order] if n_vel else None
-    _check_values('positions', positions, expected)
-    if velocities is not None:
-        _check_values('velocities', velocities, expected)
-    for i, p in enumerate(points):
-        if len(p.accelerations) and not np.isfinite(np.asarray(p.accelerations)).all():
-            raise AdapterError(f'non-finite accelerations at point #{i}')
+    return n_vel
+
+
+def _check_limits(positions: np.ndarray, velocities, names: tuple, position_limits,
+                  velocity_limits) -> None:
+    """Check positions (rad) and velocities (rad/s) against the limits given (None: none)."""
+    n_joints = len(names)
     if position_limits is not None:
         lim = np.asarray(position_limits, dtype=np.float64).reshape(n_joints, 2)
         bad = (positions < lim[:, 0]) | (positions > lim[:, 1])
         if bad.any():
             k, j = np.argwhere(bad)[0]
-            raise AdapterError(f"position {positions[k, j]:.6g} rad of joint '{expected[j]}' "
+            raise AdapterError(f"position {positions[k, j]:.6g} rad of joint '{names[j]}' "
                                f'at point #{k} outside [{lim[j, 0]:.6g}, {lim[j, 1]:.6g}]')
     if velocity_limits is not None and velocities is not None:
         vmax = np.asarray(velocity_limits, dtype=np.float64).reshape(n_joints)
         bad = np.abs(velocities) > vmax
         if bad.any():
             k, j = np.argwhere(bad)[0]
-            raise AdapterError(f"velocity {velocities[k, j]:.6g} rad/s of joint '{expected[j]}' "
+            raise AdapterError(f"velocity {velocities[k, j]:.6g} rad/s of joint '{names[j]}' "
                                f'at point #{k} exceeds the limit {vmax[j]:.6g}')
-    if velocities is not None and not allow_nonzero_end_velocity:
-        end = np.abs(velocities[-1]) > END_VELOCITY_TOLERANCE
-        if end.any():
-            j = int(np.flatnonzero(end)[0])
-            raise AdapterError(f"velocity of the last point of joint '{expected[j]}' is not "
-                               f'zero: {velocities[-1, j]:.15g}')
-    return TrajectoryArrays(start_s=start_s, times_s=np.array(times_ns, dtype=np.float64) * 1e-9,
-                            positions=positions, velocities=velocities, order=order)
+
+
+def _check_end_at_rest(velocities: np.ndarray, names: tuple) -> None:
+    """Check the last point's velocities are zero, within JTC's float epsilon."""
+    end = np.abs(velocities[-1]) > END_VELOCITY_TOLERANCE
+    if end.any():
+        j = int(np.flatnonzero(end)[0])
+        raise AdapterError(f"velocity of the last point of joint '{names[j]}' is not "
+                           f'zero: {velocities[-1, j]:.15g}')
 
 
 def _check_values(field: str, values: np.ndarray, names: tuple) -> None:
