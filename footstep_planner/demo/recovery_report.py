@@ -65,14 +65,18 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
         try:
             if topic == '/com_state':
                 s = ma.odometry_to_com_state(msg)
-                com_t.append(t), com.append(s.position), vel.append(s.velocity)
+                com_t.append(t)
+                com.append(s.position)
+                vel.append(s.velocity)
             elif topic == '/joint_states':
                 if first_joints is None:
                     first_joints = ma.joint_state_to_sample(msg)
             elif topic == '/zmp':
-                zmp_t.append(t), zmp.append(ma.point_to_zmp(msg).position)
+                zmp_t.append(t)
+                zmp.append(ma.point_to_zmp(msg).position)
             elif topic == '/external_force':
-                f_t.append(t), force.append(ma.wrench_to_sample(msg).force)
+                f_t.append(t)
+                force.append(ma.wrench_to_sample(msg).force)
             elif topic in ('/planned_com', '/planned_zmp'):
                 times, xyz = ma.path_to_arrays(msg)
                 target = rec.planned_com if topic == '/planned_com' else rec.planned_zmp
@@ -178,26 +182,42 @@ def push_verdicts(rec: Recording, push_times_s) -> list:
 
 def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=None) -> list:
     """
-    Write push_force.png, com_zmp.png and top_view.png into ``out_dir``; return paths.
+    Write push_force.png, com_zmp.png and top_view.png into ``out_dir``; return their paths.
 
     ``final_soles`` is :func:`final_soles_xy` of ``rec`` if the caller has it already.
     """
     import matplotlib
     matplotlib.use('Agg')
-    from footstep_planner.lipm.simulator import sole_corners
     import matplotlib.pyplot as plt
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    paths = []
+    final = final_soles_xy(rec) if final_soles is None else final_soles
+    paths = [out_dir / 'push_force.png', out_dir / 'com_zmp.png', out_dir / 'top_view.png']
+    _save(plt, _plot_force(plt, rec), paths[0])
+    _save(plt, _plot_com_zmp(plt, rec), paths[1])
+    _save(plt, _plot_top_view(plt, rec, initial_soles_xy or rec.initial_soles_xy or (), final),
+          paths[2])
+    return [str(p) for p in paths]
 
+
+def _save(plt, fig, path: Path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _plot_force(plt, rec: Recording):
+    """Plot the push force's magnitude over time (the paper's Fig. 3)."""
     fig, ax = plt.subplots(figsize=(7, 3))
     if rec.force_t.size:
         ax.plot(rec.force_t, np.linalg.norm(rec.force, axis=1), 'k-')
     ax.set(xlabel='time [s]', ylabel='push force [N]', title='External force (cf. Fig. 3)')
     ax.grid(True)
-    paths.append(out_dir / 'push_force.png')
-    fig.tight_layout(), fig.savefig(paths[-1], dpi=110), plt.close(fig)
+    return fig
 
+
+def _plot_com_zmp(plt, rec: Recording):
+    """Plot planned and measured COM and ZMP in x and y over time (the paper's Fig. 4)."""
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for i, (ax, axis) in enumerate(zip(axes, 'xy')):
         if rec.com_t.size:
@@ -215,11 +235,14 @@ def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=No
     axes[0].legend(loc='best', fontsize=8)
     axes[0].set_title('COM and ZMP, planned vs measured (cf. Fig. 4)')
     axes[1].set_xlabel('time [s]')
-    paths.append(out_dir / 'com_zmp.png')
-    fig.tight_layout(), fig.savefig(paths[-1], dpi=110), plt.close(fig)
+    return fig
 
+
+def _plot_top_view(plt, rec: Recording, initial_soles_xy, final_soles):
+    """Plot the soles before and after, the steps decided at the trigger, COM and ZMP (m)."""
+    from footstep_planner.lipm.simulator import sole_corners
     fig, ax = plt.subplots(figsize=(6, 6))
-    for k, xy in enumerate(initial_soles_xy or rec.initial_soles_xy or ()):
+    for k, xy in enumerate(initial_soles_xy):
         c = sole_corners(xy)
         ax.fill(c[:, 0], c[:, 1], color='0.8', ec='k', label='soles before' if k == 0 else None)
     for k, step in enumerate(rec.first_footsteps):
@@ -227,8 +250,7 @@ def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=No
         ax.plot(*np.vstack([c, c[:1]]).T, '--', color='g' if step.side == 'left' else 'm',
                 label='steps decided at the trigger' if k == 0 else None)
         ax.text(step.x, step.y, f'{k + 1}', ha='center', va='center')
-    final = final_soles_xy(rec) if final_soles is None else final_soles
-    for k, xy in enumerate(xy for xy in final if xy is not None):
+    for k, xy in enumerate(xy for xy in final_soles if xy is not None):
         c = sole_corners(xy)
         ax.fill(c[:, 0], c[:, 1], color='tab:green', alpha=0.25, ec='k',
                 label='soles at the end' if k == 0 else None)
@@ -240,6 +262,4 @@ def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=No
     ax.set_aspect('equal')
     ax.grid(True)
     ax.legend(loc='best', fontsize=8)
-    paths.append(out_dir / 'top_view.png')
-    fig.tight_layout(), fig.savefig(paths[-1], dpi=110), plt.close(fig)
-    return [str(p) for p in paths]
+    return fig
