@@ -1,13 +1,14 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Benchmarks of the planner node's tick (the same PlannerRuntime the node runs, with the
-node's parameter file ``config/planner.yaml``: a first window of 0.1 s).
+"""
+Benchmark of the planner node's tick: the node's own ``PlannerRuntime`` and parameter file.
 
 Steady tick: inputs fresh, no trigger (target median <= 50 us). Trigger tick: a pushed
 state, prediction to the act time + replan + first whole-body window + JointTrajectory
 message (target p99 <= 500 us). Baselines in the same run: the replan alone, so the ratio
 shows what the tick adds, and the prediction alone (standing, and 50 ms under a running
-plan's command).
+plan's command). The runtime reads ``config/planner.yaml`` as the node does (a first
+window of 0.1 s).
 """
 from __future__ import annotations
 
@@ -19,9 +20,9 @@ from footstep_planner.types import ComState, JointStateSample, WrenchSample, Zmp
 import numpy as np
 
 
-def standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),
-                    com_vel_xy=(0.0, 0.0)) -> None:
-    """Feed one sample of every input: a standing robot, or a pushed one."""
+def _standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),
+                     com_vel_xy=(0.0, 0.0)) -> None:
+    """Feed one sample of every input stamped ``now_s`` (s): standing, or pushed (m, m/s)."""
     import hrp3l_description as hrp
     weight = hrp.TOTAL_MASS_KG * 9.80665
     runtime.on_input('com_state', ComState(now_s, np.array([*com_xy, 0.62]),
@@ -35,34 +36,81 @@ def standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),
                                                       np.zeros(12)), now_s)
 
 
-def run(quick: bool = False) -> dict:
+#: test/test_runtime.py imports this name; tests should use test/planner_samples.py instead
+standing_inputs = _standing_inputs
+
+
+def run(quick: bool = False) -> dict:  # noqa: D406
+    """
+    Time the steady and the trigger tick, with the replan and the prediction as baselines.
+
+    Args:
+        quick: few runs (smoke test) instead of the full benchmark.
+
+    Returns:
+        ``{name: figures}``: durations as ``summarize_us`` gives them (us), the trigger tick
+        over the replan (ratio) and whether both targets are met.
+
+    Raises:
+        RuntimeError: the pushed state did not trigger a replan.
+
+    """
     from footstep_planner.config import load_param_file
     runtime = PlannerRuntime(load_param_file())   # as the node runs: config/planner.yaml
     runtime.warm_up()
+    steady, t_s = _steady_ticks(runtime, 500 if quick else 20000)
+    trigger, replan_only, predict_standing, predict_command = _trigger_ticks(
+        runtime, 30 if quick else 1000, t_s)
+    return {
+        'tick_steady_us': summarize_us(steady),
+        'tick_trigger_us': summarize_us(trigger),
+        'tick_trigger_replan_only_us': summarize_us(replan_only),
+        'tick_trigger_ratio_vs_replan': float(np.median(trigger) / np.median(replan_only)),
+        'tick_prediction_standing_us': summarize_us(predict_standing),
+        'tick_prediction_50ms_command_us': summarize_us(predict_command),
+        'tick_targets_met': bool(np.median(steady) <= 50e-6 and
+                                 np.percentile(trigger, 99) <= 500e-6),
+    }
+
+
+def _steady_ticks(runtime: PlannerRuntime, n: int) -> tuple:
+    """Return ``n`` tick durations (s) of a standing robot, and the last tick's time (s)."""
     period = runtime.params['node.tick_period_s']
-    n_steady = 500 if quick else 20000
     t = 1.0
-    standing_inputs(runtime, t)
-    steady = np.empty(n_steady)
-    for i in range(n_steady):
+    _standing_inputs(runtime, t)
+    steady = np.empty(n)
+    for i in range(n):
         t += period
-        standing_inputs(runtime, t)
+        _standing_inputs(runtime, t)
         steady[i] = runtime.tick(t).duration_s
+    return steady, t
+
+
+def _trigger_ticks(runtime: PlannerRuntime, n: int, t: float) -> tuple:
+    """
+    Return durations (s) of ``n`` trigger ticks and of their baselines, pushes at random.
+
+    Each push starts from standing at (0, 0), the COM just past the 0.03 m trigger with a
+    0.2-0.7 m/s velocity in a random direction; then the replan alone and the prediction
+    (to the act time standing, and 50 ms ahead under the running plan) are timed on the
+    same state. Durations: (trigger, replan only, prediction standing, prediction under
+    the command).
+    """
+    period = runtime.params['node.tick_period_s']
     rng = np.random.default_rng(7)
-    n_trig = 30 if quick else 1000
-    trigger, replan_only = np.empty(n_trig), np.empty(n_trig)
-    predict_standing, predict_command = np.empty(n_trig), np.empty(n_trig)
-    for i in range(n_trig):
+    trigger, replan_only = np.empty(n), np.empty(n)
+    predict_standing, predict_command = np.empty(n), np.empty(n)
+    for i in range(n):
         speed = rng.uniform(0.2, 0.7)
         ang = rng.uniform(0, 2 * np.pi)
         vel = (speed * np.cos(ang), speed * np.sin(ang))
         com = (0.035 * np.cos(ang), 0.035 * np.sin(ang))  # just past the 0.03 m trigger
         runtime.reset()
         t += 1.0
-        standing_inputs(runtime, t)      # the trigger's origin: standing at (0, 0)
+        _standing_inputs(runtime, t)      # the trigger's origin: standing at (0, 0)
         runtime.tick(t)
         t += period
-        standing_inputs(runtime, t, com, vel)
+        _standing_inputs(runtime, t, com, vel)
         res = runtime.tick(t)
         if not res.replanned:
             raise RuntimeError('the pushed state did not trigger a replan')
@@ -78,14 +126,4 @@ def run(quick: bool = False) -> dict:
         t0 = time.perf_counter()
         runtime.planner.replan(state)
         replan_only[i] = time.perf_counter() - t0
-    return {
-        'tick_steady_us': summarize_us(steady),
-        'tick_trigger_us': summarize_us(trigger),
-        'tick_trigger_replan_only_us': summarize_us(replan_only),
-        'tick_trigger_ratio_vs_replan': float(np.median(trigger) / np.median(replan_only)),
-        'tick_prediction_standing_us': summarize_us(predict_standing),
-        'tick_prediction_50ms_command_us': summarize_us(predict_command),
-        'tick_targets_met': bool(np.median(steady) <= 50e-6 and
-                                 np.percentile(trigger, 99) <= 500e-6),
-    }
-
+    return trigger, replan_only, predict_standing, predict_command
