@@ -1,15 +1,17 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Read rosbag2 MCAP bags: a bag directory (``metadata.yaml`` + one or more ``.mcap`` files,
-split bags in order) or a bare ``.mcap``, as ``ros2 bag record`` writes them.
+"""
+Read rosbag2 MCAP bags, as ``ros2 bag record`` writes them.
 
-Messages come out as serialised CDR bytes in log-time order; :meth:`BagReader.decode` turns
-one into the rclpy message with ``rclpy.serialization``, the exact decoder the live node's
-subscriptions use, so a replay sees what the node would have seen. Damaged files give up
-everything readable; :attr:`BagReader.damage` says where the damage starts and why (see
-:mod:`mcap_scan`). Supported: profile ``ros2``, schemas ``ros2msg``/``ros2idl`` (decoding
-uses the installed type of that name either way), message encoding ``cdr``.
-:meth:`BagReader.batches` gives the same messages a chunk at a time, for a replay's loop.
+A bag is a directory (``metadata.yaml`` + one or more ``.mcap`` files, split bags in
+order) or a bare ``.mcap``. Messages come out as serialised CDR bytes in log-time order;
+:meth:`BagReader.decode` turns one into the rclpy message with ``rclpy.serialization``,
+the exact decoder the live node's subscriptions use, so a replay sees what the node would
+have seen. Damaged files give up everything readable; :attr:`BagReader.damage` says where
+the damage starts and why (see :mod:`mcap_scan`). Supported: profile ``ros2``, schemas
+``ros2msg``/``ros2idl`` (decoding uses the installed type of that name either way),
+message encoding ``cdr``. :meth:`BagReader.batches` gives the same messages a chunk at a
+time, for a replay's loop.
 """
 from __future__ import annotations
 
@@ -68,8 +70,11 @@ def _natural_key(path: Path):
 
 
 def _parse_qos(value) -> list:
-    """offered_qos_profiles as found in metadata.yaml (v9 list, older YAML text) or MCAP
-    channel metadata (YAML text), as v9 dicts; [] if unreadable (it is only a hint)."""
+    """
+    Return offered_qos_profiles as v9 dicts; [] if unreadable (it is only a hint).
+
+    As found in metadata.yaml (v9 list, older YAML text) or MCAP channel metadata (YAML text).
+    """
     try:
         items = yaml.safe_load(value) if isinstance(value, str) else value
         return [qos_to_dict(p) for p in items or []]
@@ -77,8 +82,17 @@ def _parse_qos(value) -> list:
         return []
 
 
-class BagReader:
-    """An open bag. Scanning happens here (one pass per file); iterate :meth:`messages`."""
+class BagReader:  # noqa: D406
+    """
+    An open bag: scanned here (one pass per file); iterate :meth:`messages`.
+
+    Args:
+        path: a bag directory or a bare ``.mcap`` file.
+
+    Raises:
+        BagError: no such bag, not a bag, or a storage or compression not supported.
+
+    """
 
     def __init__(self, path):
         self.path = Path(path)
@@ -197,8 +211,14 @@ class BagReader:
         """Readable messages in the bag."""
         return sum(t.message_count for t in self.topics.values())
 
-    def time_range_ns(self) -> tuple:
-        """(first, last) log time of the readable messages; (0, 0) if none."""
+    def time_range_ns(self) -> tuple:  # noqa: D406
+        """
+        Return (first, last) log time (ns) of the readable messages; (0, 0) if none.
+
+        Returns:
+            ``(first_ns, last_ns)``, ns since the epoch.
+
+        """
         starts, ends = [], []
         for scan in self._scans:
             starts += [c.start_ns for c in scan.chunks] + [m[0] for m in scan.loose]
@@ -219,10 +239,20 @@ class BagReader:
         return '\n'.join(f'  {d}' for d in self.damage)
 
     # -- messages -------------------------------------------------------------------------
-    def messages(self, topics=None):
-        """Rawmessage of every readable message (of ``topics`` if given), in log-time order;
-        ties in file order. Chunks are loaded lazily and merged, so memory holds only the
-        chunks that overlap in time."""
+    def messages(self, topics=None):  # noqa: D406
+        """
+        Yield every readable message (of ``topics`` if given) in log-time order.
+
+        Ties come in file order. Chunks are loaded lazily and merged, so memory holds only the
+        chunks that overlap in time.
+
+        Args:
+            topics: topic names to read; None: all.
+
+        Yields:
+            :class:`RawMessage` (log and publish time in ns, CDR bytes).
+
+        """
         wanted = None if topics is None else set(topics)
         buffers = {}
         try:
@@ -232,9 +262,12 @@ class BagReader:
                 buf.close()
 
     def _runs(self) -> list:
-        """(start ns, file index, chunk index, ref, end ns) of every readable chunk, and of
-        each file's messages outside chunks (chunk index -1, ref: their list by log time),
-        in start order (ties in file order)."""
+        """
+        Return the readable chunks, and each file's messages outside chunks, in start order.
+
+        Each as (start ns, file index, chunk index, ref, end ns); the messages outside chunks have
+        chunk index -1 and their list (by log time) as ref. Ties in file order.
+        """
         runs = []
         for index, scan in enumerate(self._scans):
             runs += [(c.start_ns, index, k, c, c.end_ns) for k, c in enumerate(scan.chunks)]
@@ -277,14 +310,24 @@ class BagReader:
             if pos < n:
                 heapq.heappush(heap, (out[pos].log_time_ns, index, k, pos, out))
 
-    def batches(self, topics=None, counts=None, batch_size: int = 4096):
-        """Return the messages of :meth:`messages` (of ``topics`` if given) as lists of (log ns,
-        publish ns, topic, CDR bytes) tuples, in the same order when concatenated; each
-        message of any topic read adds 1 to ``counts[topic]`` (a dict) if given.
+    def batches(self, topics=None, counts=None, batch_size: int = 4096):  # noqa: D406
+        """
+        Yield the messages of :meth:`messages` in lists, in the same order when concatenated.
 
-        When no two chunks overlap in time -- what one recorder writing in order gives --
-        each chunk is a list of its own, read straight from its records with no merge and no
-        per-message objects beyond the tuple; otherwise the merge of :meth:`messages`."""
+        When no two chunks overlap in time -- what one recorder writing in order gives -- each
+        chunk is a list of its own, read straight from its records with no merge and no
+        per-message objects beyond the tuple; otherwise the merge of :meth:`messages`.
+
+        Args:
+            topics: topic names to read; None: all.
+            counts: if given, a dict: each message read adds 1 to ``counts[topic]``, of any
+                topic (those not in ``topics`` too).
+            batch_size: messages per list when merging.
+
+        Yields:
+            Lists of (log ns, publish ns, topic, CDR bytes) tuples.
+
+        """
         wanted = None if topics is None else set(topics)
         counts = {} if counts is None else counts
         runs, last_end = self._runs(), None
@@ -304,7 +347,8 @@ class BagReader:
                 keep = {cid: topic for (i, cid), topic in names.items()
                         if i == index and (wanted is None or topic in wanted)}
                 if k < 0:
-                    per_channel, items = {}, []
+                    per_channel: dict = {}
+                    items: list = []
                     for log_ns, pub_ns, cid, _, payload in ref:
                         per_channel[cid] = per_channel.get(cid, 0) + 1
                         if cid in keep:
@@ -336,9 +380,21 @@ class BagReader:
         if batch:
             yield batch
 
-    def decode(self, message: RawMessage):
-        """Return the rclpy message of one RawMessage; DecodeError if its type is unknown here or
-        its bytes are not a valid CDR encoding of that type."""
+    def decode(self, message: RawMessage):  # noqa: D406
+        """
+        Return the rclpy message of one :class:`RawMessage`.
+
+        Args:
+            message: a message of :meth:`messages`.
+
+        Returns:
+            The rclpy message, deserialised as the installed type of its name.
+
+        Raises:
+            DecodeError: the type is unknown here, or the bytes are not a valid CDR encoding of
+                it.
+
+        """
         from rclpy.serialization import deserialize_message
         try:
             cls = typesupport.message_class(message.type_name)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 from footstep_planner.bags import typesupport
 from footstep_planner.bags.fast_mcap import FastWriter
@@ -56,11 +57,20 @@ _QOS_NAMES = {
 }
 
 
-def qos_to_dict(profile) -> dict:
-    """One offered QoS profile in rosbag2 v9 form, from an ``rclpy.qos.QoSProfile`` or from a
-    dict as found in a v8 or v9 bag (integer or named policies)."""
+def qos_to_dict(profile) -> dict:  # noqa: D406
+    """
+    Return one offered QoS profile in rosbag2 v9 form.
+
+    Args:
+        profile: an ``rclpy.qos.QoSProfile``, or a dict as found in a v8 or v9 bag (integer
+            or named policies).
+
+    Returns:
+        The v9 dict, keys in rosbag2's order (durations as ``{sec, nsec}``).
+
+    """
     if isinstance(profile, dict):
-        out = {}
+        out: dict = {}
         for key in ('history', 'reliability', 'durability', 'liveliness'):
             value = profile.get(key, 'system_default')
             out[key] = _QOS_NAMES[key].get(value, 'unknown') if isinstance(value, int) \
@@ -109,16 +119,25 @@ class _Topic:
         self.channel_id = 0
 
 
-class BagWriter:
+class BagWriter:  # noqa: D406
     """
     A rosbag2 MCAP bag being written; use as a context manager or call :meth:`close`.
 
-    ``path`` is the bag directory (created; an existing non-empty one is refused unless
-    ``overwrite``, which only removes a previous bag's ``.mcap`` files and
-    ``metadata.yaml``). ``max_file_bytes`` splits the bag like ``ros2 bag record
-    --max-bag-size``. ``chunk_bytes`` bounds what a crash can lose. ``compression`` is
-    'zstd', 'lz4' (the MCAP spec's two: ~2.5x faster to write than zstd, files ~1.3x
-    larger) or 'none' (per chunk, as rosbag2's MCAP plugin does).
+    Args:
+        path: the bag directory (created; an existing non-empty one is refused unless
+            ``overwrite``).
+        max_file_bytes: split the bag into files of about this size (bytes), like
+            ``ros2 bag record --max-bag-size``; None: one file.
+        chunk_bytes: MCAP chunk size (bytes): bounds what a crash can lose.
+        compression: 'zstd', 'lz4' (the MCAP spec's two, per chunk as rosbag2's MCAP plugin
+            does) or 'none'.
+        overwrite: remove a previous bag's ``.mcap`` files and ``metadata.yaml`` first (and
+            nothing else).
+        custom_data: ``custom_data`` of ``metadata.yaml`` (str -> str).
+
+    Raises:
+        BagError: bad compression, or a directory that is not empty and not to overwrite.
+
     """
 
     def __init__(self, path, *, max_file_bytes: int | None = None,
@@ -127,7 +146,7 @@ class BagWriter:
         self.path = Path(path)
         if compression not in _COMPRESSIONS:
             raise BagError(f"compression must be one of {', '.join(_COMPRESSIONS)}, got "
-                           f"{compression!r}")
+                           f'{compression!r}')
         self._compression = _COMPRESSIONS[compression]
         self._chunk_bytes = int(chunk_bytes)
         self._max_file_bytes = int(max_file_bytes) if max_file_bytes else None
@@ -135,11 +154,12 @@ class BagWriter:
         self._prepare_directory(overwrite)
         self._topics: dict = {}
         self._files: list = []      # finished per-file info dicts for metadata.yaml
-        self._writer = None
-        self._stream = None
-        self._file_stats = None
-        self._start_ns = None
-        self._end_ns = None
+        # set by _open_next_file (the MCAP writer, its file, that file's stats) and by writes
+        self._writer: Any = None
+        self._stream: Any = None
+        self._file_stats: Any = None
+        self._start_ns: Any = None
+        self._end_ns: Any = None
         self._closed = False
         self._open_next_file()
 
@@ -206,16 +226,28 @@ class BagWriter:
 
     @property
     def message_count(self) -> int:
+        """Messages written so far."""
         return sum(t.count for t in self._topics.values())
 
     def add_topic(self, name: str, type_name: str, *, offered_qos_profiles=None,
                   definition: str | None = None, encoding: str = 'ros2msg',
-                  type_hash: str | None = None) -> None:
+                  type_hash: str | None = None) -> None:  # noqa: D406
         """
-        Declare a topic.
+        Declare a topic; declaring it again with the same type does nothing.
 
-        The definition defaults to the installed one (with dependencies); pass the bag's own for a
-        type not installed here. Declaring the same topic again with the same type does nothing.
+        Args:
+            name: topic name.
+            type_name: ``pkg/msg/Type`` (``pkg/Type`` accepted).
+            offered_qos_profiles: the publishers' QoS (``QoSProfile`` or dicts); default: what
+                an rclpy publisher of depth 10 offers.
+            definition: the message definition; default the installed one, with its
+                dependencies (pass the bag's own for a type not installed here).
+            encoding: the definition's encoding ('ros2msg' or 'ros2idl').
+            type_hash: RIHS01 type hash; default the installed type's.
+
+        Raises:
+            BagError: the writer is closed, or the topic exists with another type.
+
         """
         self._check_open()
         type_name = typesupport.normalize_type_name(type_name)
@@ -238,11 +270,23 @@ class BagWriter:
         self._topics[name] = topic
 
     def write(self, topic: str, data: bytes, log_time_ns: int,
-              publish_time_ns: int | None = None) -> None:
-        """Append one serialised (CDR) message on a declared topic."""
+              publish_time_ns: int | None = None) -> None:  # noqa: D406
+        """
+        Append one serialised (CDR) message on a declared topic.
+
+        Args:
+            topic: a topic declared with :meth:`add_topic`.
+            data: the CDR bytes.
+            log_time_ns: log (receive) time (ns since the epoch).
+            publish_time_ns: publish time (ns); default the log time.
+
+        Raises:
+            BagError: the writer is closed, the topic undeclared or a time negative.
+
+        """
         self._check_open()
         entry, log_time_ns, publish_time_ns = self._checked(topic, log_time_ns,
-                                                             publish_time_ns)
+                                                            publish_time_ns)
         # split before a message, never after, so no file is left empty
         if self._max_file_bytes and self._file_bytes >= self._max_file_bytes:
             self._finish_file()
@@ -280,10 +324,20 @@ class BagWriter:
             raise BagError(f'negative timestamp on {topic}: {log_ns} ns')
         return entry, log_ns, pub_ns
 
-    def write_many(self, items) -> None:
-        """:meth:`write` for each (topic, CDR bytes, log ns, publish ns) of ``items``, in
-        order, with the same result; a replay hands over its inputs this way, which costs a
-        third of one :meth:`write` call per message. Checks every item before writing any."""
+    def write_many(self, items) -> None:  # noqa: D406
+        """
+        Append many serialised messages, as :meth:`write` would one after the other.
+
+        A replay hands over its inputs this way, for a fraction of a :meth:`write` call per
+        message. Every item is checked before any is written.
+
+        Args:
+            items: (topic, CDR bytes, log time ns, publish time ns or None) tuples, in order.
+
+        Raises:
+            BagError: as :meth:`write`, for the first bad item (nothing written then).
+
+        """
         self._check_open()
         if self._max_file_bytes:   # a split may fall inside the batch: one at a time
             for topic, _, log_ns, pub_ns in items:
@@ -291,8 +345,10 @@ class BagWriter:
             for topic, data, log_ns, pub_ns in items:
                 self.write(topic, data, log_ns, pub_ns)
             return
-        topics, records, size, seqs = self._topics, [], 0, {}
-        lo = hi = None
+        topics, records, size = self._topics, [], 0
+        seqs: dict = {}
+        lo: Any = None
+        hi: Any = None
         for topic, data, log_ns, pub_ns in items:
             entry, log_ns, pub_ns = self._checked(topic, log_ns, pub_ns)
             if lo is None or log_ns < lo:
@@ -310,9 +366,22 @@ class BagWriter:
         self._account(len(records), lo, hi, size)
 
     def write_message(self, topic: str, msg, log_time_ns: int,
-                      publish_time_ns: int | None = None, offered_qos_profiles=None) -> None:
-        """Serialise an rclpy message (``rclpy.serialization``) and append it; the topic is
-        declared on first use with the message's type."""
+                      publish_time_ns: int | None = None,
+                      offered_qos_profiles=None) -> None:  # noqa: D406
+        """
+        Serialise an rclpy message (``rclpy.serialization``) and append it.
+
+        Args:
+            topic: topic name, declared on first use with the message's type.
+            msg: the rclpy message.
+            log_time_ns: log time (ns since the epoch).
+            publish_time_ns: publish time (ns); default the log time.
+            offered_qos_profiles: QoS to declare the topic with on first use.
+
+        Raises:
+            BagError: as :meth:`write`.
+
+        """
         from rclpy.serialization import serialize_message
         if topic not in self._topics:
             self.add_topic(topic, typesupport.type_name_of(msg),
@@ -325,7 +394,11 @@ class BagWriter:
         self._writer.flush()
 
     def close(self) -> None:
-        """Finish the MCAP file (summary, indexes) and write ``metadata.yaml``. Idempotent."""
+        """
+        Finish the MCAP file (summary, indexes) and write ``metadata.yaml``.
+
+        Idempotent: closing a closed writer does nothing.
+        """
         if self._closed:
             return
         self._closed = True
