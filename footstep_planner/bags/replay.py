@@ -46,6 +46,7 @@ from footstep_planner.bags.reader import BagReader, DecodeError, RawMessage
 from footstep_planner.bags.replay_inputs import absolute, resolve_inputs
 # re-exported: the replay's public names, as the command line and the tests import them
 from footstep_planner.bags.replay_inputs import MissingInputsError, parse_remaps  # noqa: F401
+from footstep_planner.bags.replay_runtime import node_inputs, planner_runtime, recorded_act_times
 from footstep_planner.bags.replay_summary import _plan_record, ReplaySummary
 from footstep_planner.bags.writer import BagWriter, default_qos
 from footstep_planner.exceptions import BagError, InputError
@@ -61,11 +62,13 @@ _arrival = itemgetter(0)
 
 
 def arrival_time_ns(stamp_ns: int, log_ns: int) -> int:
-    """When an input stamped ``stamp_ns`` and logged at ``log_ns`` arrives on the replay
-    clock: its stamp in whole microseconds -- stamps went through float seconds upstream
-    (0.24 us steps at today's epoch), and a sample stamped on a tick's microsecond comes
-    before the tick -- or its log time if the stamp is on another clock (further than
-    ``MAX_RECORDER_LAG_NS`` from it)."""
+    """
+    Return when an input arrives on the replay clock (ns).
+
+    Its header stamp in whole microseconds -- stamps went through float seconds upstream, and
+    a sample stamped on a tick's microsecond comes before the tick -- or its log time if the
+    stamp is on another clock (further than ``MAX_RECORDER_LAG_NS`` from it).
+    """
     if -MAX_RECORDER_LAG_NS <= stamp_ns - log_ns <= MAX_RECORDER_LAG_NS:
         return (stamp_ns + 500) // 1000 * 1000
     return log_ns
@@ -86,7 +89,7 @@ class ReplayEngine:
                  rate: float | None = None, progress=None):
         self.reader, self.runtime, self.writer = reader, runtime, None
         self.inputs = inputs
-        # msg_adapters.cdr_inputs gives the adapters' exact results ~10x faster from the
+        # msg_adapters.cdr_inputs gives the adapters' exact results, faster, from the
         # bytes; a converter it does not know (tests, other robots) goes through rclpy
         self._cdr_readers = {role: fast for role, (_, convert) in inputs.items()
                              if (fast := cdr_reader_for(convert)) is not None}
@@ -107,8 +110,11 @@ class ReplayEngine:
 
     # ------------------------------------------------------------------ run
     def run(self, writer: BagWriter | None = None) -> ReplaySummary:
-        """Replay the whole bag (until Ctrl-C); inputs and outputs go to ``writer``, which
-        the caller closes."""
+        """
+        Replay the whole bag (until Ctrl-C) and return the summary.
+
+        Inputs and outputs go to ``writer`` (None: nowhere), which the caller closes.
+        """
         s, reader = self.summary, self.reader
         self.writer = writer
         s.out = str(writer.path) if writer is not None else ''
@@ -159,15 +165,16 @@ class ReplayEngine:
         return s
 
     def _decode(self, role: str, topic: str, data: bytes, log_ns: int, pub_ns: int) -> tuple:
-        """(arrival ns on the replay clock, role, sample or None, (reason, undecodable) or
-        None, topic, data, publish ns) of one input's bytes.
+        """
+        Return one input's bytes decoded, with its arrival on the replay clock.
 
-        The arrival is the header stamp -- the sensor's time, which the planner plans from
-        -- unless the stamp is on another clock than the recording (further than
+        As (arrival ns, role, sample or None, (reason, undecodable) or None, topic, data,
+        publish ns). The arrival is the header stamp -- the sensor's time, which the planner plans
+        from -- unless the stamp is on another clock than the recording (further than
         ``MAX_RECORDER_LAG_NS`` from the log time); then, and for a message without a usable
-        sample, the log time. Log times carry the recorder's own delays (tens of ms on a
-        loaded machine): a clock made of them would show the planner samples late, bunched
-        or stale that the live node received in time."""
+        sample, the log time. Log times carry the recorder's own delays: a clock made of them
+        would show the planner samples late, bunched or stale that the live node received in time.
+        """
         fast = self._cdr_readers.get(role)
         if fast is not None:  # the node's own adapter: read its numbers from the bytes
             try:
@@ -180,8 +187,11 @@ class ReplayEngine:
         return (*self._decode_rclpy(role, topic, data, log_ns), topic, data, pub_ns)
 
     def _decode_rclpy(self, role: str, topic: str, data: bytes, log_ns: int) -> tuple:
-        """:meth:`_decode` through an rclpy message and the adapter itself: bytes the CDR
-        readers leave to rclpy, or a converter they do not know."""
+        """
+        Return :meth:`_decode`'s first four fields, through an rclpy message and the adapter.
+
+        For bytes the CDR readers leave to rclpy, or a converter they do not know.
+        """
         try:
             raw = RawMessage(topic, self.reader.topics[topic].type_name, log_ns, log_ns, data)
             try:
@@ -201,9 +211,7 @@ class ReplayEngine:
         return arrival_time_ns(stamp_ns, log_ns), role, sample, None
 
     def _release(self, due: list) -> None:
-        """
-        Deliver inputs (sorted by arrival) at their arrival, each after the ticks due before it.
-        """
+        """Deliver inputs (sorted by arrival) at their arrival, after the ticks due before."""
         next_tick_ns, period_ns = self._next_tick_ns, self.period_ns
         on_input, tick = self.runtime.on_input, self._tick
         unwritten = self._unwritten if self.writer is not None else None
@@ -227,8 +235,11 @@ class ReplayEngine:
         self._next_tick_ns = next_tick_ns
 
     def _flush(self) -> None:
-        """Hand the released inputs to the output bag (before any later output, so the file
-        stays in time order)."""
+        """
+        Hand the released inputs to the output bag.
+
+        Before any later output, so the file stays in time order.
+        """
         if self._unwritten and self.writer is not None:
             try:
                 self.writer.write_many(self._unwritten)
@@ -270,15 +281,16 @@ class ReplayEngine:
 
 @contextlib.contextmanager
 def _few_gc_passes():
-    """Keep the cyclic garbage collector off the objects that exist before the replay
-    (rclpy, numpy, the planner: ~130 000 of them) and make its young passes rarer.
+    """
+    Keep the cyclic garbage collector off the objects that exist before the replay.
 
-    A replay allocates several objects per message and keeps a second of inputs pending,
-    so they survive into the old generation, whose passes then walk every object of the
-    process: an eighth of the replay's time (demo bag). Frozen objects are skipped by
-    those passes; garbage made during the replay is still collected. The threshold stays
-    low enough for a young pass (~0.3 ms here) not to make a tick overrun. Restored
-    afterwards (if something had frozen objects before us, ours stay frozen with them)."""
+    A replay allocates several objects per message and keeps a second of inputs pending, so
+    they survive into the old generation, whose passes then walk every object of the process
+    (rclpy, numpy, the planner). Frozen objects are skipped by those passes; garbage made
+    during the replay is still collected. Young passes are made rarer, with a threshold low
+    enough for one not to make a tick overrun. Restored afterwards (if something had frozen
+    objects before us, ours stay frozen with them). Figures: doc/design/bags_demo.md.
+    """
     frozen_before = gc.get_freeze_count()
     threshold = gc.get_threshold()
     gc.freeze()
@@ -292,9 +304,8 @@ def _few_gc_passes():
 
 
 REPLAY_MARK = 'footstep_planner_replay_of'
-#: the output bag's chunks: lz4 compresses the inputs written again 2.5x faster than zstd
-#: (zstd alone was near a tenth of an offline replay), for files ~1.3x larger; rosbag2, the
-#: mcap tools, Foxglove and rosbags read both
+#: the output bag's chunks: lz4 writes faster than zstd for slightly larger files (figures:
+#: doc/design/bags_demo.md); rosbag2, the mcap tools, Foxglove and rosbags read both
 OUTPUT_COMPRESSION = 'lz4'
 
 
@@ -313,50 +324,34 @@ def _is_previous_replay(path: Path) -> bool:
         return False
 
 
-def node_inputs() -> tuple:
-    """Return the planner node's own input table (role -> (message class, msg_adapters
-    converter)) and its default topic per role."""
-    from footstep_planner.runtime.planner_runtime import INPUT_TOPICS
-    from msg_adapters.planner_inputs import REQUIRED_INPUTS as INPUTS
-    return INPUTS, INPUT_TOPICS
-
-
-def recorded_act_times(reader: BagReader, remap: dict) -> dict:
-    """{sample stamp (ns): act time (s)} of the live planner's decisions recorded in the bag
-    (``/planner_decision``): a live plan is dated from the live input age and measured output
-    delay, which the bag does not hold, so the replay takes its dates from here."""
-    from footstep_planner.timing.latency import stamp_key
-    import msg_adapters as ma
-    names = [n for n in reader.topics if remap.get(n, n) == '/planner_decision']
-    out = {}
-    for m in reader.messages(topics=names) if names else ():
-        try:
-            d = ma.time_reference_to_decision(reader.decode(m))
-        except (DecodeError, InputError):
-            continue
-        out[stamp_key(d.sample_stamp_s)] = d.act_time_s
-    return out
-
-
-def planner_runtime(params: dict | None):
-    """(runtime, tick period s): the node's runtime, warmed up like the node does, with its
-    deferred work counted in pieces per tick (``node.deterministic_work``) so that every
-    output goes out in the same tick on every replay."""
-    from footstep_planner.runtime.planner_runtime import PlannerRuntime
-    params = dict(params or {})
-    params['node.deterministic_work'] = True
-    runtime = PlannerRuntime(params)
-    runtime.warm_up()
-    return runtime, runtime.params['node.tick_period_s']
-
-
 def replay_bag(bag, out=None, *, params: dict | None = None, remap: dict | None = None,
                rate: float | None = None, progress=None, runtime=None, inputs=None,
-               input_topics=None, tick_period_s: float = 0.001) -> ReplaySummary:
-    """Open ``bag``, check its inputs, replay it into the output bag ``out`` (default
-    beside it) and close that bag whatever happens. ``runtime``/``inputs``/``input_topics``
-    default to the planner node's own (``params`` then configure it). ``bag`` may be a path
-    or an open BagReader."""
+               input_topics=None, tick_period_s: float = 0.001) -> ReplaySummary:  # noqa: D406
+    """
+    Replay ``bag`` through the planner into an output bag, closed whatever happens.
+
+    Args:
+        bag: a bag path, or an open ``BagReader``.
+        out: output bag directory; default ``<bag>_replay`` beside it (a previous replay's
+            output there is overwritten, nothing else).
+        params: planner parameters (the node's), when ``runtime`` is not given.
+        remap: recorded topic -> planner input topic.
+        rate: pace against the wall clock (bag s per wall s); None: as fast as it can.
+        progress: called with the fraction of the bag replayed, or None.
+        runtime: a runtime to use instead of the node's (with ``inputs`` and
+            ``input_topics``, and ``tick_period_s``).
+        inputs: role -> (message class, converter), with ``runtime``.
+        input_topics: role -> topic, with ``runtime``.
+        tick_period_s: tick period (s), with ``runtime``.
+
+    Returns:
+        The :class:`ReplaySummary`.
+
+    Raises:
+        BagError: ``out`` is the input bag, a bad rate or period, or the bag cannot be read.
+        MissingInputsError: the bag lacks planner inputs (checked before the warm-up).
+
+    """
     reader = bag if isinstance(bag, BagReader) else BagReader(bag)
     bag = reader.path
     out = Path(out) if out is not None else default_output_path(bag)

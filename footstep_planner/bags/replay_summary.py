@@ -35,9 +35,11 @@ class ReplaySummary:
 
     @property
     def ok(self) -> bool:
+        """Whether the replay ran to the end on an undamaged, decodable bag."""
         return not (self.damage or self.undecodable or self.interrupted)
 
     def to_dict(self) -> dict:
+        """Return the summary as plain data (``--json``), with totals."""
         out = dict(self.__dict__)
         out['ok'] = self.ok
         out['messages_total'] = sum(self.messages_read.values())
@@ -47,6 +49,7 @@ class ReplaySummary:
 
 
 def _plan_record(now_s: float, plan) -> dict:
+    """Return one replan as plain data: tick time, plan start, cost, steps (s, m)."""
     if plan is None:
         return {'t_s': now_s}
     # t_s: the tick that replanned (bag log time); state_time_s: the plan's start, the time
