@@ -1,17 +1,20 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The planner's inputs between ticks: the newest sample of each, when it arrived, what
-was rejected, and the COM samples the trigger has not judged yet.
+"""
+The planner's inputs between ticks: latest samples, receive times, rejections, COM backlog.
 
-Samples are our types (``msg_adapters`` converts messages); times in s. Presence is
-judged on receive time (what the node can trust about its own inputs), pairing on the
-samples' own stamps (what the robot measured together). The bridge's command echoes are
-optional: kept when they come, never required.
+The COM samples the trigger has not judged yet wait in the backlog. Samples are our types
+(``msg_adapters`` converts messages); times in s. Presence is judged on receive time (what
+the node can trust about its own inputs), pairing on the samples' own stamps (what the
+robot measured together). The bridge's command echoes are optional: kept when they come,
+never required.
 """
 from __future__ import annotations
 
 from collections import deque
 import math
+
+from footstep_planner.types import ComState
 
 INPUT_ROLES = ('com_state', 'zmp', 'lfsensor', 'rfsensor', 'joint_states')
 #: inputs paired with each COM sample by stamp
@@ -33,24 +36,28 @@ class InputBuffer:
     def __init__(self, joint_names, timeout_s: float):
         self.joint_names = frozenset(joint_names)
         self.timeout_s = float(timeout_s)
-        self.rejected = {role: 0 for role in INPUT_ROLES}
+        self.rejected = dict.fromkeys(INPUT_ROLES, 0)
         self.last_rejection = ''
         self.clear()
 
     def clear(self) -> None:
         """Forget every sample (counters stay)."""
-        self.latest = {role: None for role in INPUT_ROLES}
+        self.latest: dict = dict.fromkeys(INPUT_ROLES)
         self.received_s = {role: -math.inf for role in INPUT_ROLES}
         # (COM sample, receive time s) not yet shown to the trigger, and the last ZMP and
         # force samples to pair them with by stamp: every sample is judged, whatever the
         # ticks' timing
-        self.com_backlog = deque(maxlen=100)
-        self._recent = {role: deque(maxlen=8) for role in PAIRED_ROLES}
-        self.echoes = deque(maxlen=16)   # CommandEcho samples not taken by the runtime yet
+        self.com_backlog: deque[tuple[ComState, float]] = deque(maxlen=100)
+        self._recent: dict[str, deque] = {role: deque(maxlen=8) for role in PAIRED_ROLES}
+        self.echoes: deque = deque(maxlen=16)   # CommandEcho samples not taken by the runtime yet
 
     def store(self, role: str, sample, now_s: float) -> bool:
-        """Keep ``sample`` of input ``role`` received at ``now_s``; False (and a counted
-        rejection) for a sample inconsistent with the robot, e.g. missing joints."""
+        """
+        Keep ``sample`` of input ``role`` received at ``now_s`` (s); False if it is refused.
+
+        A sample inconsistent with the robot (e.g. missing joints) is a counted rejection.
+        An unknown role raises KeyError (a programming error).
+        """
         if role == 'command_echo':
             self.echoes.append(sample)
             return True
@@ -76,7 +83,7 @@ class InputBuffer:
         return False
 
     def problem(self, now_s: float) -> str:
-        """'' when every input is present and fresh, else what is wrong."""
+        """Return '' when every input is present and fresh, else what is wrong."""
         for role in INPUT_ROLES:
             if self.latest[role] is None:
                 return f'no {role} received yet'
@@ -86,14 +93,18 @@ class InputBuffer:
         return ''
 
     def next_com(self, now_s: float, pair_wait_s: float):
-        """(COM sample, {role: paired sample}) for the oldest COM sample not judged yet,
-        taken off the backlog; None when there is none, or while the ZMP and force samples
-        of its stamp have not all arrived and it was received less than ``pair_wait_s`` ago.
+        """
+        Take the oldest COM sample not judged yet off the backlog, with its paired samples.
+
+        Returns ``(COM sample, {role: paired sample})``; None when there is none, or while
+        the ZMP and force samples of its stamp have not all arrived and it was received
+        less than ``pair_wait_s`` (s) ago.
 
         The wait is timed on our clock, not counted in ticks: on a loaded machine the bridge
         can be descheduled between publishing the COM and the ZMP of one instant for more
         than a tick, and a COM paired with an older ZMP is a (slightly) different state --
-        a live planner would then decide otherwise than a replay of its own recording."""
+        a live planner would then decide otherwise than a replay of its own recording.
+        """
         if not self.com_backlog:
             return None
         com, received_s = self.com_backlog[0]
@@ -104,11 +115,14 @@ class InputBuffer:
         return com, paired
 
     def paired(self, stamp_s: float, wait: bool):
-        """{role: sample} of the ZMP and the force sensors for the COM sample stamped
-        ``stamp_s``: for each, the newest sample not after it. None while ``wait`` and one
-        of that instant has not arrived yet (the bridge publishes the ZMP just after the
-        COM: a tick may fall in between)."""
-        out = {}
+        """
+        Return ``{role: sample}`` of the ZMP and the forces for the COM stamped ``stamp_s``.
+
+        For each, the newest sample not after it. None while ``wait`` and one of that
+        instant has not arrived yet (the bridge publishes the ZMP just after the COM: a tick
+        may fall in between).
+        """
+        out: dict = {}
         for role, recent in self._recent.items():
             if not recent:
                 out[role] = self.latest[role]

@@ -1,0 +1,163 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The replan decision: when a new plan acts, the state it starts from, and whether it runs.
+
+A mixin of :class:`~footstep_planner.runtime.planner_runtime.PlannerRuntime`. On a trigger
+the measured state is predicted to the time the new command will act (now + this tick +
+the measured output delay + a margin), under the command the robot follows
+(``lipm.prediction``: the LIPM of eq. 1 run over the commanded ZMP), and planned from
+there. The plan is adopted when its first whole-body window is feasible or nothing feasible
+runs; otherwise the running plan stays. Each decision goes out as a ``planner_decision``
+(the sample planned from and the act time), so a replay of the recording dates its plans
+as the live node did.
+"""
+from __future__ import annotations
+
+import math
+import time
+from typing import Callable, TYPE_CHECKING
+
+from footstep_planner.lipm.prediction import command_zmp_pieces, lipm_forward
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.timing.latency import OutputDelay, stamp_key
+from footstep_planner.types import DecisionRecord, JointPlan, RecoveryPlan
+from footstep_planner.whole_body.generator import WholeBodyGenerator
+from footstep_planner.whole_body.job import WholeBodyJob
+import msg_adapters as ma
+
+
+def _once(build, *args):
+    """Return a one-piece job in the form of ``msg_adapters.plan_path_pieces``."""
+    yield build(*args)
+
+
+class ReplanDecision:
+    """Plan from the predicted state, then adopt the plan or keep the running one."""
+
+    params: dict
+    planner: FootPlacementPlanner
+    whole_body: WholeBodyGenerator
+    frame_id: str
+    output_delay: OutputDelay
+    plan: RecoveryPlan | None
+    joint_plan: JointPlan | None
+    replans: int
+    replan_latency_s: float
+    kept_running: int
+    replan_reasons: dict[str, int]
+    recorded_act_times: dict[int, float]
+    _builder: ma.TrajectoryBuilder
+    _job: WholeBodyJob | None
+    _next_window_s: float
+    _pending: list
+    _footsteps_due: Callable[[], tuple] | None
+    _echoes_seen: bool
+    _judge_from_s: float
+    _awaiting: tuple[float, float] | None
+    _sent_plan: RecoveryPlan | None
+
+    def act_time_s(self, now_r: float) -> float:
+        """
+        Return when a trajectory published in this tick will act (s, robot clock).
+
+        After this tick, the measured output delay and ``node.command_margin_s``.
+        ``now_r``: now on the robot's clock (s).
+        """
+        p = self.params
+        return (now_r + p['node.tick_period_s'] + self.output_delay.estimate_s
+                + p['node.command_margin_s'])
+
+    def predicted_state(self, state: PlannerState, t_exec_s: float) -> PlannerState:
+        """
+        Return ``state`` run forward to ``t_exec_s`` (s, robot clock) under the command followed.
+
+        The LIPM runs over the ZMP the robot is commanded (``lipm.prediction``); the soles
+        and contacts are where the running plan has them at ``t_exec_s``.
+        """
+        plan = self.plan if self.planner.trigger.following else None
+        command = None if plan is None else (plan.t0_s, plan.dt_s, plan.zmp_ref)
+        pieces = command_zmp_pieces(state.zmp, state.time_s, t_exec_s, command)
+        if not pieces:
+            return state
+        com, vel = lipm_forward(state.com, state.com_vel, pieces, self.planner.omega)
+        zmp = pieces[-1][0]
+        left, right = state.left_sole, state.right_sole
+        contacts = (state.left_contact, state.right_contact)
+        if plan is not None:
+            k = min(max(int((t_exec_s - plan.t0_s) / plan.dt_s), 0), plan.n_samples - 1)
+            left = (float(plan.left_sole[k, 0]), float(plan.left_sole[k, 1]))
+            right = (float(plan.right_sole[k, 0]), float(plan.right_sole[k, 1]))
+            contacts = (bool(plan.left_contact[k]), bool(plan.right_contact[k]))
+        return PlannerState(zmp=(float(zmp[0]), float(zmp[1])), com=com, com_vel=vel,
+                            left_sole=left, right_sole=right, time_s=t_exec_s,
+                            left_contact=contacts[0], right_contact=contacts[1]).validated()
+
+    def _replan(self, state, now_r, res, t_start) -> None:
+        """
+        Plan from ``state`` predicted to the act time; adopt the plan or keep the running one.
+
+        The plan is adopted if its first window is feasible or nothing feasible runs.
+        """
+        reason = self.planner.trigger.last_reason
+        self.replan_reasons[reason] = self.replan_reasons.get(reason, 0) + 1
+        t_exec = self.recorded_act_times.pop(stamp_key(state.time_s), None)
+        if t_exec is None:
+            t_exec = self.act_time_s(now_r)
+        before = self.planner.trigger.snapshot()
+        plan = self.planner.replan(self.predicted_state(state, t_exec))
+        window = self.whole_body.first_window(plan)
+        self.replans += 1
+        res.replanned, res.plan = True, plan
+        res.events.append(f'replan t={now_r:.3f}s ({reason}) cost={plan.cost:.3f} '
+                          f'steps={len(plan.footsteps)} feasible={plan.feasible}')
+        # retry only with samples taken once this plan would have acted
+        self._judge_from_s = t_exec
+        keep = not window.feasible and self._commanding()
+        res.outputs.append(('planner_decision', ma.decision_to_time_reference(DecisionRecord(
+            state.time_s, t_exec, f"{reason}: {'kept the running plan' if keep else 'adopted'}"))))
+        if keep:
+            self.planner.trigger.restore(before)
+            self.kept_running += 1
+            res.events.append(f'kept the running plan: first window infeasible: '
+                              f'{window.reason}')
+            self.replan_latency_s = time.perf_counter() - t_start
+            return
+        if window.feasible:
+            res.outputs.append(('joint_trajectory', self._builder.build(
+                window, 0, window.n_frames, stamp_s=plan.t0_s)))
+            self.output_delay.sent(plan.t0_s, now_r)
+            self._follow(window)
+            if self._echoes_seen:  # judge the new command's samples once it is followed
+                self._judge_from_s, self._awaiting = math.inf, (plan.t0_s, t_exec)
+        self.replan_latency_s = time.perf_counter() - t_start
+        self._adopt(plan, window, now_r, res)
+
+    def _commanding(self) -> bool:
+        """Return True while the robot follows a feasible trajectory of the running plan."""
+        return self.plan is not None and self._sent_plan is self.plan
+
+    def _adopt(self, plan, window, now_r, res) -> None:
+        """Make ``plan`` the running plan: its whole-body job, streaming, and pictures."""
+        self.plan, self.joint_plan = plan, None
+        self._sent_plan = plan if window.feasible else None
+        self._job = self.whole_body.job(plan)
+        # the next window must be at the bridge before the first one runs out
+        self._next_window_s = plan.t0_s + max(
+            window.n_frames * window.dt_s - 2.0 * (self.act_time_s(now_r) - now_r), 0.0)
+        stride = self.params['node.path_stride']
+        fid = self.frame_id
+        if self._footsteps_due is not None:  # back-to-back replans: no decision goes unsaid
+            res.outputs.append(self._footsteps_due())
+        # the decision itself goes out in the next tick (a Path is slow to build: see the
+        # design note), the pictures of it once the whole body is done
+        self._footsteps_due = lambda: ('planned_footsteps', ma.footsteps_to_path(plan, fid))
+        # (topic, pieces): each next() builds ``chunk_poses`` (40) poses, None until the message
+        self._pending = [
+            ('planned_footstep_markers', _once(ma.footsteps_to_markers, plan, fid, now_r)),
+            ('planned_com', ma.plan_path_pieces(plan, 'com', fid, stride=stride)),
+            ('planned_zmp', ma.plan_path_pieces(plan, 'zmp', fid, stride=stride)),
+        ]
+
+    if TYPE_CHECKING:  # WindowStreaming's (PlannerRuntime has both mixins)
+        def _follow(self, sent) -> None: ...

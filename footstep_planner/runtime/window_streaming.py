@@ -1,0 +1,115 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Deferred work and streaming: the rest of the whole body, the pictures, the windows.
+
+A mixin of :class:`~footstep_planner.runtime.planner_runtime.PlannerRuntime`. A tick without
+a trigger spends at most ``node.work_budget_s`` on the full-horizon whole-body job (the
+iterative ZMP correction on the multi-link model, paper III-B), else builds one piece of the
+deferred visualisation messages, and streams the trajectory in overlapping windows of two
+``node.window_period_s``, each sent early enough for the output delay. When the first window
+is about to run out before the full trajectory is done, the job is finished at once (a late
+whole body: the tick overruns, the robot keeps moving).
+"""
+from __future__ import annotations
+
+import math
+from typing import Callable, cast
+
+from footstep_planner.optimizer.planner import FootPlacementPlanner
+from footstep_planner.types import JointPlan, RecoveryPlan
+from footstep_planner.whole_body.job import WholeBodyJob
+import msg_adapters as ma
+
+
+class WindowStreaming:
+    """Advance the deferred work and stream overlapping windows of the joint trajectory."""
+
+    params: dict
+    planner: FootPlacementPlanner
+    dt_s: float
+    plan: RecoveryPlan | None
+    joint_plan: JointPlan | None
+    late_whole_body: int
+    _builder: ma.TrajectoryBuilder
+    _job: WholeBodyJob | None
+    _next_window_s: float
+    _pending: list
+    _footsteps_due: Callable[[], tuple] | None
+
+    def _stream_frames(self) -> int:
+        """Return the frames of one streamed window: two window periods, both ends in."""
+        return int(round(2 * self.params['node.window_period_s'] / self.dt_s)) + 1
+
+    def _background(self, now_r, res, t_start) -> None:
+        """Spend a non-trigger tick: footsteps due, deferred work, then a window if due."""
+        budget = self.params['node.work_budget_s']
+        if self._footsteps_due is not None:
+            res.outputs.append(self._footsteps_due())
+            self._footsteps_due = None
+        if self._job is not None:
+            pieces = (self.params['node.work_pieces_per_tick']
+                      if self.params['node.deterministic_work'] else None)
+            if self._job.step(budget, max_pieces=pieces) and self._finish_job(res):
+                # send it now, not at the next window period: the first window and the
+                # full horizon are corrected apart and their commanded DCMs drift apart
+                # (eq. 30 sees different futures), a step the robot and the trigger both
+                # see (sizes in the design note)
+                self._next_window_s = now_r
+        elif self._pending:
+            topic, pieces = self._pending[-1]
+            msg = next(pieces)
+            if msg is not None:
+                self._pending.pop()
+                res.outputs.append((topic, msg))
+        if now_r >= self._next_window_s and self.plan is not None:
+            self._stream_window(now_r, res)
+
+    def _stream_window(self, now_r, res) -> None:
+        """Send the window of the full trajectory that starts at ``now_r`` (s, robot clock)."""
+        self._next_window_s = now_r + self.params['node.window_period_s']
+        if self.joint_plan is None and self._job is not None:
+            # deadline: the first window runs out before the next period; finishing the
+            # whole body now overruns this tick but keeps the robot moving
+            self.late_whole_body += 1
+            while not self._job.step(1.0):
+                pass
+            self._finish_job(res)
+        source = self.joint_plan
+        if source is None:
+            return  # nothing feasible to send: the bridge holds the last point
+        # (a plan stamped up to node.input_timeout_s ahead of our clock starts in the future:
+        # its window then starts at its first frame)
+        first = max(0, int((now_r - source.t0_s) / source.dt_s))
+        if first >= source.n_frames - 1:
+            self._next_window_s = math.inf  # the end was sent; the bridge holds it
+            return
+        stop = min(first + self._stream_frames(), source.n_frames)
+        res.outputs.append(('joint_trajectory',
+                            self._builder.build(source, first, stop, stamp_s=source.t0_s)))
+        self._follow(source)
+
+    def _finish_job(self, res) -> bool:
+        """
+        Take the finished full-horizon job's result: True if it is feasible.
+
+        A feasible result becomes ``joint_plan``; else an event says why.
+        """
+        job = self._job
+        assert job is not None  # called only while a job runs
+        full, self._job = cast(JointPlan, job.result), None  # job.py types it None
+        if full.feasible:
+            self.joint_plan = full
+            return True
+        res.events.append(f'whole body infeasible: {full.reason}')
+        return False
+
+    def _follow(self, sent) -> None:
+        """
+        Make the trigger compare the measured state with the motion just sent to the robot.
+
+        That is its multi-link COM, not the plan's point mass (``optimizer.trigger``).
+        """
+        if getattr(sent, 'com_multilink', None) is not None and len(sent.com_multilink):
+            self.planner.trigger.follow_command(sent.t0_s, sent.dt_s, sent.com_multilink,
+                                                sent.com_vel_multilink)
