@@ -34,8 +34,15 @@ class BridgeCore:
     """
     Trajectory in, motor commands out, under the safety state machine.
 
-    ``driver``: a MotorDriver; ``params``: resolved ``bridge_params.BRIDGE_PARAMS``;
-    ``limits``: ``(lower (J,), upper (J,), velocity (J,))`` rad and rad/s, driver joint order.
+    Args:
+        driver: a MotorDriver (read once here for the initial posture).
+        params: resolved ``bridge.params.BRIDGE_PARAMS`` (``{name: value}``).
+        limits: ``(lower (J,) rad, upper (J,) rad, velocity (J,) rad/s)``, driver joint
+            order.
+
+    Raise:
+        InputError: the driver's initial posture is not finite.
+
     """
 
     def __init__(self, driver, params: dict, limits):
@@ -54,7 +61,7 @@ class BridgeCore:
         self.rejected = 0
         self.ignored = 0            # valid, but arrived while not armed
         self.last_rejection = ''
-        self.echo = None            # CommandEcho of the last accepted trajectory
+        self.echo: CommandEcho | None = None  # of the last accepted trajectory
         self.lateness_s = np.full(100, np.nan)  # of the last 100 accepted trajectories (s)
         self.guarded = 0            # commands the final guard stopped (must stay 0)
         self.rate_limited = 0       # ticks whose command the joint/velocity limits changed
@@ -70,7 +77,19 @@ class BridgeCore:
 
     # --- commands -------------------------------------------------------------------------
     def on_trajectory(self, msg, now_s: float) -> tuple:
-        """Validate and (if armed) follow a JointTrajectory message: ``(accepted, reason)``."""
+        """
+        Validate a JointTrajectory message and, if armed, follow it from now on.
+
+        Args:
+            msg: trajectory_msgs/JointTrajectory (joint names in any order).
+            now_s: receive time (s, bridge clock).
+
+        Return:
+            ``(accepted, reason)``: False with the reason for a rejected or ignored one
+            (counted; the current trajectory keeps running), else ``(True, 'accepted')``
+            and ``self.echo`` says when which trajectory was taken.
+
+        """
         try:
             traj = ma.trajectory_to_arrays(msg, self.joint_names, self.position_limits,
                                            self.velocity_limits, now_s=now_s)
@@ -95,6 +114,13 @@ class BridgeCore:
         return True, 'accepted'
 
     def arm(self, now_s: float) -> tuple:
+        """
+        Arm at ``now_s`` (s): servos on, holding the measured posture until commanded.
+
+        Return:
+            ``(ok, message)``: refused while an e-stop is latched.
+
+        """
         was = self.safety.state
         ok, message = self.safety.arm(now_s)
         if ok and was != ARMED:
@@ -106,18 +132,31 @@ class BridgeCore:
         return ok, message
 
     def disarm(self) -> tuple:
+        """Disarm: servos off, follow the measured posture; clears an e-stop latch."""
         ok, message = self.safety.disarm()
         self.driver.disable()
         self.buffer.hold(self.driver.read_joints().positions)
         return ok, message
 
     def emergency_stop(self) -> tuple:
+        """Freeze at the last command, latched until disarm and arm: ``(ok, message)``."""
         ok, message = self.safety.emergency_stop()
         self.buffer.hold()  # freeze at the last command
         return ok, message
 
     def push(self, force_n, duration_s: float | None = None, profile: str | None = None):
-        """Apply an external push (mock only): ``(ok, message)``."""
+        """
+        Apply an external push on the robot's COM (simulating drivers only).
+
+        Args:
+            force_n: force (N, world frame), refused above ``push.max_force_n``.
+            duration_s: how long (s); default ``push.duration_s``.
+            profile: ``PUSH_PROFILES`` entry; default ``push.profile``.
+
+        Return:
+            ``(ok, message)``: False with the reason when refused (here or by the driver).
+
+        """
         f = np.asarray(force_n, dtype=np.float64)
         if not np.isfinite(f).all():
             return False, 'push refused: non-finite force'
@@ -135,10 +174,15 @@ class BridgeCore:
     # --- the control period ---------------------------------------------------------------
     def tick(self, now_s: float, measure: bool = True) -> None:
         """
-        One control period at ``now_s`` (s, bridge clock). Never raises for bad data.
+        Run one control period: watchdog, command, guard, write, advance the driver.
 
-        ``measure=False`` when the caller times a larger unit (the node's whole callback,
-        publishing included) and records it in ``self.stats`` itself.
+        Never raises for bad data; a driver error is kept in ``driver_error``.
+
+        Args:
+            now_s: now (s, bridge clock).
+            measure: False when the caller times a larger unit (the node's whole
+                callback, publishing included) and records it in ``self.stats`` itself.
+
         """
         t0 = time.perf_counter()
         safety = self.safety
@@ -169,10 +213,13 @@ class BridgeCore:
             self.stats.record(t0, time.perf_counter() - t0)
 
     def _guard(self, q, now_s: float) -> None:
-        """``_command`` = ``q`` clipped to the joint limits and to what the velocity limits
-        allow from the last command in the time since (a trajectory with points closer than
-        their change allows, or starting away from the posture, is slowed, not obeyed).
-        Preallocated: no allocation per tick."""
+        """
+        Set ``_command`` to ``q`` clipped to the joint limits and the velocity limits.
+
+        The velocity limits bound the change from the last command in the time since: a
+        trajectory with points closer than their change allows, or starting away from the
+        posture, is slowed, not obeyed. Preallocated: no allocation per tick.
+        """
         last, low, high = self._command, self._low, self._high
         elapsed = now_s - self._command_s
         if not elapsed == elapsed or elapsed < 0.0:   # NaN (first command) or a clock step
@@ -191,9 +238,13 @@ class BridgeCore:
         self._command_s = now_s
 
     def state_samples(self, now_s: float) -> tuple:
-        """``(joints, left, right, imu, com, zmp)``: what the bridge publishes at ``now_s``,
-        read from the driver and stamped ``now_s``; ``com`` and ``zmp`` are None when the
-        driver has no estimate. The node and ``SimulatedRobotLoop`` both publish these."""
+        """
+        Return ``(joints, left, right, imu, com, zmp)``: what the bridge publishes at ``now_s``.
+
+        Read from the driver and stamped ``now_s`` (s, bridge clock); ``com`` and ``zmp`` are
+        None when the driver has no estimate. The node and ``SimulatedRobotLoop`` both
+        publish these.
+        """
         driver = self.driver
         joints = driver.read_joints()
         left, right = driver.read_wrenches()
@@ -207,8 +258,11 @@ class BridgeCore:
 
     # --- health ---------------------------------------------------------------------------
     def _lateness_ms(self) -> dict:
-        """p50/p99/max (ms) of how late the last 100 accepted trajectories arrived after
-        their first point was due (negative: early)."""
+        """
+        Return p50/p99/max (ms) of how late the last 100 accepted trajectories arrived.
+
+        Lateness is counted from when the first point was due (negative: early).
+        """
         late = self.lateness_s[np.isfinite(self.lateness_s)] * 1e3
         if late.size == 0:
             return {}
@@ -217,7 +271,17 @@ class BridgeCore:
                 'lateness_max_ms': float(late.max())}
 
     def diagnostics(self, now_s: float) -> list:
-        """``[(name, level, message, values)]`` for ``msg_adapters.diagnostics_to_msg``."""
+        """
+        Report safety, watchdog, trajectories, tick and driver.
+
+        Args:
+            now_s: now (s, bridge clock), for the watchdog's silence.
+
+        Return:
+            ``[(name, level, message, values)]`` for ``msg_adapters.diagnostics_to_msg``
+            (tick figures in us, lateness in ms, silence in s).
+
+        """
         safety = self.safety
         out = []
         level = ma.OK if safety.state == ARMED else ma.WARN

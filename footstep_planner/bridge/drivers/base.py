@@ -5,8 +5,9 @@ The motor-driver interface the hardware bridge talks to (numpy only, no rclpy).
 
 Shaped like upkie's ``Backend``: the bridge owns the loop and, once per control period,
 writes the joint position targets, advances the driver by the elapsed time and reads the
-sensors back. A driver is either a simulation (:class:`~footstep_planner.bridge.drivers.mock.driver.MockDriver`)
-or real hardware behind a vendor SDK; the bridge cannot tell them apart.
+sensors back. A driver is either a simulation
+(:class:`~footstep_planner.bridge.drivers.mock.driver.MockDriver`) or real hardware behind a
+vendor SDK; the bridge cannot tell them apart.
 
 Conventions: joints in ``joint_names`` order (rad, rad/s); force sensors report the wrench
 the ground exerts on each foot, expressed in the sensor frame (N, N m); the IMU reports the
@@ -39,6 +40,8 @@ class MotorDriver(ABC):
 
     Subclasses must never move a joint while disabled, and must refuse (DriverError) a
     command that is not finite or has the wrong length, whatever the caller checked before.
+    Every joint array is in ``joint_names`` order; every reading is stamped with the
+    driver's clock (s).
     """
 
     #: joint names (tuple of str), the order of every joint array
@@ -47,7 +50,13 @@ class MotorDriver(ABC):
     # --- servo power --------------------------------------------------------------------
     @abstractmethod
     def enable(self) -> None:
-        """Power the servos; they hold the current measured position until commanded."""
+        """
+        Power the servos; they hold the current measured position until commanded.
+
+        Raise:
+            DriverError: the hardware refuses (fault, e-stop pressed).
+
+        """
 
     @abstractmethod
     def disable(self) -> None:
@@ -61,36 +70,91 @@ class MotorDriver(ABC):
     # --- the control period --------------------------------------------------------------
     @abstractmethod
     def write_positions(self, positions_rad: np.ndarray) -> None:
-        """Joint position targets (rad), ``joint_names`` order; ignored while disabled."""
+        """
+        Set the joint position targets; ignored while disabled.
+
+        Args:
+            positions_rad: targets (rad), shape ``(len(joint_names),)``.
+
+        Raise:
+            DriverError: a target is not finite or the shape is wrong.
+
+        """
 
     @abstractmethod
     def step(self, dt_s: float) -> None:
-        """Advance by ``dt_s`` (s): a simulation integrates, hardware exchanges one cycle."""
+        """
+        Advance by ``dt_s``: a simulation integrates, hardware exchanges one cycle.
+
+        Args:
+            dt_s: time since the last step (s), > 0.
+
+        Raise:
+            DriverError: a hardware fault during the cycle.
+
+        """
 
     # --- sensors ------------------------------------------------------------------------
     @abstractmethod
     def read_joints(self) -> JointStateSample:
-        """Measured joint positions (rad) and velocities (rad/s)."""
+        """
+        Read the joints.
+
+        Return:
+            JointStateSample: measured positions (rad) and velocities (rad/s).
+
+        """
 
     @abstractmethod
     def read_wrenches(self) -> tuple:
-        """``(left, right)`` WrenchSample of the ankle force sensors (sensor frames)."""
+        """
+        Read the ankle force sensors.
+
+        Return:
+            ``(left, right)`` WrenchSample: the ground's wrench on each foot (N, N m),
+            in the sensor frames.
+
+        """
 
     @abstractmethod
     def read_imu(self) -> ImuSample:
-        """Waist IMU sample."""
+        """
+        Read the waist IMU.
+
+        Return:
+            ImuSample: orientation (x, y, z, w), angular velocity (rad/s) and specific
+            force (m/s^2), both in the IMU frame.
+
+        """
 
     def read_estimate(self) -> tuple | None:
-        """``(ComState, ZmpSample)`` from the robot's state estimator, or None if it has none
-        (then the bridge does not publish ``com_state`` / ``zmp``)."""
+        """
+        Read the robot's state estimator, if it has one.
+
+        Return:
+            ``(ComState, ZmpSample)`` (m, m/s, world frame), or None without an estimator:
+            then the bridge does not publish ``com_state`` / ``zmp``.
+
+        """
         return None
 
     def apply_push(self, force_n, duration_s: float, profile: str = 'half_sine') -> None:
-        """Apply an external push on the COM (simulations only; real drivers refuse it)."""
+        """
+        Apply an external push on the COM (simulations only; real drivers refuse it).
+
+        Args:
+            force_n: force (N, world frame): the peak for ``half_sine``, else the value.
+            duration_s: how long the push lasts (s).
+            profile: one of ``PUSH_PROFILES``.
+
+        Raise:
+            DriverError: always, unless the driver simulates pushes.
+
+        """
         raise DriverError(f'{type(self).__name__} cannot apply simulated pushes')
 
     def status(self) -> dict:
-        """Driver-specific figures for diagnostics ({key: number or str})."""
+        """Return driver-specific figures for diagnostics ({key: number or str})."""
         return {}
 
     def close(self) -> None:
