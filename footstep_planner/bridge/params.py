@@ -21,15 +21,15 @@ BRIDGE_PARAMS = (
               'robot; needs its SDK)', choices=('mock', 'hrp3l')),
     ParamSpec('rate_hz', 1000.0, 'control rate: interpolation, driver cycle, state topics (Hz)',
               min=10.0, max=2000.0),
-    ParamSpec('state_divider', 1, 'publish the state topics every n-th tick (1 = at rate_hz); '
-              'the control loop itself always runs at rate_hz', min=1, max=100),
+    ParamSpec('state_divider', 1, 'publish the state topics every n-th tick (1: at rate_hz, '
+              'where the control loop always runs)', min=1, max=100),
     ParamSpec('watchdog_timeout_s', 0.5, 'hold the posture when no valid joint_trajectory '
               'arrived for this long, counted from the last message (s)', min=0.005, max=60.0),
     ParamSpec('max_trajectory_points', 10000, 'longest joint_trajectory accepted (points)',
               min=2, max=100000),
     ParamSpec('frame_id', 'odom', 'world frame of com_state, zmp and external_force'),
-    ParamSpec('max_step_s', 0.02, 'longest time step handed to the driver in one tick (s); a '
-              'longer stall of the executor is simulated as this', min=0.001, max=0.1),
+    ParamSpec('max_step_s', 0.02, 'longest time step handed to the driver in one tick, to '
+              'which a longer stall of the executor is cut (s)', min=0.001, max=0.1),
     ParamSpec('diagnostics_period_s', 1.0, 'period of /diagnostics (s)', min=0.1, max=10.0),
     ParamSpec('stats_window_ticks', 2000, 'ticks kept for the tick p50/p99/max', min=100,
               max=100000),

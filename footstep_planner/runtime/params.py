@@ -41,9 +41,7 @@ RUNTIME_PARAMS = (
               'count the deferred whole-body work in pieces per tick, not seconds, so the '
               'same inputs publish the same outputs in the same ticks (bag replay)'),
     ParamSpec('node.work_pieces_per_tick', 1,
-              'with deterministic_work: whole-body pieces per tick (~0.1 ms each, ~60 for '
-              'a 5 s plan; live, the default budget takes 2-3 a tick, so 1 finishes the '
-              'full trajectory about twice as late as live: the same outputs, later)',
+              'with deterministic_work: whole-body pieces done per tick (pieces)',
               min=1, max=1000),
     ParamSpec('node.path_stride', 4, 'plan samples per pose in the planned paths',
               min=1, max=100),
