@@ -90,7 +90,7 @@ def test_rejected_trajectories_leave_the_current_one_running(core, corrupt):
     assert not ok and core.rejected == 1 and core.last_rejection == reason
     run(core, t, 0.4)
     np.testing.assert_allclose(core.driver.read_joints().positions, knees(0.2), atol=1e-3)
-    statuses = dict((s[0], s) for s in core.diagnostics(t))
+    statuses = {s[0]: s for s in core.diagnostics(t)}
     assert statuses['hrp3l_bridge: trajectories'][3]['rejected'] == 1
 
 
@@ -150,8 +150,11 @@ def test_the_tick_measures_itself(core):
 
 @pytest.mark.parametrize('shape', ['jump', 'dense'])
 def test_no_command_moves_a_joint_faster_than_its_velocity_limit(core, shape):
-    """A positions-only trajectory that asks for 1 rad at once (one point at t = 0), or in
-    half a millisecond, is slowed to the velocity limit at the motor, and still reached."""
+    """
+    Slow a trajectory that asks for 1 rad at once to the velocity limit, and still reach it.
+
+    Positions only, one point at t = 0 or in half a millisecond: slowed at the motor.
+    """
     vmax = core.velocity_limits
     core.arm(0.0)
     target = knees(1.0)

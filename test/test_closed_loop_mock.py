@@ -1,6 +1,7 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The paper's push through the real chain on a simulated 1 kHz clock, no ROS:
+"""
+The paper's push through the real chain on a simulated 1 kHz clock, no ROS.
 
 PlannerRuntime -> JointTrajectory windows -> BridgeCore -> MockDriver -> sensor messages
 (msg_adapters) -> PlannerRuntime, with the packaged config/planner.yaml and bridge.yaml.

@@ -16,9 +16,11 @@ CLOCKS = {'accumulated': (100.0, True), 'epoch': (1_765_000_000.0, False)}
 
 
 def run_ticks(line, puts_per_tick, extra_ticks, clock='accumulated'):
-    """Poll ``line`` every tick of ``clock``, putting ``puts_per_tick[k]`` numbered items
-    at tick k before polling. Returns ``{item: (put_s, due_s)}`` and
-    ``[(item, delivered_s, tick)]``."""
+    """
+    Poll ``line`` every tick of ``clock``, putting ``puts_per_tick[k]`` items at tick k first.
+
+    Returns ``{item: (put_s, due_s)}`` and ``[(item, delivered_s, tick)]``.
+    """
     t0_s, accumulated = CLOCKS[clock]
     sent, got, t, n = {}, [], t0_s, 0
     for k in range(len(puts_per_tick) + extra_ticks):
@@ -38,8 +40,8 @@ def run_ticks(line, puts_per_tick, extra_ticks, clock='accumulated'):
 @given(puts=st.lists(st.integers(0, 3), min_size=1, max_size=120),
        delay_ticks=st.integers(0, 120), jitter_s=st.sampled_from([0.0, 0.0004, 0.003, 0.02]),
        seed=st.integers(0, 2 ** 32 - 1), clock=st.sampled_from(sorted(CLOCKS)))
-def test_every_item_comes_out_once_in_order_at_the_first_tick_it_is_due(puts, delay_ticks,
-                                                                       jitter_s, seed, clock):
+def test_every_item_comes_out_once_in_order_at_the_first_tick_it_is_due(
+        puts, delay_ticks, jitter_s, seed, clock):
     delay_s = delay_ticks * DT_S
     line = DelayLine(delay_s, jitter_s, np.random.default_rng(seed))
     extra = delay_ticks + int(math.ceil(jitter_s / DT_S)) * len(puts) * 3 + 2

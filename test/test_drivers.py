@@ -11,7 +11,7 @@ import pytest
 def test_the_real_driver_says_what_is_missing():
     with pytest.raises(DriverUnavailableError, match='SDK') as info:
         make_driver('hrp3l')
-    assert "driver: mock" in str(info.value)
+    assert 'driver: mock' in str(info.value)
     with pytest.raises(DriverUnavailableError):
         Hrp3lDriver()
 

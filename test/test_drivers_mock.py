@@ -136,8 +136,12 @@ def solve_leg_ik(model, data, q, frame, target, iters=30):
 
 
 def step_motion(model):
-    """Joint angles over time (s) of a slow right step: shift the waist over the left sole,
-    lift the right sole 4 cm, move it 0.1 m forward, put it down."""
+    """
+    Return the joint angles over time (s) of a slow right step.
+
+    Shift the waist over the left sole, lift the right sole 4 cm, move it 0.1 m forward,
+    put it down.
+    """
     data = model.createData()
     q_stand = hrp.standing_configuration()
     pin.framesForwardKinematics(model, data, q_stand)
@@ -187,10 +191,10 @@ def test_make_driver_selects_the_mock_and_refuses_unknown_names():
         make_driver('nao')
 
 
-@pytest.mark.parametrize('bad', [dict(force_n=[np.nan, 0, 0], duration_s=0.1),
-                                 dict(force_n=[1, 2, 3, 4], duration_s=0.1),
-                                 dict(force_n=[10, 0, 0], duration_s=0.0),
-                                 dict(force_n=[10, 0, 0], duration_s=0.1, profile='square')])
+@pytest.mark.parametrize('bad', [{'force_n': [np.nan, 0, 0], 'duration_s': 0.1},
+                                 {'force_n': [1, 2, 3, 4], 'duration_s': 0.1},
+                                 {'force_n': [10, 0, 0], 'duration_s': 0.0},
+                                 {'force_n': [10, 0, 0], 'duration_s': 0.1, 'profile': 'square'}])
 def test_bad_pushes_are_refused(model, bad):
     with pytest.raises(DriverError):
         MockDriver(model=model).apply_push(**bad)

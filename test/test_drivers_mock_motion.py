@@ -28,7 +28,7 @@ def _motion(model):
 
 
 def _swing(q0, t, amp=0.4, freq_hz=2.0):
-    """The left leg swinging at the hip and knee, waist fixed: positions, rates, accelerations."""
+    """Swing the left leg at the hip and knee, waist fixed: positions, rates, accelerations."""
     w = 2.0 * math.pi * freq_hz
     q, v, a = q0.copy(), np.zeros(18), np.zeros(18)
     for j, sign in ((2, 1.0), (3, -1.5)):   # l_hip_pitch, l_knee_pitch (joint order)

@@ -69,8 +69,8 @@ def test_pairing_waits_for_a_zmp_of_the_com_instant():
 
 @settings(max_examples=50, deadline=None)
 @given(zmp_delay_ms=st.integers(0, 12), wait_ms=st.integers(0, 10))
-def test_a_com_sample_waits_for_its_zmp_as_long_as_pair_wait_s_and_no_longer(zmp_delay_ms,
-                                                                            wait_ms):
+def test_a_com_sample_waits_for_its_zmp_as_long_as_pair_wait_s_and_no_longer(
+        zmp_delay_ms, wait_ms):
     """
     The COM of 1.001 s arrives on time; its ZMP and forces ``zmp_delay_ms`` later.
 

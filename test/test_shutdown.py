@@ -76,8 +76,11 @@ def _deliver(sig):
 
 
 def test_the_first_signal_raises_and_is_noted_a_second_only_noted(restored_handlers):
-    """KeyboardInterrupt ends whatever the main thread runs (a long callback too); during
-    the clean-up that follows, another signal must not interrupt it."""
+    """
+    End whatever the main thread runs with KeyboardInterrupt, a long callback too.
+
+    During the clean-up that follows, another signal must not interrupt it.
+    """
     stop_signals = StopSignals().install()
     with pytest.raises(KeyboardInterrupt):
         _deliver(signal.SIGTERM)

@@ -55,8 +55,11 @@ DETERMINISTIC = {'node.deterministic_work': True, 'node.work_pieces_per_tick': 3
 
 
 class RecordingRuntime(PlannerRuntime):
-    """A PlannerRuntime that logs what it receives: ``received`` [(role, sample, now_s)];
-    it takes the bridge's command echoes (handed on when PlannerRuntime itself does)."""
+    """
+    A PlannerRuntime that logs what it receives: ``received`` [(role, sample, now_s)].
+
+    It takes the bridge's command echoes (handed on when PlannerRuntime itself does).
+    """
 
     accepts_command_echo = True
 
@@ -73,9 +76,12 @@ class RecordingRuntime(PlannerRuntime):
 
 
 def pushed_run(loop, t0_s, n_ticks, push_tick=10, step=None):
-    """Arm, push forward at ``push_tick``, step ``n_ticks`` ms; returns per step
-    ``(tick, now_s, sensors, outputs, plan cost and parameters or None)``, the outputs
-    copied when published (the runtime rewrites its pooled messages later)."""
+    """
+    Arm, push forward at ``push_tick``, step ``n_ticks`` ms; return a log of the steps.
+
+    Per step ``(tick, now_s, sensors, outputs, plan cost and parameters or None)``, the
+    outputs copied when published (the runtime rewrites its pooled messages later).
+    """
     step = step or loop.step
     loop.arm(t0_s)
     log = []
@@ -91,8 +97,11 @@ def pushed_run(loop, t0_s, n_ticks, push_tick=10, step=None):
 
 
 def undelayed_step(loop, now_s):
-    """The step as it was before latency and echoes existed: inputs straight to the
-    planner, its trajectories straight to the bridge."""
+    """
+    Step as the loop did before latency and echoes existed.
+
+    Inputs go straight to the planner, its trajectories straight to the bridge.
+    """
     loop.core.tick(now_s)
     loop._ticks += 1
     sensors = []
@@ -182,7 +191,7 @@ def test_an_output_delay_hands_the_bridge_each_trajectory_late_and_intact():
 
 
 def _content(msg):
-    """What a trajectory says (the pooled message object is rewritten later)."""
+    """Return what a trajectory says (the pooled message object is rewritten later)."""
     from msg_adapters import time_to_s
     return (time_to_s(msg.header.stamp), tuple(msg.joint_names),
             tuple((p.time_from_start.sec, p.time_from_start.nanosec, tuple(p.positions))

@@ -62,8 +62,12 @@ class CommandBuffer:
         self._n = 0
 
     def load(self, traj, now_s: float) -> None:
-        """Replace the trajectory by ``traj`` (a validated
-        ``msg_adapters.TrajectoryArrays``, columns in this buffer's joint order)."""
+        """
+        Replace the trajectory by ``traj``, received at ``now_s`` (s, bridge clock).
+
+        ``traj`` is a validated ``msg_adapters.TrajectoryArrays``, columns in this buffer's
+        joint order; InputError if it does not fit the buffer.
+        """
         n = traj.times_s.shape[0]
         if n == 0 or traj.positions.shape != (n, self.n_joints):
             raise InputError(f'CommandBuffer.load: {traj.positions.shape} points do not fit '
@@ -92,8 +96,11 @@ class CommandBuffer:
 
     # --- the control-rate call ------------------------------------------------------------
     def sample(self, t_s: float) -> np.ndarray:
-        """Return the command at ``t_s`` (s) into ``self.position`` / ``self.velocity``; returns
-        ``self.position`` (overwritten by the next call)."""
+        """
+        Write the command at ``t_s`` (s) into ``self.position`` / ``self.velocity``.
+
+        Returns ``self.position`` (rad), overwritten by the next call.
+        """
         n = self._n
         if n == 0:
             return self.position  # holding: position already is the held posture

@@ -53,7 +53,7 @@ class SafetySupervisor:
         return self.state == ARMED
 
     def arm(self, now_s: float) -> tuple:
-        """``(ok, message)``: disarmed -> armed; refused while an e-stop is latched."""
+        """Arm (disarmed -> armed), refused while an e-stop is latched: ``(ok, message)``."""
         if self.state == ESTOPPED:
             return False, 'emergency stop latched: disarm first, then arm'
         if self.state == ARMED:
@@ -65,7 +65,7 @@ class SafetySupervisor:
         return True, 'armed: servos on, holding the current posture'
 
     def disarm(self) -> tuple:
-        """``(ok, message)``: any state -> disarmed (servos off); clears an e-stop latch."""
+        """Disarm from any state (servos off), clearing an e-stop latch: ``(ok, message)``."""
         was = self.state
         self.state = DISARMED
         self._servos_on = False
@@ -75,7 +75,7 @@ class SafetySupervisor:
         return True, 'disarmed: servos off'
 
     def emergency_stop(self) -> tuple:
-        """``(ok, message)``: freeze the posture and latch until disarmed and re-armed."""
+        """Freeze the posture, latched until disarmed and re-armed: ``(ok, message)``."""
         if self.state != ESTOPPED:
             self.estops += 1
         self.state = ESTOPPED
@@ -87,7 +87,7 @@ class SafetySupervisor:
         self.tripped = False
 
     def silence_s(self, now_s: float) -> float:
-        """Seconds without a valid command, counted from arming at the earliest."""
+        """Return the seconds without a valid command, counted from arming at the earliest."""
         return now_s - max(self.last_command_s, self.armed_at_s)
 
     def check_watchdog(self, now_s: float) -> bool:

@@ -17,7 +17,8 @@ be empty or ``frame_id``). Publishes with sensor-data QoS: ``joint_states``,
 ``diagnostics_period_s``; ``command_echo`` (sensor_msgs/TimeReference, RELIABLE depth 10:
 ``header.stamp`` = when an accepted trajectory was taken, ``time_ref`` = its header stamp),
 so the planner knows which command the robot followed when. Services: ``~/enable``
-(std_srvs/SetBool: true arms, false disarms) and ``~/emergency_stop`` (std_srvs/Trigger: freeze, latched until disarm + arm).
+(std_srvs/SetBool: true arms, false disarms) and ``~/emergency_stop`` (std_srvs/Trigger:
+freeze, latched until disarm + arm).
 """
 from __future__ import annotations
 
@@ -57,8 +58,7 @@ class Hrp3lBridgeNode(Node):
         self.add_on_set_parameters_callback(validating_callback(BRIDGE_PARAMS, self._apply))
 
         # depth 10, not 1: every trajectory is validated in arrival order; with depth 1 a
-        # malformed one arriving before the executor took a good one replaced it unseen
-        # (the DDS test's bad messages then cost the robot its full-horizon trajectory)
+        # malformed one arriving before the executor took a good one would replace it unseen
         self.create_subscription(JointTrajectory, 'joint_trajectory', self._on_trajectory,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.create_subscription(WrenchStamped, 'external_force', self._on_force,

@@ -3,14 +3,14 @@
 """
 ``planner_node``: the footstep planner on a 1 ms timer (node name ``footstep_planner``).
 
-A thin shell over ``footstep_planner.runtime.planner_runtime.PlannerRuntime``: it declares parameters,
-takes its inputs, and publishes what the tick returns.
+A thin shell over ``footstep_planner.runtime.planner_runtime.PlannerRuntime``: it declares
+parameters, takes its inputs, and publishes what the tick returns.
 
 Inputs are polled, not dispatched: the subscriptions sit on a helper node that no executor
 spins (``<name>_inputs``, topic names resolved and remapped by this node), and each tick
 drains them as serialised bytes, decoded by ``msg_adapters.planner_inputs``. The executor
-then only runs the timer: five 1 kHz input streams dispatched one callback each saturated
-a core on a loaded 2-core machine, and the samples reached the tick 35-250 ms late.
+then only runs the timer: five 1 kHz input streams dispatched one callback each are more
+than a loaded core can serve in time (the design note).
 
 Subscribes (best effort, history ``INPUT_DEPTH``): ``com_state`` (nav_msgs/Odometry),
 ``zmp`` (geometry_msgs/PointStamped), ``lfsensor``/``rfsensor`` (geometry_msgs/WrenchStamped),
@@ -57,12 +57,16 @@ OUTPUTS = {
 
 
 class PolledInputs:
-    """The planner's input subscriptions on a helper node no executor spins, drained as
-    serialised bytes by each tick (see the module docstring).
+    """
+    The planner's input subscriptions on a helper node no executor spins.
+
+    Each tick drains them as serialised bytes (see the module docstring).
 
     Args:
         node: the planner node (its name, namespace and remappings name the topics).
-        qos: QoS of the sensor inputs; echo_qos: of the command echo.
+        qos: QoS of the sensor inputs.
+        echo_qos: QoS of the command echo.
+
     """
 
     def __init__(self, node: Node, qos: QoSProfile, echo_qos: QoSProfile):
@@ -78,8 +82,11 @@ class PolledInputs:
             self._subs.append((role, sub, InputDecoder(role)))
 
     def drain(self, runtime, now_s: float):
-        """Hand every waiting sample to ``runtime`` (received ``now_s``, s); yields
-        ``(role, problem)`` for each one refused."""
+        """
+        Hand every waiting sample to ``runtime``, received at ``now_s`` (s).
+
+        Yields ``(role, problem)`` for each one refused.
+        """
         for role, sub, decode in self._subs:
             while True:
                 taken = sub.handle.take_message(sub.msg_type, True)

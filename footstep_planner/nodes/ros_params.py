@@ -42,8 +42,11 @@ def declare_from_specs(node, specs) -> dict:
 
 
 def validating_callback(specs, apply):
-    """Return an on-set-parameters callback: each value is checked against its spec, then
-    ``apply(changes)`` may refuse the whole set by raising ConfigurationError."""
+    """
+    Return an on-set-parameters callback that checks each value against its spec.
+
+    Then ``apply(changes)`` may refuse the whole set by raising ConfigurationError.
+    """
     by_name = {s.name: s for s in specs}
 
     def callback(params):

@@ -38,8 +38,11 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 class StopSignals:
-    """SIGINT/SIGTERM handler of a node process; ``signum`` is the first signal received
-    (None before). Install it before ``rclpy.init``: see :func:`init_ros`."""
+    """
+    SIGINT/SIGTERM handler of a node process: ``signum`` is the first signal received.
+
+    ``signum`` is None before. Install it before ``rclpy.init``: see :func:`init_ros`.
+    """
 
     def __init__(self):
         self.signum = None
@@ -59,8 +62,11 @@ class StopSignals:
 
     @contextlib.contextmanager
     def deferred(self):
-        """Return a signal inside this block only sets ``signum`` (the block runs to its end and
-        the spin then does not start)."""
+        """
+        Defer the stop: a signal inside this block only sets ``signum``.
+
+        The block runs to its end and the spin then does not start.
+        """
         self._deferring = True
         try:
             yield
@@ -76,9 +82,13 @@ def init_ros(args=None) -> StopSignals:
 
 
 def spin_until_stopped(node, stop: StopSignals) -> None:
-    """Run ``node``'s callbacks until a stop signal (KeyboardInterrupt, or a normal return
-    when the signal came inside ``deferred`` or its exception was lost in a finalizer) or
-    until the context is shut down from elsewhere (ExternalShutdownException)."""
+    """
+    Run ``node``'s callbacks until a stop signal or until the context is shut down.
+
+    A stop signal ends it with KeyboardInterrupt, or with a normal return when the signal
+    came inside ``deferred`` or its exception was lost in a finalizer; a context shut down
+    from elsewhere with ExternalShutdownException.
+    """
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     try:

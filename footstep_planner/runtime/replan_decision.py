@@ -28,7 +28,7 @@ import msg_adapters as ma
 
 
 def _once(build, *args):
-    """Return a one-piece job in the form of ``msg_adapters.plan_path_pieces``."""
+    """Yield ``build(*args)`` as a one-piece job, in the form of ``plan_path_pieces``."""
     yield build(*args)
 
 

@@ -30,8 +30,11 @@ DUE_TOLERANCE_S = 1e-6
 
 
 class DelayLine:
-    """FIFO of ``(due_s, item)``: each item is due ``delay_s`` plus a uniform random
-    ``[0, jitter_s]`` (s) after it was put, and never before the item put before it.
+    """
+    FIFO of ``(due_s, item)``: each item comes out a delay after it was put, in order.
+
+    Each item is due ``delay_s`` plus a uniform random ``[0, jitter_s]`` (s) after it was
+    put, and never before the item put before it.
 
     Args:
         delay_s: fixed latency (s), >= 0.
@@ -39,6 +42,7 @@ class DelayLine:
         rng: the ``numpy.random.Generator`` drawing the jitter, or a seed for one; the
             default seed 0 keeps runs reproducible. Unused when ``jitter_s`` is 0.
         tolerance_s: how early (s) an item may come out, for float rounding of the clock.
+
     """
 
     def __init__(self, delay_s: float = 0.0, jitter_s: float = 0.0, rng=None,
@@ -67,7 +71,7 @@ class DelayLine:
         return due_s
 
     def pop_due(self, now_s: float) -> list:
-        """``[(due_s, item)]`` of every item due at ``now_s`` (s), oldest first, removed."""
+        """Take out ``[(due_s, item)]`` of every item due at ``now_s`` (s), oldest first."""
         queue, horizon_s = self._queue, now_s + self.tolerance_s
         if not queue or queue[0][0] > horizon_s:
             return []
@@ -82,7 +86,7 @@ class DelayLine:
         return self._queue[0][0] if self._queue else math.inf
 
     def __len__(self) -> int:
-        """Items in flight."""
+        """Return the number of items in flight."""
         return len(self._queue)
 
     def clear(self) -> None:

@@ -56,7 +56,7 @@ def _times(params) -> list:
 
 
 def capture_bound(params, direction_deg: float) -> dict:
-    """Largest capturable impulse (N s) and DCM offset (m) along a push direction."""
+    """Return the largest capturable impulse (N s) and DCM offset (m) along a push direction."""
     omega = math.sqrt(params['gravity_mps2'] / params['com_height_m'])
     times = _times(params)
     c, s = math.cos(math.radians(direction_deg)), math.sin(math.radians(direction_deg))
@@ -92,7 +92,7 @@ def _recovered(planner, deg, impulse_ns, duration_s) -> bool:
 
 def largest_recovered(planner, deg: float, duration_s: float, guess_ns: float,
                       bisections: int) -> float:
-    """Largest impulse (N s) recovered along ``deg`` (bisection; assumes monotone)."""
+    """Find the largest impulse (N s) recovered along ``deg`` (bisection; assumes monotone)."""
     lo, hi = 0.0, guess_ns
     while _recovered(planner, deg, hi, duration_s):
         lo, hi = hi, hi * 1.5
@@ -110,7 +110,7 @@ def largest_recovered(planner, deg: float, duration_s: float, guess_ns: float,
 def paper_case(params, duration_s: float) -> dict:
     from footstep_planner.optimizer.planner import FootPlacementPlanner
     from footstep_planner.sim.closed_loop import simulate_push
-    out = {}
+    out: dict = {}
     for disc in ('exact', 'euler'):
         planner = FootPlacementPlanner(dict(params, discretization=disc))
         planner.warm_up()

@@ -89,11 +89,13 @@ class SimulatedRobotLoop:
             raise RuntimeError(f'push refused: {why}')
 
     def step(self, now_s: float):
-        """One tick of both nodes; returns ``(messages the bridge sent [(topic, msg)],
-        TickResult)``: the state topics, and ``/command_echo`` for each trajectory it
-        accepted this tick.
+        """
+        Run one tick of both nodes at ``now_s`` (s, the shared simulated clock).
 
-        The TickResult is the runtime's reused object: consume it before the next step."""
+        Returns ``(messages the bridge sent [(topic, msg)], TickResult)``: the state topics,
+        and ``/command_echo`` for each trajectory it accepted this tick. The TickResult is
+        the runtime's reused object: consume it before the next step.
+        """
         self.core.tick(now_s)
         self._ticks += 1
         sensors = []
@@ -114,9 +116,7 @@ class SimulatedRobotLoop:
         return sensors, result
 
     def in_flight(self) -> tuple:
-        """
-        ``(messages on their way to the planner, trajectories on their way to the bridge)``.
-        """
+        """Return ``(messages on their way to the planner, trajectories to the bridge)``."""
         return sum(len(line) for line in self._inputs.values()), len(self._output)
 
     # ------------------------------------------------------------------ transport
@@ -129,8 +129,12 @@ class SimulatedRobotLoop:
         self._sequence += 1
 
     def _deliver_inputs(self, now_s: float) -> None:
-        """Hand the planner every input due now, received now: by due time, then in the
-        order the bridge sent them (without delays: exactly the order it published)."""
+        """
+        Hand the planner every input due at ``now_s`` (s), received then.
+
+        By due time, then in the order the bridge sent them (without delays: exactly the
+        order it published).
+        """
         due = []
         for line in self._inputs.values():
             due += line.pop_due(now_s)
@@ -152,17 +156,21 @@ class SimulatedRobotLoop:
             self._send_input(ECHO_TOPIC, ECHO_ROLE, ma.time_reference_to_echo(echo), now_s)
 
     def _sensor_messages(self, now_s: float):
-        """(topic, planner role or None, message, our sample) the bridge publishes now
-        (``BridgeCore.state_samples``); the sample is converted back from the message, as
+        """
+        Yield ``(topic, planner role or None, message, our sample)`` the bridge publishes now.
+
+        From ``BridgeCore.state_samples``; the sample is converted back from the message, as
         the planner's subscription does. Fresh messages, not the node's pooled ones: the
-        caller may keep them (the offline demo records them), and a delay may hold them."""
+        caller may keep them (the offline demo records them), and a delay may hold them.
+        """
         frame = self.frame_id
         joints, left, right, imu, com, zmp = self.core.state_samples(now_s)
-        msgs = [('/joint_states', 'joint_states', ma.joint_state_sample_to_msg(joints),
-                 ma.joint_state_to_sample),
-                ('/lfsensor', 'lfsensor', ma.wrench_sample_to_msg(left), ma.wrench_to_sample),
-                ('/rfsensor', 'rfsensor', ma.wrench_sample_to_msg(right), ma.wrench_to_sample),
-                ('/imu', None, ma.imu_sample_to_msg(imu), None)]
+        msgs: list = [
+            ('/joint_states', 'joint_states', ma.joint_state_sample_to_msg(joints),
+             ma.joint_state_to_sample),
+            ('/lfsensor', 'lfsensor', ma.wrench_sample_to_msg(left), ma.wrench_to_sample),
+            ('/rfsensor', 'rfsensor', ma.wrench_sample_to_msg(right), ma.wrench_to_sample),
+            ('/imu', None, ma.imu_sample_to_msg(imu), None)]
         if com is not None:
             msgs += [('/com_state', 'com_state', ma.com_state_to_odometry(com, frame),
                       ma.odometry_to_com_state),

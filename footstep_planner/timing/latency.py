@@ -1,7 +1,10 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Measured delays of the live loop: how old the inputs are when the planner judges them,
-and how long a published trajectory takes to be followed by the bridge.
+"""
+Measured delays of the live loop: input ages when judged, trajectory publication to use.
+
+How old the inputs are when the planner judges them, and how long a published trajectory
+takes to be followed by the bridge.
 
 Both are measured, never assumed: an input's age is the planner's clock minus the sample's
 stamp (moved onto the planner's clock by the stated ``node.clock_offset_s``); the output
@@ -16,8 +19,11 @@ import numpy as np
 
 
 def stamp_key(stamp_s: float) -> int:
-    """Return a stamp (s) as whole ns, as a message header carries it: the key that matches a
-    trajectory with its echo."""
+    """
+    Return a stamp (s) as whole ns, as a message header carries it.
+
+    It is the key that matches a trajectory with its echo.
+    """
     return int(round(stamp_s * 1e9))
 
 
@@ -33,7 +39,7 @@ class DelayStats:
         self.count += 1
 
     def recent_max(self, n: int) -> float:
-        """Largest of the last ``n`` delays (s); NaN before the first."""
+        """Return the largest of the last ``n`` delays (s); NaN before the first."""
         if self.count == 0:
             return math.nan
         k = min(n, self.count, self._buf.size)
@@ -41,7 +47,7 @@ class DelayStats:
         return float(self._buf[idx].max())
 
     def summary_ms(self) -> dict:
-        """``{'p50', 'p99', 'max', 'n'}`` in ms over the buffer (zeros before the first)."""
+        """Return ``{'p50', 'p99', 'max', 'n'}`` in ms over the buffer (zeros before the first)."""
         n = min(self.count, self._buf.size)
         if n == 0:
             return {'p50': 0.0, 'p99': 0.0, 'max': 0.0, 'n': 0}
@@ -64,11 +70,14 @@ class OutputDelay:
         self.assumed_s = float(assumed_s)
         self.window = int(window)
         self.stats = DelayStats(200)
-        self._sent = {}             # trajectory stamp (s) -> our publication time (s)
+        self._sent: dict[int, float] = {}  # stamp_key(trajectory stamp) -> published (s)
 
     def sent(self, trajectory_stamp_s: float, published_s: float) -> None:
-        """Note that the first trajectory of a plan stamped ``trajectory_stamp_s`` went out at
-        ``published_s`` (both on the robot's clock)."""
+        """
+        Note that the first trajectory of a plan went out at ``published_s``.
+
+        The plan is stamped ``trajectory_stamp_s``; both on the robot's clock (s).
+        """
         if len(self._sent) > 32:
             self._sent.pop(next(iter(self._sent)))
         self._sent.setdefault(stamp_key(trajectory_stamp_s), published_s)

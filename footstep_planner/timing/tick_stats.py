@@ -34,7 +34,7 @@ class TickStats:
         self._last_start = math.nan
 
     def record(self, start_s: float, work_s: float) -> None:
-        """One tick that started at ``start_s`` (monotonic s) and worked ``work_s`` s."""
+        """Record a tick that started at ``start_s`` (monotonic s) and worked ``work_s`` s."""
         self._work[self.ticks % self._work.size] = work_s
         self.ticks += 1
         if work_s > self.period_s:
@@ -56,6 +56,6 @@ class TickStats:
         return {'p50': float(p50), 'p99': float(p99), 'max': float(a.max())}
 
     def summary_us(self) -> dict:
-        """``{'work': {p50, p99, max}, 'period': {...}}`` in us over the buffered ticks."""
+        """Return ``{'work': {p50, p99, max}, 'period': {...}}`` in us over the buffered ticks."""
         return {'work': self._summary(self._work, self.ticks),
                 'period': self._summary(self._period, self.periods)}

@@ -65,9 +65,9 @@ class Listener:
             TimeReference, '/planner_decision',
             lambda m: self.decisions.append(ma.time_reference_to_decision(m)), reliable)
         self.push_pub = self.node.create_publisher(WrenchStamped, '/external_force', reliable)
-        self.traj_pub = self.node.create_publisher(JointTrajectory, '/joint_trajectory',
-                                                   QoSProfile(depth=1,
-                                                              reliability=ReliabilityPolicy.RELIABLE))
+        self.traj_pub = self.node.create_publisher(
+            JointTrajectory, '/joint_trajectory',
+            QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self.enable = self.node.create_client(SetBool, '/hrp3l_bridge/enable')
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
@@ -197,5 +197,5 @@ def test_push_recovery_over_dds(stack):
         ear.close()
     for name, proc in procs.items():
         code, seconds = stop(proc, 5.0)
-        assert code == 0 and seconds <= 2.0, (name, code, seconds,
-                                             (logs / (name + '.log')).read_text()[-2000:])
+        assert code == 0 and seconds <= 2.0, (
+            name, code, seconds, (logs / (name + '.log')).read_text()[-2000:])

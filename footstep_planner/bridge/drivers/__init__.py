@@ -17,7 +17,7 @@ DRIVERS = {
 
 def make_driver(name: str, **params) -> MotorDriver:
     """
-    The driver called ``name`` ('mock' | 'hrp3l') built with ``params``.
+    Build the driver called ``name`` ('mock' | 'hrp3l') with ``params``.
 
     Raises DriverError for an unknown name, DriverUnavailableError when it cannot run here.
     """

@@ -5,10 +5,10 @@ The mock robot's balance loop on Python floats: stabiliser, support clip, LIPM s
 
 Same mathematics as ``footstep_planner.lipm.simulator`` (``DcmStabilizer``, ``clip_to_polygon``,
 ``LipmSimulator.step``: RK4 of the paper's eq. 1 plus the push, ``x'' = omega^2 (x - p) +
-F/m`` with ``omega^2 = g / z_h``, the ZMP ``p`` and the
-force ``F`` held over the step), which the tests use as the reference. Written on scalars
-because numpy's per-call overhead on 2-vectors made those ~70 us per 1 ms sub-step, which
-the bridge's tick cannot afford; this is ~10 us. Lengths in m, times in s, forces in N.
+F/m`` with ``omega^2 = g / z_h``, the ZMP ``p`` and the force ``F`` held over the step),
+which the tests use as the reference. Written on scalars because numpy's per-call overhead
+on 2-vectors is more than the bridge's tick can afford (the design note has the figures).
+Lengths in m, times in s, forces in N.
 """
 from __future__ import annotations
 
@@ -16,9 +16,12 @@ import math
 
 
 class ScalarBalance:
-    """COM state (x, y, vx, vy) of a LIPM at constant height, with a DCM stabiliser
-    ``p = p_cmd + clip((1 + k/omega)(xi - xi_cmd), +-max_offset)`` and the ZMP clipped to a
-    convex support polygon (counter-clockwise corners)."""
+    """
+    COM state (x, y, vx, vy) of a LIPM at constant height (eq. 1), with a DCM stabiliser.
+
+    The stabiliser sets ``p = p_cmd + clip((1 + k/omega)(xi - xi_cmd), +-max_offset)``, and
+    the ZMP is clipped to a convex support polygon (counter-clockwise corners).
+    """
 
     def __init__(self, omega: float, mass_kg: float, gain_per_s: float, max_offset_m,
                  com_xy=(0.0, 0.0)):
@@ -30,7 +33,7 @@ class ScalarBalance:
         self.x, self.y = float(com_xy[0]), float(com_xy[1])
         self.vx = self.vy = 0.0
         self.ax = self.ay = 0.0
-        self._edges = []
+        self._edges: list = []
 
     def set_polygon(self, polygon) -> None:
         """Set the support polygon, corners (K, 2) counter-clockwise."""
@@ -42,7 +45,7 @@ class ScalarBalance:
             self._edges.append((x0, y0, ex, ey, ex * ex + ey * ey))
 
     def clip(self, px: float, py: float) -> tuple:
-        """``(x, y, clipped)``: the point if inside the polygon, else the nearest edge point."""
+        """Return ``(x, y, clipped)``: the point if inside the polygon, else the nearest edge."""
         inside = True
         for x0, y0, ex, ey, _ in self._edges:
             if ex * (py - y0) - ey * (px - x0) < 0.0:
@@ -62,8 +65,11 @@ class ScalarBalance:
 
     def zmp(self, cx: float, cy: float, cvx: float, cvy: float, pcx: float,
             pcy: float) -> tuple:
-        """Stabilised, support-clipped ZMP ``(x, y, clipped)`` for the commanded COM
-        ``(cx, cy)``, its velocity and the commanded ZMP ``(pcx, pcy)``."""
+        """
+        Return the stabilised, support-clipped ZMP ``(x, y, clipped)`` (m).
+
+        For the commanded COM ``(cx, cy)``, its velocity and the commanded ZMP ``(pcx, pcy)``.
+        """
         w = self.omega
         g = self.gain_factor
         dx = g * ((self.x + self.vx / w) - (cx + cvx / w))
@@ -73,7 +79,7 @@ class ScalarBalance:
         return self.clip(pcx + dx, pcy + dy)
 
     def step(self, px: float, py: float, fx: float, fy: float, h: float) -> None:
-        """RK4 over ``h`` s with the ZMP and the external force (N) held."""
+        """Integrate eq. 1 by RK4 over ``h`` s, the ZMP and the external force (N) held."""
         self.x, self.vx, self.ax = self._rk4(self.x, self.vx, px, fx / self.mass_kg, h)
         self.y, self.vy, self.ay = self._rk4(self.y, self.vy, py, fy / self.mass_kg, h)
 

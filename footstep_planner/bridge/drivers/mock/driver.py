@@ -14,11 +14,11 @@ What it models, per control period (all SI: m, s, rad, N):
   on scalars: :mod:`~footstep_planner.bridge.drivers.mock.balance`), the paper's eq. 1
   ``x'' = (g / z_h)(x - p)`` with ``omega^2 = g / z_h``, whose ZMP is the ZMP of the
   commanded motion corrected by the DCM stabiliser towards the commanded COM,
-  ``p = p_cmd + (1 + k/omega)(xi - xi_cmd)`` with ``xi = x + x'/omega`` (NOTES.md "Closing
-  the loop"), and clipped to the support polygon of the soles in contact; an external push
-  acts on the COM. ``p_cmd`` is the multi-link ZMP of the commanded motion
-  (:mod:`~footstep_planner.bridge.drivers.mock.motion`: the LIPM form ``c - c''/omega^2`` is off by
-  tens of cm while a leg swings), and the pendulum carries the commanded motion's
+  ``p = p_cmd + (1 + k/omega)(xi - xi_cmd)`` with ``xi = x + x'/omega`` (the design note,
+  "Closing the loop"), and clipped to the support polygon of the soles in contact; an
+  external push acts on the COM. ``p_cmd`` is the multi-link ZMP of the commanded motion
+  (:mod:`~footstep_planner.bridge.drivers.mock.motion`: the LIPM form ``c - c''/omega^2`` is
+  far off while a leg swings), and the pendulum carries the commanded motion's
   non-LIPM rest ``r = p_cmd - (c - c''/omega^2)``: ``x'' = omega^2 (x - (p - r)) + F/m``,
   so that with ``xi = xi_cmd`` and ``p = p_cmd`` the COM follows the commanded one
   exactly, and a deviation ``x - c`` obeys the LIPM with the stabiliser's ZMP offset.
@@ -47,8 +47,11 @@ import numpy as np
 
 
 class Push:
-    """An external force (3,) N on the COM from ``start_s`` for ``duration_s`` seconds:
-    ``half_sine`` (peak ``force_n``, impulse ``2 F T / pi``) or ``constant``."""
+    """
+    An external force (3,) N on the COM from ``start_s`` for ``duration_s`` seconds.
+
+    ``half_sine`` (peak ``force_n``, impulse ``2 F T / pi``) or ``constant``.
+    """
 
     def __init__(self, force_n, duration_s: float, profile: str, start_s: float):
         force = np.asarray(force_n, dtype=np.float64).reshape(-1)
@@ -75,8 +78,12 @@ class Push:
 
 
 class MockDriver(MotorDriver):
-    """Simulated HRP3L-JSK (paper Table II: 53 kg, 12 leg joints), starting upright with both
-    soles on the floor in ``hrp3l_description.standing_configuration()``."""
+    """
+    Simulated HRP3L-JSK (paper Table II: 53 kg, 12 leg joints) behind the driver interface.
+
+    It starts upright with both soles on the floor in
+    ``hrp3l_description.standing_configuration()``.
+    """
 
     def __init__(self, servo_time_constant_s: float = 0.01, stabilizer_gain_per_s: float = 2.0,
                  stabilizer_max_offset_m=(0.08, 0.04), contact_height_m: float = 0.005,
@@ -134,14 +141,21 @@ class MockDriver(MotorDriver):
             np.clip(q, self.lower, self.upper, out=self.q_target)  # the joint's mechanical stop
 
     def apply_push(self, force_n, duration_s: float, profile: str = 'half_sine') -> None:
-        """Push the COM with ``force_n`` (2 or 3 numbers, N, world; z is ignored by the
-        constant-height LIPM) for ``duration_s`` (s), starting now; pushes add up."""
+        """
+        Push the COM with ``force_n`` for ``duration_s`` (s), starting now; pushes add up.
+
+        ``force_n``: 2 or 3 numbers (N, world); z is ignored by the constant-height LIPM.
+        """
         self._pushes.append(Push(force_n, duration_s, profile, self.time_s))
 
     # --- simulation ---------------------------------------------------------------------
     def step(self, dt_s: float) -> None:
-        """Advance ``dt_s`` (s) with the current targets (held over the step), in sub-steps of
-        at most ``max_substep_s`` so an irregular control period stays accurate."""
+        """
+        Advance ``dt_s`` (s) with the current targets (held over the step).
+
+        In sub-steps of at most ``max_substep_s``, so an irregular control period stays
+        accurate.
+        """
         if not (math.isfinite(dt_s) and dt_s > 0.0):
             raise DriverError(f'step: dt_s must be finite and > 0, got {dt_s!r}')
         if not self._enabled:
@@ -203,7 +217,7 @@ class MockDriver(MotorDriver):
         return JointStateSample(self.time_s, self.joint_names, self.q.copy(), self.dq.copy())
 
     def ground_reaction(self) -> dict:
-        """``{side: (force (3,) N, cop (3,) m)}`` world, for the soles in contact."""
+        """Return ``{side: (force (3,) N, cop (3,) m)}`` (world) of the soles in contact."""
         total = np.zeros(3)
         if not self.fallen:
             b = self.balance
@@ -242,7 +256,7 @@ class MockDriver(MotorDriver):
                 ZmpSample(self.time_s, np.array([self.zmp[0], self.zmp[1], 0.0])))
 
     def support_polygon(self) -> np.ndarray:
-        """Counter-clockwise corners (K, 2) m of the current support polygon."""
+        """Return the counter-clockwise corners (K, 2) m of the current support polygon."""
         return self._polygon.copy()
 
     def status(self) -> dict:

@@ -26,7 +26,7 @@ ANCHOR_SWAP_M = 1e-4
 
 
 def _flat(pose):
-    """``pose`` (pinocchio.SE3) projected onto the floor: z = 0, yaw kept, roll/pitch dropped."""
+    """Project ``pose`` (pinocchio.SE3) onto the floor: z = 0, yaw kept, roll/pitch dropped."""
     import pinocchio as pin
     yaw = math.atan2(pose.rotation[1, 0], pose.rotation[0, 0])
     c, s = math.cos(yaw), math.sin(yaw)
@@ -63,14 +63,14 @@ class AnchoredKinematics:
         # standing: the waist placement of standing_configuration() puts both soles on z = 0
         self.waist = pin.SE3(self.data.oMf[fid(hrp.BASE_LINK)])
         self.contact_pose = {s: _flat(self.waist * self._rel_sole[s]) for s in SIDES}
-        self.in_contact = {s: True for s in SIDES}
+        self.in_contact = dict.fromkeys(SIDES, True)
         self.anchor = 'left'
         self.com = np.zeros(3)
-        self.sole = {}
+        self.sole: dict = {}
         self.update(self._q[7:])
 
     def _forward(self, joints) -> None:
-        """Waist-frame FK: COM and frame placements relative to the waist."""
+        """Run waist-frame FK: the COM and the frame placements relative to the waist."""
         pin = self._pin
         q = self._q
         q[:6] = 0.0
@@ -83,7 +83,7 @@ class AnchoredKinematics:
         self._rel_imu = pin.SE3(self.data.oMf[self._imu_id])
 
     def update(self, joints) -> bool:
-        """Return new joint angles (12,) rad -> world poses and contacts; True if contacts changed."""
+        """Place the robot for joint angles (12,) rad; return True if the contacts changed."""
         self._forward(joints)
         changed = self._update_contacts()
         self._place()
@@ -114,9 +114,8 @@ class AnchoredKinematics:
             if height_m < -ANCHOR_SWAP_M:
                 # both down, the anchor starting to rise: the lower sole is the one the robot
                 # stands on. Kept as anchor, a sole that is lifting would carry the body down
-                # and back with it for its first contact_height_m (measured on the paper's
-                # push: the commanded COM velocity halved for 20 ms and its ZMP read 1.6 m
-                # ahead, which saturated the stabiliser and cost 2 cm of DCM tracking)
+                # and back with it for its first contact_height_m, which saturates the
+                # stabiliser (the design note)
                 self.anchor = o
                 return True
             return False
@@ -128,7 +127,7 @@ class AnchoredKinematics:
 
     # --- read-outs ------------------------------------------------------------------------
     def soles_in_contact(self) -> list:
-        """``[(x, y, yaw), ...]`` (m, m, rad) of the sole-rectangle centres in contact."""
+        """Return ``[(x, y, yaw), ...]`` (m, m, rad) of the sole-rectangle centres in contact."""
         out = []
         for s in SIDES:
             if self.in_contact[s]:
@@ -138,8 +137,12 @@ class AnchoredKinematics:
         return out
 
     def sensor_pose(self, side: str):
-        """World pose (pinocchio.SE3) of a force-sensor frame: from the contact pose when the
-        sole is on the floor (so the wrench geometry is exact), else from FK."""
+        """
+        Return the world pose (pinocchio.SE3) of a force-sensor frame.
+
+        From the contact pose when the sole is on the floor (so the wrench geometry is
+        exact), else from FK.
+        """
         if self.in_contact[side]:
             return self.contact_pose[side] * self._rel_sole[side].inverse() * \
                 self._rel_sensor[side]

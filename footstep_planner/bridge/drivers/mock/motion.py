@@ -9,12 +9,11 @@ Whether such a motion can be followed depends on where its ZMP lies, and that is
 the whole multi-link motion, from the centroidal momentum rate (the formula of
 ``footstep_planner.whole_body.multilink_zmp``; the whole-body generator made *that* ZMP follow the
 plan), not the LIPM ZMP of its COM, ``c - c''/omega^2``. The LIPM form ignores the legs'
-angular momentum and that a swing leg accelerates far below the COM height. Measured on the
-paper's push (0.23 s first step of 0.4 m): during the first swing the LIPM form puts the ZMP
-0.31 m behind the stance ankle, outside the heel, while the multi-link ZMP stays 3 cm in
-front of it, inside the sole. A mock that clips the LIPM form to the support polygon
+angular momentum and that a swing leg accelerates far below the COM height: during a swing
+it can lie outside the sole while the multi-link ZMP stays inside (the design note has the
+figures of the paper's push). A mock that clips the LIPM form to the support polygon
 therefore "tips over" on motions a real robot executes, and the DCM it then measures leaves
-any plan (this was the 7-replan, frozen-mid-step failure of the closed loop).
+any plan.
 
 Rates are backward differences on the bridge's (irregular) grid: velocities of the waist,
 its orientation and the joints over the last period, the centroidal momentum ``h = [P, L]``
@@ -37,12 +36,13 @@ import numpy as np
 
 
 class CommandedMotion:
-    """COM (3,) m, its velocity and acceleration, and the multi-link ZMP (2,) m of the
-    commanded motion, updated once per control period by :meth:`update`.
+    """
+    COM (3,) m, velocity, acceleration and multi-link ZMP (2,) m of the commanded motion.
 
-    ``rest`` (2,) m is the multi-link ZMP minus the LIPM ZMP of the COM: the part of the
-    floor's moment that the mock's point-mass LIPM cannot represent (legs' angular
-    momentum, masses off the COM height); the balance loop adds it back.
+    Updated once per control period by :meth:`update`. ``rest`` (2,) m is the multi-link
+    ZMP minus the LIPM ZMP of the COM: the part of the floor's moment that the mock's
+    point-mass LIPM cannot represent (legs' angular momentum, masses off the COM height);
+    the balance loop adds it back.
     """
 
     def __init__(self, model, velocity_limit_radps, gravity_mps2: float, com_height_m: float,
@@ -83,7 +83,7 @@ class CommandedMotion:
         self._valid = 2   # standing still is a continuous motion
 
     def update(self, waist_p, waist_R, q, dt_s: float) -> bool:
-        """Return new commanded pose after ``dt_s`` s; returns True when it was a discontinuity."""
+        """Take the commanded pose reached after ``dt_s`` (s); True if it was a discontinuity."""
         qd = self._qd
         np.subtract(q, self._q_prev, out=qd)
         qd /= dt_s
@@ -117,11 +117,15 @@ class CommandedMotion:
         return jump
 
     def _rates(self, span_s: float) -> None:
-        """Acceleration and multi-link ZMP from the momentum rate: multilink_zmp's formula
-        (floor at z = 0) with the normal force taken as the weight, ``f_z = M g``. The mock's
-        pendulum has a constant height, so the COM's vertical acceleration is outside its
-        model; keeping it in ``f_z`` would only let a 1 ms quiver of the interpolated
-        command (the COM briefly dropping at nearly g) divide the moment by almost zero."""
+        """
+        Return the acceleration and the multi-link ZMP from the momentum rate.
+
+        ``multilink_zmp``'s formula (floor at z = 0) with the normal force taken as the
+        weight, ``f_z = M g``: the mock's pendulum has a constant height, so the COM's
+        vertical acceleration is outside its model, and keeping it in ``f_z`` would let a
+        brief quiver of the interpolated command divide the moment by almost zero (the
+        design note).
+        """
         m, g = self.mass_kg, self.gravity_mps2
         h, hp = self._h, self._h_prev
         ax = (h[0] - hp[0]) / (m * span_s)

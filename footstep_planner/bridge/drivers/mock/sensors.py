@@ -5,11 +5,12 @@ What the mock robot's sensors read: force sensors consistent with the ZMP, and t
 
 Force sensors: the ground reaction on the robot is ``F = (m omega^2 (c - p), m g)`` (N) for
 a LIPM at constant height with ZMP ``p`` (paper eq. 1 times the mass: the horizontal part is
-what bends the pendulum, ``m c'' = F_xy + F_ext``). In double support it is shared so that the two feet's centres of
-pressure average to ``p`` exactly: the share follows where ``p`` projects on the segment
-between the sole centres, and the remainder perpendicular to it shifts both feet's CoPs
-alike. Each foot's wrench is then moved to its sensor frame: ``tau = (cop - o) x f``.
-:func:`zmp_from_wrenches` inverts this the way an estimator would, as a check.
+what bends the pendulum, ``m c'' = F_xy + F_ext``). In double support it is shared so that
+the two feet's centres of pressure average to ``p`` exactly: the share follows where ``p``
+projects on the segment between the sole centres, and the remainder perpendicular to it
+shifts both feet's CoPs alike. Each foot's wrench is then moved to its sensor frame:
+``tau = (cop - o) x f``. :func:`zmp_from_wrenches` inverts this the way an estimator would,
+as a check.
 """
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ import numpy as np
 
 
 def _cross(a, b) -> np.ndarray:
-    # np.cross costs ~40 us per call in numpy 2 (axis handling); this is ~1 us
+    # np.cross is slow on 3-vectors (its axis handling): the design note has the figures
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
                      a[0] * b[1] - a[1] * b[0]])
 
@@ -48,8 +49,12 @@ def split_ground_reaction(zmp_xy, force_xyz, centres_xy: dict) -> dict:
 
 
 def wrench_in_sensor_frame(force_w, cop_w, sensor_pose) -> tuple:
-    """``(force (3,) N, torque (3,) N m)`` in the sensor frame of a force ``force_w`` (world)
-    applied at ``cop_w`` (world, m); ``sensor_pose`` is the sensor's world pinocchio.SE3."""
+    """
+    Return ``(force (3,) N, torque (3,) N m)`` in the sensor frame of a world force.
+
+    ``force_w`` (world, N) is applied at ``cop_w`` (world, m); ``sensor_pose`` is the
+    sensor's world pinocchio.SE3.
+    """
     rot_t = sensor_pose.rotation.T
     torque_w = _cross(np.asarray(cop_w) - sensor_pose.translation, force_w)
     return rot_t @ force_w, rot_t @ torque_w
@@ -78,9 +83,12 @@ def zmp_from_wrenches(wrenches) -> np.ndarray:
 
 
 def imu_reading(rotation_prev, rotation, com_acc_w, dt_s: float, gravity_mps2: float) -> tuple:
-    """``(quaternion xyzw (4,), angular velocity (3,) rad/s, specific force (3,) m/s^2)`` of
-    an IMU with world rotation ``rotation`` (3x3), the previous one ``rotation_prev`` one
-    ``dt_s`` earlier, and the waist moving with the COM acceleration ``com_acc_w`` (3,)."""
+    """
+    Return an IMU sample: ``(quaternion xyzw (4,), gyro (3,) rad/s, specific force (3,) m/s^2)``.
+
+    The IMU has the world rotation ``rotation`` (3x3), ``rotation_prev`` one ``dt_s`` (s)
+    earlier, and the waist moves with the COM acceleration ``com_acc_w`` (3,) m/s^2.
+    """
     import pinocchio as pin
     quat = pin.Quaternion(rotation).coeffs().copy()  # x, y, z, w
     if dt_s > 0.0:
