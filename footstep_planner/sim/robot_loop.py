@@ -15,7 +15,7 @@ optional ``input_jitter_s``), and the planner's joint trajectories reach the bri
 ``output_delay_s`` later (plus ``output_jitter_s``), each stream in order, through one
 ``DelayLine`` per topic. A delayed message is received at the tick it arrives, which is
 its receive time; the samples keep their own stamps (the bridge's sensor time). With both
-delays 0 (the default) a step does exactly what it did before latency existed.
+delays 0 (the default) every message reaches the other side in the tick that sent it.
 
 The bridge's command echo: whenever the bridge accepts a joint trajectory it sends a
 ``CommandEcho`` (when, on its clock, it took the trajectory of which header stamp) back on
