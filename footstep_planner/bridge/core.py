@@ -40,7 +40,7 @@ class BridgeCore:
         limits: ``(lower (J,) rad, upper (J,) rad, velocity (J,) rad/s)``, driver joint
             order.
 
-    Raise:
+    Raises:
         InputError: the driver's initial posture is not finite.
 
     """
@@ -84,7 +84,7 @@ class BridgeCore:
             msg: trajectory_msgs/JointTrajectory (joint names in any order).
             now_s: receive time (s, bridge clock).
 
-        Return:
+        Returns:
             ``(accepted, reason)``: False with the reason for a rejected or ignored one
             (counted; the current trajectory keeps running), else ``(True, 'accepted')``
             and ``self.echo`` says when which trajectory was taken.
@@ -117,7 +117,7 @@ class BridgeCore:
         """
         Arm at ``now_s`` (s): servos on, holding the measured posture until commanded.
 
-        Return:
+        Returns:
             ``(ok, message)``: refused while an e-stop is latched.
 
         """
@@ -153,7 +153,7 @@ class BridgeCore:
             duration_s: how long (s); default ``push.duration_s``.
             profile: ``PUSH_PROFILES`` entry; default ``push.profile``.
 
-        Return:
+        Returns:
             ``(ok, message)``: False with the reason when refused (here or by the driver).
 
         """
@@ -277,7 +277,7 @@ class BridgeCore:
         Args:
             now_s: now (s, bridge clock), for the watchdog's silence.
 
-        Return:
+        Returns:
             ``[(name, level, message, values)]`` for ``msg_adapters.diagnostics_to_msg``
             (tick figures in us, lateness in ms, silence in s).
 

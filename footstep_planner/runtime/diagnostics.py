@@ -50,7 +50,7 @@ class RuntimeDiagnostics:
         Args:
             now_s: now (s, planner clock), for the inputs' ages.
 
-        Return:
+        Returns:
             ``{name: value}``: times in the unit their key names (``_us``, ``_ms``, ``_s``),
             counters as int, ``input_age_s`` as ``{role: s}`` (-1 before the first sample).
 

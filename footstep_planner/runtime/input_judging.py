@@ -47,11 +47,11 @@ class InputJudging:
             sample: our type for the role (``msg_adapters`` converts the messages).
             now_s: receive time (s, planner clock).
 
-        Return:
+        Returns:
             False (and a counted rejection) for a sample inconsistent with the robot, such
             as unknown joint names; True otherwise.
 
-        Raise:
+        Raises:
             KeyError: for an unknown role (a programming error).
 
         """
@@ -139,7 +139,7 @@ class InputJudging:
             paired: ``{role: sample}`` of the ZMP and the force sensors (default: the
                 latest of each).
 
-        Return:
+        Returns:
             The PlannerState at the sample's stamp (s, robot clock); the soles where the
             running plan has them, else estimated from the joints (m, world frame).
 

@@ -72,7 +72,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         params: flat dotted parameters (``config.load_param_file``); every module's specs
             validate their own section, ``node.*`` strictly (unknown names refused).
 
-    Raise:
+    Raises:
         ConfigurationError: for a parameter out of its range or unknown.
 
     """
@@ -171,7 +171,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         Args:
             now_s: now (s, the planner's clock).
 
-        Return:
+        Returns:
             The TickResult: the ``(topic, message)`` outputs to publish now, whether it
             replanned and the plan, events, and the tick's work (s). The object is reused:
             consume it before the next tick.

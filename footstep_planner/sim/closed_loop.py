@@ -159,7 +159,7 @@ def simulate_push(planner, direction, peak_n: float, duration_s: float = 0.1,
         total_s: simulated time (s); the run stops early when the robot falls.
         stabilizer_gain_per_s: gain of the DCM stabiliser (1/s).
 
-    Return:
+    Returns:
         The PushResult (SI units).
 
     """

@@ -53,7 +53,7 @@ class MotorDriver(ABC):
         """
         Power the servos; they hold the current measured position until commanded.
 
-        Raise:
+        Raises:
             DriverError: the hardware refuses (fault, e-stop pressed).
 
         """
@@ -76,7 +76,7 @@ class MotorDriver(ABC):
         Args:
             positions_rad: targets (rad), shape ``(len(joint_names),)``.
 
-        Raise:
+        Raises:
             DriverError: a target is not finite or the shape is wrong.
 
         """
@@ -89,7 +89,7 @@ class MotorDriver(ABC):
         Args:
             dt_s: time since the last step (s), > 0.
 
-        Raise:
+        Raises:
             DriverError: a hardware fault during the cycle.
 
         """
@@ -100,7 +100,7 @@ class MotorDriver(ABC):
         """
         Read the joints.
 
-        Return:
+        Returns:
             JointStateSample: measured positions (rad) and velocities (rad/s).
 
         """
@@ -110,7 +110,7 @@ class MotorDriver(ABC):
         """
         Read the ankle force sensors.
 
-        Return:
+        Returns:
             ``(left, right)`` WrenchSample: the ground's wrench on each foot (N, N m),
             in the sensor frames.
 
@@ -121,7 +121,7 @@ class MotorDriver(ABC):
         """
         Read the waist IMU.
 
-        Return:
+        Returns:
             ImuSample: orientation (x, y, z, w), angular velocity (rad/s) and specific
             force (m/s^2), both in the IMU frame.
 
@@ -131,7 +131,7 @@ class MotorDriver(ABC):
         """
         Read the robot's state estimator, if it has one.
 
-        Return:
+        Returns:
             ``(ComState, ZmpSample)`` (m, m/s, world frame), or None without an estimator:
             then the bridge does not publish ``com_state`` / ``zmp``.
 
@@ -147,7 +147,7 @@ class MotorDriver(ABC):
             duration_s: how long the push lasts (s).
             profile: one of ``PUSH_PROFILES``.
 
-        Raise:
+        Raises:
             DriverError: always, unless the driver simulates pushes.
 
         """
