@@ -18,8 +18,9 @@ import numba
 import numpy as np
 
 from footstep_planner import problem as pb
-from footstep_planner.steps import step_positions, zmp_reference
-from footstep_planner.swing import sole_trajectories
+from footstep_planner.singular_lq import com_kernel
+from footstep_planner.steps import step_positions
+from footstep_planner.swing import fill_swing
 from footstep_planner.types import Footstep, RecoveryPlan
 
 
@@ -42,22 +43,82 @@ def _com(lq, com0, vel0, ref):
     return com, vel
 
 
+@numba.njit(cache=True, nogil=True)
+def step_plan_arrays(prob, x1, y1, x2, y2, x3, y3, k1, k2, k3, n_out, origin_x, origin_y,
+                     com0_x, com0_y, vel0_x, vel0_y, omega, lam, mu, residual_tol_m):
+    """Every sample array of a three-step plan in one compiled pass (the tick builds the
+    whole 5 s plan: Python-level slicing and checks cost more than the arithmetic).
+
+    The stepped ZMP reference (``steps.zmp_reference``: p0 for samples 0, 1, stance foot B,
+    P1, P2, then the centre of P2 and P3), the COM of eq. 28 from it (``com_kernel``, the
+    stable form, in the local frame where the state was given), both soles' cycloid swings
+    (``swing.sole_trajectories``), then everything shifted by the origin (m) back to the
+    world frame. Returns ``(zmp_ref, com, com_vel, a_pos, a_contact, b_pos, b_contact)``:
+    (n, 2) m, (n, 2) m, (n, 2) m/s, (n, 3) m, (n,) bool, (n, 3) m, (n,) bool.
+    """
+    n = n_out
+    ref = np.empty((n, 2))
+    cx, cy = 0.5 * (x2 + x3), 0.5 * (y2 + y3)
+    for k in range(n):
+        if k < pb.LIFT_SAMPLE:
+            ref[k, 0], ref[k, 1] = prob[pb.P0X], prob[pb.P0Y]
+        elif k < k1:
+            ref[k, 0], ref[k, 1] = prob[pb.BX], prob[pb.BY]
+        elif k < k2:
+            ref[k, 0], ref[k, 1] = x1, y1
+        elif k < k3:
+            ref[k, 0], ref[k, 1] = x2, y2
+        else:
+            ref[k, 0], ref[k, 1] = cx, cy
+    com = np.empty((n, 2))
+    vel = np.empty((n, 2))
+    axis_ref = np.empty(n)
+    axis_com = np.empty(n)
+    axis_vel = np.empty(n)
+    for axis in range(2):
+        for k in range(n):
+            axis_ref[k] = ref[k, axis]
+        x0, v0 = (com0_x, vel0_x) if axis == 0 else (com0_y, vel0_y)
+        com_kernel(x0, v0, axis_ref, omega, lam, mu, residual_tol_m, axis_com, axis_vel)
+        for k in range(n):
+            com[k, axis] = axis_com[k]
+            vel[k, axis] = axis_vel[k]
+    dt, h = prob[pb.DT], prob[pb.STEP_H]
+    a_pos, b_pos, acc = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    a_contact = np.empty(n, dtype=np.bool_)
+    b_contact = np.empty(n, dtype=np.bool_)
+    fill_swing(a_pos, acc, a_contact, prob[pb.AX], prob[pb.AY], x1, y1, pb.LIFT_SAMPLE, k1,
+               dt, h, 0, k2)
+    fill_swing(a_pos, acc, a_contact, x1, y1, x3, y3, k2, k3, dt, h, k2, n)
+    fill_swing(b_pos, acc, b_contact, prob[pb.BX], prob[pb.BY], x2, y2, k1, k2, dt, h, 0, n)
+    for k in range(n):
+        ref[k, 0] += origin_x
+        ref[k, 1] += origin_y
+        com[k, 0] += origin_x
+        com[k, 1] += origin_y
+        a_pos[k, 0] += origin_x
+        a_pos[k, 1] += origin_y
+        b_pos[k, 0] += origin_x
+        b_pos[k, 1] += origin_y
+    return ref, com, vel, a_pos, a_contact, b_pos, b_contact
+
+
 def build_step_plan(prob, z, lq, t0_s: float, n_out: int, a_side: str, origin,
                     cost: float, evaluations: int, feasible: bool, reason: str,
                     com0, vel0) -> RecoveryPlan:
     """The three-step plan for search parameters ``z = (x1, y1, t1)``.
 
     ``prob`` holds the state in a local frame shifted by ``origin`` (m); outputs are
-    shifted back to the world frame. ``a_side`` is the foot that steps first.
+    shifted back to the world frame. ``a_side`` is the foot that steps first. The sample
+    arrays come from ``step_plan_arrays`` (the same values as ``steps.zmp_reference``,
+    ``lq.com_trajectory`` and ``swing.sole_trajectories``).
     """
     (k1, k2, k3), p1, p2, p3 = step_positions(prob, z)
-    ox, oy = origin
-    ref = zmp_reference(prob, z, n_out)
-    com, vel = _com(lq, com0, vel0, ref)
-    a_pos, _, a_contact, b_pos, _, b_contact = sole_trajectories(prob, z, n_out)
-    for arr in (ref, com, a_pos, b_pos):
-        arr[:, 0] += ox
-        arr[:, 1] += oy
+    ox, oy = float(origin[0]), float(origin[1])
+    ref, com, vel, a_pos, a_contact, b_pos, b_contact = step_plan_arrays(
+        prob, p1[0], p1[1], p2[0], p2[1], p3[0], p3[1], k1, k2, k3, int(n_out), ox, oy,
+        float(com0[0]), float(com0[1]), float(vel0[0]), float(vel0[1]), lq.omega, lq.lam,
+        lq.mu, lq.residual_tol_m)
     dt = prob[pb.DT]
     b_side = 'right' if a_side == 'left' else 'left'
     steps = (Footstep(a_side, p1[0] + ox, p1[1] + oy, t0_s + k1 * dt),
