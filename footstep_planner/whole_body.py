@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 import hrp3l_description as hrp
@@ -91,6 +92,17 @@ WHOLE_BODY_PARAMS = (
 STRICT_PREFIXES = ('whole_body.',)
 
 
+@numba.njit(cache=True, nogil=True)
+def _all_finite(arr) -> bool:
+    """True when every entry of the 2-D float array ``arr`` is finite (one pass, no
+    temporary: ``np.isfinite(arr).all()`` allocates a mask of the whole plan)."""
+    for k in range(arr.shape[0]):
+        for j in range(arr.shape[1]):
+            if not math.isfinite(arr[k, j]):
+                return False
+    return True
+
+
 def _check_plan(plan: RecoveryPlan) -> int:
     if not isinstance(plan, RecoveryPlan):
         raise InputError(f'expected a RecoveryPlan, got {type(plan).__name__}')
@@ -106,7 +118,9 @@ def _check_plan(plan: RecoveryPlan) -> int:
         arr = np.asarray(getattr(plan, name))
         if arr.shape != (n, cols):
             raise InputError(f'plan.{name} must have shape ({n}, {cols}), got {arr.shape}')
-        if not np.all(np.isfinite(arr)):
+        finite = (_all_finite(arr) if arr.dtype == np.float64
+                  else bool(np.all(np.isfinite(arr))))
+        if not finite:
             raise InputError(f'plan.{name} contains non-finite values')
     return n
 
@@ -129,7 +143,7 @@ class _Problem:
         settled = last_zmp_change(plan.zmp_ref)
         if settled:
             shape[settled:] = 0.0
-        offset[:, :] = gen.standing_offset[:, None]
+        offset[:, 0] = gen.standing_offset
         fill = min(ext, n_fill + 2)
         eye = gen.eye(ext)
         z = np.full(ext, gen.params['whole_body.body_height_m'])
@@ -146,10 +160,11 @@ class _Problem:
         # measured velocity (the stance legs' mass follows the waist only partly,
         # G = 1/(dCOM/dwaist)). Either way the waist then just follows the COM (posture.py:
         # why not COM tracking on every frame).
+        # only the frames the kernels pose (``fill``) need the lead and the waist offset
         tau = gen.params['whole_body.velocity_alignment_s']
         lead = np.zeros(ext)
         if tau > 0.0:
-            lead[:] = (gen.com_ik[1] - 1.0) * np.exp(-plan.dt_s * np.arange(ext) / tau)
+            lead[:fill] = (gen.com_ik[1] - 1.0) * np.exp(-plan.dt_s * np.arange(fill) / tau)
         self.trajectory = (z, eye, soles[0], eye, soles[1], eye, 1.0 + lead)
         self.x0 = np.ascontiguousarray(plan.com[0], dtype=np.float64)
         self.xdot0 = np.ascontiguousarray(plan.com_vel[0], dtype=np.float64)
@@ -162,7 +177,7 @@ class _Problem:
                     gen.params['whole_body.com_alignment_passes'], gen.com_ik[1],
                     gen.kin.arrays, gen._scratch, base_p, q, status)
         aligned = offset[:, 0] + lead[0] * self.x0   # waist - COM at the first frame
-        offset[:, :] = aligned[:, None] - lead[None, :] * self.x0[:, None]
+        offset[:, :fill] = aligned[:, None] - lead[None, :fill] * self.x0[:, None]
 
 
 class WholeBodyGenerator:
