@@ -89,19 +89,32 @@ def _window(plan: JointPlan, start: int, stop: int | None, stamp_s: float):
             doubles(velocities))
 
 
-def _fill(msg: JointTrajectory, points: list, plan: JointPlan, window, stamp_s: float) -> None:
+def _fill(msg: JointTrajectory, points: list, plan: JointPlan, window, stamp_s: float,
+          held: tuple = ((), [], [])) -> tuple:
+    """Write ``window`` into ``msg`` and its ``points``. ``held``: what this (pooled)
+    message holds besides the samples, ``(joint names, sec, nanosec)`` of its first points,
+    as the last fill returned it; names and times equal to those are not rewritten (a
+    plan's first window always starts at its own stamp, so its times never change).
+    Returns the new ``held``."""
     n_joints, n, sec, nsec, pos_flat, vel_flat = window
     fill_stamp(msg.header.stamp, stamp_s)
-    msg.joint_names = list(plan.joint_names)
+    names = tuple(plan.joint_names)
+    if names != held[0]:
+        msg.joint_names = list(names)
+    same_times = held[1][:n] == sec and held[2][:n] == nsec
     for i in range(n):
         pt = points[i]
         lo = i * n_joints
         pt.positions = pos_flat[lo:lo + n_joints]   # array slices: one C copy, no per-float work
         pt.velocities = vel_flat[lo:lo + n_joints]
-        d = pt.time_from_start
-        d.sec = sec[i]
-        d.nanosec = nsec[i]
+        if not same_times:
+            d = pt.time_from_start
+            d.sec = sec[i]
+            d.nanosec = nsec[i]
     msg.points = points if len(points) == n else points[:n]
+    if same_times:
+        return names, held[1], held[2]
+    return names, sec + held[1][n:], nsec + held[2][n:]   # later points keep their times
 
 
 def joint_plan_to_trajectory(plan: JointPlan, start: int = 0, stop: int | None = None,
@@ -134,6 +147,7 @@ class TrajectoryBuilder:
         self._msgs = [JointTrajectory() for _ in range(n_buffers)]
         self._points = [[JointTrajectoryPoint() for _ in range(self.max_points)]
                         for _ in range(n_buffers)]
+        self._held = [((), [], [])] * n_buffers   # per message, see _fill
         self._next = 0
 
     def build(self, plan: JointPlan, start: int = 0, stop: int | None = None,
@@ -146,7 +160,7 @@ class TrajectoryBuilder:
         k = self._next
         self._next = (k + 1) % len(self._msgs)
         msg = self._msgs[k]
-        _fill(msg, self._points[k], plan, window, stamp_s)
+        self._held[k] = _fill(msg, self._points[k], plan, window, stamp_s, self._held[k])
         return msg
 
 
