@@ -125,6 +125,48 @@ def com_kernel(x0, xdot0, pref, a, lam, mu, residual_tol, x_out, xdot_out):
     return r
 
 
+@numba.njit(cache=True, fastmath={'contract'}, nogil=True)
+def com_prefix_kernel(x0, xdot0, pref, a, lam, mu, residual_tol, n_keep, x_out, xdot_out):
+    """``com_kernel`` for the first ``n_keep`` samples only: the same operations, so the
+    same values, for a caller that reads no further (a whole-body window of M frames).
+
+    The divergent component still runs backward over the whole reference (eq. 25-27: the
+    COM at sample k depends on every later reference sample, and the eq. 30 residual on
+    all of them); the convergent component, the residual's divergence and the COM itself
+    are only formed for samples 0..n_keep-1. Returns the residual r (m).
+    """
+    n = pref.shape[0]
+    n_keep = min(n_keep, n)
+    rho = 1.0 / lam
+    rc = rho * (lam - 1.0)
+    cm = 1.0 - mu
+    xi = pref[n - 1]
+    for j in range(n - n_keep):   # the backward pass over the samples not kept
+        xi = rho * xi + rc * pref[n - 1 - j]
+    eta = x0 - xdot0 / a
+    for j in range(n_keep):
+        k = n_keep - 1 - j
+        xi = rho * xi + rc * pref[k]
+        x_out[k] = xi
+        xdot_out[j] = eta
+        eta = mu * eta + cm * pref[j]
+    r = x_out[0] - (x0 + xdot0 / a)
+    if abs(r) <= residual_tol:
+        r = 0.0
+    if r != 0.0:
+        growth = r
+        for k in range(n_keep):
+            x_out[k] -= growth
+            growth *= lam
+    half_a = 0.5 * a
+    for k in range(n_keep):
+        xi_k = x_out[k]
+        eta_k = xdot_out[k]
+        x_out[k] = 0.5 * (xi_k + eta_k)
+        xdot_out[k] = half_a * (xi_k - eta_k)
+    return r
+
+
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def feedforward_kernel(pref, a, dt, lam, out):
     """u_ff_k = sum_(i>=1) f*_i pref_(k+i) (eq. 24) by the recurrence of eq. 25-27.

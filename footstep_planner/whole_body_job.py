@@ -82,7 +82,7 @@ class WholeBodyJob:
         lq, traj, legs, com_ik, arrays, scratch, work = gen._kernel_args(self._prob)
         if self._cursor < 0:
             zc.regenerate_com(work[0], self._prob.x0, self._prob.xdot0, *lq, work[1], work[2],
-                              work[10])
+                              work[10], zc.posed_frames(m, work[0].shape[1]))
             self._cursor, self._fails, self._fz = 0, 0, math.inf
             return
         if self._cursor < m:

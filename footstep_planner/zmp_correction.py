@@ -71,7 +71,7 @@ import numpy as np
 from footstep_planner.kinematics import trajectory_momentum
 from footstep_planner.multilink_zmp import MIN_NORMAL_FORCE_FRACTION, zmp_from_momentum
 from footstep_planner.posture import pose_frames
-from footstep_planner.singular_lq import com_kernel, residual_kernel
+from footstep_planner.singular_lq import com_kernel, com_prefix_kernel, residual_kernel
 
 STOP_CONVERGED = 0
 STOP_ITERATION_CAP = 1
@@ -90,10 +90,14 @@ STOP_TEXT = {STOP_CONVERGED: 'converged', STOP_ITERATION_CAP: 'iteration cap rea
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape):
+def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape, n_com=-1):
     """COM (2,N) m and velocity (2,N) m/s from ``pref`` (2,N) by eq. 28, after removing the
     eq. 30 residual from ``pref`` (shifted in place by a multiple of ``shape`` (N,); all
-    ones: a constant shift). Returns the largest shift (m)."""
+    ones: a constant shift). Returns the largest shift (m).
+
+    ``n_com`` >= 0: the COM of the first ``n_com`` samples only (the frames a window
+    poses; ``com_prefix_kernel``, the same values): eq. 30 and the divergent component
+    still see the whole reference."""
     biggest = 0.0
     rho = 1.0 / lam
     per_unit = residual_kernel(shape[0], 0.0, shape, rho)  # eq. 30 is linear in the shift
@@ -103,8 +107,19 @@ def regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape):
         for k in range(pref.shape[1]):
             pref[ax, k] -= s * shape[k]
         biggest = max(biggest, abs(s))
-        com_kernel(x0[ax], xdot0[ax], pref[ax], a, lam, mu, 1e-9, com[ax], comdot[ax])
+        if n_com < 0:
+            com_kernel(x0[ax], xdot0[ax], pref[ax], a, lam, mu, 1e-9, com[ax], comdot[ax])
+        else:
+            com_prefix_kernel(x0[ax], xdot0[ax], pref[ax], a, lam, mu, 1e-9, n_com, com[ax],
+                              comdot[ax])
     return biggest
+
+
+@numba.njit(cache=True, nogil=True)
+def posed_frames(m_frames, n_samples):
+    """How many frames ``evaluate(0, m_frames)`` poses (the window and the two after it
+    that the forward differences read): the COM the correction needs."""
+    return min(m_frames + 2, n_samples)
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
@@ -269,9 +284,10 @@ def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, t
     pref, com, comdot, shape = work[0], work[1], work[2], work[10]
     best_pref = np.empty_like(pref)   # 2 N floats: the only allocation of a call
     weight_n = total_mass_kg * gravity_mps2
+    n_com = posed_frames(m_frames, pref.shape[1])
     it = 0
     while True:
-        regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape)
+        regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape, n_com)
         fails, fz = evaluate(0, m_frames, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
                              gravity_mps2, floor_z_m, total_mass_kg)
         history[it] = zmp_error(pplan, work, m_frames)
@@ -279,7 +295,7 @@ def correct(m_frames, max_iterations, tolerance_m, gain, x0, xdot0, pplan, lq, t
                          tolerance_m, stall_ratio, max_iterations)
         if stop == STOP_DIVERGED:
             pref[:, :] = best_pref
-            regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape)
+            regenerate_com(pref, x0, xdot0, a, lam, mu, com, comdot, shape, n_com)
             evaluate(0, m_frames, trajectory, legs, com_ik, arrays, scratch, work, dt_s,
                      gravity_mps2, floor_z_m, total_mass_kg)
             history[it - 1] = zmp_error(pplan, work, m_frames)
