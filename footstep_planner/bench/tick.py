@@ -1,11 +1,14 @@
 """Benchmarks of the planner node's tick (the same PlannerRuntime the node runs, with the
-node's parameter file ``config/planner.yaml``: a first window of 0.1 s).
+node's parameter file ``config/planner.yaml``, whose ``whole_body.window_s`` sets the first
+window).
 
 Steady tick: inputs fresh, no trigger (target median <= 50 us). Trigger tick: a pushed
 state, prediction to the act time + replan + first whole-body window + JointTrajectory
 message (target p99 <= 500 us). Baselines in the same run: the replan alone, so the ratio
 shows what the tick adds, and the prediction alone (standing, and 50 ms under a running
-plan's command).
+plan's command). The trigger tick's other steps are timed alone beside it, on the same
+plan: the first whole-body window (``WholeBodyGenerator.first_window``) and its message
+(``TrajectoryBuilder.build``).
 """
 from __future__ import annotations
 
@@ -50,6 +53,7 @@ def run(quick: bool = False) -> dict:
     rng = np.random.default_rng(7)
     n_trig = 30 if quick else 1000
     trigger, replan_only = np.empty(n_trig), np.empty(n_trig)
+    window_only, message_only = np.empty(n_trig), np.empty(n_trig)
     predict_standing, predict_command = np.empty(n_trig), np.empty(n_trig)
     for i in range(n_trig):
         speed = rng.uniform(0.2, 0.7)
@@ -75,13 +79,21 @@ def run(quick: bool = False) -> dict:
         runtime.predicted_state(state, runtime.act_time_s(t))  # standing: ZMP held
         predict_standing[i] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        runtime.planner.replan(state)
+        plan = runtime.planner.replan(state)
         replan_only[i] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        window = runtime.whole_body.first_window(plan)
+        window_only[i] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        runtime._builder.build(window, 0, window.n_frames, stamp_s=plan.t0_s)
+        message_only[i] = time.perf_counter() - t0
     return {
         'tick_steady_us': summarize_us(steady),
         'tick_trigger_us': summarize_us(trigger),
         'tick_trigger_replan_only_us': summarize_us(replan_only),
         'tick_trigger_ratio_vs_replan': float(np.median(trigger) / np.median(replan_only)),
+        'tick_trigger_first_window_only_us': summarize_us(window_only),
+        'tick_trigger_message_only_us': summarize_us(message_only),
         'tick_prediction_standing_us': summarize_us(predict_standing),
         'tick_prediction_50ms_command_us': summarize_us(predict_command),
         'tick_targets_met': bool(np.median(steady) <= 50e-6 and
