@@ -54,6 +54,7 @@ def run(quick: bool = False) -> dict:
     n_trig = 30 if quick else 1000
     trigger, replan_only = np.empty(n_trig), np.empty(n_trig)
     window_only, message_only = np.empty(n_trig), np.empty(n_trig)
+    plans = []
     predict_standing, predict_command = np.empty(n_trig), np.empty(n_trig)
     for i in range(n_trig):
         speed = rng.uniform(0.2, 0.7)
@@ -79,8 +80,11 @@ def run(quick: bool = False) -> dict:
         runtime.predicted_state(state, runtime.act_time_s(t))  # standing: ZMP held
         predict_standing[i] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        plan = runtime.planner.replan(state)
+        runtime.planner.replan(state)
         replan_only[i] = time.perf_counter() - t0
+        plans.append(res.plan)
+    # in a pass of their own, so that the trigger ticks above run as they always did
+    for i, plan in enumerate(plans):
         t0 = time.perf_counter()
         window = runtime.whole_body.first_window(plan)
         window_only[i] = time.perf_counter() - t0
