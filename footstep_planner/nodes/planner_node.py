@@ -20,7 +20,6 @@ sample planned from), ``/diagnostics``. All names are remappable.
 """
 from __future__ import annotations
 
-import gc
 import sys
 import time
 
@@ -35,6 +34,7 @@ from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
 import msg_adapters as ma
+from footstep_planner.collector import TickCollector
 from footstep_planner.exceptions import ConfigurationError
 from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
 from footstep_planner.runtime import PlannerRuntime, all_param_specs
@@ -117,10 +117,8 @@ class FootstepPlannerNode(Node):
             if topic not in self._pubs:
                 self._pubs[topic] = self.create_publisher(msg_type, topic, 10)
         self._timer = self.create_timer(self._values['node.tick_period_s'], self._on_tick)
-        gc.collect()
-        gc.freeze()   # start-up objects never get scanned again
-        gc.disable()  # no collector pauses in the tick; young objects collected at 1 Hz
-        self._next_gc = 0.0
+        self._collector = TickCollector(period_s=1.0)  # young objects collected at 1 Hz
+        self._collector.start()
         self.get_logger().info('footstep planner active')
 
     def _now_s(self) -> float:
@@ -143,9 +141,7 @@ class FootstepPlannerNode(Node):
         # the callback's own I/O (draining, publishing) beside the tick's work: a RELIABLE
         # publisher can block while a subscriber does not acknowledge
         self.runtime.io_stats.record(time.perf_counter() - t0 - result.duration_s)
-        if now_s >= self._next_gc:
-            self._next_gc = now_s + 1.0
-            gc.collect(0)
+        self._collector.after_tick(now_s)
 
     def destroy_node(self):
         self._inputs.destroy()
