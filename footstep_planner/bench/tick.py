@@ -6,7 +6,9 @@ Steady tick: inputs fresh, no trigger (target median <= 50 us). Trigger tick: a 
 state, prediction to the act time + replan + first whole-body window + JointTrajectory
 message (target p99 <= 500 us). Baselines in the same run: the replan alone, so the ratio
 shows what the tick adds, and the prediction alone (standing, and 50 ms under a running
-plan's command). The trigger tick's other steps are timed alone beside it, on the same
+plan's command). The ticks run under the node's garbage-collector regime
+(``collector.TickCollector``: nothing collected inside a tick, young objects once a simulated
+second). The trigger tick's other steps are timed alone beside it, on the same
 plan: the first whole-body window (``WholeBodyGenerator.first_window``) and its message
 (``TrajectoryBuilder.build``).
 """
@@ -17,6 +19,7 @@ import time
 import numpy as np
 
 from footstep_planner.bench.stats import summarize_us
+from footstep_planner.collector import TickCollector
 from footstep_planner.runtime import PlannerRuntime
 from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
 
@@ -38,9 +41,18 @@ def standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),
 
 
 def run(quick: bool = False) -> dict:
+    collector = TickCollector(period_s=1.0)   # as planner_node
+    try:
+        return _run(quick, collector)
+    finally:
+        collector.stop()
+
+
+def _run(quick: bool, collector: TickCollector) -> dict:
     from footstep_planner.config import load_param_file
     runtime = PlannerRuntime(load_param_file())   # as the node runs: config/planner.yaml
     runtime.warm_up()
+    collector.start()
     period = runtime.params['node.tick_period_s']
     n_steady = 500 if quick else 20000
     t = 1.0
@@ -50,6 +62,7 @@ def run(quick: bool = False) -> dict:
         t += period
         standing_inputs(runtime, t)
         steady[i] = runtime.tick(t).duration_s
+        collector.after_tick(t)
     rng = np.random.default_rng(7)
     n_trig = 30 if quick else 1000
     trigger, replan_only = np.empty(n_trig), np.empty(n_trig)
@@ -65,9 +78,11 @@ def run(quick: bool = False) -> dict:
         t += 1.0
         standing_inputs(runtime, t)      # the trigger's origin: standing at (0, 0)
         runtime.tick(t)
+        collector.after_tick(t)
         t += period
         standing_inputs(runtime, t, com, vel)
         res = runtime.tick(t)
+        collector.after_tick(t)
         if not res.replanned:
             raise RuntimeError('the pushed state did not trigger a replan')
         trigger[i] = res.duration_s
