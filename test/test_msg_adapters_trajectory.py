@@ -94,6 +94,18 @@ def test_builder_matches_fresh_messages_and_rotates_its_buffers():
         builder.build(plan, 0, 41)
 
 
+def test_builder_rewrites_only_what_changed_and_stays_exact():
+    # a pooled message keeps its names and point times; every mix of window lengths and
+    # stamps must still come out as a fresh message would
+    plan = make_plan(t0=2.0)
+    builder = ma.TrajectoryBuilder(max_points=40, n_buffers=1)
+    for start, stop, stamp in ((0, 40, 2.0), (0, 40, 2.0), (0, 20, 2.0), (0, 40, 2.0),
+                               (10, 30, 0.0), (0, 40, 1.5), (3, 40, 2.0), (0, 40, 0.0),
+                               (0, 40, 2.0)):
+        msg = builder.build(plan, start, stop, stamp_s=stamp)
+        assert msg == ma.joint_plan_to_trajectory(plan, start, stop, stamp_s=stamp)
+
+
 def good_msg():
     return ma.joint_plan_to_trajectory(make_plan(), 0, 10)
 

@@ -97,3 +97,39 @@ def test_last_zmp_change_is_the_start_of_the_final_stretch(rows):
     ref = np.array(rows, dtype=np.float64) * 0.01
     changes = np.flatnonzero(np.any(ref[1:] != ref[:-1], axis=1))
     assert last_zmp_change(ref) == (changes[-1] + 1 if changes.size else 0)
+
+
+def test_compiled_step_plan_arrays_equal_the_reference_functions():
+    # step_plan_arrays is the tick's fast path; the readable definitions are zmp_reference,
+    # com_trajectory and sole_trajectories: the same values, bit for bit
+    from footstep_planner.plan_builder import build_step_plan
+    from footstep_planner.steps import zmp_reference
+    from footstep_planner.swing import sole_trajectories
+    planner = FootPlacementPlanner()
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        ang, speed = rng.uniform(0, 2 * np.pi), rng.uniform(0.3, 0.9)
+        st = PlannerState(zmp=(0.01, -0.01), com=(0.03 * np.cos(ang), 0.03 * np.sin(ang)),
+                          com_vel=(speed * np.cos(ang), speed * np.sin(ang)),
+                          left_sole=(0.02, 0.09), right_sole=(-0.01, -0.09), time_s=2.0)
+        s, side, origin, lo, hi = planner.prepare(st)
+        z, f, count = planner.optimize(lo, hi)
+        com0 = (s.com[0] - origin[0], s.com[1] - origin[1])
+        plan = build_step_plan(planner.problem, z, planner.lq, s.time_s, planner.n_out, side,
+                               origin, f, count, True, '', com0, s.com_vel)
+        ref = zmp_reference(planner.problem, z, planner.n_out)
+        a_pos, _, a_c, b_pos, _, b_c = sole_trajectories(planner.problem, z, planner.n_out)
+        com = np.empty_like(ref)
+        vel = np.empty_like(ref)
+        for axis in range(2):
+            com[:, axis], vel[:, axis] = planner.lq.com_trajectory(com0[axis], s.com_vel[axis],
+                                                                   ref[:, axis])
+        for arr in (ref, com, a_pos, b_pos):
+            arr[:, 0] += origin[0]
+            arr[:, 1] += origin[1]
+        left, right = (a_pos, b_pos) if side == 'left' else (b_pos, a_pos)
+        lc, rc = (a_c, b_c) if side == 'left' else (b_c, a_c)
+        for got, want in ((plan.zmp_ref, ref), (plan.com, com), (plan.com_vel, vel),
+                          (plan.left_sole, left), (plan.right_sole, right),
+                          (plan.left_contact, lc), (plan.right_contact, rc)):
+            np.testing.assert_array_equal(got, want)

@@ -258,3 +258,21 @@ def test_bad_references_and_states_are_refused():
         lq.nondivergence_residual(None, 0.0, 0.0, [0.0])
     with pytest.raises(ValueError, match='zmp_ref'):
         lq.feedforward(np.zeros((2, 2, 2)))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(min_value=1, max_value=400), st.floats(-0.1, 0.1), st.floats(-0.5, 0.5))
+def test_com_prefix_kernel_is_the_full_kernel_cut_short(n_keep, x0, xdot0):
+    # the whole-body window reads only its first frames' COM: the prefix kernel must give
+    # exactly those of com_kernel, the eq. 30 residual included
+    from footstep_planner.singular_lq import com_kernel, com_prefix_kernel
+    lq = SingularLQ(discretization='euler')
+    rng = np.random.default_rng(n_keep)
+    pref = np.cumsum(rng.normal(scale=0.01, size=400))
+    x_full, v_full = np.empty(400), np.empty(400)
+    r_full = com_kernel(x0, xdot0, pref, lq.omega, lq.lam, lq.mu, 1e-9, x_full, v_full)
+    x, v = np.full(400, np.nan), np.full(400, np.nan)
+    r = com_prefix_kernel(x0, xdot0, pref, lq.omega, lq.lam, lq.mu, 1e-9, n_keep, x, v)
+    assert r == r_full
+    np.testing.assert_array_equal(x[:n_keep], x_full[:n_keep])
+    np.testing.assert_array_equal(v[:n_keep], v_full[:n_keep])
