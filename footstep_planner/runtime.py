@@ -55,6 +55,12 @@ def _once(build, *args):
     yield build(*args)
 
 
+def _later(pieces, *args):
+    """``pieces(*args)`` (a job in the form of ``msg_adapters.plan_path_pieces``) set up at
+    its first ``next()``, in a later tick, instead of in the tick that makes it."""
+    yield from pieces(*args)
+
+
 @dataclass
 class TickResult:
     """What one tick produced. Reused from tick to tick: consume it before the next one."""
@@ -378,8 +384,8 @@ class PlannerRuntime:
         # (topic, pieces): each next() does ~40 poses of work, None until the message
         self._pending = [
             ('planned_footstep_markers', _once(ma.footsteps_to_markers, plan, fid, now_r)),
-            ('planned_com', ma.plan_path_pieces(plan, 'com', fid, stride=stride)),
-            ('planned_zmp', ma.plan_path_pieces(plan, 'zmp', fid, stride=stride)),
+            ('planned_com', _later(ma.plan_path_pieces, plan, 'com', fid, stride)),
+            ('planned_zmp', _later(ma.plan_path_pieces, plan, 'zmp', fid, stride)),
         ]
 
     def _background(self, now_r, res, t_start) -> None:
