@@ -35,10 +35,9 @@ def run(quick: bool = False) -> dict:
         ``{'mujoco': {figure: value}}`` with the figures of the module docstring.
 
     """
-    import mujoco
-
     from footstep_planner.bridge.drivers.mujoco.driver import MujocoDriver
     import hrp3l_description as hrp
+    import mujoco
 
     runs = 300 if quick else 5000
     driver = MujocoDriver()

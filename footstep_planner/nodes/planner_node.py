@@ -23,13 +23,13 @@ sample planned from), ``/diagnostics``. All names are remappable.
 """
 from __future__ import annotations
 
-import gc
 import sys
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from footstep_planner.exceptions import ConfigurationError
 from footstep_planner.nodes.ros_params import declare_from_specs, validating_callback
+from footstep_planner.runtime.collector import TickCollector
 from footstep_planner.runtime.planner_runtime import all_param_specs, PlannerRuntime
 import msg_adapters as ma
 from msg_adapters.planner_inputs import InputDecoder, OPTIONAL_INPUTS, PLANNER_INPUTS
@@ -126,10 +126,8 @@ class FootstepPlannerNode(Node):
             if topic not in self._pubs:
                 self._pubs[topic] = self.create_publisher(msg_type, topic, 10)
         self._timer = self.create_timer(self._values['node.tick_period_s'], self._on_tick)
-        gc.collect()
-        gc.freeze()   # start-up objects never get scanned again
-        gc.disable()  # no collector pauses in the tick; young objects collected at 1 Hz
-        self._next_gc = 0.0
+        self._collector = TickCollector(period_s=1.0)  # young objects collected at 1 Hz
+        self._collector.start()
         self.get_logger().info('footstep planner active')
 
     def _now_s(self) -> float:
@@ -152,9 +150,7 @@ class FootstepPlannerNode(Node):
         # the callback's own I/O (draining, publishing) beside the tick's work: a RELIABLE
         # publisher can block while a subscriber does not acknowledge
         self.runtime.io_stats.record(time.perf_counter() - t0 - result.duration_s)
-        if now_s >= self._next_gc:
-            self._next_gc = now_s + 1.0
-            gc.collect(0)
+        self._collector.after_tick(now_s)
 
     def destroy_node(self):
         self._inputs.destroy()

@@ -129,6 +129,11 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self.recorded_act_times = {}
 
     # ------------------------------------------------------------- start-up
+    @property
+    def trajectory_builder(self) -> ma.TrajectoryBuilder:
+        """Return the pooled builder of the ``joint_trajectory`` messages (the tick bench)."""
+        return self._builder
+
     def warm_up(self) -> None:
         """Compile and exercise every hot path once (numba), before the node goes active."""
         self.planner.warm_up()

@@ -32,6 +32,11 @@ def _once(build, *args):
     yield build(*args)
 
 
+def _later(pieces, *args):
+    """Yield from ``pieces(*args)`` set up at the first ``next()``, a tick after the replan."""
+    yield from pieces(*args)
+
+
 class ReplanDecision:
     """Plan from the predicted state, then adopt the plan or keep the running one."""
 
@@ -155,8 +160,8 @@ class ReplanDecision:
         # (topic, pieces): each next() builds ``chunk_poses`` (40) poses, None until the message
         self._pending = [
             ('planned_footstep_markers', _once(ma.footsteps_to_markers, plan, fid, now_r)),
-            ('planned_com', ma.plan_path_pieces(plan, 'com', fid, stride=stride)),
-            ('planned_zmp', ma.plan_path_pieces(plan, 'zmp', fid, stride=stride)),
+            ('planned_com', _later(ma.plan_path_pieces, plan, 'com', fid, stride)),
+            ('planned_zmp', _later(ma.plan_path_pieces, plan, 'zmp', fid, stride)),
         ]
 
     if TYPE_CHECKING:  # WindowStreaming's (PlannerRuntime has both mixins)

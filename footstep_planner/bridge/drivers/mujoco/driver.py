@@ -32,8 +32,7 @@ from footstep_planner.bridge.drivers.base import DriverError, MotorDriver
 from footstep_planner.bridge.drivers.mock.driver import Push
 from footstep_planner.bridge.drivers.mujoco import model as mjmodel
 from footstep_planner.bridge.drivers.mujoco.sensors import (add_sensors, contact_wrenches,
-                                                            SensorReader, SIDES,
-                                                            zmp_of_wrenches)
+                                                            SensorReader, SIDES, zmp_of_wrenches)
 from footstep_planner.bridge.estimator import KinematicEstimator
 from footstep_planner.types import ImuSample, JointStateSample, WrenchSample
 import hrp3l_description as hrp
