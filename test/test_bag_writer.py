@@ -6,7 +6,8 @@ from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from footstep_planner.bags import typesupport
-from footstep_planner.bags.writer import BagWriter, qos_to_dict
+from footstep_planner.bags.qos import qos_to_dict
+from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError
 from geometry_msgs.msg import WrenchStamped
 from hypothesis import given, settings
@@ -138,8 +139,8 @@ def test_schemas_alone_decode_every_message_like_foxglove(tmp_path):
         schema = summary.schemas[channel.schema_id]
         assert channel.metadata['topic_type_hash'] == typesupport.type_hash(schema.name)
         assert channel.metadata['topic_type_hash'].startswith('RIHS01_')
-    for (schema, channel, message, value), (topic, msg, log_ns, pub_ns) in zip(decoded,
-                                                                              written):
+    for (schema, channel, message, value), (topic, msg, log_ns, pub_ns) in zip(
+            decoded, written):
         assert channel.topic == topic
         assert (message.log_time, message.publish_time) == (log_ns, pub_ns)
     status = next(v for _, c, _, v in decoded if c.topic == '/diagnostics').status[0]

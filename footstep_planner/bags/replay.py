@@ -42,13 +42,14 @@ from pathlib import Path
 import time
 
 from footstep_planner.bags import typesupport
+from footstep_planner.bags.qos import default_qos
 from footstep_planner.bags.reader import BagReader, DecodeError, RawMessage
 from footstep_planner.bags.replay_inputs import absolute, resolve_inputs
 # re-exported: the replay's public names, as the command line and the tests import them
 from footstep_planner.bags.replay_inputs import MissingInputsError, parse_remaps  # noqa: F401
 from footstep_planner.bags.replay_runtime import node_inputs, planner_runtime, recorded_act_times
 from footstep_planner.bags.replay_summary import _plan_record, ReplaySummary
-from footstep_planner.bags.writer import BagWriter, default_qos
+from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError, InputError
 from msg_adapters.cdr_inputs import cdr_reader_for, header_stamp_ns
 import yaml
