@@ -6,7 +6,7 @@ reads from the good file before the damage (rows compared with what ``sqlite3`` 
 the good file, not with the code under test), and says where the damage starts."""
 import sqlite3
 
-from footstep_planner.bags import sqlite_scan
+from footstep_planner.bags import sqlite_salvage, sqlite_scan
 from footstep_planner.bags.writer import BagWriter
 from hypothesis import given, HealthCheck, settings
 from hypothesis import strategies as st
@@ -101,7 +101,7 @@ PAGE = 4096   # rosbags' (SQLite's default) page size
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(fraction=st.floats(0.02, 0.999), whole_pages=st.booleans())
 def test_truncated_anywhere_keeps_the_rows_before_the_cut(tmp_path, good, fraction,
-                                                         whole_pages):
+                                                          whole_pages):
     data, rows = good
     size = int(len(data) * fraction)
     if whole_pages:   # as a file system that lost its last unwritten pages leaves it
@@ -283,9 +283,9 @@ def test_salvage_reads_the_rows_of_a_file_sqlite_cannot_walk(tmp_path, good):
             conn.execute('SELECT id, data FROM messages ORDER BY id').fetchall()
     finally:
         conn.close()
-    salvaged, lost = sqlite_scan.salvage_messages(path)
+    salvaged, lost = sqlite_salvage.salvage_messages(path)
     assert lost == 0 and {rid: (tid, t, payload) for rid, tid, t, payload in salvaged} == rows
-    assert sqlite_scan.salvage_messages(path, after_id=N_ROWS - 10)[0] == salvaged[-10:]
+    assert sqlite_salvage.salvage_messages(path, after_id=N_ROWS - 10)[0] == salvaged[-10:]
     scan, found = _scan(tmp_path, bytes(damaged), 'no_root_copy.db3')
     assert found == _by_time(rows) and scan.chunks == [] and len(scan.damage) == 1
     assert f'{N_ROWS} rows read from the file' in str(scan.damage[0])

@@ -36,18 +36,15 @@ offset in a B-tree file.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-import mmap
 from pathlib import Path
 import sqlite3
 import struct
 
-MAGIC = b'SQLite format 3\x00'
+from footstep_planner.bags.sqlite_salvage import MAGIC, page_size_of, salvage_messages
+
 #: rows per block: what one read of the scan's row ranges gets at a time
 BLOCK_ROWS = 4096
-_LEAF_TABLE_PAGE = 0x0D
-_U16, _U32 = struct.Struct('>H'), struct.Struct('>I')
-#: record serial type -> byte width of a signed big-endian integer (SQLite file format 2.1)
-_INT_WIDTHS = {1: 1, 2: 2, 3: 3, 4: 4, 5: 6, 6: 8}
+_U32 = struct.Struct('>I')
 
 
 @dataclass
@@ -79,7 +76,7 @@ class BlockRef:
 class Topic:
     """One row of ``topics``, with its type's definition if the file has one."""
 
-    id: int
+    id: int  # noqa: A003 (the topics table's column, as rosbag2 names it)
     name: str
     type_name: str
     serialization_format: str
@@ -233,10 +230,10 @@ def _header_damage(path, size: int):
         header = fh.read(100)
     if len(header) < 100:
         return Damage(str(path), None, f'file of {size} bytes ends inside its header')
-    page_size = _U16.unpack_from(header, 16)[0]
-    page_size = 65536 if page_size == 1 else page_size
-    if page_size < 512 or page_size & (page_size - 1):
-        return Damage(str(path), None, f'header names a page size of {page_size} bytes')
+    page_size = page_size_of(header)
+    if page_size is None:
+        raw = int.from_bytes(header[16:18], 'big')
+        return Damage(str(path), None, f'header names a page size of {raw} bytes')
     pages = _U32.unpack_from(header, 28)[0]
     # the page count is valid when written by a version that kept it (SQLite 2.1)
     if size % page_size or (header[24:28] == header[92:96] and pages * page_size > size):
@@ -280,7 +277,7 @@ def _scan_tables(conn, scan: FileScan, truncated: bool) -> None:
         scan.loose.append((t_ns, t_ns, tid, 0, data))
         scan.counts[tid] = scan.counts.get(tid, 0) + 1
     reason = (f'messages not read through SQLite ({error}); {len(salvaged)} rows read '
-              'from the file\'s pages directly')
+              "from the file's pages directly")
     if lost:
         reason += f', {lost} with bytes missing (lost)'
     scan.damage.append(Damage(scan.path, last_id, reason))
@@ -337,142 +334,3 @@ def block_messages(conn, ref: BlockRef, wanted: dict) -> tuple:
     if not ordered:
         out.sort(key=lambda m: m[0])
     return out, counts, error
-
-
-# -- salvage: messages rows straight from the file's pages --------------------------------
-def _varint(buf, pos: int) -> tuple:
-    value = 0
-    for i in range(8):
-        byte = buf[pos + i]
-        value = (value << 7) | (byte & 0x7F)
-        if byte < 0x80:
-            return value, pos + i + 1
-    return (value << 8) | buf[pos + 8], pos + 9
-
-
-def _record_types(payload: bytes):
-    """(serial types, header size) of a record whose header is shaped like a ``messages``
-    row's (id stored as NULL, two integers, a blob), else None."""
-    header_size, pos = _varint(payload, 0)
-    types = []
-    while pos < header_size and len(types) < 5:
-        serial, pos = _varint(payload, pos)
-        types.append(serial)
-    if len(types) != 4 or pos != header_size or types[0] != 0 or types[3] < 12 \
-            or types[3] % 2:
-        return None
-    return types, header_size
-
-
-def _message_row(payload: bytes):
-    """(topic id, timestamp, data) if ``payload`` is a whole record shaped like a
-    ``messages`` row, else None."""
-    shape = _record_types(payload)
-    if shape is None:
-        return None
-    types, body = shape
-    values = []
-    for serial in types[1:3]:
-        if serial in (8, 9):
-            values.append(serial - 8)
-        elif serial in _INT_WIDTHS:
-            width = _INT_WIDTHS[serial]
-            values.append(int.from_bytes(payload[body:body + width], 'big', signed=True))
-            body += width
-        else:
-            return None
-    if len(payload) - body != (types[3] - 12) // 2:
-        return None
-    return values[0], values[1], payload[body:]
-
-
-def salvage_messages(path, after_id=None) -> tuple:
-    """([(row id, topic id, timestamp ns, data)] of every ``messages`` row found whole in
-    the table-leaf pages of the file, by row id; how many rows shaped like messages lost
-    bytes of their overflow pages). Never raises for damaged content.
-
-    Args:
-        path: the ``.db3`` file.
-        after_id: only rows with a larger row id (all if None).
-    """
-    try:
-        with open(path, 'rb') as fh:
-            data = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ)
-    except (OSError, ValueError):
-        return [], 0
-    with data:
-        return _salvage(data, after_id)
-
-
-def _salvage(data, after_id) -> tuple:
-    if len(data) < 100 or data[:16] != MAGIC:
-        return [], 0
-    page_size = _U16.unpack_from(data, 16)[0]
-    page_size = 65536 if page_size == 1 else page_size
-    if page_size < 512 or page_size & (page_size - 1):
-        return [], 0
-    usable = page_size - data[20]
-    # the last page may be cut short: its cells that are whole still count
-    n_pages = -(-len(data) // page_size)
-    max_local = usable - 35
-    min_local = (usable - 12) * 32 // 255 - 23
-    found, lost = {}, 0
-    for pgno in range(1, n_pages + 1):
-        base = (pgno - 1) * page_size
-        head = base + (100 if pgno == 1 else 0)
-        if head + 8 > len(data) or data[head] != _LEAF_TABLE_PAGE:
-            continue
-        n_cells = _U16.unpack_from(data, head + 3)[0]
-        for i in range(n_cells):
-            try:
-                row, missing = _leaf_cell(data, base, head, i, page_size, usable, n_pages,
-                                          max_local, min_local)
-            except (IndexError, ValueError, struct.error):
-                continue  # a damaged or cut-short page: its other cells may be whole
-            lost += missing
-            if row is not None and (after_id is None or row[0] > after_id):
-                found.setdefault(row[0], row)
-    return [found[k] for k in sorted(found)], lost
-
-
-def _leaf_cell(data, base, head, i, page_size, usable, n_pages, max_local, min_local):
-    """(row or None, 1 if a messages-shaped row lost its overflow bytes else 0) of cell
-    ``i`` of the table-leaf page at ``base``."""
-    ptr = _U16.unpack_from(data, head + 8 + 2 * i)[0]
-    if not head - base + 8 <= ptr < page_size:
-        return None, 0
-    size, pos = _varint(data, base + ptr)
-    rowid, pos = _varint(data, pos)
-    if size <= max_local:
-        local = size
-    else:
-        local = min_local + (size - min_local) % (usable - 4)
-        if local > max_local:
-            local = min_local
-    if pos + local > min(base + page_size, len(data)):
-        return None, 0
-    payload = bytes(data[pos:pos + local])
-    if local < size:
-        parts, remaining, page = [payload], size - local, _U32.unpack_from(data, pos + local)[0]
-        while remaining > 0:
-            if not 1 <= page <= n_pages:
-                # only the start of the record is here: count it if it looks like a message
-                return None, int(_message_head(payload))
-            start = (page - 1) * page_size
-            take = min(remaining, usable - 4)
-            if start + 4 + take > len(data):   # in the cut-short last page
-                return None, int(_message_head(payload))
-            parts.append(bytes(data[start + 4:start + 4 + take]))
-            remaining -= take
-            page = _U32.unpack_from(data, start)[0]
-        payload = b''.join(parts)
-    row = _message_row(payload)
-    return ((rowid, *row) if row is not None else None), 0
-
-
-def _message_head(payload: bytes) -> bool:
-    """Whether a record's start (its header) is shaped like a ``messages`` row's."""
-    try:
-        return _record_types(payload) is not None
-    except IndexError:
-        return False
