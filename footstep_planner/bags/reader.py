@@ -4,38 +4,29 @@
 Read rosbag2 bags, MCAP (Iron and later) or sqlite3 (Humble and earlier).
 
 A bag directory (``metadata.yaml`` + one or more ``.mcap`` or ``.db3`` files, split bags in
-order) or a bare ``.mcap`` or ``.db3``, as ``ros2 bag record`` writes them.
+order) or a bare ``.mcap`` or ``.db3``, as ``ros2 bag record`` writes them
+(:mod:`bag_files`).
 
 Messages come out as serialised CDR bytes in log-time order; :meth:`BagReader.decode` turns
 one into the rclpy message with ``rclpy.serialization``, the exact decoder the live node's
 subscriptions use, so a replay sees what the node would have seen. Damaged files give up
 everything readable; :attr:`BagReader.damage` says where the damage starts and why (see
-:mod:`mcap_scan` and :mod:`sqlite_scan`). Supported: MCAP profile ``ros2``, schemas
-``ros2msg``/``ros2idl`` (decoding uses the installed type of that name either way), message
-encoding ``cdr``; sqlite3 schema versions 1 to 4 (their ``topics`` name each type, which is
-decoded with the installed type; a definition is kept when the file has one), ``cdr``.
+:mod:`mcap_scan` and :mod:`sqlite_scan`). What each storage supports is in
+:mod:`mcap_storage` and :mod:`sqlite_storage`, the storage-specific halves of the reader.
 :meth:`BagReader.batches` gives the same messages a chunk (MCAP) or a block of rows (sqlite3)
-at a time, for a replay's loop. An sqlite3 bag has one time per message, its receive time: it
-is the log and the publish time both.
+at a time, for a replay's loop.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 import heapq
 from pathlib import Path
-import re
 from typing import NamedTuple
 
-from footstep_planner.bags import sqlite_scan, typesupport
-from footstep_planner.bags.mcap_scan import (chunk_messages, Damage, load_chunk, open_buffer,
-                                             read_chunk, scan_file)
-from footstep_planner.bags.writer import qos_to_dict
+from footstep_planner.bags import mcap_storage, sqlite_storage, typesupport
+from footstep_planner.bags.bag_files import declared_topics, resolve_files
+from footstep_planner.bags.qos import parse_qos
 from footstep_planner.exceptions import BagError
-import yaml
-
-SCHEMA_ENCODINGS = ('ros2msg', 'ros2idl')
-#: storage identifier (metadata.yaml) -> file suffix
-STORAGES = {'mcap': '.mcap', 'sqlite3': '.db3'}
 
 
 class DecodeError(BagError):
@@ -72,23 +63,6 @@ class RawMessage(NamedTuple):
     data: bytes
 
 
-def _natural_key(path: Path):
-    return [int(t) if t.isdigit() else t for t in re.split(r'(\d+)', path.name)]
-
-
-def _parse_qos(value) -> list:
-    """
-    Return offered_qos_profiles as v9 dicts; [] if unreadable (it is only a hint).
-
-    As found in metadata.yaml (v9 list, older YAML text) or MCAP channel metadata (YAML text).
-    """
-    try:
-        items = yaml.safe_load(value) if isinstance(value, str) else value
-        return [qos_to_dict(p) for p in items or []]
-    except Exception:  # malformed QoS text never stops reading the messages
-        return []
-
-
 class BagReader:
     """
     An open bag: scanned here (one pass per file); iterate :meth:`messages`.
@@ -101,153 +75,53 @@ class BagReader:
 
     """
 
-    def __init__(self, path):
+    def __init__(self, path) -> None:
         self.path = Path(path)
         self.damage: list = []
-        self.metadata: dict | None = None
-        self.storage = 'mcap'          # or 'sqlite3', from metadata.yaml or the files
-        self.files = self._resolve_files()
-        scan = sqlite_scan.scan_file if self.storage == 'sqlite3' else scan_file
-        self._scans = [scan(f) for f in self.files]
+        self.files, self.storage, self.metadata = resolve_files(self.path, self.damage)
+        self._storage = sqlite_storage if self.storage == 'sqlite3' else mcap_storage
+        self._scans = [self._storage.scan_file(f) for f in self.files]
         for scan in self._scans:
             self.damage.extend(scan.damage)
-        self._channels = {}            # (file index, channel id) -> (topic, type, problem)
+        # (file index, channel id) -> (topic, type, problem)
+        self._channels: dict = {}
         self.topics = self._collect_topics()
-
-    # -- locating the files ---------------------------------------------------------------
-    def _resolve_files(self) -> list:
-        if not self.path.exists():
-            raise BagError(f'{self.path}: no such bag (directory, .mcap or .db3 file)')
-        if self.path.is_file():
-            if self.path.suffix == '.db3' or sqlite_scan.is_sqlite(self.path):
-                self.storage = 'sqlite3'
-            return [self.path]
-        meta_path = self.path / 'metadata.yaml'
-        if meta_path.is_file():
-            try:
-                info = yaml.safe_load(meta_path.read_text(encoding='utf-8'))
-                self.metadata = info['rosbag2_bagfile_information']
-                if not isinstance(self.metadata, dict):
-                    raise ValueError('rosbag2_bagfile_information is not a mapping')
-                storage = self.metadata.get('storage_identifier') or self._storage_of_files()
-                names = [str(n) for n in self.metadata.get('relative_file_paths') or []]
-            except Exception as exc:  # a broken metadata.yaml: fall back to the files
-                self.damage.append(Damage(str(meta_path), 0, f'unreadable: {exc}'))
-                self.metadata, storage, names = None, self._storage_of_files(), []
-            if not isinstance(storage, str) or storage not in STORAGES:
-                raise BagError(f'{self.path}: storage {storage!r} is not supported, only '
-                               + ' and '.join(STORAGES))
-            self.storage = storage
-            mode = (self.metadata or {}).get('compression_mode')
-            if mode in ('file', 'message'):
-                raise BagError(f'{self.path}: {mode}-compressed bags are not supported '
-                               '(ros2 bag decompress it first)')
-            files = []
-            for name in names:
-                candidate = self.path / name
-                if candidate.is_file():
-                    files.append(candidate)
-                else:
-                    self.damage.append(Damage(str(candidate), 0, 'listed in metadata.yaml '
-                                              'but missing'))
-            if files:
-                return files
-        if self.metadata is None:
-            self.storage = self._storage_of_files()
-        files = sorted(self.path.glob('*' + STORAGES[self.storage]), key=_natural_key)
-        if not files:
-            raise BagError(f'{self.path}: not a bag (no metadata.yaml and no '
-                           f'{STORAGES[self.storage]} file)')
-        return files
-
-    def _storage_of_files(self) -> str:
-        """A bag directory's storage as its files say: mcap unless it has only .db3 files."""
-        if not any(self.path.glob('*.mcap')) and any(self.path.glob('*.db3')):
-            return 'sqlite3'
-        return 'mcap'
 
     # -- topics ---------------------------------------------------------------------------
     def _collect_topics(self) -> dict:
-        meta_topics = {}
-        entries = (self.metadata or {}).get('topics_with_message_count')
-        for entry in entries if isinstance(entries, list) else []:
-            tm = entry.get('topic_metadata', {}) if isinstance(entry, dict) else {}
-            if isinstance(tm, dict) and tm.get('name'):
-                meta_topics[tm['name']] = tm
+        """Return the bag's topics by name (sorted), from every file's channels."""
+        declared = declared_topics(self.metadata)
         topics: dict = {}
-        channels_of = self._sqlite_channels if self.storage == 'sqlite3' else \
-            self._mcap_channels
         for index, scan in enumerate(self._scans):
-            channels = channels_of(scan, meta_topics)
-            for channel_id, (name, type_name, problem, qos, definition, encoding,
-                             type_hash) in channels.items():
-                try:
-                    type_name = typesupport.normalize_type_name(type_name)
-                except typesupport.UnknownTypeError:
-                    problem = problem or f'schema name {type_name!r} is not a ROS type'
-                self._channels[(index, channel_id)] = (name, type_name, problem)
-                info = topics.get(name)
-                if info is None:
-                    info = TopicInfo(name, type_name, 'cdr', _parse_qos(qos), 0, definition,
-                                     encoding, type_hash, problem)
-                    topics[name] = info
-                info.message_count += scan.counts.get(channel_id, 0)
+            channels = self._storage.channels(scan, declared, self.damage)
+            for channel_id, channel in channels.items():
+                self._add_channel(topics, index, channel_id, channel,
+                                  scan.counts.get(channel_id, 0))
             orphans = sum(n for cid, n in scan.counts.items() if cid not in channels)
-            if orphans and self.storage == 'sqlite3':
-                self.damage.append(sqlite_scan.Damage(
-                    scan.path, None, f'{orphans} messages of topic ids that are not in its '
-                    'topics table'))
-            elif orphans:
-                self.damage.append(Damage(scan.path, 0, f'{orphans} messages on channels '
-                                          'that are not defined (their record is damaged)'))
-        for name, tm in meta_topics.items():  # declared topics that had no channel (0 msgs)
+            if orphans:
+                self.damage.append(self._storage.orphans_damage(scan.path, orphans))
+        for name, tm in declared.items():  # declared topics that had no channel (0 msgs)
             if name not in topics:
                 topics[name] = TopicInfo(name, str(tm.get('type', '')),
                                          str(tm.get('serialization_format', 'cdr')),
-                                         _parse_qos(tm.get('offered_qos_profiles', '')), 0,
+                                         parse_qos(tm.get('offered_qos_profiles', '')), 0,
                                          '', '', str(tm.get('type_description_hash', '')))
         return dict(sorted(topics.items()))
 
-    def _mcap_channels(self, scan, meta_topics: dict) -> dict:
-        """channel id -> (topic, type name, problem, QoS, definition, its encoding, type
-        hash) of one MCAP file's channels."""
-        if scan.profile and scan.profile != 'ros2':
-            self.damage.append(Damage(scan.path, 8, f'profile {scan.profile!r}, not ros2;'
-                                      ' decoding may fail'))
-        out = {}
-        for channel_id, channel in scan.channels.items():
-            schema = scan.schemas.get(channel.schema_id)
-            meta = meta_topics.get(channel.topic, {})
-            problem = ''
-            if schema is None:
-                problem = 'no schema for this channel'
-            elif schema.encoding not in SCHEMA_ENCODINGS:
-                problem = f'schema encoding {schema.encoding!r} is not supported'
-            elif channel.message_encoding != 'cdr':
-                problem = f'message encoding {channel.message_encoding!r} is not cdr'
-            out[channel_id] = (
-                channel.topic, schema.name if schema else str(meta.get('type', '')), problem,
-                meta.get('offered_qos_profiles',
-                         channel.metadata.get('offered_qos_profiles', '')),
-                schema.data.decode('utf-8', 'replace') if schema else '',
-                schema.encoding if schema else '',
-                str(meta.get('type_description_hash')
-                    or channel.metadata.get('topic_type_hash', '')))
-        return out
-
-    @staticmethod
-    def _sqlite_channels(scan, meta_topics: dict) -> dict:
-        """What :meth:`_mcap_channels` gives, of one sqlite3 file's ``topics`` rows."""
-        out = {}
-        for topic_id, topic in scan.topics.items():
-            meta = meta_topics.get(topic.name, {})
-            problem = ('' if topic.serialization_format == 'cdr' else
-                       f'serialization format {topic.serialization_format!r} is not cdr')
-            out[topic_id] = (topic.name, topic.type_name, problem,
-                             meta.get('offered_qos_profiles', topic.offered_qos_profiles),
-                             topic.definition, topic.definition_encoding,
-                             str(meta.get('type_description_hash') or topic.type_hash))
-        return out
+    def _add_channel(self, topics: dict, index: int, channel_id: int, channel: tuple,
+                     count: int) -> None:
+        """Record one channel of file ``index``; its ``count`` messages go to its topic."""
+        name, type_name, problem, qos, definition, encoding, type_hash = channel
+        try:
+            type_name = typesupport.normalize_type_name(type_name)
+        except typesupport.UnknownTypeError:
+            problem = problem or f'schema name {type_name!r} is not a ROS type'
+        self._channels[(index, channel_id)] = (name, type_name, problem)
+        info = topics.get(name)
+        if info is None:
+            info = topics[name] = TopicInfo(name, type_name, 'cdr', parse_qos(qos), 0,
+                                            definition, encoding, type_hash, problem)
+        info.message_count += count
 
     # -- summary properties ---------------------------------------------------------------
     @property
@@ -385,7 +259,7 @@ class BagReader:
             yield from self._merged_batches(wanted, counts, batch_size)
             return
         names = {key: topic for key, (topic, _, _) in self._channels.items()}
-        buffers = {}
+        buffers: dict = {}
         try:
             for _, index, k, ref, _ in runs:
                 keep = {cid: topic for (i, cid), topic in names.items()
@@ -411,39 +285,34 @@ class BagReader:
 
     # -- one chunk (MCAP) or block of rows (sqlite3) ---------------------------------------
     def _handle(self, handles: dict, index: int):
-        """The open file ``index`` (an mmap, or an sqlite3 connection), opened once per
-        iteration; the caller closes ``handles``."""
+        """Return file ``index`` opened once per iteration (the caller closes ``handles``)."""
         if index not in handles:
-            handles[index] = (sqlite_scan.open_database(self.files[index])
-                              if self.storage == 'sqlite3' else open_buffer(self.files[index]))
+            handles[index] = self._storage.open_file(self.files[index])
         return handles[index]
 
     def _load(self, handles: dict, index: int, ref) -> list:
-        """(log, publish, channel id, sequence, bytes) of one chunk or block, by log time."""
-        handle = self._handle(handles, index)
-        if self.storage != 'sqlite3':
-            return load_chunk(handle, ref)
-        items, error = sqlite_scan.load_block(handle, ref)
-        self._late_damage(index, error)
+        """Return (log, publish, channel id, sequence, bytes) of a chunk or block, by log time."""
+        items, damage = self._storage.load(self._handle(handles, index), str(self.files[index]),
+                                           ref)
+        self._late_damage(damage)
         return items
 
     def _select(self, handles: dict, index: int, ref, keep: dict) -> tuple:
-        """([(log, publish, keep[channel id], bytes)], {channel id: messages}) of one chunk
-        or block (see ``mcap_scan.chunk_messages``)."""
-        handle = self._handle(handles, index)
-        if self.storage != 'sqlite3':
-            data, error = read_chunk(handle, ref)
-            return chunk_messages(data, keep) if not error else ([], {})
-        items, per_channel, error = sqlite_scan.block_messages(handle, ref, keep)
-        self._late_damage(index, error)
+        """
+        Return the messages of a chunk or block on the channels in ``keep``, and its counts.
+
+        As ``mcap_scan.chunk_messages``: ([(log, publish, keep[channel id], bytes)],
+        {channel id: messages}).
+        """
+        items, per_channel, damage = self._storage.select(
+            self._handle(handles, index), str(self.files[index]), ref, keep)
+        self._late_damage(damage)
         return items, per_channel
 
-    def _late_damage(self, index: int, error) -> None:
-        """A block the scan read that could not be read again (the file changed since)."""
-        if error:
-            damage = sqlite_scan.Damage(str(self.files[index]), None, error)
-            if all(str(d) != str(damage) for d in self.damage):
-                self.damage.append(damage)
+    def _late_damage(self, damage) -> None:
+        """Add the damage of a block that no longer reads (the file changed since), once."""
+        if damage is not None and all(str(d) != str(damage) for d in self.damage):
+            self.damage.append(damage)
 
     def _merged_batches(self, wanted, counts, batch_size):
         batch = []
