@@ -5,7 +5,7 @@ only for a push whose duration differs, before that push and never right after t
 previous one; a refused duration stops the run. A fake operator on a fake clock."""
 from types import SimpleNamespace
 
-from footstep_planner.demo import operator as demo_driver
+from footstep_planner.demo import operator_node as demo_driver
 from footstep_planner.demo.pushes import Push
 
 

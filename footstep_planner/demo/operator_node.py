@@ -37,9 +37,12 @@ SET_AFTER_PUSH_S = 0.05
 
 
 class Operator:
-    """The demo's node: pushes, arms, sets the push duration, and keeps what the nodes
-    report (the last planner and driver diagnostics, the planner's tick p99 over time,
-    and on request the last COM samples)."""
+    """
+    The demo's node: it arms the bridge, sets the push duration and pushes.
+
+    It keeps what the nodes report: the last planner and driver diagnostics, the planner's
+    tick p99 over time, and on request the last COM samples.
+    """
 
     def __init__(self, domain_id: int):
         self.context = rclpy.Context()
@@ -47,12 +50,12 @@ class Operator:
         self.node = rclpy.create_node('footstep_planner_demo', context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
-        self.planner_status = None        # (level, message) of the last planner report
-        self.driver_values = {}           # values of the last 'hrp3l_bridge: driver'
-        self.tick_p99_us = []             # [(epoch s, tick p99 us)] per planner report
+        self.planner_status: tuple | None = None  # (level, message) of the last planner report
+        self.driver_values: dict = {}     # values of the last 'hrp3l_bridge: driver'
+        self.tick_p99_us: list = []       # [(epoch s, tick p99 us)] per planner report
         self.com_count = 0
-        self.com_tail = None              # deque of (stamp s, x, y, vx, vy) if kept
-        self.push_duration_s = None       # the bridge's push.duration_s as we set it
+        self.com_tail: deque | None = None  # (stamp s, x, y, vx, vy) rows if kept
+        self.push_duration_s: float | None = None  # the bridge's push.duration_s as set
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 10)
         self.node.create_subscription(Odometry, '/com_state', self._on_com,
                                       qos_profile_sensor_data)
@@ -98,7 +101,7 @@ class Operator:
         return predicate()
 
     def _call(self, client, request, timeout_s: float):
-        """Return the response of a service call, or None if there was none within ``timeout_s``."""
+        """Return the response of a service call, or None without one within ``timeout_s``."""
         if not client.wait_for_service(timeout_sec=timeout_s):
             return None
         future = client.call_async(request)
@@ -110,9 +113,16 @@ class Operator:
         return bool(response is not None and response.success)
 
     def set_push_duration(self, duration_s: float, timeout_s: float = 5.0):
-        """Set the bridge's ``push.duration_s`` (s) over its parameter service; returns None
-        when the bridge took it (it then applies to the next push it receives), else why
-        not. The bridge allows this while it runs (``bridge_params.RUNTIME_MUTABLE``)."""
+        """
+        Set the bridge's ``push.duration_s`` (s) over its parameter service.
+
+        The bridge allows this while it runs (``bridge_params.RUNTIME_MUTABLE``); the new
+        duration applies to the next push it receives.
+
+        Returns:
+            None when the bridge took it, else why not (str).
+
+        """
         request = SetParameters.Request()
         request.parameters = [Parameter('push.duration_s', Parameter.Type.DOUBLE,
                                         float(duration_s)).to_parameter_msg()]
@@ -126,7 +136,7 @@ class Operator:
         return None
 
     def push(self, force_n: float, direction_deg: float) -> float:
-        """Publish a push (peak ``force_n`` N towards ``direction_deg``); its epoch time (s)."""
+        """Publish a push (peak ``force_n`` N towards ``direction_deg``); return its epoch (s)."""
         msg = WrenchStamped()
         msg.header.stamp = self.node.get_clock().now().to_msg()
         msg.header.frame_id = 'odom'
@@ -160,8 +170,14 @@ def bring_up(op: Operator, procs, progress) -> bool:
 
 
 def start_recorder(op: Operator, procs, bag, topics, env, out, progress):
-    """``footstep-planner record`` of ``topics`` into ``bag``: (process, subscribed to every
-    topic within 30 s). The caller stops the process in either case."""
+    """
+    Start ``footstep-planner record`` of ``topics`` into ``bag`` and wait for it to subscribe.
+
+    Returns:
+        (the recorder's process, whether it subscribed to every topic within 30 s); the
+        caller stops the process in either case.
+
+    """
     progress('recording ' + str(bag))
     log = out / 'record.log'
     recorder = start_python(['-m', 'footstep_planner.cli', 'record', str(bag), *topics],
@@ -175,9 +191,22 @@ def start_recorder(op: Operator, procs, bag, topics, env, out, progress):
 
 
 def deliver(op: Operator, push, t_push_s: float, t_previous_s: float, progress):
-    """Send ``push`` (demo_pushes.Push) at epoch ``t_push_s``, setting the bridge's
-    duration first if it differs; returns the push as sent (dict, epoch ``t_s``), or None
-    if the bridge refused the duration."""
+    """
+    Send ``push`` at epoch ``t_push_s`` (s), setting the bridge's push duration first if needed.
+
+    Args:
+        op: the operator.
+        push: a :class:`footstep_planner.demo.pushes.Push`.
+        t_push_s: when to push (s, epoch).
+        t_previous_s: when the previous push went out (s, epoch): the duration is set no
+            sooner than ``SET_AFTER_PUSH_S`` after it.
+        progress: callable taking a progress line.
+
+    Returns:
+        The push as sent (dict; ``t_s`` its epoch time, s), or None if the bridge refused
+        the duration.
+
+    """
     if push.duration_s != op.push_duration_s:
         op.spin_for(max(t_push_s - SET_LEAD_S, t_previous_s + SET_AFTER_PUSH_S) - time.time())
         error = op.set_push_duration(push.duration_s)
@@ -206,10 +235,20 @@ def _stop_recorder(recorder) -> None:
 
 
 def operate(env, procs, bag, topics, out, progress, duration_s: float, body):
-    """Return the operator's frame of a run: bring up, record ``topics`` into ``bag``, then
-    ``body(op)``; stops the recorder and closes the operator however it ends.
-    ``duration_s``: the bridge's ``push.duration_s`` at start (s). Returns what ``body``
-    returned, or None when the nodes or the recorder did not come up."""
+    """
+    Run ``body(op)`` inside the operator's frame of a run: bring up, then record.
+
+    The recorder of ``topics`` into ``bag`` is stopped and the operator closed however the
+    run ends.
+
+    Args:
+        duration_s: the bridge's ``push.duration_s`` at start (s).
+        body: callable taking the :class:`Operator`.
+
+    Returns:
+        What ``body`` returned, or None when the nodes or the recorder did not come up.
+
+    """
     op = Operator(int(env['ROS_DOMAIN_ID']))
     op.push_duration_s = duration_s
     recorder = None
@@ -225,7 +264,8 @@ def operate(env, procs, bag, topics, out, progress, duration_s: float, body):
 
 def _push_and_recover(op: Operator, pushes, recover_s: float, progress):
     op.spin_for(0.2)
-    t_zero, sent = time.time(), []
+    t_zero = time.time()
+    sent: list = []
     for push in pushes:
         done = deliver(op, push, t_zero + push.time_s,
                        sent[-1]['t_s'] if sent else t_zero, progress)
@@ -237,9 +277,18 @@ def _push_and_recover(op: Operator, pushes, recover_s: float, progress):
 
 
 def run_experiment(args, procs, bag, topics, env, progress, out, pushes, duration_s):
-    """Bring up, record ``topics``, deliver ``pushes`` (times s after the recording
-    starts), record ``args.recover_s`` more. ``duration_s``: the bridge's
-    ``push.duration_s`` at start. Returns the timing of the run (dict, epoch s: the
-    recording's zero and each push as sent), or None when something failed."""
+    """
+    Bring up, record ``topics``, deliver ``pushes``, then record ``args.recover_s`` more.
+
+    Args:
+        pushes: :class:`footstep_planner.demo.pushes.Push` list, times in s after the
+            recording starts.
+        duration_s: the bridge's ``push.duration_s`` at start (s).
+
+    Returns:
+        The timing of the run (dict, epoch s: the recording's zero and each push as sent),
+        or None when something failed.
+
+    """
     return operate(env, procs, bag, topics, out, progress, duration_s,
                    lambda op: _push_and_recover(op, pushes, args.recover_s, progress))

@@ -7,7 +7,7 @@ A node started here runs ``python -m MODULE ...`` in its own session with its ou
 log file; stopping it sends SIGINT (a clean rclpy shutdown; SIGTERM on request, which the
 nodes treat the same) and kills it only if it hangs. On Linux a child also gets SIGTERM
 when the process that started it dies (``PR_SET_PDEATHSIG``): a killed demo or test run
-leaves no node running (five orphaned 1 kHz bridges once took 1.6 cores for 40 minutes).
+leaves no node running (see the design note doc/design/bags_demo.md).
 """
 from __future__ import annotations
 
@@ -38,14 +38,19 @@ def start_python(args, log_path, env=None) -> subprocess.Popen:
 
 
 def start_node(module: str, params_file, log_path, env=None, ros_args=()) -> subprocess.Popen:
-    """Return a ROS node module (``footstep_planner.nodes.planner_node``) with a parameter file."""
+    """Start a ROS node module (``footstep_planner.nodes.planner_node``) with a parameter file."""
     return start_python(['-m', module, '--ros-args', '--params-file', str(params_file),
                          *ros_args], log_path, env)
 
 
 def stop(proc: subprocess.Popen, timeout_s: float = 5.0, sig: int = signal.SIGINT) -> tuple:
-    """``sig`` (SIGINT by default), then SIGKILL after ``timeout_s``; returns (exit code,
-    seconds it took to exit, inf if it had to be killed)."""
+    """
+    Stop ``proc``: send ``sig`` (SIGINT by default), then SIGKILL after ``timeout_s`` (s).
+
+    Returns:
+        (exit code, seconds it took to exit; inf if it had to be killed).
+
+    """
     if proc.poll() is not None:
         return proc.returncode, 0.0
     t0 = time.monotonic()
@@ -58,8 +63,12 @@ def stop(proc: subprocess.Popen, timeout_s: float = 5.0, sig: int = signal.SIGIN
 
 
 def rss_mb(pid: int) -> float:
-    """Resident memory (MB = 2**20 bytes) of process ``pid`` from ``/proc/<pid>/status``
-    (``VmRSS``, in kB); NaN if the process is gone or the line is missing."""
+    """
+    Return the resident memory (MB = 2**20 bytes) of process ``pid``.
+
+    Read from ``VmRSS`` (kB) of ``/proc/<pid>/status``; NaN if the process is gone or the
+    line is missing.
+    """
     try:
         with open(f'/proc/{pid}/status') as status:
             for line in status:

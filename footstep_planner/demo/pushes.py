@@ -20,9 +20,13 @@ FORMAT = 'FORCE_N@TIME_S[:DIRECTION_DEG[:DURATION_S]]'
 
 @dataclass(frozen=True)
 class Push:
-    """One push: ``force_n`` peak (N), starting ``time_s`` after the recording starts (s),
-    towards ``direction_deg`` in the horizontal plane (deg, 0 = forward +x, 90 = left +y),
-    lasting ``duration_s`` (s). None for a part the command line left out."""
+    """
+    One push: peak force, start time, direction and duration.
+
+    ``force_n`` peak (N), starting ``time_s`` after the recording starts (s), towards
+    ``direction_deg`` in the horizontal plane (deg, 0 = forward +x, 90 = left +y), lasting
+    ``duration_s`` (s). None for a part the command line left out.
+    """
 
     force_n: float
     time_s: float
@@ -49,8 +53,9 @@ def duration_s(text: str) -> float:
     from footstep_planner.bridge.params import BRIDGE_PARAMS
     spec = next(s for s in BRIDGE_PARAMS if s.name == 'push.duration_s')
     value = _number(text, 'push duration')
+    assert spec.min is not None and spec.max is not None  # the bridge declares the range
     if not spec.min <= value <= spec.max:
-        raise argparse.ArgumentTypeError(f'push duration {value:g} s outside the bridge\'s '
+        raise argparse.ArgumentTypeError(f"push duration {value:g} s outside the bridge's "
                                          f'push.duration_s range [{spec.min:g}, {spec.max:g}] s')
     return value
 
@@ -76,8 +81,12 @@ def parse_push(text: str) -> Push:
 
 
 def pushes_from_args(args) -> list:
-    """Return the run's pushes in time order: every ``--push`` (parts left out taken from
-    ``--direction-deg`` and ``--duration-s``), or the single push of the old flags."""
+    """
+    Return the run's pushes in time order.
+
+    Every ``--push`` (parts left out taken from ``--direction-deg`` and ``--duration-s``),
+    or the single push of the old flags.
+    """
     given = getattr(args, 'push', None) or [Push(args.force_n, args.push_time_s)]
     full = [replace(p, direction_deg=args.direction_deg if p.direction_deg is None
                     else p.direction_deg,

@@ -47,8 +47,18 @@ class Recording:
 
 
 def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
-    """Load the topics of a push-recovery recording; ``t_zero_s`` defaults to the first
-    message's log time."""
+    """
+    Load the topics of a push-recovery recording.
+
+    Args:
+        bag_path: the bag (directory, ``.mcap`` or ``.db3``).
+        t_zero_s: the recording's time zero (s, epoch); default the first message's log
+            time.
+
+    Returns:
+        The :class:`Recording`, times in s since ``t_zero_s``.
+
+    """
     reader = BagReader(bag_path)
     start_ns, _ = reader.time_range_ns()
     rec = Recording(t_zero_s=start_ns * 1e-9 if t_zero_s is None else t_zero_s)
@@ -77,24 +87,8 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
             elif topic == '/external_force':
                 f_t.append(t)
                 force.append(ma.wrench_to_sample(msg).force)
-            elif topic in ('/planned_com', '/planned_zmp'):
-                times, xyz = ma.path_to_arrays(msg)
-                target = rec.planned_com if topic == '/planned_com' else rec.planned_zmp
-                target.append((times - rec.t_zero_s, xyz))
-            elif topic == '/planned_footsteps':
-                rec.footsteps = ma.path_to_footsteps(msg)
-                if rec.footsteps and not rec.first_footsteps:
-                    rec.first_footsteps = rec.footsteps
-            elif topic == '/joint_trajectory':
-                rec.trajectory_stamps_s.append(ma.time_to_s(msg.header.stamp) - rec.t_zero_s)
-            elif topic == '/diagnostics':
-                _, statuses = ma.diagnostics_from_msg(msg)
-                for name, _level, _message, values in statuses:
-                    if name.startswith('footstep_planner'):
-                        rec.planner_diagnostics = values
-                    elif name.endswith(': driver'):
-                        rec.driver_diagnostics = values
-                        rec.driver_reports.append((t, values))
+            else:
+                _add_plan_or_report(rec, topic, msg, t)
         except ma.AdapterError:
             rec.decode_errors += 1
     rec.com_t, rec.com, rec.com_vel = np.array(com_t), np.array(com), np.array(vel)
@@ -107,9 +101,35 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
     return rec
 
 
+def _add_plan_or_report(rec: Recording, topic: str, msg, t: float) -> None:
+    """Add one message of the plans or the diagnostics, logged at ``t`` (s), to ``rec``."""
+    if topic in ('/planned_com', '/planned_zmp'):
+        times, xyz = ma.path_to_arrays(msg)
+        target = rec.planned_com if topic == '/planned_com' else rec.planned_zmp
+        target.append((times - rec.t_zero_s, xyz))
+    elif topic == '/planned_footsteps':
+        rec.footsteps = ma.path_to_footsteps(msg)
+        if rec.footsteps and not rec.first_footsteps:
+            rec.first_footsteps = rec.footsteps
+    elif topic == '/joint_trajectory':
+        rec.trajectory_stamps_s.append(ma.time_to_s(msg.header.stamp) - rec.t_zero_s)
+    elif topic == '/diagnostics':
+        _, statuses = ma.diagnostics_from_msg(msg)
+        for name, _level, _message, values in statuses:
+            if name.startswith('footstep_planner'):
+                rec.planner_diagnostics = values
+            elif name.endswith(': driver'):
+                rec.driver_diagnostics = values
+                rec.driver_reports.append((t, values))
+
+
 def reported_soles_xy(driver_values: dict):
-    """(left, right) sole positions (m, world) in one report of the bridge's driver
-    diagnostics ('hrp3l_bridge: driver'), or None if it does not give them."""
+    """
+    Return the (left, right) sole positions (m, world) of one driver report.
+
+    The report is the values of the bridge's ``hrp3l_bridge: driver`` diagnostics; None if
+    it does not give them.
+    """
     d = driver_values
     try:
         return ((float(d['left_sole_x']), float(d['left_sole_y'])),
@@ -119,13 +139,17 @@ def reported_soles_xy(driver_values: dict):
 
 
 def reports_fallen(driver_values: dict) -> bool:
-    """Return the driver report says the robot has fallen (the mock latches it)."""
+    """Return whether the driver report says the robot has fallen (the mock latches it)."""
     return str(driver_values.get('fallen', 'false')).lower() == 'true'
 
 
 def final_soles_xy(rec: Recording):
-    """(left, right) sole positions (m) at the end: the robot's own report (the bridge's
-    driver diagnostics) when it gives them, else the last planned step of each side."""
+    """
+    Return the (left, right) sole positions (m) at the end of the recording.
+
+    The robot's own report (the bridge's driver diagnostics) when it gives them, else the
+    last planned step of each side.
+    """
     reported = reported_soles_xy(rec.driver_diagnostics)
     if reported is not None:
         return reported
@@ -145,9 +169,13 @@ def support_centre(final_soles_xy):
 def recovered(rec: Recording, final_soles_xy, tolerance_m: float = 0.02,
               rest_speed_mps: float = 0.05, settle_s: float = 0.5,
               until_s: float | None = None) -> bool:
-    """COM within ``tolerance_m`` of the support centre of ``final_soles_xy`` and at rest
-    over the last ``settle_s`` of the recording, or of its part before ``until_s`` (s, the
-    recording's time; e.g. the next push). False if a sole's place is unknown."""
+    """
+    Return whether the COM came to rest over the support centre of ``final_soles_xy``.
+
+    Within ``tolerance_m`` (m) of it and slower than ``rest_speed_mps`` (m/s) over the last
+    ``settle_s`` (s) of the recording, or of its part before ``until_s`` (s, the
+    recording's time; e.g. the next push). False if a sole's place is unknown.
+    """
     centre = support_centre(final_soles_xy)
     upto = rec.com_t < (math.inf if until_s is None else until_s)
     if not np.any(upto) or centre is None:
@@ -160,10 +188,22 @@ def recovered(rec: Recording, final_soles_xy, tolerance_m: float = 0.02,
 
 
 def push_verdicts(rec: Recording, push_times_s) -> list:
-    """Each push judged where the previous one left the robot: recovered (:func:`recovered`
-    before the next push, or at the end for the last one, on the soles the driver reported
-    last before then; False if it reported a fall by then) and the COM's distance (m) from that
-    support centre at that time. ``push_times_s`` in the recording's time, ascending."""
+    """
+    Judge each push where the previous one left the robot.
+
+    A push recovered if :func:`recovered` holds before the next push (at the end for the
+    last one) on the soles the driver reported last before then, and no fall was reported
+    by then.
+
+    Args:
+        rec: the recording.
+        push_times_s: the pushes' times (s, the recording's time), ascending.
+
+    Returns:
+        One dict a push: ``recovered``, ``fallen`` and ``com_error_m`` (the COM's distance
+        from that support centre then, m).
+
+    """
     out = []
     ends = list(push_times_s[1:]) + [math.inf]
     for end_s in ends:

@@ -20,8 +20,12 @@ NODES = ('bridge', 'planner')
 
 
 def aggregate(runs: list) -> dict:
-    """Return the report of ``runs`` (summaries of ``run_once``, in order): recovered k ``of`` N,
-    replans per run, exit codes per run and, per node, how many runs it exited 0."""
+    """
+    Return the report of ``runs`` (summaries of ``run_once``, in order).
+
+    Recovered k ``of`` N, replans per run, exit codes per run and, per node, how many runs
+    it exited 0.
+    """
     codes = [r.get('exit_codes', {}) for r in runs]
     return {'runs': runs,
             'recovered': sum(1 for r in runs if r.get('recovered')),

@@ -32,9 +32,16 @@ def progress(msg: str) -> None:
 
 
 def keep_previous(bag: Path):
-    """Rename a recording left at ``bag`` by an earlier run to ``<bag>.<its time>`` (a
-    suffix added if that exists too), so a second ``make demo`` records afresh without
-    losing the first; returns the new path, or None if there was nothing to keep."""
+    """
+    Rename a recording left at ``bag`` by an earlier run to ``<bag>.<its time>``.
+
+    A suffix is added if that exists too, so a second ``make demo`` records afresh without
+    losing the first.
+
+    Returns:
+        The new path, or None if there was nothing to keep.
+
+    """
     if not bag.exists() or (bag.is_dir() and not any(bag.iterdir())):
         return None
     stamp = time.strftime('%Y%m%d-%H%M%S', time.localtime(bag.stat().st_mtime))
@@ -68,9 +75,17 @@ def _stop_nodes(procs: dict, out: Path) -> dict:
 
 
 def with_nodes(out: Path, env: dict, duration_s: float, body) -> tuple:
-    """Start the bridge (mock; ``push.duration_s`` = ``duration_s`` s) and the planner,
-    call ``body(procs)``, stop both; returns (what body returned, or None if it raised
-    RuntimeError such as a node exiting early, {node: exit code})."""
+    """
+    Start the bridge (mock) and the planner, call ``body(procs)``, stop both.
+
+    Args:
+        duration_s: the bridge's ``push.duration_s`` (s).
+
+    Returns:
+        (what ``body`` returned, or None if it raised RuntimeError such as a node exiting
+        early; {node: exit code}).
+
+    """
     procs, result = {}, None
     try:
         progress(f'starting bridge (mock) and planner on ROS domain {env["ROS_DOMAIN_ID"]}')
@@ -89,10 +104,16 @@ def with_nodes(out: Path, env: dict, duration_s: float, body) -> tuple:
 
 
 def run_once(args, out: Path, pushes: list, domain: int) -> dict:
-    """One demo run into ``out``: the summary (``demo_summary``) plus ``exit_codes`` of
-    both nodes and the ``ros_domain``; ``{'recovered': False, 'error': ...}`` plus those
-    if the run did not get to the end."""
-    from footstep_planner.demo.operator import run_experiment
+    """
+    Run the demo once into ``out``.
+
+    Returns:
+        The summary (``demo_summary``) plus ``exit_codes`` of both nodes and the
+        ``ros_domain``; ``{'recovered': False, 'error': ...}`` plus those if the run did
+        not get to the end.
+
+    """
+    from footstep_planner.demo.operator_node import run_experiment
     out.mkdir(parents=True, exist_ok=True)
     bag = out / 'push_recovery'
     kept = keep_previous(bag)
@@ -147,4 +168,4 @@ def _print_pushes(pushes: list) -> None:
                else f", COM {p['com_error_m'] * 100:.1f} cm from the support centre")
         print(f"  push {k + 1}: {p.get('force_n', math.nan):.0f} N at {p['time_s']:.3f} s, "
               f"{p.get('direction_deg', math.nan):.0f} deg, {p.get('duration_s', math.nan):g} s:"
-              f" {verdict}; {trigger}{err}")
+              f' {verdict}; {trigger}{err}')

@@ -14,8 +14,8 @@ bridge's last driver report, and not fallen by that report.
 
 Sampled while it runs: VmRSS of both nodes every ``SAMPLE_S`` (``processes.rss_mb``) and
 the planner's tick p99 from each of its /diagnostics reports ('footstep_planner: tick',
-1 Hz). Recorded: only the low-rate topics ``SOAK_TOPICS`` (the full set is ~0.3 MB/s at
-1 kHz, 180 MB in 600 s, and its recorder would compete with the nodes for the cores).
+1 Hz). Recorded: only the low-rate topics ``SOAK_TOPICS``, so that the recorder does not
+compete with the nodes for the cores (see the design note doc/design/bags_demo.md).
 Writes ``soak.png`` (RSS and tick p99 over time) and ``soak_series.json`` (the samples).
 """
 from __future__ import annotations
@@ -50,8 +50,18 @@ def schedule(soak_s: float) -> list:
 
 
 def judge(com_tail, driver_values: dict, now_s: float) -> dict:
-    """Verdict on the robot now: ``com_tail`` rows (stamp s, x m, y m, vx m/s, vy m/s) of
-    the last COM samples, ``driver_values`` the bridge's last driver report."""
+    """
+    Judge the robot now, as the demo summary judges a push.
+
+    Args:
+        com_tail: rows (stamp s, x m, y m, vx m/s, vy m/s) of the last COM samples.
+        driver_values: the bridge's last driver report.
+        now_s: the time now (s, epoch): a COM older than ``FRESH_COM_S`` is stale.
+
+    Returns:
+        Dict of ``recovered``, ``fallen``, ``com_error_m`` (m) and ``com_fresh``.
+
+    """
     rows = np.asarray(list(com_tail), dtype=float).reshape(-1, 5)
     xyz = np.column_stack([rows[:, 1:3], np.zeros(len(rows))])
     vel = np.column_stack([rows[:, 3:5], np.zeros(len(rows))])
@@ -67,8 +77,12 @@ def judge(com_tail, driver_values: dict, now_s: float) -> dict:
 
 
 def trend(t_s, values, window_s: float = 60.0) -> dict:
-    """Least-squares slope (per minute) of ``values`` over ``t_s`` (s) and the means of the
-    first and the last ``window_s`` (at most half the span, so they do not overlap)."""
+    """
+    Return the least-squares slope (per minute) of ``values`` over ``t_s`` (s), and two means.
+
+    The means are of the first and the last ``window_s`` (s; at most half the span, so they
+    do not overlap).
+    """
     t, v = np.asarray(t_s, dtype=float), np.asarray(values, dtype=float)
     ok = np.isfinite(t) & np.isfinite(v)
     t, v = t[ok], v[ok]
@@ -108,8 +122,13 @@ class Series:
 
 
 def _spin_sampling(op, procs, series, t_zero: float, until_s: float, next_sample: list):
-    """Spin ``op`` until epoch ``until_s``, sampling RSS every SAMPLE_S; the name and code
-    of a node that exited meanwhile, or None."""
+    """
+    Spin ``op`` until epoch ``until_s`` (s), sampling RSS every ``SAMPLE_S``.
+
+    Returns:
+        The name and code of a node that exited meanwhile (str), or None.
+
+    """
     while time.time() < until_s:
         for name, proc in procs.items():
             if proc.poll() is not None:
@@ -132,7 +151,7 @@ def _judged(op, entry: dict, progress) -> None:
 
 def soak_loop(op, procs, soak_s: float, progress) -> dict:
     """Deliver the schedule, judge each push, sample; the raw soak data (dict)."""
-    from footstep_planner.demo.operator import deliver
+    from footstep_planner.demo.operator_node import deliver
     op.keep_com(2000)  # 2 s at 1 kHz: the verdict looks at the last 0.5 s
     series = Series({name: proc.pid for name, proc in procs.items()})
     t_zero = time.time()
@@ -156,8 +175,11 @@ def soak_loop(op, procs, soak_s: float, progress) -> dict:
 
 
 def plot(data: dict, out: Path) -> str:
-    """soak.png: RSS (MB) of each node and the planner's tick p99 (us) over time, pushes
-    marked (green recovered, red not)."""
+    """
+    Write soak.png: each node's RSS (MB) and the planner's tick p99 (us) over time.
+
+    Pushes are marked (green recovered, red not). Returns the PNG's path.
+    """
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
@@ -174,13 +196,18 @@ def plot(data: dict, out: Path) -> str:
         ax.grid(True)
         ax.legend(loc='best', fontsize=8)
     path = out / 'soak.png'
-    fig.tight_layout(), fig.savefig(path, dpi=110), plt.close(fig)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
     return str(path)
 
 
 def summarize(data: dict, out: Path, soak_s: float) -> dict:
-    """Return the soak's summary (``--json`` output) from :func:`soak_loop`'s data; writes the
-    plot and the raw series."""
+    """
+    Return the soak's summary (``--json`` output) from :func:`soak_loop`'s data.
+
+    Writes the plot and the raw series (``soak_series.json``) into ``out`` too.
+    """
     (out / 'soak_series.json').write_text(json.dumps(
         {k: data[k] for k in ('sample_t_s', 'rss_mb', 'tick_t_s', 'tick_p99_us')}))
     pushes = [{k: v for k, v in p.items() if k != 't_s'} for p in data['pushes']]
@@ -219,7 +246,7 @@ def print_summary(s: dict) -> None:
 
 def run_soak(args) -> int:
     """``--soak-s``: 0 if every push recovered and the soak ran to its end, else 1."""
-    from footstep_planner.demo.operator import operate
+    from footstep_planner.demo.operator_node import operate
     from footstep_planner.demo.session import (default_domain, keep_previous, progress, ros_env,
                                                with_nodes)
     out = Path(args.out).resolve()

@@ -18,9 +18,13 @@ def _num(values: dict, key: str, default=math.nan) -> float:
 
 
 def _pushes(rec, timing: dict, triggers: list) -> list:
-    """Each push of ``timing['pushes']`` (epoch ``t_s``; one push at ``t_push_s`` if the
-    timing has no list) with its time (s, the recording's), the first replan after it and
-    before the next push (s, or None) and its verdict (``push_verdicts``)."""
+    """
+    Return each push of the run with its time, first replan and verdict.
+
+    The pushes are ``timing['pushes']`` (epoch ``t_s``; one push at ``t_push_s`` if the
+    timing has no list); each gets its time (s, the recording's), the first replan after it
+    and before the next push (s, or None) and its verdict (``push_verdicts``).
+    """
     pushes = timing.get('pushes') or [{'t_s': timing['t_push_s']}]
     times = [p['t_s'] - timing['t_zero_s'] for p in pushes]
     ends = times[1:] + [math.inf]
@@ -33,14 +37,17 @@ def _pushes(rec, timing: dict, triggers: list) -> list:
 
 
 def summarize(bag, timing: dict, out_dir, args) -> dict:
-    """Summary dict (the ``--json`` output of the demo) and the PNG plots; recovered means
-    every push was (see ``push_verdicts``: the last one judged at the end)."""
+    """
+    Return the demo's summary dict (its ``--json`` output), writing the PNG plots.
+
+    Recovered means every push was (see ``push_verdicts``: the last one judged at the end).
+    """
     rec = read_recording(bag, t_zero_s=timing['t_zero_s'])
     steps = list(rec.footsteps)
     initial = rec.initial_soles_xy
     final = final_soles_xy(rec)
     fallen = reports_fallen(rec.driver_diagnostics)
-    triggers = sorted(set(t for t in rec.trajectory_stamps_s if t > -1e3))
+    triggers = sorted({t for t in rec.trajectory_stamps_s if t > -1e3})
     pushes = _pushes(rec, timing, triggers)
     ok = (not fallen) and all(p['recovered'] for p in pushes)  # False if a side is unknown
     centre = support_centre(final)
@@ -69,4 +76,3 @@ def summarize(bag, timing: dict, out_dir, args) -> dict:
         'plots': plots,
         'decode_errors': rec.decode_errors,
     }
-
