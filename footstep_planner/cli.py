@@ -17,7 +17,8 @@ import sys
 
 # name -> (module, one-line help)
 COMMANDS = {
-    'demo': ('footstep_planner.demo.main', "the paper's push-recovery experiment on the mock robot"),
+    'demo': ('footstep_planner.demo.main',
+             "the paper's push-recovery experiment on the mock robot"),
     'pushes': ('footstep_planner.sim.push_benchmark',
                'largest recovered push per direction vs the capturability bound'),
     'bench': ('footstep_planner.bench', 'timing benchmarks (median, p99, ratios)'),
@@ -28,10 +29,13 @@ COMMANDS = {
 
 
 class _IntermixedParser(argparse.ArgumentParser):
-    """Sub-command parser that takes options between positionals (``record OUT --duration
-    5 /a /b``) via ``parse_intermixed_args``. The top level cannot use it (its sub-command
+    """
+    Sub-command parser that takes options between positionals, via ``parse_intermixed_args``.
+
+    E.g. ``record OUT --duration 5 /a /b``. The top level cannot use it (its sub-command
     positional is refused), so each sub-command parser does; the library's intermixed parse
-    calls ``parse_known_args`` itself, which then must be the plain one."""
+    calls ``parse_known_args`` itself, which then must be the plain one.
+    """
 
     _intermixing = False
 

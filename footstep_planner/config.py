@@ -22,14 +22,19 @@ import yaml
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """One parameter: dotted ``name`` (unit in the name), ``default``, a description,
-    optional inclusive ``min``/``max`` for numbers and ``choices`` for strings."""
+    """
+    One parameter: its name, default, description and allowed values.
+
+    Dotted ``name`` (unit in the name), ``default``, a one-sentence description, optional
+    inclusive ``min``/``max`` for numbers and ``choices`` for strings.
+    """
 
     name: str
     default: Any
     description: str
-    min: float | None = None
-    max: float | None = None
+    # min/max shadow builtins inside the class only; every caller spells them spec.min/.max
+    min: float | None = None  # noqa: A003
+    max: float | None = None  # noqa: A003
     choices: tuple | None = None
 
     @property
@@ -37,7 +42,13 @@ class ParamSpec:
         return type(self.default)
 
     def validate(self, value: Any) -> Any:
-        """Return the value converted to the spec's type, or ConfigurationError naming the parameter."""
+        """
+        Return the value converted to the spec's type, checked against its range or choices.
+
+        Raises:
+            ConfigurationError: the value does not fit; the message names the parameter.
+
+        """
         kind = self.kind
         if kind is bool:
             if not isinstance(value, bool):

@@ -1,7 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""``footstep-planner params``: every parameter of both nodes, as declared (name, default,
-range, description), so the documentation is generated from the code, never copied."""
+"""
+``footstep-planner params``: every parameter of both nodes, as declared.
+
+Name, default, range and description of each, so the documentation is generated from the
+code, never copied.
+"""
 from __future__ import annotations
 
 

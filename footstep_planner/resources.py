@@ -17,9 +17,11 @@ _SOURCE_ROOT = Path(__file__).resolve().parent.parent
 
 def share_path(*parts: str) -> Path:
     """
-    Path of a data file, e.g. ``share_path('config', 'planner.yaml')``.
+    Return the path of a data file, e.g. ``share_path('config', 'planner.yaml')``.
 
-    Raises FileNotFoundError naming every place that was looked at.
+    Raises:
+        FileNotFoundError: not found; the message names every place that was looked at.
+
     """
     candidates = [_SOURCE_ROOT.joinpath(*parts)]
     try:

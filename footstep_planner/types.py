@@ -1,4 +1,4 @@
-# Copyright 2026 footstep_planner developers
+# Copyright 2026 footstep_planner developers  # noqa: A005 (see the comment below)
 # SPDX-License-Identifier: Apache-2.0
 """
 Our own data types: plain dataclasses of numpy arrays in SI units.
@@ -7,6 +7,10 @@ They cross every boundary (planner, whole body, nodes, bags); ROS messages never
 (``msg_adapters`` converts). World frame: the planner's fixed frame (``odom`` by default),
 x forward, y left, z up (REP-103). Soles: ``l_sole`` / ``r_sole`` (REP-120).
 """
+# A005 (a module shadowing the standard library's ``types``): this module is only ever
+# imported by its absolute name, footstep_planner.types, so it never hides the standard one;
+# renaming it would touch most of the package. flake8 reports A005 on the file's first line
+# and the project takes ament_flake8's configuration as it is, hence the noqa on line 1.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -16,10 +20,15 @@ import numpy as np
 #: LIPM discretisations of the core: 'euler' = the paper's eq. 5, 'exact' = zero-order hold
 DISCRETIZATIONS = ('euler', 'exact')
 
+
 @dataclass(frozen=True)
 class Footstep:
-    """One planned landing: ``side`` 'left'/'right', sole position ``x``, ``y`` (m, world),
-    landing time ``t_land_s`` (s, same clock as the planner state)."""
+    """
+    One planned landing: side, sole position and landing time.
+
+    ``side`` 'left'/'right', sole position ``x``, ``y`` (m, world), landing time
+    ``t_land_s`` (s, same clock as the planner state).
+    """
 
     side: str
     x: float
@@ -95,8 +104,11 @@ class JointPlan:
 
 @dataclass
 class ComState:
-    """COM estimate (from ``nav_msgs/Odometry``, child frame ``com``): position (3,) m,
-    velocity (3,) m/s, world frame, at ``stamp_s``."""
+    """
+    COM estimate at ``stamp_s`` (s): position (3,) m and velocity (3,) m/s, world frame.
+
+    From ``nav_msgs/Odometry``, child frame ``com``.
+    """
 
     stamp_s: float
     position: np.ndarray
@@ -133,8 +145,12 @@ class JointStateSample:
 
 @dataclass
 class ImuSample:
-    """Orientation quaternion (x, y, z, w), angular velocity (3,) rad/s, linear
-    acceleration (3,) m/s^2, in ``frame_id`` at ``stamp_s``."""
+    """
+    IMU sample at ``stamp_s`` (s) in ``frame_id``.
+
+    Orientation quaternion (x, y, z, w), angular velocity (3,) rad/s, linear acceleration
+    (3,) m/s^2.
+    """
 
     stamp_s: float
     frame_id: str
@@ -145,12 +161,16 @@ class ImuSample:
 
 @dataclass
 class CommandEcho:
-    """What the bridge applies: at ``stamp_s`` (s, bridge clock) it started following the
-    joint trajectory whose header stamp is ``trajectory_stamp_s`` (s; the plan's identity,
-    shared by every window of one plan). Sent on ``command_echo`` as a
-    ``sensor_msgs/TimeReference`` (``header.stamp`` = ``stamp_s``, ``time_ref`` =
-    ``trajectory_stamp_s``), so the planner can tell which command the robot executed when
-    a sample was taken, and how late its trajectories arrive."""
+    """
+    What the bridge applies: which joint trajectory it follows since when.
+
+    At ``stamp_s`` (s, bridge clock) it started following the joint trajectory whose header
+    stamp is ``trajectory_stamp_s`` (s; the plan's identity, shared by every window of one
+    plan). Sent on ``command_echo`` as a ``sensor_msgs/TimeReference`` (``header.stamp`` =
+    ``stamp_s``, ``time_ref`` = ``trajectory_stamp_s``), so the planner can tell which
+    command the robot executed when a sample was taken, and how late its trajectories
+    arrive.
+    """
 
     stamp_s: float
     trajectory_stamp_s: float
@@ -158,11 +178,15 @@ class CommandEcho:
 
 @dataclass
 class DecisionRecord:
-    """A replan as the planner took it: from the COM sample stamped ``sample_stamp_s``, a
-    plan dated ``act_time_s`` (when its first point acts; both s, robot clock); ``what``
-    says why and whether it was adopted. Published on ``planner_decision`` as a
-    ``sensor_msgs/TimeReference`` (``header.stamp`` = act time, ``time_ref`` = sample
-    stamp, ``source`` = what), so a replay of the recording dates its plans as live."""
+    """
+    A replan as the planner took it: the sample it started from and when the plan acts.
+
+    From the COM sample stamped ``sample_stamp_s``, a plan dated ``act_time_s`` (when its
+    first point acts; both s, robot clock); ``what`` says why and whether it was adopted.
+    Published on ``planner_decision`` as a ``sensor_msgs/TimeReference`` (``header.stamp``
+    = act time, ``time_ref`` = sample stamp, ``source`` = what), so a replay of the
+    recording dates its plans as live.
+    """
 
     sample_stamp_s: float
     act_time_s: float

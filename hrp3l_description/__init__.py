@@ -54,10 +54,15 @@ FORCE_SENSOR_FRAMES = ('lfsensor', 'rfsensor')
 
 
 def urdf_path() -> Path:
-    """Path of ``hrp3l_jsk.urdf``: beside this module (source tree, or package data of an
-    install), else ``share/footstep_planner/urdf/`` of an ament install.
+    """
+    Return the path of ``hrp3l_jsk.urdf``.
 
-    Raises FileNotFoundError naming every place looked at.
+    Beside this module (source tree, or package data of an install), else
+    ``share/footstep_planner/urdf/`` of an ament install.
+
+    Raises:
+        FileNotFoundError: in neither place; the message names every place looked at.
+
     """
     if _PACKAGE_URDF.exists():
         return _PACKAGE_URDF
@@ -74,31 +79,37 @@ def urdf_path() -> Path:
 
 
 def load_model():
-    """A fresh ``pinocchio.Model`` of the robot with a free-flyer root at ``base_link``."""
+    """Build a fresh ``pinocchio.Model`` of the robot with a free-flyer root at ``base_link``."""
     import pinocchio as pin
     return pin.buildModelFromUrdf(str(urdf_path()), pin.JointModelFreeFlyer())
 
 
 def standing_leg_angles() -> np.ndarray:
-    """The 12 joint angles (rad, ``JOINT_NAMES`` order) of the nominal standing posture:
-    knees well bent (hip about 0.1 m below the COM, room for long recovery steps), shank
-    and thigh symmetric so the ankle is straight below the hip."""
+    """
+    Return the 12 joint angles (rad, ``JOINT_NAMES`` order) of the nominal standing posture.
+
+    Knees well bent (hip about 0.1 m below the COM, room for long recovery steps), shank and
+    thigh symmetric so the ankle is straight below the hip.
+    """
     leg = np.array([0.0, 0.0, STANDING_HIP_PITCH_RAD, STANDING_KNEE_PITCH_RAD,
                     STANDING_ANKLE_PITCH_RAD, 0.0])
     return np.concatenate([leg, leg])
 
 
 def standing_waist_height_m() -> float:
-    """Waist (base_link origin) height above the floor (m) in the standing posture."""
+    """Return the waist (base_link origin) height above the floor (m) in the standing posture."""
     vertical = (THIGH_LENGTH_M * np.cos(STANDING_HIP_PITCH_RAD)
                 + SHANK_LENGTH_M * np.cos(STANDING_HIP_PITCH_RAD + STANDING_KNEE_PITCH_RAD))
     return float(vertical + ANKLE_HEIGHT_M - HIP_OFFSET_Z_M)
 
 
 def standing_configuration() -> np.ndarray:
-    """Nominal standing configuration (19,) in Pinocchio order: waist upright at
-    ``standing_waist_height_m()`` above the world origin, soles flat on z = 0 at
-    y = +-HIP_OFFSET_Y_M, COM at ``NOMINAL_COM_HEIGHT_M`` straight above the origin."""
+    """
+    Return the nominal standing configuration (19,) in Pinocchio order.
+
+    Waist upright at ``standing_waist_height_m()`` (m) above the world origin, soles flat on
+    z = 0 at y = +-HIP_OFFSET_Y_M, COM at ``NOMINAL_COM_HEIGHT_M`` straight above the origin.
+    """
     q = np.zeros(7 + N_JOINTS)
     q[2] = standing_waist_height_m()
     q[6] = 1.0
@@ -107,8 +118,16 @@ def standing_configuration() -> np.ndarray:
 
 
 def joint_limits(model=None):
-    """``(lower, upper, velocity)`` arrays (12,) in rad and rad/s, ``JOINT_NAMES`` order,
-    read from the URDF through Pinocchio."""
+    """
+    Return the joint limits read from the URDF through Pinocchio.
+
+    Args:
+        model: a model of :func:`load_model` (default: a fresh one).
+
+    Returns:
+        ``(lower, upper, velocity)`` arrays (12,) in rad and rad/s, ``JOINT_NAMES`` order.
+
+    """
     model = model if model is not None else load_model()
     lower = np.empty(N_JOINTS)
     upper = np.empty(N_JOINTS)

@@ -3,21 +3,23 @@
 """
 The ``mcap`` library's Writer with a faster ``add_message`` for chunked files.
 
-A replay writes every input of the bag again (5000 messages per second of a 1 kHz robot).
-The library spends ~4.5 us on each: a ``Message`` dataclass, five ``struct.pack`` calls and
-a seek back to patch the record length. :class:`FastWriter` appends the same record with
-one ``pack`` (~1 us) and keeps the library's own statistics, chunk builder and message
-index exactly as ``Writer.add_message`` does, so the file is byte for byte the library's
-(a test checks it), and chunk finishing, summary, indexes and CRCs stay the library's code.
+A replay writes every input of the bag again, and the library's ``add_message`` builds a
+``Message`` dataclass, packs it in five ``struct.pack`` calls and seeks back to patch the
+record length for each. :class:`FastWriter` appends the same record with one ``pack`` and
+keeps the library's own statistics, chunk builder and message index exactly as
+``Writer.add_message`` does, so the file is byte for byte the library's (a test checks it),
+and chunk finishing, summary, indexes and CRCs stay the library's code. The costs are in the
+design note doc/design/bags_demo.md.
 
 It reaches into the Writer's private state (name-mangled attributes, pinned ``mcap==1.6.0``);
 when that state is not there (another version, or chunking off) it uses the library's
-``add_message`` unchanged.
+``add_message`` unchanged. The library gives that state no types: it is typed ``Any`` here.
 """
 from __future__ import annotations
 
 import itertools
 import struct
+from typing import Any
 
 from mcap.opcode import Opcode
 from mcap.records import MessageIndex
@@ -29,8 +31,7 @@ _MESSAGE_FIXED = 2 + 4 + 8 + 8
 
 
 class _MessageIndex(MessageIndex):
-    """The library's record, written with one ``pack`` instead of two calls an entry (the
-    library writes a chunk's message index at its end: ~0.6 us a message)."""
+    """The library's message index record, written with one ``pack`` instead of two an entry."""
 
     def write(self, stream) -> None:
         stream.start_record(Opcode.MESSAGE_INDEX)
@@ -42,7 +43,13 @@ class _MessageIndex(MessageIndex):
 
 
 class FastWriter(Writer):
-    """``mcap.writer.Writer`` whose ``add_message`` is ~4x faster with chunking on."""
+    """``mcap.writer.Writer`` with a faster ``add_message`` when chunking is on."""
+
+    # the Writer's private (name-mangled) state; mcap publishes no types for it
+    _Writer__statistics: Any
+    _Writer__chunk_builder: Any
+    _Writer__chunk_size: int
+    _Writer__maybe_finalize_chunk: Any
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
@@ -86,10 +93,17 @@ class FastWriter(Writer):
         self._Writer__maybe_finalize_chunk()
 
     def add_messages(self, records) -> None:
-        """``add_message`` for each (channel id, log time, data, publish time, sequence) of
-        ``records``, in order, giving the same bytes. Per message only its index entry and
-        its record are made; the statistics are updated once per run of messages that
-        ends a chunk or the call, and the records joined into one write."""
+        """
+        Add many messages, giving the bytes of ``add_message`` called for each in order.
+
+        Per message only its index entry and its record are made; the statistics are updated
+        once per run of messages that ends a chunk or the call, and the records joined into
+        one write.
+
+        Args:
+            records: (channel id, log time ns, data bytes, publish time ns, sequence) tuples.
+
+        """
         if not self._fast:
             for channel_id, log_time, data, publish_time, sequence in records:
                 super().add_message(channel_id, log_time, data, publish_time, sequence)
@@ -101,7 +115,10 @@ class FastWriter(Writer):
             chunk = self._Writer__chunk_builder
             indices, buffer = chunk.message_indices, chunk.record_writer._buffer
             offset = buffer.tell()
-            parts, lo, hi, first = [], None, None, i
+            parts: list = []
+            lo: Any = None
+            hi: Any = None
+            first = i
             while i < n:
                 channel_id, log_time, data, publish_time, sequence = records[i]
                 i += 1
@@ -125,8 +142,11 @@ class FastWriter(Writer):
             self._Writer__maybe_finalize_chunk()
 
     def _account(self, chunk, records, first: int, end: int, lo: int, hi: int) -> None:
-        """Count the statistics ``add_message`` keeps, for ``records[first:end]`` (log times
-        ``lo`` .. ``hi`` ns) just added to ``chunk``."""
+        """
+        Count the statistics ``add_message`` keeps, for ``records[first:end]`` added to ``chunk``.
+
+        ``lo`` .. ``hi`` are those records' log times (ns).
+        """
         stats = self._Writer__statistics
         if stats.message_count == 0 or lo < stats.message_start_time:
             stats.message_start_time = lo

@@ -110,7 +110,7 @@ def decompress(compression: str, data, uncompressed_size: int) -> bytes:
 
 
 def read_chunk(buf, ref: ChunkRef) -> tuple:
-    """(records bytes, error or None) of a chunk record body, CRC checked."""
+    """Return (records bytes, error or None) of a chunk record body, CRC checked."""
     try:
         chunk = Chunk.read(_stream(buf[ref.offset:ref.offset + ref.length]))
         data = decompress(chunk.compression, chunk.data, chunk.uncompressed_size)
@@ -122,11 +122,15 @@ def read_chunk(buf, ref: ChunkRef) -> tuple:
 
 
 def iter_chunk_messages(data: bytes):
-    """(log, publish, channel id, sequence, payload) of each message in chunk records, and
-    the schema/channel records, until the end or the first malformed record.
+    """
+    Yield the messages and the schema and channel records of chunk records, in order.
 
-    Yields ('message', tuple) / ('schema', Schema) / ('channel', Channel) /
-    ('error', (offset in chunk, reason)).
+    Stops at the end or at the first malformed record.
+
+    Yields:
+        ('message', (log ns, publish ns, channel id, sequence, payload)) /
+        ('schema', Schema) / ('channel', Channel) / ('error', (offset in chunk, reason)).
+
     """
     pos, end = 0, len(data)
     unpack_head, unpack_msg = _RECORD_HEAD.unpack_from, _MESSAGE_HEAD.unpack_from
@@ -157,12 +161,23 @@ def iter_chunk_messages(data: bytes):
 
 
 def chunk_summary(data: bytes) -> tuple:
-    """Return what the scan keeps of one chunk's records (from :func:`read_chunk`), with no payload
-    copied out: ({channel id: messages}, (first, last) log time in ns or None if no message,
-    [the Schema and Channel records, in order], (offset in chunk, reason) of the first
-    malformed record or None). Stops where :func:`iter_chunk_messages` does, for the same
-    reason (a test checks both on damaged chunks)."""
-    counts, records, error = {}, [], None
+    """
+    Return what the scan keeps of one chunk's records, with no payload copied out.
+
+    Stops where :func:`iter_chunk_messages` does, for the same reason (a test checks both on
+    damaged chunks).
+
+    Args:
+        data: the chunk's records (from :func:`read_chunk`).
+
+    Returns:
+        ({channel id: messages}, (first, last) log time in ns or None if no message, [the
+        Schema and Channel records, in order], (offset in chunk, reason) of the first
+        malformed record or None).
+
+    """
+    counts: dict = {}
+    records, error = [], None
     lo, hi = 1 << 64, -1
     pos, end = 0, len(data)
     unpack_head, unpack_msg = _RECORD_HEAD.unpack_from, _MESSAGE_TIME.unpack_from
@@ -284,7 +299,7 @@ def _scan_buffer(buf, scan: FileScan) -> None:
             scan.damage.append(Damage(scan.path, pos, f'record (opcode {opcode:#x}) of '
                                       f'{length} bytes runs past the end of the file'))
             return
-        body = buf[pos + 9:pos + 9 + length] if opcode != Opcode.CHUNK else None
+        body = buf[pos + 9:pos + 9 + length] if opcode != Opcode.CHUNK else b''
         try:
             if opcode == Opcode.HEADER:
                 scan.profile = _stream(body).read_prefixed_string()
@@ -336,13 +351,22 @@ def open_buffer(path):
 
 
 def chunk_messages(data: bytes, wanted) -> tuple:
-    """Return what :func:`load_chunk` gives, for a replay's hot loop: ([(log, publish,
-    ``wanted[channel id]``, payload)] of the channels in ``wanted`` (a dict: channel id ->
-    what to put in the tuple, e.g. its topic), sorted by log time (stable), {channel id:
-    messages} of every channel) of one chunk's records (from :func:`read_chunk`). The
-    payloads of other channels are never copied out. Stops where
-    :func:`iter_chunk_messages` does."""
-    out, counts = [], {}
+    """
+    Return what :func:`load_chunk` gives, of the channels wanted, for a replay's hot loop.
+
+    The payloads of other channels are never copied out. Stops where
+    :func:`iter_chunk_messages` does.
+
+    Args:
+        data: one chunk's records (from :func:`read_chunk`).
+        wanted: channel id -> what to put in each tuple (e.g. its topic).
+
+    Returns:
+        ([(log ns, publish ns, ``wanted[channel id]``, payload)] of the channels in
+        ``wanted``, sorted by log time (stable); {channel id: messages} of every channel).
+
+    """
+    out, counts = [], {}  # type: list, dict
     pos, end, ordered, last = 0, len(data), True, -1
     unpack_head, unpack_msg = _RECORD_HEAD.unpack_from, _MESSAGE_HEAD.unpack_from
     message, schema, channel = Opcode.MESSAGE, Opcode.SCHEMA, Opcode.CHANNEL

@@ -9,9 +9,9 @@ with the mock robot publishes the five planner inputs every millisecond, the pla
 message is written to a rosbag2 bag as a recorder would log it: inputs at the bridge tick
 (the planner receives them before its tick), planner outputs at the tick that produced them.
 
-It gives the benchmark and the tests a long, realistic recording (60 s took 28 s to make
-here), and the decisions taken "live" in it, to check that a replay of the bag takes
-exactly the same ones: same code, same inputs, same clock.
+It gives the benchmark and the tests a long, realistic recording, and the decisions taken
+"live" in it, to check that a replay of the bag takes exactly the same ones: same code,
+same inputs, same clock.
 """
 from __future__ import annotations
 
@@ -31,11 +31,22 @@ PERIOD_NS = 1_000_000
 def record_offline_demo(path, duration_s: float = 5.0, push_time_s: float = 0.5,
                         force_n=(597.0, 0.0, 0.0), planner_params: dict | None = None,
                         progress=None) -> dict:
-    """Write the bag at ``path``; returns the decisions taken, as ``ReplaySummary.replans``
-    lists them (``t_s``, ``cost``, ``steps``...), and the message count.
+    """
+    Write the offline demo's recording as a bag at ``path``.
 
-    ``duration_s`` of simulated time (s); the push (``force_n``, N, world frame) starts at
-    ``push_time_s`` with the bridge's configured duration and profile.
+    Args:
+        path: the bag directory to write.
+        duration_s: simulated time to record (s).
+        push_time_s: when the push starts (s), with the bridge's configured duration and
+            profile.
+        force_n: the push's peak force (N, world frame).
+        planner_params: planner parameters over the node's defaults.
+        progress: callable taking a progress line, or None.
+
+    Returns:
+        The decisions taken, as ``ReplaySummary.replans`` lists them (``t_s``, ``cost``,
+        ``steps``...), and the message count.
+
     """
     from footstep_planner.bags.replay_summary import _plan_record
     from footstep_planner.config import load_param_file
@@ -80,8 +91,12 @@ def _wrench(now_s, frame, force_n):
 
 def steps_close(a: list, b: list, position_tol_m: float = 1e-3,
                 time_tol_s: float = 1e-3) -> bool:
-    """Whether two decision lists take the same steps (count, sides, positions within
-    ``position_tol_m``, landing and replan times within ``time_tol_s``)."""
+    """
+    Return whether two decision lists take the same steps.
+
+    Same count and sides, positions within ``position_tol_m`` (m), landing and replan times
+    within ``time_tol_s`` (s).
+    """
     if len(a) != len(b):
         return False
     for pa, pb in zip(a, b):

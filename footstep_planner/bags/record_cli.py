@@ -9,9 +9,9 @@ as they came off the wire, never decoded; each topic's type is discovered from t
 when its first publisher appears, and its subscription QoS adapted to what the publishers
 offer, as rosbag2 does (reliable only if every publisher is; transient-local likewise).
 Log time is the DDS receive time, publish time the sender's source timestamp. Messages
-are taken by polling the subscriptions in batches rather than through an executor: at
-six 1 kHz topics that is about 17 % of a core instead of 64 % (measured here), which the
-demo's two cores need for the bridge and the planner.
+are taken by polling the subscriptions in batches rather than through an executor, which
+costs a fraction of the core time at 1 kHz topics (figures in the design note
+doc/design/bags_demo.md): the demo's cores are needed for the bridge and the planner.
 
 Ctrl-C (SIGINT) or SIGTERM stops it cleanly: the bag is flushed and closed (summary,
 metadata.yaml) before exit. The bag is also flushed every second, so a crash loses at
@@ -99,10 +99,17 @@ class Recorder:
         return callback
 
     def drain(self) -> int:
-        """Take every message waiting in every subscription, through the subscription's
-        own callback; returns how many. An executor would do the same one message per
-        wait-set rebuild, which at several 1 kHz topics costs most of a core; the receive
-        timestamps come from DDS either way, so polling adds no error to log times."""
+        """
+        Take every message waiting in every subscription, through its own callback.
+
+        An executor would do the same one message per wait-set rebuild, which at several
+        1 kHz topics costs most of a core; the receive timestamps come from DDS either way,
+        so polling adds no error to log times.
+
+        Returns:
+            How many messages were taken.
+
+        """
         taken = 0
         for sub in self.subscriptions.values():
             while True:
@@ -143,8 +150,8 @@ def run(args) -> int:
     recorder = Recorder(node, writer, args.topics, log)
     t_start = time.monotonic()
     next_discovery = next_flush = t_start
-    log(f'recording to {args.out} ' + ('(all topics)' if not args.topics else
-                                        f'({", ".join(recorder.wanted)})'))
+    wanted = '(all topics)' if not args.topics else f"({', '.join(recorder.wanted)})"
+    log(f'recording to {args.out} {wanted}')
     try:
         while not stop:
             now = time.monotonic()

@@ -1,9 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Which topics of a bag are the planner's inputs: ``--remap`` parsing, topic-name
-resolution as a node in the root namespace does it, and the refusal of a bag that lacks some
-input, with a message that lists what the bag has and what the planner needs (the replay
-exits with code 2 on it, no traceback).
+"""
+Which topics of a bag are the planner's inputs.
+
+``--remap`` parsing, topic-name resolution as a node in the root namespace does it, and the
+refusal of a bag that lacks some input, with a message that lists what the bag has and what
+the planner needs (the replay exits with code 2 on it, no traceback).
 """
 from __future__ import annotations
 
@@ -29,18 +31,33 @@ def parse_remaps(items) -> dict:
     out = {}
     for item in items or ():
         if ':=' not in item:
-            raise BagError(f"--remap {item!r}: expected FROM:=TO")
+            raise BagError(f'--remap {item!r}: expected FROM:=TO')
         src, dst = (s.strip() for s in item.split(':=', 1))
         if not src or not dst:
-            raise BagError(f"--remap {item!r}: empty topic name")
+            raise BagError(f'--remap {item!r}: empty topic name')
         out[absolute(src)] = absolute(dst)
     return out
 
 
 def resolve_inputs(reader: BagReader, remap: dict, input_topics: dict, input_types: dict,
                    required=None) -> dict:
-    """Bag topic -> role for every planner input found; MissingInputsError if a required
-    role (default: all) has no topic of the right type."""
+    """
+    Map the bag's topics to the planner's input roles, by name (after ``remap``) and type.
+
+    Args:
+        reader: the open bag.
+        remap: bag topic -> the topic it stands for (absolute names).
+        input_topics: role -> the planner's topic for it.
+        input_types: role -> the type it takes.
+        required: the roles that must be found (default: all).
+
+    Returns:
+        Bag topic -> role, for every planner input found.
+
+    Raises:
+        MissingInputsError: a required role has no topic of the right type.
+
+    """
     wanted = {absolute(topic): role for role, topic in input_topics.items()}
     found, wrong_type = {}, []
     for name, info in reader.topics.items():

@@ -62,7 +62,7 @@ def normalize_type_name(type_name: str) -> str:
 
 @functools.lru_cache(maxsize=None)
 def message_class(type_name: str):
-    """The rclpy message class for ``pkg/msg/Type``; UnknownTypeError if not installed."""
+    """Return the rclpy message class for ``pkg/msg/Type``; UnknownTypeError if not installed."""
     pkg, name = split_type_name(type_name)
     try:
         module = importlib.import_module(f'{pkg}.msg')
@@ -82,8 +82,12 @@ def type_name_of(msg_or_class) -> str:
 
 
 def _share_roots() -> list:
-    """Install prefixes' ``share`` folders: the venv / Python prefix first, then the ament
-    prefixes, the order in which the node itself would find its interfaces."""
+    """
+    Return the install prefixes' ``share`` folders, in the order the node searches them.
+
+    The venv / Python prefix first, then the ament prefixes: the order in which the node
+    itself would find its interfaces.
+    """
     roots = [Path(sys.prefix) / 'share']
     for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
         if prefix:
@@ -114,9 +118,12 @@ def msg_text(type_name: str) -> str:
 
 
 def field_dependencies(text: str, own_package: str) -> list:
-    """Nested message types (``pkg/msg/Type``) used by the fields of one ``.msg`` text, in
-    order of first use. Constants and primitive fields are skipped; an unqualified type
-    means the same package, as in the interface language."""
+    """
+    Return the nested message types (``pkg/msg/Type``) of one ``.msg`` text's fields.
+
+    In order of first use. Constants and primitive fields are skipped; an unqualified type
+    means the same package, as in the interface language.
+    """
     found = []
     for raw_line in text.splitlines():
         line = raw_line.split('#', 1)[0].strip()
@@ -138,8 +145,11 @@ def field_dependencies(text: str, own_package: str) -> list:
 
 @functools.lru_cache(maxsize=None)
 def message_definition(type_name: str) -> str:
-    """Full ``ros2msg`` schema text of a type with all its dependencies (depth first, each
-    once), as rosbag2 writes it into MCAP schemas."""
+    """
+    Return the full ``ros2msg`` schema text of a type, with all its dependencies.
+
+    The dependencies come depth first, each once, as rosbag2 writes them into MCAP schemas.
+    """
     root = normalize_type_name(type_name)
     order, stack, seen = [], [root], set()
     while stack:
@@ -162,8 +172,11 @@ def message_definition(type_name: str) -> str:
 
 @functools.lru_cache(maxsize=None)
 def type_hash(type_name: str) -> str:
-    """RIHS01 type hash from the generated type description, or '' if it is not installed
-    (rosbag2 writes '' too when it cannot know it)."""
+    """
+    Return the RIHS01 type hash from the generated type description.
+
+    '' if it is not installed (rosbag2 writes '' too when it cannot know it).
+    """
     pkg, name = split_type_name(type_name)
     try:
         data = json.loads(_interface_file(pkg, name, '.json').read_text(encoding='utf-8'))

@@ -38,7 +38,7 @@ def _baselines(bag: Path, duration_s: float) -> dict:
     t0 = time.perf_counter()
     reader = BagReader(bag)
     open_s = time.perf_counter() - t0
-    counts = {}   # every message read, as the replay counts them
+    counts: dict = {}   # every message read, as the replay counts them
     t0 = time.perf_counter()
     inputs = sum(len(batch) for batch in reader.batches(topics=INPUT_TOPICS, counts=counts))
     read_s = time.perf_counter() - t0
@@ -65,8 +65,13 @@ def _baselines(bag: Path, duration_s: float) -> dict:
 
 
 def _timed_replay(bag: Path, out: Path, **kwargs) -> tuple:
-    """(summary, wall s) of one replay as ``footstep-planner replay`` runs it: from the
-    bag's path to the closed output bag."""
+    """
+    Time one replay as ``footstep-planner replay`` runs it, from bag path to closed output.
+
+    Returns:
+        (the replay's summary, wall time in s).
+
+    """
     from footstep_planner.bags.replay import replay_bag
     t0 = time.perf_counter()
     summary = replay_bag(bag, out, **kwargs)
