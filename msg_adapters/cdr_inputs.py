@@ -22,6 +22,7 @@ sequence aligned to 8 only if it is not empty (Fast CDR's rule).
 from __future__ import annotations
 
 import struct
+from typing import Any, Callable
 
 from footstep_planner.types import ComState, JointStateSample, WrenchSample, ZmpSample
 from msg_adapters import inputs
@@ -343,7 +344,7 @@ CDR_READERS = {
 }
 
 
-def cdr_reader_for(convert):
+def cdr_reader_for(convert) -> Callable[[bytes], Any] | None:
     """Return the CDR reader equivalent to the message adapter ``convert`` (called with its
     defaults), or None if there is none."""
     return CDR_READERS.get(convert)

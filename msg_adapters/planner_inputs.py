@@ -10,6 +10,8 @@ message adapter, with the same results and the same ``AdapterError`` texts.
 """
 from __future__ import annotations
 
+from typing import Any, Callable
+
 from geometry_msgs.msg import PointStamped, WrenchStamped
 from msg_adapters import inputs
 from msg_adapters.cdr_inputs import cdr_reader_for
@@ -17,7 +19,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState, TimeReference
 
 #: role -> (message type, converter to our types); the five the planner needs
-REQUIRED_INPUTS = {
+REQUIRED_INPUTS: dict[str, tuple[Any, Callable[[Any], Any]]] = {
     'com_state': (Odometry, inputs.odometry_to_com_state),
     'zmp': (PointStamped, inputs.point_to_zmp),
     'lfsensor': (WrenchStamped, inputs.wrench_to_sample),
@@ -25,7 +27,7 @@ REQUIRED_INPUTS = {
     'joint_states': (JointState, inputs.joint_state_to_sample),
 }
 #: inputs used when present: the bridge's echo of the trajectory it follows
-OPTIONAL_INPUTS = {
+OPTIONAL_INPUTS: dict[str, tuple[Any, Callable[[Any], Any]]] = {
     'command_echo': (TimeReference, inputs.time_reference_to_echo),
 }
 PLANNER_INPUTS = {**REQUIRED_INPUTS, **OPTIONAL_INPUTS}
@@ -33,12 +35,16 @@ PLANNER_INPUTS = {**REQUIRED_INPUTS, **OPTIONAL_INPUTS}
 
 class InputDecoder:
     """
-    Serialised CDR bytes of one input role -> our sample type (``AdapterError`` on bad content).
+    Decode the serialised CDR bytes of one input role to our sample type.
 
-    Args: role: a key of ``PLANNER_INPUTS``.
+    Calling it raises ``AdapterError`` on bad content, as the message adapter does.
+
+    Args:
+        role: a key of ``PLANNER_INPUTS``.
+
     """
 
-    def __init__(self, role: str):
+    def __init__(self, role: str) -> None:
         self.msg_type, self.convert = PLANNER_INPUTS[role]
         self._fast = cdr_reader_for(self.convert)
 

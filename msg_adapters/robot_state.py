@@ -38,7 +38,7 @@ class RobotStateMessages:
         self._joints = JointState()
         self._joints.name = list(joint_names)
         self._n = len(self._joints.name)
-        self._wrenches = {}
+        self._wrenches: dict = {}   # frame id -> its WrenchStamped
         self._imu = Imu()
         self._odom = Odometry()
         self._odom.header.frame_id = frame_id

@@ -59,7 +59,7 @@ def adapted_qos(publishers):
 class Recorder:
     """Subscribes (raw) to topics as they are discovered and writes what arrives."""
 
-    def __init__(self, node, writer, topics, log=None):
+    def __init__(self, node, writer, topics, log=None) -> None:
         self.node, self.writer = node, writer
         self.wanted = [absolute(t) for t in topics] or None   # None: everything
         self.subscriptions: dict = {}
@@ -150,7 +150,7 @@ def run(args) -> int:
     recorder = Recorder(node, writer, args.topics, log)
     t_start = time.monotonic()
     next_discovery = next_flush = t_start
-    wanted = '(all topics)' if not args.topics else f"({', '.join(recorder.wanted)})"
+    wanted = '(all topics)' if not args.topics else f"({', '.join(recorder.wanted or ())})"
     log(f'recording to {args.out} {wanted}')
     try:
         while not stop:

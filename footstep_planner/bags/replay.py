@@ -88,7 +88,8 @@ class ReplayEngine:
     def __init__(self, reader: BagReader, runtime, *, inputs: dict,
                  input_topics: dict, remap: dict | None = None, tick_period_s: float = 0.001,
                  rate: float | None = None, progress=None):
-        self.reader, self.runtime, self.writer = reader, runtime, None
+        self.reader, self.runtime = reader, runtime
+        self.writer: BagWriter | None = None
         self.inputs = inputs
         # msg_adapters.cdr_inputs gives the adapters' exact results, faster, from the
         # bytes; a converter it does not know (tests, other robots) goes through rclpy
@@ -133,7 +134,7 @@ class ReplayEngine:
     def _run(self, s, reader, first_ns: int, span_ns: int) -> ReplaySummary:
         wall0 = time.perf_counter()
         self._next_tick_ns, self._first_ns, self._wall0 = None, first_ns, wall0
-        self._unwritten = []   # inputs released but not yet handed to the writer
+        self._unwritten: list = []   # inputs released but not yet handed to the writer
         # inputs decoded but not yet due, as _decode gives them, in read order; sorted by
         # arrival once a batch (stably: ties stay in read order, as the log has them)
         pending = []
@@ -183,8 +184,9 @@ class ReplayEngine:
             except InputError as exc:  # msg_adapters' AdapterError, as the node catches it
                 return log_ns, role, None, (str(exc), False), topic, data, pub_ns
             if sample is not None:  # little-endian CDR with a header: it has a stamp
-                return (arrival_time_ns(header_stamp_ns(data), log_ns), role, sample, None,
-                        topic, data, pub_ns)
+                stamp_ns: int = header_stamp_ns(data)  # type: ignore[assignment]
+                return (arrival_time_ns(stamp_ns, log_ns), role, sample, None, topic, data,
+                        pub_ns)
         return (*self._decode_rclpy(role, topic, data, log_ns), topic, data, pub_ns)
 
     def _decode_rclpy(self, role: str, topic: str, data: bytes, log_ns: int) -> tuple:

@@ -36,7 +36,7 @@ def _record_types(payload: bytes):
     """(serial types, header size) of a record whose header is shaped like a ``messages``
     row's (id stored as NULL, two integers, a blob), else None."""
     header_size, pos = _varint(payload, 0)
-    types = []
+    types: list = []
     while pos < header_size and len(types) < 5:
         serial, pos = _varint(payload, pos)
         types.append(serial)
@@ -106,7 +106,8 @@ def _salvage(data, after_id) -> tuple:
     n_pages = -(-len(data) // page_size)
     max_local = usable - 35
     min_local = (usable - 12) * 32 // 255 - 23
-    found, lost = {}, 0
+    found: dict = {}
+    lost = 0
     for pgno in range(1, n_pages + 1):
         base = (pgno - 1) * page_size
         head = base + (100 if pgno == 1 else 0)

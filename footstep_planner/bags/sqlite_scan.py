@@ -134,7 +134,7 @@ def _read_topics(conn, tables: set, scan: FileScan) -> None:
     wanted = ['id', 'name', 'type', 'serialization_format', 'offered_qos_profiles',
               'type_description_hash']
     select = ', '.join(c if c in columns else "''" for c in wanted)
-    definitions = {}
+    definitions: dict = {}
     if 'message_definitions' in tables:
         try:
             for type_name, encoding, text, _ in conn.execute(
@@ -161,7 +161,8 @@ def _schema_version(conn, tables: set) -> int:
 def _walk_messages(conn, scan: FileScan):
     """Blocks of the rows the B-tree gives, in row order; returns (last good row id or
     None, the error that stopped the walk or None)."""
-    counts, last_id, block = scan.counts, None, None
+    counts, last_id = scan.counts, None
+    block: list | None = None   # [the BlockRef being filled, its rows]
     try:
         # substr(data, -1): SQLite reads the whole value (overflow pages too) to give its
         # last byte, so a row whose bytes are gone fails here, not in the replay
@@ -314,7 +315,9 @@ def block_messages(conn, ref: BlockRef, wanted: dict) -> tuple:
         ref: a block of the scan (row ids, times in ns).
         wanted: topic id -> what to put in each tuple (e.g. the topic name).
     """
-    out, counts, error, ordered, last = [], {}, None, True, -1
+    out: list = []
+    counts: dict = {}
+    error, ordered, last = None, True, -1
     ids = ','.join(str(int(t)) for t in wanted)
     # the bytes of the wanted topics only; NULL for the others, which are only counted
     data_column = f'CASE WHEN topic_id IN ({ids}) THEN data END' if ids else 'NULL'

@@ -113,7 +113,8 @@ class Series:
 
     def __init__(self, pids: dict):
         self.pids = pids
-        self.t_s, self.rss_mb = [], {name: [] for name in pids}
+        self.t_s: list = []
+        self.rss_mb: dict = {name: [] for name in pids}
 
     def sample(self, t_s: float) -> None:
         self.t_s.append(t_s)
@@ -155,7 +156,8 @@ def soak_loop(op, procs, soak_s: float, progress) -> dict:
     op.keep_com(2000)  # 2 s at 1 kHz: the verdict looks at the last 0.5 s
     series = Series({name: proc.pid for name, proc in procs.items()})
     t_zero = time.time()
-    next_sample, entries, error = [t_zero], [], None
+    next_sample, error = [t_zero], None
+    entries: list = []
     for push in schedule(soak_s) + [None]:
         until = t_zero + (soak_s if push is None else push.time_s)
         error = _spin_sampling(op, procs, series, t_zero, until, next_sample)
