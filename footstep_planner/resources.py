@@ -17,7 +17,10 @@ _SOURCE_ROOT = Path(__file__).resolve().parent.parent
 
 def share_path(*parts: str) -> Path:
     """
-    Return the path of a data file, e.g. ``share_path('config', 'planner.yaml')``.
+    Return the path of one of the package's data files.
+
+    ``parts`` are the path's parts under the package's root (source tree) or its share
+    folder (ament install), e.g. ``'config', 'planner.yaml'``.
 
     Raises:
         FileNotFoundError: not found; the message names every place that was looked at.

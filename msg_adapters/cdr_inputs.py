@@ -3,10 +3,10 @@
 """
 The planner's five inputs read straight from their CDR bytes, without rclpy messages.
 
-A bag replay spends most of its time building rclpy message objects only to read a dozen
-numbers out of them (~22 us a message against ~2 us here). These functions take the
-serialised bytes (as a bag stores them) and return our sample types, with exactly the
-validation, results and ``AdapterError`` texts of the message adapters in
+A bag replay would spend most of its time building rclpy message objects only to read a
+dozen numbers out of them (the costs are in the design note doc/design/bags_demo.md). These
+functions take the serialised bytes (as a bag stores them) and return our sample types, with
+exactly the validation, results and ``AdapterError`` texts of the message adapters in
 :mod:`msg_adapters.inputs` (a property test checks this against ``rclpy`` serialisation).
 
 Only the common case is handled here: little-endian plain CDR (encapsulation ``00 01``,
@@ -89,8 +89,7 @@ _last_names = (-1, b'', (), True)
 
 
 def _names(data: bytes, pos: int, count: int) -> tuple:
-    """(names, position after them, whether they are all different) of ``count`` CDR
-    strings at ``pos``."""
+    """Return (names, position after them, all different?) of ``count`` CDR strings at ``pos``."""
     global _last_names
     last_count, block, names, unique = _last_names
     if count == last_count and data[pos:pos + len(block)] == block:
@@ -132,7 +131,7 @@ def _float_array(what: str, data: bytes, n: int, start: int) -> np.ndarray:
 
 
 def _doubles(data: bytes, pos: int, count: int) -> tuple:
-    """(the float64 fields at ``pos`` as a tuple, position after them)."""
+    """Return (the ``count`` float64 fields at ``pos`` as a tuple, the position after them)."""
     pos = _align8(pos)
     end = pos + 8 * count
     if end > len(data):
@@ -176,8 +175,12 @@ def _known_layout(kind: str, data: bytes):
 
 
 def _keep_layout(kind: str, data: bytes, strings_end: int, offsets: tuple, extra) -> None:
-    """Keep the layout of ``data`` (fully read and valid): its strings end at
-    ``strings_end``; the fields wanted are 3 float64 at each of ``offsets`` (ascending)."""
+    """
+    Keep the layout of ``data`` (fully read and valid) for the next message of its shape.
+
+    Its strings end at ``strings_end``; the fields wanted are 3 float64 at each of
+    ``offsets`` (ascending).
+    """
     if len(_LAYOUTS) >= _LAYOUTS_MAX:
         return
     fmt, at = '<iI', _ORIGIN + 8
@@ -192,7 +195,16 @@ def _keep_layout(kind: str, data: bytes, strings_end: int, offsets: tuple, extra
 # --- the five inputs ----------------------------------------------------------------------
 
 def com_state_from_cdr(data: bytes) -> ComState | None:
-    """``nav_msgs/Odometry`` bytes -> ComState, as ``odometry_to_com_state``; None: use rclpy."""
+    """
+    Read a ComState from ``nav_msgs/Odometry`` CDR bytes, as ``odometry_to_com_state`` does.
+
+    Returns:
+        The sample, or None for bytes this reader does not handle (use rclpy).
+
+    Raises:
+        AdapterError: as ``odometry_to_com_state``, with the same text.
+
+    """
     known = _known_layout('odom', data)
     if known is not None:
         sec, nanosec, px, py, pz, vx, vy, vz = known[0].unpack_from(data, _ORIGIN)
@@ -217,7 +229,16 @@ def com_state_from_cdr(data: bytes) -> ComState | None:
 
 
 def zmp_from_cdr(data: bytes) -> ZmpSample | None:
-    """``geometry_msgs/PointStamped`` bytes -> ZmpSample, as ``point_to_zmp``."""
+    """
+    Read a ZmpSample from ``geometry_msgs/PointStamped`` CDR bytes, as ``point_to_zmp`` does.
+
+    Returns:
+        The sample, or None for bytes this reader does not handle (use rclpy).
+
+    Raises:
+        AdapterError: as ``point_to_zmp``, with the same text.
+
+    """
     known = _known_layout('zmp', data)
     if known is not None:
         sec, nanosec, x, y, z = known[0].unpack_from(data, _ORIGIN)
@@ -233,7 +254,16 @@ def zmp_from_cdr(data: bytes) -> ZmpSample | None:
 
 
 def wrench_from_cdr(data: bytes) -> WrenchSample | None:
-    """``geometry_msgs/WrenchStamped`` bytes -> WrenchSample, as ``wrench_to_sample``."""
+    """
+    Read a WrenchSample from ``geometry_msgs/WrenchStamped`` CDR bytes, as ``wrench_to_sample``.
+
+    Returns:
+        The sample, or None for bytes this reader does not handle (use rclpy).
+
+    Raises:
+        AdapterError: as ``wrench_to_sample``, with the same text.
+
+    """
     known = _known_layout('wrench', data)
     if known is not None:
         fields, frame_id = known
@@ -255,8 +285,16 @@ def wrench_from_cdr(data: bytes) -> WrenchSample | None:
 
 
 def joint_state_from_cdr(data: bytes) -> JointStateSample | None:
-    """``sensor_msgs/JointState`` bytes -> JointStateSample, as ``joint_state_to_sample``
-    with ``require_velocity=True`` (the node's use)."""
+    """
+    Read a JointStateSample from JointState CDR bytes, as ``joint_state_to_sample`` does.
+
+    Returns:
+        The sample, or None for bytes this reader does not handle (use rclpy).
+
+    Raises:
+        AdapterError: as the adapter with ``require_velocity=True`` (the node's use).
+
+    """
     known = _known_layout('joint', data)
     if known is not None:
         fields, (names, counts, pos_start, k) = known
@@ -310,8 +348,12 @@ def joint_state_from_cdr(data: bytes) -> JointStateSample | None:
 
 def _keep_joint_layout(data: bytes, names_end: int, ends: tuple, counts: list,
                        extra: tuple) -> None:
-    """Keep a JointState layout: its three sequence counts are read (and compared with
-    ``counts``) at the 4-aligned offsets after ``names_end`` and ``ends``."""
+    """
+    Keep a JointState layout for the next message of its shape.
+
+    Its three sequence counts are read (and compared with ``counts``) at the 4-aligned
+    offsets after ``names_end`` and ``ends``.
+    """
     if len(_LAYOUTS) >= _LAYOUTS_MAX:
         return
     fmt, at = '<iI', _ORIGIN + 8
@@ -327,8 +369,7 @@ def _keep_joint_layout(data: bytes, names_end: int, ends: tuple, counts: list,
 
 
 def header_stamp_ns(data: bytes) -> int | None:
-    """Return the header stamp (ns, exact) of a message that starts with a ``std_msgs/Header``
-    (all five inputs do), from its bytes; None if they are not little-endian CDR."""
+    """Return the header stamp (ns) of bytes that start with a Header; None if not LE CDR."""
     if len(data) < 12 or data[:2] != _LITTLE_ENDIAN_CDR:
         return None
     sec, nanosec = _STAMP.unpack_from(data, _ORIGIN)
@@ -345,6 +386,15 @@ CDR_READERS = {
 
 
 def cdr_reader_for(convert) -> Callable[[bytes], Any] | None:
-    """Return the CDR reader equivalent to the message adapter ``convert`` (called with its
-    defaults), or None if there is none."""
+    """
+    Return the CDR reader equivalent to the message adapter ``convert``.
+
+    Args:
+        convert: a message adapter of :mod:`msg_adapters.inputs` (called with its defaults).
+
+    Returns:
+        The reader (bytes -> sample, or None for bytes it does not handle), or None if the
+        adapter has none.
+
+    """
     return CDR_READERS.get(convert)

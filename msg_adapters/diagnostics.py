@@ -42,10 +42,17 @@ def format_value(value) -> str:
 
 def diagnostics_to_msg(now_s: float, statuses, hardware_id: str = '') -> DiagnosticArray:
     """
-    Diagnosticarray stamped ``now_s`` (s) from ``(name, level, message, values)`` tuples.
+    Build a DiagnosticArray stamped ``now_s`` (s) from ``(name, level, message, values)``.
 
-    Raises AdapterError for an unknown level or a malformed entry (a programming error in the
-    caller, reported clearly rather than published wrong).
+    Args:
+        now_s: the header stamp (s).
+        statuses: ``(name, level, message, {key: value})`` tuples, one a status.
+        hardware_id: every status's ``hardware_id``.
+
+    Raises:
+        AdapterError: an unknown level or a malformed entry (a programming error in the
+            caller, reported clearly rather than published wrong).
+
     """
     msg = DiagnosticArray()
     fill_stamp(msg.header.stamp, now_s)
@@ -71,7 +78,13 @@ def diagnostics_to_msg(now_s: float, statuses, hardware_id: str = '') -> Diagnos
 
 
 def diagnostics_from_msg(msg: DiagnosticArray) -> tuple:
-    """``(stamp_s, [(name, level, message, {key: value_str})])`` of a DiagnosticArray."""
+    """
+    Read a DiagnosticArray.
+
+    Returns:
+        ``(stamp_s, [(name, level, message, {key: value_str})])``.
+
+    """
     statuses = []
     for st in msg.status:
         level = st.level[0] if isinstance(st.level, (bytes, bytearray)) else int(st.level)

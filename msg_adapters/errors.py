@@ -20,9 +20,13 @@ class AdapterError(InputError):
 
 def require_finite(what: str, values) -> np.ndarray:
     """
-    ``values`` as a float64 array, or AdapterError naming ``what`` if any entry is NaN/Inf.
+    Return ``values`` as a new float64 array, checked finite.
 
-    Returns a new array (never a view of message storage), so callers may keep it.
+    The array is never a view of message storage, so callers may keep it.
+
+    Raises:
+        AdapterError: an entry is NaN or Inf; the message names ``what``.
+
     """
     arr = np.array(values, dtype=np.float64)
     if not np.all(np.isfinite(arr)):
@@ -32,7 +36,13 @@ def require_finite(what: str, values) -> np.ndarray:
 
 
 def require_shape(what: str, arr: np.ndarray, shape: tuple) -> np.ndarray:
-    """Adaptererror unless ``arr.shape`` matches ``shape`` (None entries match any size)."""
+    """
+    Return ``arr`` if its shape matches ``shape`` (None entries match any size).
+
+    Raises:
+        AdapterError: another shape; the message names ``what``.
+
+    """
     if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
         raise AdapterError(f'{what}: expected shape {shape}, got {arr.shape}')
     return arr

@@ -9,13 +9,17 @@ import numpy as np
 
 
 def set_xyz(vec, values) -> None:
-    """``vec.x, vec.y, vec.z`` (a geometry_msgs Vector3/Point) from ``values[:3]``."""
+    """Set ``vec.x, vec.y, vec.z`` (a geometry_msgs Vector3/Point) from ``values[:3]``."""
     vec.x, vec.y, vec.z = float(values[0]), float(values[1]), float(values[2])
 
 
 def doubles(values) -> array.array:
-    """``values`` flattened as an ``array('d')``: what rclpy takes for a float64[] field
-    without checking element by element (a list of floats is checked one by one)."""
+    """
+    Return ``values`` flattened as an ``array('d')``, for a float64[] message field.
+
+    rclpy takes such an array without checking it element by element (a list of floats is
+    checked one by one).
+    """
     out = array.array('d')
     out.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
     return out

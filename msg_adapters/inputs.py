@@ -36,10 +36,21 @@ def _vec3(what: str, values) -> np.ndarray:
 
 def odometry_to_com_state(msg: Odometry, frame_id: str | None = None) -> ComState:
     """
-    COM position (m) and linear velocity (m/s) from an Odometry with child frame ``com``.
+    Read the COM position (m) and linear velocity (m/s) from an Odometry of child frame ``com``.
 
     The twist is read as expressed in the header frame (the world), because the estimator
-    reports the COM velocity there; ``frame_id``, when given, must match the header.
+    reports the COM velocity there.
+
+    Args:
+        msg: the ``nav_msgs/Odometry``.
+        frame_id: the header frame it must have (None: any).
+
+    Returns:
+        The :class:`ComState` (stamp s, position m, velocity m/s).
+
+    Raises:
+        AdapterError: another child or header frame, or a non-finite value.
+
     """
     if msg.child_frame_id != COM_CHILD_FRAME:
         raise AdapterError(f"com_state: child_frame_id is '{msg.child_frame_id}', "
@@ -53,7 +64,20 @@ def odometry_to_com_state(msg: Odometry, frame_id: str | None = None) -> ComStat
 
 
 def com_state_to_odometry(s: ComState, frame_id: str = 'odom') -> Odometry:
-    """Odometry (child frame ``com``) carrying the COM position and velocity of ``s``."""
+    """
+    Build an Odometry (child frame ``com``) carrying the COM position and velocity of ``s``.
+
+    Args:
+        s: the COM state (s, m, m/s).
+        frame_id: the header frame (the world).
+
+    Returns:
+        A new ``nav_msgs/Odometry``.
+
+    Raises:
+        AdapterError: a non-finite value or a vector not of shape (3,).
+
+    """
     position = _vec3('ComState.position', s.position)
     velocity = _vec3('ComState.velocity', s.velocity)
     msg = Odometry()
@@ -69,13 +93,28 @@ def com_state_to_odometry(s: ComState, frame_id: str = 'odom') -> Odometry:
 # --- ZMP: geometry_msgs/PointStamped ----------------------------------------------------
 
 def point_to_zmp(msg: PointStamped) -> ZmpSample:
-    """Measured ZMP (m, header frame) from a PointStamped."""
+    """
+    Read the measured ZMP (m, header frame) from a PointStamped.
+
+    Returns:
+        The :class:`ZmpSample` (stamp s, position m).
+
+    Raises:
+        AdapterError: a non-finite value.
+
+    """
     return ZmpSample(stamp_s=time_to_s(msg.header.stamp),
                      position=_vec3('zmp.point', _xyz(msg.point)))
 
 
 def zmp_to_point(s: ZmpSample, frame_id: str = 'odom') -> PointStamped:
-    """Pointstamped of a ZMP sample in ``frame_id``."""
+    """
+    Build the PointStamped of a ZMP sample in ``frame_id``.
+
+    Raises:
+        AdapterError: a non-finite value or a position not of shape (3,).
+
+    """
     position = _vec3('ZmpSample.position', s.position)
     msg = PointStamped()
     fill_stamp(msg.header.stamp, s.stamp_s)
@@ -87,14 +126,29 @@ def zmp_to_point(s: ZmpSample, frame_id: str = 'odom') -> PointStamped:
 # --- force sensors: geometry_msgs/WrenchStamped -----------------------------------------
 
 def wrench_to_sample(msg: WrenchStamped) -> WrenchSample:
-    """Force (N) and torque (N m) in the sensor's frame (``header.frame_id``)."""
+    """
+    Read the force (N) and torque (N m) in the sensor's frame (``header.frame_id``).
+
+    Returns:
+        The :class:`WrenchSample`.
+
+    Raises:
+        AdapterError: a non-finite value.
+
+    """
     return WrenchSample(stamp_s=time_to_s(msg.header.stamp), frame_id=msg.header.frame_id,
                         force=_vec3('wrench.force', _xyz(msg.wrench.force)),
                         torque=_vec3('wrench.torque', _xyz(msg.wrench.torque)))
 
 
 def wrench_sample_to_msg(s: WrenchSample) -> WrenchStamped:
-    """Wrenchstamped of a force-sensor sample (frame ``s.frame_id``)."""
+    """
+    Build the WrenchStamped of a force-sensor sample (frame ``s.frame_id``; N, N m).
+
+    Raises:
+        AdapterError: a non-finite value or a vector not of shape (3,).
+
+    """
     force = _vec3('WrenchSample.force', s.force)
     torque = _vec3('WrenchSample.torque', s.torque)
     msg = WrenchStamped()
@@ -109,11 +163,22 @@ def wrench_sample_to_msg(s: WrenchSample) -> WrenchStamped:
 
 def joint_state_to_sample(msg: JointState, require_velocity: bool = True) -> JointStateSample:
     """
-    Joint positions (rad) and velocities (rad/s) by name.
+    Read the joint positions (rad) and velocities (rad/s) by name.
 
-    ``velocity`` may be empty only with ``require_velocity=False`` (then it reads as zeros,
-    which the caller asked for knowingly); ``effort`` is ignored. Duplicate names are refused
-    because a by-name lookup would silently pick one of them.
+    ``effort`` is ignored. Duplicate names are refused because a by-name lookup would
+    silently pick one of them.
+
+    Args:
+        msg: the ``sensor_msgs/JointState``.
+        require_velocity: if False, an empty ``velocity`` reads as zeros (which the caller
+            asked for knowingly).
+
+    Returns:
+        The :class:`JointStateSample`.
+
+    Raises:
+        AdapterError: duplicate names, lengths that differ, or a non-finite value.
+
     """
     names = tuple(msg.name)
     n = len(names)
@@ -133,7 +198,13 @@ def joint_state_to_sample(msg: JointState, require_velocity: bool = True) -> Joi
 
 
 def joint_state_sample_to_msg(s: JointStateSample) -> JointState:
-    """Jointstate with names, positions and velocities (no effort) of ``s``."""
+    """
+    Build the JointState with the names, positions and velocities (no effort) of ``s``.
+
+    Raises:
+        AdapterError: a non-finite value or arrays not as long as the names.
+
+    """
     n = len(s.names)
     positions = require_shape('JointStateSample.positions',
                               require_finite('JointStateSample.positions', s.positions), (n,))
@@ -151,11 +222,18 @@ def joint_state_sample_to_msg(s: JointStateSample) -> JointState:
 
 def imu_to_sample(msg: Imu) -> ImuSample:
     """
-    Orientation (unit quaternion x, y, z, w), angular velocity (rad/s), acceleration (m/s^2).
+    Read the orientation, angular velocity (rad/s) and linear acceleration (m/s^2) of an Imu.
 
     REP-145: ``orientation_covariance[0] == -1`` means "no orientation estimate"; the
     quaternion is then returned as given (identity by convention) and the caller must not use
-    it. Otherwise a quaternion far from unit norm is refused.
+    it.
+
+    Returns:
+        The :class:`ImuSample` (orientation as a unit quaternion x, y, z, w).
+
+    Raises:
+        AdapterError: a non-finite value, or a quaternion far from unit norm.
+
     """
     quat = require_finite('imu.orientation', (msg.orientation.x, msg.orientation.y,
                                               msg.orientation.z, msg.orientation.w))
@@ -171,7 +249,13 @@ def imu_to_sample(msg: Imu) -> ImuSample:
 
 
 def imu_sample_to_msg(s: ImuSample) -> Imu:
-    """Imu message of ``s``; covariances left at zero ("unknown", REP-145)."""
+    """
+    Build the Imu message of ``s``; covariances are left at zero ("unknown", REP-145).
+
+    Raises:
+        AdapterError: a non-finite value or an array of the wrong shape.
+
+    """
     quat = require_shape('ImuSample.orientation_xyzw',
                          require_finite('ImuSample.orientation_xyzw', s.orientation_xyzw), (4,))
     gyro = _vec3('ImuSample.angular_velocity', s.angular_velocity)
@@ -189,15 +273,23 @@ def imu_sample_to_msg(s: ImuSample) -> Imu:
 # --- the bridge's command echo: sensor_msgs/TimeReference -------------------------------
 
 def time_reference_to_echo(msg: TimeReference) -> CommandEcho:
-    """CommandEcho: ``header.stamp`` when the bridge took the trajectory stamped
-    ``time_ref`` (s, both on the bridge's clock)."""
+    """
+    Read the bridge's CommandEcho from its TimeReference.
+
+    ``header.stamp`` is when the bridge took the trajectory stamped ``time_ref`` (s, both on
+    the bridge's clock).
+
+    Raises:
+        AdapterError: a non-finite time.
+
+    """
     stamp_s, ref_s = time_to_s(msg.header.stamp), time_to_s(msg.time_ref)
     require_finite('command_echo', np.array([stamp_s, ref_s]))
     return CommandEcho(stamp_s=stamp_s, trajectory_stamp_s=ref_s)
 
 
 def echo_to_time_reference(e: CommandEcho, source: str = 'joint_trajectory') -> TimeReference:
-    """Timereference of a CommandEcho (``source`` names what is echoed)."""
+    """Build the TimeReference of a CommandEcho (``source`` names what is echoed)."""
     msg = TimeReference()
     fill_stamp(msg.header.stamp, e.stamp_s)
     fill_stamp(msg.time_ref, e.trajectory_stamp_s)
@@ -208,8 +300,12 @@ def echo_to_time_reference(e: CommandEcho, source: str = 'joint_trajectory') -> 
 # --- the planner's decision record: sensor_msgs/TimeReference ---------------------------
 
 def decision_to_time_reference(d: DecisionRecord) -> TimeReference:
-    """Timereference of a DecisionRecord: ``header.stamp`` = act time, ``time_ref`` = the
-    stamp of the sample planned from, ``source`` = what was decided."""
+    """
+    Build the TimeReference of a DecisionRecord.
+
+    ``header.stamp`` = act time, ``time_ref`` = the stamp of the sample planned from,
+    ``source`` = what was decided.
+    """
     msg = TimeReference()
     fill_stamp(msg.header.stamp, d.act_time_s)
     fill_stamp(msg.time_ref, d.sample_stamp_s)
@@ -218,7 +314,13 @@ def decision_to_time_reference(d: DecisionRecord) -> TimeReference:
 
 
 def time_reference_to_decision(msg: TimeReference) -> DecisionRecord:
-    """Decisionrecord from its TimeReference (see ``decision_to_time_reference``)."""
+    """
+    Read a DecisionRecord from its TimeReference (see ``decision_to_time_reference``).
+
+    Raises:
+        AdapterError: a non-finite time.
+
+    """
     act_s, sample_s = time_to_s(msg.header.stamp), time_to_s(msg.time_ref)
     require_finite('planner_decision', np.array([act_s, sample_s]))
     return DecisionRecord(sample_stamp_s=sample_s, act_time_s=act_s, what=msg.source)

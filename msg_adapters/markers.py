@@ -26,10 +26,19 @@ def footsteps_to_markers(plan_or_steps, frame_id: str = 'odom', stamp_s: float =
                          sole_length_m: float = hrp.FOOT_LENGTH_M,
                          sole_width_m: float = hrp.FOOT_WIDTH_M) -> MarkerArray:
     """
-    Markers for the footsteps of a RecoveryPlan (or a sequence of Footstep).
+    Build the markers of the footsteps of a RecoveryPlan (or a sequence of Footstep).
 
-    ``sole_length_m`` / ``sole_width_m`` (m) size the cubes; ``stamp_s`` (s) stamps every
-    marker (0 = "latest transform", which RViz accepts for a fixed frame).
+    Args:
+        plan_or_steps: a RecoveryPlan or a sequence of Footstep.
+        frame_id: the markers' frame (the world).
+        stamp_s: every marker's stamp (s; 0 = "latest transform", which RViz accepts for a
+            fixed frame).
+        sole_length_m: the sole cubes' length (m).
+        sole_width_m: the sole cubes' width (m).
+
+    Returns:
+        A MarkerArray: a cube and a label per step.
+
     """
     steps = (plan_or_steps.footsteps if isinstance(plan_or_steps, RecoveryPlan)
              else tuple(plan_or_steps))

@@ -27,8 +27,12 @@ SIDE_OF_FRAME = {v: k for k, v in SOLE_FRAMES.items()}
 
 def _xy_path_pieces(times_s: np.ndarray, xy: np.ndarray, z_m: float, frame_id: str,
                     what: str, stride: int, chunk_poses: int):
-    """Build the Path ``chunk_poses`` poses at a time: yields None after each chunk and
-    the finished Path last, so a 1 ms tick can spread a long path over several ticks."""
+    """
+    Build the Path ``chunk_poses`` poses at a time.
+
+    Yields None after each chunk and the finished Path last, so a 1 ms tick can spread a
+    long path over several ticks.
+    """
     if stride < 1:
         raise AdapterError(f'{what}: stride must be >= 1, got {stride}')
     if xy.ndim != 2 or xy.shape[1] != 2 or xy.shape[0] != times_s.shape[0]:
@@ -67,8 +71,23 @@ def _xy_path(times_s, xy, z_m, frame_id, what, stride) -> Path:
 
 def plan_path_pieces(plan: RecoveryPlan, which: str, frame_id: str = 'odom', stride: int = 1,
                      chunk_poses: int = 40):
-    """``plan_to_com_path`` (``which='com'``) or ``plan_to_zmp_path`` (``'zmp'``) built
-    ``chunk_poses`` poses per ``next()``: None until the last call, which gives the Path."""
+    """
+    Build ``plan_to_com_path`` or ``plan_to_zmp_path`` ``chunk_poses`` poses per ``next()``.
+
+    Args:
+        plan: the recovery plan.
+        which: 'com' (``plan_to_com_path``) or 'zmp' (``plan_to_zmp_path``).
+        frame_id: the path's frame (the world).
+        stride: one pose every ``stride`` plan samples.
+        chunk_poses: poses built per ``next()``.
+
+    Returns:
+        A generator yielding None until its last item, the Path.
+
+    Raises:
+        AdapterError: ``which`` is neither, or a stride below 1 (on the first ``next()``).
+
+    """
     if which == 'com':
         return _xy_path_pieces(plan.times_s, np.asarray(plan.com, dtype=np.float64),
                                plan.com_height_m, frame_id, 'planned COM', stride, chunk_poses)
@@ -79,13 +98,25 @@ def plan_path_pieces(plan: RecoveryPlan, which: str, frame_id: str = 'odom', str
 
 
 def plan_to_com_path(plan: RecoveryPlan, frame_id: str = 'odom', stride: int = 1) -> Path:
-    """Planned COM (m) over the plan, at the plan's COM height, one pose per ``stride``."""
+    """
+    Build the Path of the planned COM (m) at the plan's COM height, one pose per ``stride``.
+
+    Raises:
+        AdapterError: a stride below 1, or samples not shaped (n, 2) with n times.
+
+    """
     return _xy_path(plan.times_s, np.asarray(plan.com, dtype=np.float64), plan.com_height_m,
                     frame_id, 'planned COM', stride)
 
 
 def plan_to_zmp_path(plan: RecoveryPlan, frame_id: str = 'odom', stride: int = 1) -> Path:
-    """Planned (reference) ZMP (m) on the floor, one pose per ``stride`` samples."""
+    """
+    Build the Path of the planned (reference) ZMP (m) on the floor, one pose per ``stride``.
+
+    Raises:
+        AdapterError: a stride below 1, or samples not shaped (n, 2) with n times.
+
+    """
     return _xy_path(plan.times_s, np.asarray(plan.zmp_ref, dtype=np.float64), 0.0, frame_id,
                     'planned ZMP', stride)
 
@@ -97,8 +128,20 @@ def _steps_of(plan_or_steps) -> tuple:
 
 
 def footsteps_to_path(plan_or_steps, frame_id: str = 'odom') -> Path:
-    """One pose per footstep (a RecoveryPlan or a sequence of Footstep): position on the
-    floor in ``frame_id``, stamp = landing time, pose ``header.frame_id`` = the sole."""
+    """
+    Build a Path of one pose per footstep.
+
+    Each pose: position on the floor (m) in ``frame_id``, stamp = landing time, pose
+    ``header.frame_id`` = the sole.
+
+    Args:
+        plan_or_steps: a RecoveryPlan or a sequence of Footstep.
+        frame_id: the path's frame (the world).
+
+    Raises:
+        AdapterError: a side that is not 'left' or 'right', or a non-finite step.
+
+    """
     msg = Path()
     msg.header.frame_id = frame_id
     poses = []
@@ -121,7 +164,16 @@ def footsteps_to_path(plan_or_steps, frame_id: str = 'odom') -> Path:
 
 
 def path_to_footsteps(msg: Path) -> tuple:
-    """Footsteps back from a path written by :func:`footsteps_to_path` (bags, tests)."""
+    """
+    Read the footsteps back from a path written by :func:`footsteps_to_path` (bags, tests).
+
+    Returns:
+        A tuple of Footstep.
+
+    Raises:
+        AdapterError: a pose whose frame is not a sole, or a non-finite position.
+
+    """
     steps = []
     for i, ps in enumerate(msg.poses):
         side = SIDE_OF_FRAME.get(ps.header.frame_id)
@@ -137,7 +189,16 @@ def path_to_footsteps(msg: Path) -> tuple:
 
 
 def path_to_arrays(msg: Path) -> tuple:
-    """``(times_s (n,), positions (n, 3) m)`` of any Path, e.g. a planned COM or ZMP."""
+    """
+    Read any Path, e.g. a planned COM or ZMP, as arrays.
+
+    Returns:
+        ``(times_s (n,), positions (n, 3) m)``.
+
+    Raises:
+        AdapterError: non-finite positions.
+
+    """
     n = len(msg.poses)
     times = np.empty(n)
     xyz = np.empty((n, 3))

@@ -1,7 +1,10 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The planner's input topics as messages: their types, their converters, and one decoder
-from serialised bytes (what a polled subscription or a bag gives) to our sample types.
+"""
+The planner's input topics as messages: their types, converters and a decoder from bytes.
+
+The decoder takes serialised bytes (what a polled subscription or a bag gives) to our
+sample types.
 
 The node and the bag replay both read their inputs through this table, so a live sample and
 a replayed one are decoded by the same code: the fast CDR readers of

@@ -3,8 +3,9 @@
 """
 Preallocated state messages for a publisher running at the control rate.
 
-Building a fresh ``Odometry`` or ``Imu`` costs 15-30 us in rclpy (covariance arrays, nested
-sub-messages); at 1 kHz with six topics that alone would eat a tenth of the period.
+Building a fresh ``Odometry`` or ``Imu`` is costly in rclpy (covariance arrays, nested
+sub-messages), and a 1 kHz publisher of six topics would spend a good part of its period on
+it (figures in the design note doc/design/bags_demo.md).
 :class:`RobotStateMessages` builds each message once and rewrites its fields in place from
 our sample types (rclpy serialises on ``publish``, so reuse after publishing is safe).
 Every value is checked finite first: a diverged simulation raises AdapterError instead of
@@ -48,7 +49,13 @@ class RobotStateMessages:
         self._zmp.header.frame_id = frame_id
 
     def joint_state(self, s) -> JointState:
-        """Jointstate of a JointStateSample whose names are this object's, in order."""
+        """
+        Return the JointState of a JointStateSample whose names are this object's, in order.
+
+        Raises:
+            AdapterError: other names, arrays of another length, or a non-finite value.
+
+        """
         if tuple(s.names) != tuple(self._joints.name):
             raise AdapterError('joint_state: names differ from the preallocated message')
         _finite('joint_state', s.positions, s.velocities)
@@ -61,7 +68,13 @@ class RobotStateMessages:
         return msg
 
     def wrench(self, s) -> WrenchStamped:
-        """Wrenchstamped of a WrenchSample (one reusable message per sensor frame)."""
+        """
+        Return the WrenchStamped of a WrenchSample (one reusable message per sensor frame).
+
+        Raises:
+            AdapterError: a non-finite value.
+
+        """
         _finite(f'wrench {s.frame_id}', s.force, s.torque)
         msg = self._wrenches.get(s.frame_id)
         if msg is None:
@@ -73,7 +86,13 @@ class RobotStateMessages:
         return msg
 
     def imu(self, s) -> Imu:
-        """Imu of an ImuSample (covariances zero: unknown)."""
+        """
+        Return the Imu of an ImuSample (covariances zero: unknown).
+
+        Raises:
+            AdapterError: a non-finite value.
+
+        """
         _finite('imu', s.orientation_xyzw, s.angular_velocity, s.linear_acceleration)
         msg = self._imu
         fill_stamp(msg.header.stamp, s.stamp_s)
@@ -86,7 +105,13 @@ class RobotStateMessages:
         return msg
 
     def com_state(self, s) -> Odometry:
-        """Odometry (child frame ``com``) of a ComState, in ``frame_id``."""
+        """
+        Return the Odometry (child frame ``com``) of a ComState, in ``frame_id``.
+
+        Raises:
+            AdapterError: a non-finite value.
+
+        """
         _finite('com_state', s.position, s.velocity)
         msg = self._odom
         fill_stamp(msg.header.stamp, s.stamp_s)
@@ -95,7 +120,13 @@ class RobotStateMessages:
         return msg
 
     def zmp(self, s) -> PointStamped:
-        """Pointstamped of a ZmpSample, in ``frame_id``."""
+        """
+        Return the PointStamped of a ZmpSample, in ``frame_id``.
+
+        Raises:
+            AdapterError: a non-finite value or stamp.
+
+        """
         _finite('zmp', s.position)
         if not math.isfinite(s.stamp_s):
             raise AdapterError('zmp: non-finite stamp')

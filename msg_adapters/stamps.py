@@ -30,29 +30,47 @@ def _split_ns(t_s: float, what: str) -> tuple:
 
 
 def time_to_s(msg: Time) -> float:
-    """Seconds (s) of a ``builtin_interfaces/Time`` (or a ``Header.stamp``)."""
+    """Return the seconds (s) of a ``builtin_interfaces/Time`` (or a ``Header.stamp``)."""
     return msg.sec + msg.nanosec * 1e-9
 
 
 def s_to_time(t_s: float) -> Time:
-    """``builtin_interfaces/Time`` of ``t_s`` seconds, rounded to the nanosecond."""
+    """
+    Return the ``builtin_interfaces/Time`` of ``t_s`` seconds, rounded to the nanosecond.
+
+    Raises:
+        AdapterError: ``t_s`` not finite, or beyond an int32 of seconds.
+
+    """
     sec, nanosec = _split_ns(float(t_s), 'stamp')
     return Time(sec=sec, nanosec=nanosec)
 
 
 def duration_to_s(msg: Duration) -> float:
-    """Seconds (s) of a ``builtin_interfaces/Duration``."""
+    """Return the seconds (s) of a ``builtin_interfaces/Duration``."""
     return msg.sec + msg.nanosec * 1e-9
 
 
 def s_to_duration(d_s: float) -> Duration:
-    """``builtin_interfaces/Duration`` of ``d_s`` seconds, rounded to the nanosecond."""
+    """
+    Return the ``builtin_interfaces/Duration`` of ``d_s`` seconds, rounded to the nanosecond.
+
+    Raises:
+        AdapterError: ``d_s`` not finite, or beyond an int32 of seconds.
+
+    """
     sec, nanosec = _split_ns(float(d_s), 'duration')
     return Duration(sec=sec, nanosec=nanosec)
 
 
 def fill_stamp(msg_time, t_s: float) -> None:
-    """Write ``t_s`` into an existing Time/Duration message in place (no allocation)."""
+    """
+    Write ``t_s`` (s) into an existing Time/Duration message in place (no allocation).
+
+    Raises:
+        AdapterError: ``t_s`` not finite, or beyond an int32 of seconds.
+
+    """
     sec, nanosec = _split_ns(float(t_s), 'stamp')
     msg_time.sec = sec
     msg_time.nanosec = nanosec

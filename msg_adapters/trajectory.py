@@ -13,9 +13,9 @@ at rest; the next window replaces it before that last segment is reached.
 Incoming messages are checked the way JTC's ``validate_trajectory_msg`` does, plus NaN/Inf and
 position/velocity limits, and any failure raises :class:`AdapterError` with the reason.
 
-Speed: constructing ``JointTrajectoryPoint`` objects dominates (~2.5 us each, rclpy 7.1.6).
-:class:`TrajectoryBuilder` keeps a pool of messages and rewrites them in place (~40 us for
-40 points x 12 joints instead of ~140 us); :func:`joint_plan_to_trajectory` builds fresh ones.
+Speed: constructing ``JointTrajectoryPoint`` objects dominates a build, so
+:class:`TrajectoryBuilder` keeps a pool of messages and rewrites them in place;
+:func:`joint_plan_to_trajectory` builds fresh ones (figures in doc/design/bags_demo.md).
 """
 from __future__ import annotations
 
@@ -112,10 +112,20 @@ def joint_plan_to_trajectory(plan: JointPlan, start: int = 0, stop: int | None =
     """
     Return a new JointTrajectory of frames ``[start, stop)`` of ``plan``.
 
-    ``stamp_s == 0``: header stamp 0 and ``time_from_start`` counted from frame ``start``
-    (publish it at that frame's time). Otherwise the stamp is ``stamp_s`` (s, e.g. the plan's
-    ``t0_s``) and ``time_from_start = t0_s + k dt_s - stamp_s`` (must be >= 0).
     The last point's velocities are set to zero (JTC rule).
+
+    Args:
+        plan: the joint plan (rad, rad/s, frames ``dt_s`` apart from ``t0_s``).
+        start: the first frame.
+        stop: one past the last frame (None: the plan's end).
+        stamp_s: 0: header stamp 0 and ``time_from_start`` counted from frame ``start``
+            (publish it at that frame's time); else the header stamp (s, e.g. the plan's
+            ``t0_s``), with ``time_from_start = t0_s + k dt_s - stamp_s``.
+
+    Raises:
+        AdapterError: a plan whose shapes or names do not match, an empty or out-of-range
+            window, bad timing, a non-finite value, or a negative ``time_from_start``.
+
     """
     window = _window(plan, start, stop, stamp_s)
     msg = JointTrajectory()
@@ -143,7 +153,14 @@ class TrajectoryBuilder:
 
     def build(self, plan: JointPlan, start: int = 0, stop: int | None = None,
               stamp_s: float = 0.0) -> JointTrajectory:
-        """Return same contract as :func:`joint_plan_to_trajectory`, reusing pooled messages."""
+        """
+        Return what :func:`joint_plan_to_trajectory` returns, built into a pooled message.
+
+        Raises:
+            AdapterError: as :func:`joint_plan_to_trajectory`, or a window longer than
+                ``max_points``.
+
+        """
         window = _window(plan, start, stop, stamp_s)
         if window[1] > self.max_points:
             raise AdapterError(f'TrajectoryBuilder: {window[1]} points > max_points '

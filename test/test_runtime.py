@@ -3,13 +3,13 @@
 """The planner node's tick without ROS: inputs, trigger, replan, streaming, diagnostics."""
 import math
 
-from footstep_planner.bench.tick import standing_inputs
 from footstep_planner.config import load_param_file
 from footstep_planner.runtime.planner_runtime import all_param_specs, PlannerRuntime
 from footstep_planner.types import ComState, JointStateSample
 import hrp3l_description as hrp
 import msg_adapters as ma
 import numpy as np
+from planner_samples import standing_inputs
 import pytest
 
 

@@ -29,7 +29,7 @@ def add_arguments(parser) -> None:
                         help='ROS 2 parameter file for the planner (default: the packaged '
                              'config/planner.yaml)')
     parser.add_argument('--remap', action='append', default=[], metavar='FROM:=TO',
-                        help="map a recorded topic to a planner input, e.g. "
+                        help='map a recorded topic to a planner input, e.g. '
                              "'/robot/odom:=/com_state' (repeatable)")
     parser.add_argument('--rate', type=float, default=None,
                         help='pace the replay at RATE x real time (default: as fast as '

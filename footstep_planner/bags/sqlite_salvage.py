@@ -33,8 +33,11 @@ def _varint(buf, pos: int) -> tuple:
 
 
 def _record_types(payload: bytes):
-    """(serial types, header size) of a record whose header is shaped like a ``messages``
-    row's (id stored as NULL, two integers, a blob), else None."""
+    """
+    Return (serial types, header size) of a record whose header is shaped like a message row.
+
+    A ``messages`` row's header: id stored as NULL, two integers, a blob; None otherwise.
+    """
     header_size, pos = _varint(payload, 0)
     types: list = []
     while pos < header_size and len(types) < 5:
@@ -47,8 +50,7 @@ def _record_types(payload: bytes):
 
 
 def _message_row(payload: bytes):
-    """(topic id, timestamp, data) if ``payload`` is a whole record shaped like a
-    ``messages`` row, else None."""
+    """Return (topic id, timestamp ns, data) of a whole ``messages``-shaped record, else None."""
     shape = _record_types(payload)
     if shape is None:
         return None
@@ -69,13 +71,19 @@ def _message_row(payload: bytes):
 
 
 def salvage_messages(path, after_id=None) -> tuple:
-    """([(row id, topic id, timestamp ns, data)] of every ``messages`` row found whole in
-    the table-leaf pages of the file, by row id; how many rows shaped like messages lost
-    bytes of their overflow pages). Never raises for damaged content.
+    """
+    Return every ``messages`` row found whole in the file's table-leaf pages, by row id.
+
+    Never raises for damaged content.
 
     Args:
         path: the ``.db3`` file.
         after_id: only rows with a larger row id (all if None).
+
+    Returns:
+        ([(row id, topic id, timestamp ns, data)], how many rows shaped like messages lost
+        bytes of their overflow pages).
+
     """
     try:
         with open(path, 'rb') as fh:
@@ -127,8 +135,13 @@ def _salvage(data, after_id) -> tuple:
 
 
 def _leaf_cell(data, base, head, i, page_size, usable, n_pages, max_local, min_local):
-    """(row or None, 1 if a messages-shaped row lost its overflow bytes else 0) of cell
-    ``i`` of the table-leaf page at ``base``."""
+    """
+    Return the row of cell ``i`` of the table-leaf page at ``base``, and whether it was lost.
+
+    Returns:
+        (row or None, 1 if a messages-shaped row lost its overflow bytes else 0).
+
+    """
     ptr = _U16.unpack_from(data, head + 8 + 2 * i)[0]
     if not head - base + 8 <= ptr < page_size:
         return None, 0

@@ -1,7 +1,7 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Tolerant scanning of one rosbag2 sqlite3 file (``.db3``): every message that can be read,
-and where damage starts.
+"""
+Tolerant scanning of one rosbag2 sqlite3 file (``.db3``): every readable message, and damage.
 
 SQLite was rosbag2's default storage up to Humble: a ``topics`` table (id, name, type,
 serialization_format, then offered_qos_profiles, and type_description_hash from schema
@@ -24,11 +24,8 @@ still give up everything before the damage, so:
 * when the file is truncated (SQLite reads the missing end of it as zeros, with no error),
   or the walk stops on a bad page or gives a malformed row, SQLite is not asked for the
   messages again: every row is taken from the file's pages directly
-  (:func:`salvage_messages`: SQLite's record format, every table-leaf cell shaped like a
-  ``messages`` row, overflow chains followed). A truncated file can lose its B-tree's upper
-  pages (they are allocated as the table grows), which hides from SQLite rows whose own
-  pages are intact. Salvaged rows are kept whole in memory, like MCAP's messages outside
-  chunks: a damaged file costs memory of its size.
+  (:mod:`sqlite_salvage`). Salvaged rows are kept whole in memory, like MCAP's messages
+  outside chunks: a damaged file costs memory of its size.
 
 Damage is reported with the row it follows (``Damage.row``), there being no meaningful byte
 offset in a B-tree file.
@@ -49,8 +46,7 @@ _U32 = struct.Struct('>I')
 
 @dataclass
 class Damage:
-    """Unreadable content of ``file`` after message row ``row`` (None: the file or a table
-    as a whole), and why."""
+    """Unreadable content of ``file`` after message row ``row`` (None: the whole), and why."""
 
     file: str
     row: int | None
@@ -63,8 +59,7 @@ class Damage:
 
 @dataclass
 class BlockRef:
-    """Rows ``first_id`` .. ``last_id`` of ``messages`` found readable, and their time range
-    (ns)."""
+    """Rows ``first_id`` .. ``last_id`` of ``messages`` found readable, and their times (ns)."""
 
     first_id: int
     last_id: int
@@ -88,8 +83,12 @@ class Topic:
 
 @dataclass
 class FileScan:
-    """What one scan of one file found (the fields the bag reader shares with an MCAP
-    scan: ``chunks``, ``loose``, ``counts``, ``damage``, ``complete``)."""
+    """
+    What one scan of one file found.
+
+    The bag reader uses the fields it shares with an MCAP scan: ``chunks``, ``loose``,
+    ``counts``, ``damage``, ``complete``.
+    """
 
     path: str
     schema_version: int = 0
@@ -111,8 +110,7 @@ def is_sqlite(path) -> bool:
 
 
 def open_database(path) -> sqlite3.Connection:
-    """A read-only connection to ``path`` that reads a truncated file as far as it goes (the
-    caller closes it)."""
+    """Open ``path`` read-only, reading a truncated file as far as it goes (the caller closes)."""
     uri = Path(path).resolve().as_uri() + '?mode=ro'
     conn = sqlite3.connect(uri, uri=True, check_same_thread=False)
     try:
@@ -159,8 +157,13 @@ def _schema_version(conn, tables: set) -> int:
 
 
 def _walk_messages(conn, scan: FileScan):
-    """Blocks of the rows the B-tree gives, in row order; returns (last good row id or
-    None, the error that stopped the walk or None)."""
+    """
+    Add the blocks of the rows the B-tree gives, in row order, to ``scan``.
+
+    Returns:
+        (last good row id or None, the error that stopped the walk or None).
+
+    """
     counts, last_id = scan.counts, None
     block: list | None = None   # [the BlockRef being filled, its rows]
     try:
@@ -290,8 +293,17 @@ def _rows(conn, ref: BlockRef, columns: str):
 
 
 def load_block(conn, ref: BlockRef) -> tuple:
-    """([(log, publish, topic id, 0, bytes)] of one block, sorted by log time (stable:
-    ties in row order), error text or None). ``conn`` from :func:`open_database`."""
+    """
+    Return the messages of one block, sorted by log time (stable: ties in row order).
+
+    Args:
+        conn: from :func:`open_database`.
+        ref: a block of the scan (row ids, times in ns).
+
+    Returns:
+        ([(log ns, publish ns, topic id, 0, bytes)], error text or None).
+
+    """
     out, error = [], None
     try:
         for tid, t_ns, data in _rows(conn, ref, 'topic_id, timestamp, data'):
@@ -305,15 +317,21 @@ def load_block(conn, ref: BlockRef) -> tuple:
 
 
 def block_messages(conn, ref: BlockRef, wanted: dict) -> tuple:
-    """What :func:`load_block` gives, for a replay's loop (as ``mcap_scan.chunk_messages``):
-    ([(log, publish, ``wanted[topic id]``, bytes)] of the topics in ``wanted``, sorted by log
-    time (stable), {topic id: messages} of every topic, error text or None). The payloads
-    of other topics are not read.
+    """
+    Return what :func:`load_block` gives, of the topics wanted, for a replay's loop.
+
+    As ``mcap_scan.chunk_messages``; the payloads of other topics are not read.
 
     Args:
         conn: from :func:`open_database`.
         ref: a block of the scan (row ids, times in ns).
         wanted: topic id -> what to put in each tuple (e.g. the topic name).
+
+    Returns:
+        ([(log ns, publish ns, ``wanted[topic id]``, bytes)] of the topics in ``wanted``,
+        sorted by log time (stable); {topic id: messages} of every topic; error text or
+        None).
+
     """
     out: list = []
     counts: dict = {}

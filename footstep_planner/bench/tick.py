@@ -36,10 +36,6 @@ def _standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),
                                                       np.zeros(12)), now_s)
 
 
-#: test/test_runtime.py imports this name; tests should use test/planner_samples.py instead
-standing_inputs = _standing_inputs
-
-
 def run(quick: bool = False) -> dict:
     """
     Time the steady and the trigger tick, with the replan and the prediction as baselines.

@@ -95,4 +95,3 @@ def run(args) -> int:
     else:
         print_summary(summary)
     return 0 if summary['recovered'] else 1
-

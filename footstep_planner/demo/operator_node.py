@@ -136,7 +136,7 @@ class Operator:
         return None
 
     def push(self, force_n: float, direction_deg: float) -> float:
-        """Publish a push (peak ``force_n`` N towards ``direction_deg``); return its epoch (s)."""
+        """Publish a push of peak ``force_n`` N towards ``direction_deg``; return its epoch (s)."""
         msg = WrenchStamped()
         msg.header.stamp = self.node.get_clock().now().to_msg()
         msg.header.frame_id = 'odom'
