@@ -1,12 +1,16 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""sqlite3 (``.db3``) copies of bags, written with ``rosbags``, for the tests and for
-``test/data/rosbag2/sqlite3`` (``python test/sqlite_bags.py`` writes those again).
+"""
+Test helper: sqlite3 (``.db3``) copies of bags, written with ``rosbags``.
+
+For the tests and for ``test/data/rosbag2/sqlite3`` (``python test/sqlite_bags.py`` writes
+those again).
 
 :func:`write_db3` copies a bag message by message -- topics, types, QoS, definitions, receive
 times and CDR bytes -- into a rosbag2 sqlite3 bag (``rosbags`` writes schema version 4 with
 metadata.yaml version 8); :func:`older_layout` turns such a file into the table layout of an
-older rosbag2 (Humble's schema 3, Foxy's schema-less one), as they wrote it."""
+older rosbag2 (Humble's schema 3, Foxy's schema-less one), as they wrote it.
+"""
 from pathlib import Path
 import sqlite3
 import sys
@@ -17,12 +21,15 @@ DATA_BAGS = {'talker': 'sqlite3/talker', 'cdr_test': 'sqlite3/cdr_test'}
 
 
 def write_db3(source, out, topics=None):
-    """Write the messages of the bag ``source`` to a new sqlite3 bag directory ``out``;
+    """
+    Write the messages of the bag ``source`` to a new sqlite3 bag directory ``out``.
+
     ``topics`` limits them. Returns ``out`` (its file: ``out/<name>.db3``).
 
     The topics (QoS as ``rosbags`` parses them) come from ``rosbags``' reader, the messages
     from ours: ``rosbags`` 0.11.9 yields no message of ``talker.mcap``, whose 20 ours reads
-    as the mcap library does (test_bag_reader checks that)."""
+    as the mcap library does (test_bag_reader checks that).
+    """
     from footstep_planner.bags.reader import BagReader
     from rosbags.rosbag2 import Reader, StoragePlugin, Writer
     from rosbags.typesys import get_types_from_msg, get_typestore, Stores
@@ -48,9 +55,12 @@ def write_db3(source, out, topics=None):
 
 
 def older_layout(db3, schema_version: int) -> None:
-    """Make the rosbags-written ``db3`` (schema 4) one as an older rosbag2 wrote it:
+    """
+    Make the rosbags-written ``db3`` (schema 4) one as an older rosbag2 wrote it.
+
     3 (Humble) has no ``message_definitions`` and no type hashes; 2 (Foxy) not the
-    ``schema`` and ``metadata`` tables either."""
+    ``schema`` and ``metadata`` tables either.
+    """
     conn = sqlite3.connect(db3)
     try:
         conn.execute('DROP TABLE message_definitions')

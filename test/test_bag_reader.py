@@ -1,8 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""BagReader on bags written by rosbag2 itself (test/data/rosbag2) and on generated
-ones: topics, counts and order agree with independent readers (the mcap library, rosbags);
-unknown schemas, undecodable messages and broken bag directories are reported, not raised."""
+"""
+BagReader on bags written by rosbag2 itself (test/data/rosbag2) and on generated ones.
+
+Topics, counts and order agree with independent readers (the mcap library, rosbags);
+unknown schemas, undecodable messages and broken bag directories are reported, not raised.
+"""
 import shutil
 
 from footstep_planner.bags.reader import BagReader, DecodeError
@@ -92,8 +95,12 @@ def test_split_bags_come_out_in_log_time_order(tmp_path_factory, times, max_file
 
 
 def test_overlapping_chunks_are_merged_in_time_order(tmp_path):
-    """Two channels written with interleaved, out-of-order times into small chunks: the
-    chunks overlap in time, as with a recorder's late-arriving messages."""
+    """
+    Merge chunks that overlap in time into log-time order.
+
+    Two channels written with interleaved, out-of-order times into small chunks: the chunks
+    overlap in time, as with a recorder's late-arriving messages.
+    """
     path = tmp_path / 'mixed.mcap'
     times = [(5, 'a'), (1, 'b'), (9, 'a'), (2, 'b'), (7, 'b'), (3, 'a'), (8, 'a'), (4, 'b')]
     with open(path, 'wb') as fh:
@@ -113,8 +120,11 @@ def test_overlapping_chunks_are_merged_in_time_order(tmp_path):
 
 
 def _assert_batches_are_the_messages(reader):
-    """batches() (the replay's fast path, or its merge) gives what messages() gives, for
-    all topics and for one, and counts every message read of every topic."""
+    """
+    Check that batches() (the replay's fast path, or its merge) gives what messages() gives.
+
+    For all topics and for one; it counts every message read of every topic.
+    """
     for topics in (None, sorted(reader.topics)[:1]):
         counts = {}
         batched = [m for batch in reader.batches(topics=topics, counts=counts)
@@ -225,8 +235,11 @@ def _stored(reader, topics=None):
 
 @pytest.mark.parametrize('name', sorted(DATA_BAGS))
 def test_sqlite3_forms_of_the_rosbag2_bags_read_as_their_mcap_originals(name):
-    """test/data/rosbag2/sqlite3: the same messages as the MCAP bags, written by rosbags;
-    read here as there, and as rosbags reads them."""
+    """
+    Read test/data/rosbag2/sqlite3 as the MCAP bags they copy, and as rosbags reads them.
+
+    The same messages as the MCAP bags, written by rosbags.
+    """
     sqlite_bag, original = rosbag2_bag(DATA_BAGS[name]), BagReader(rosbag2_bag(name))
     reader = BagReader(sqlite_bag)
     assert reader.storage == 'sqlite3' and reader.complete and reader.damage == []
@@ -258,8 +271,12 @@ def test_sqlite3_talker_decodes_with_rclpy():
 
 @pytest.mark.parametrize('schema_version', [3, 2, 1])
 def test_older_sqlite3_layouts_read_the_same(tmp_path, schema_version):
-    """Humble's schema 3 (no definitions, no type hash), Foxy's (no schema table) and the
-    first one (no QoS column either): same topics, types and messages."""
+    """
+    Read older sqlite3 layouts to the same topics, types and messages.
+
+    Humble's schema 3 (no definitions, no type hash), Foxy's (no schema table) and the
+    first one (no QoS column either).
+    """
     source = rosbag2_bag(DATA_BAGS['talker'])
     db3 = tmp_path / 'old.db3'
     shutil.copy(next(source.glob('*.db3')), db3)
@@ -301,7 +318,7 @@ def test_split_sqlite3_bag_is_merged_in_log_time_order(tmp_path):
 
 
 def _db3_copy(tmp_path, name='bag'):
-    """A bag directory holding a .db3 copy of a generated 400-message bag."""
+    """Return a bag directory holding a .db3 copy of a generated 400-message bag."""
     mcap = tmp_path / f'{name}_mcap'
     _write_bag(mcap, {'/a': list(range(0, 4000, 20)), '/b': list(range(10, 4000, 20))})
     return write_db3(mcap, tmp_path / name), BagReader(mcap)

@@ -1,8 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""typesupport: type names, rclpy classes, full definitions with dependencies (checked
-against two independent msg parsers: rosbags' and Foxglove's mcap_ros2) and type hashes
-(checked against rosbags' own RIHS01 computation)."""
+"""
+typesupport: type names, rclpy classes, full definitions and type hashes.
+
+Definitions with their dependencies are checked against two independent msg parsers
+(rosbags' and Foxglove's mcap_ros2), type hashes against rosbags' own RIHS01 computation.
+"""
 from footstep_planner.bags import typesupport as ts
 from mcap_ros2._dynamic import generate_dynamic
 from nav_msgs.msg import Odometry

@@ -1,7 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""BagWriter: what it writes is read back by independent readers (rosbags, the mcap library
-and Foxglove's mcap_ros2 schema-driven decoder), so ros2 bag and Foxglove accept it."""
+"""
+BagWriter: what it writes is read back by independent readers.
+
+The readers are rosbags, the mcap library and Foxglove's mcap_ros2 schema-driven decoder,
+so ros2 bag and Foxglove accept it.
+"""
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -119,8 +123,12 @@ def test_rosbags_reads_metadata_and_messages(tmp_path, compression):
 
 
 def test_schemas_alone_decode_every_message_like_foxglove(tmp_path):
-    """mcap_ros2 builds its decoder from the schema text only: the definitions must be
-    complete (all dependencies), or decoding fails."""
+    """
+    Decode every message from the schemas alone, as Foxglove does.
+
+    mcap_ros2 builds its decoder from the schema text only: the definitions must be complete
+    (all dependencies), or decoding fails.
+    """
     bag = tmp_path / 'bag'
     written = _write_samples(bag)
     with open(bag / 'bag_0.mcap', 'rb') as fh:
@@ -248,8 +256,12 @@ def test_refuses_misuse_with_bag_errors(tmp_path):
 
 
 def test_foreign_definition_is_copied_verbatim(tmp_path):
-    """A type not installed here (from another robot's bag) is written with the bag's own
-    definition so the copy stays decodable elsewhere."""
+    """
+    Write a type not installed here with the bag's own definition.
+
+    A type from another robot's bag keeps its definition, so the copy stays decodable
+    elsewhere.
+    """
     bag = tmp_path / 'bag'
     definition = 'float64 x\nstring label\n'
     with BagWriter(bag) as writer:
@@ -267,8 +279,12 @@ def test_foreign_definition_is_copied_verbatim(tmp_path):
                           st.integers(0, 10**9)), max_size=60),
        st.sampled_from([None, 2000]))
 def test_write_many_is_write_one_by_one(tmp_path_factory, items, max_file_bytes):
-    """The replay's batched writes give the same bag as write() calls: messages, times,
-    sequence numbers, metadata; a bad item writes nothing and raises a BagError."""
+    """
+    Check that the replay's batched writes give the same bag as write() calls.
+
+    Same messages, times, sequence numbers, metadata; a bad item writes nothing and raises a
+    BagError.
+    """
     bags = []
     for batched in (False, True):
         bag = tmp_path_factory.mktemp('w') / 'bag'

@@ -1,11 +1,14 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Bench section ``replay``: the same-run baselines it reports, what its headline factor
-times, and (benchmark marker) the whole section in quick mode."""
+"""
+Bench section ``replay``: its same-run baselines and what its headline factor times.
+
+And (benchmark marker) the whole section in quick mode.
+"""
 import time
 from types import SimpleNamespace
 
-from footstep_planner.bags import reader as reader_mod
+from footstep_planner.bags import mcap_storage
 from footstep_planner.bags.reader import BagReader
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.bench import replay as bench_replay
@@ -51,10 +54,14 @@ class _Runtime:
 
 def test_headline_time_includes_opening_the_bag_and_closing_the_output(tmp_path,
                                                                        monkeypatch):
-    """What a user waits for: the scan before the replay loop and the output bag's close
-    after it are in the timed replay, not only the loop."""
+    """
+    Time what a user waits for, not only the replay loop.
+
+    The scan before the replay loop and the output bag's close after it are in the timed
+    replay.
+    """
     bag = _bag(tmp_path / 'bag')
-    scan_file, close = reader_mod.scan_file, BagWriter.close
+    scan_file, close = mcap_storage.scan_file, BagWriter.close
 
     def slow_scan(path):
         time.sleep(0.2)
@@ -63,7 +70,7 @@ def test_headline_time_includes_opening_the_bag_and_closing_the_output(tmp_path,
     def slow_close(self):
         time.sleep(0.1)
         close(self)
-    monkeypatch.setattr(reader_mod, 'scan_file', slow_scan)
+    monkeypatch.setattr(mcap_storage, 'scan_file', slow_scan)
     monkeypatch.setattr(BagWriter, 'close', slow_close)
     summary, wall_s = bench_replay._timed_replay(
         bag, tmp_path / 'out', runtime=_Runtime(), inputs={'zmp': (PointStamped,

@@ -59,8 +59,11 @@ def test_every_subcommand_imports_and_parses_its_help(name, capsys):
 
 
 def test_help_does_not_import_the_heavy_libraries():
-    """``--help`` builds every sub-command's parser; none may pull in numba, scipy, rclpy or
-    matplotlib (seconds of start-up) for it."""
+    """
+    Build every sub-command's parser for ``--help`` without the heavy libraries.
+
+    None may pull in numba, scipy, rclpy or matplotlib (seconds of start-up) for it.
+    """
     code = ('import sys; from footstep_planner.cli import build_parser; build_parser(); '
             'print(sorted({m.split(".")[0] for m in sys.modules} & '
             '{"numba", "scipy", "rclpy", "matplotlib"}))')

@@ -1,8 +1,12 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The operator's push delivery: the bridge's push duration is set (its parameter service)
-only for a push whose duration differs, before that push and never right after the
-previous one; a refused duration stops the run. A fake operator on a fake clock."""
+"""
+The operator's push delivery, with a fake operator on a fake clock.
+
+The bridge's push duration is set (its parameter service) only for a push whose duration
+differs, before that push and never right after the previous one; a refused duration stops
+the run.
+"""
 from types import SimpleNamespace
 
 from footstep_planner.demo import operator_node as demo_driver
@@ -51,8 +55,12 @@ def test_a_new_duration_is_set_shortly_before_its_push(monkeypatch):
 
 
 def test_never_right_after_the_previous_push(monkeypatch):
-    """Pushes 0.02 s apart: the previous one must reach the bridge with its own duration
-    first, so the set waits SET_AFTER_PUSH_S after it and this push goes out late."""
+    """
+    Never set the duration right after the previous push.
+
+    Pushes 0.02 s apart: the previous one must reach the bridge with its own duration first,
+    so the set waits SET_AFTER_PUSH_S after it and this push goes out late.
+    """
     clock, op = _setup(monkeypatch)
     clock.t = 100.5
     demo_driver.deliver(op, Push(400.0, 0.52, 0.0, 0.3), 100.52, 100.5, lambda m: None)

@@ -1,7 +1,10 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""``--push FORCE_N@TIME_S[:DIRECTION_DEG[:DURATION_S]]``: what parses, what is refused
-(argparse error, exit code 2), and the parts left out taken from the old flags."""
+"""
+``--push FORCE_N@TIME_S[:DIRECTION_DEG[:DURATION_S]]``: what parses and what is refused.
+
+Refused: an argparse error, exit code 2; the parts left out are taken from the old flags.
+"""
 import argparse
 from types import SimpleNamespace
 
@@ -39,8 +42,8 @@ def test_a_duration_outside_the_bridge_range_is_refused_on_the_old_flag_too(caps
 
 
 def _args(**kw):
-    base = dict(push=None, force_n=597.0, push_time_s=0.5, direction_deg=10.0,
-                duration_s=0.1)
+    base = {'push': None, 'force_n': 597.0, 'push_time_s': 0.5, 'direction_deg': 10.0,
+            'duration_s': 0.1}
     return SimpleNamespace(**dict(base, **kw))
 
 

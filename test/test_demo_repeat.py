@@ -1,8 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""``demo --repeat N``: N runs, each in OUT/run-NN on a ROS domain of its own, the recovery
-rate and the exit codes per run, one JSON document; exit code 0 only if all recovered.
-``run_once`` (one whole demo over DDS) is replaced by a stand-in."""
+"""
+``demo --repeat N``: N runs, each in OUT/run-NN on a ROS domain of its own.
+
+The recovery rate and the exit codes per run, one JSON document; exit code 0 only if all
+recovered. ``run_once`` (one whole demo over DDS) is replaced by a stand-in.
+"""
 import json
 
 from footstep_planner import cli

@@ -1,7 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The soak's schedule, its verdict on one push from the live COM tail and driver report,
-and the trend figures (RSS growth, tick p99 slope and first/last window) it reports."""
+"""
+The soak's schedule, its verdict on one push, and the trend figures it reports.
+
+The verdict comes from the live COM tail and driver report; the trends are RSS growth, tick
+p99 slope and first/last window.
+"""
 import json
 import math
 
@@ -106,4 +110,5 @@ def test_the_text_summary(tmp_path, capsys):
     assert 'recovered 1 of 1' in text
     assert 'push 1 at 1.0 s: 400 N, 0 deg, 0.1 s: recovered, COM 0.4 cm' in text
     assert 'RSS planner: +2.0 MB (260.0 -> 262.0 MB, peak 262.0 MB, slope +2.00 MB/min)' in text
-    assert 'slope +61.0 us/min (2 reports)' in text and 'node exit codes: bridge 0, planner 0' in text
+    assert 'slope +61.0 us/min (2 reports)' in text
+    assert 'node exit codes: bridge 0, planner 0' in text

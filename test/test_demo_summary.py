@@ -1,7 +1,10 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The demo's verdict from its recording: recovered or not, the final COM error, and a
-recording that does not say where one of the soles ended up."""
+"""
+The demo's verdict from its recording: recovered or not, and the final COM error.
+
+Also a recording that does not say where one of the soles ended up.
+"""
 import math
 from types import SimpleNamespace
 
@@ -16,8 +19,12 @@ TIMING = {'t_zero_s': 0.0, 't_push_s': 1.0}
 
 
 def _recording(initial_soles, footsteps=(), com_xy=(0.0, 0.0)) -> Recording:
-    """A COM at rest at ``com_xy`` for 2 s; no driver diagnostics, so the final soles are
-    the initial ones moved by the last plan's steps."""
+    """
+    Return a recording of a COM at rest at ``com_xy`` for 2 s.
+
+    No driver diagnostics, so the final soles are the initial ones moved by the last plan's
+    steps.
+    """
     t = np.linspace(0.0, 2.0, 201)
     com = np.tile([com_xy[0], com_xy[1], 0.8], (t.size, 1))
     return Recording(t_zero_s=0.0, com_t=t, com=com, com_vel=np.zeros_like(com),
@@ -40,8 +47,12 @@ def test_both_soles_known_gives_the_verdict_and_the_final_error(tmp_path, monkey
 
 
 def test_an_unknown_sole_is_not_recovered_and_does_not_crash(tmp_path, monkeypatch):
-    """No initial soles (no joint states) and a plan that only moved the right foot: the
-    left sole's final place is unknown, so there is no support centre to measure from."""
+    """
+    Judge a recording with an unknown sole as not recovered, without crashing.
+
+    No initial soles (no joint states) and a plan that only moved the right foot: the left
+    sole's final place is unknown, so there is no support centre to measure from.
+    """
     rec = _recording((), [Footstep('right', 0.3, -0.1, 1.5)])
     out = _summarize(rec, tmp_path, monkeypatch)
     assert out['final_soles_xy'] == [None, [0.3, -0.1]]
@@ -62,8 +73,12 @@ def _report(left, right, fallen=False):
 
 
 def _two_pushes(second_settles: bool, fallen_late=False) -> Recording:
-    """Push 1 at 1 s moves the COM from x 0 to rest over the soles at x 0.3 (reported at
-    2.5 s); push 2 at 4 s: the COM comes to rest over x 0.6, or is still moving at 6 s."""
+    """
+    Return a recording of two pushes.
+
+    Push 1 at 1 s moves the COM from x 0 to rest over the soles at x 0.3 (reported at
+    2.5 s); push 2 at 4 s: the COM comes to rest over x 0.6, or is still moving at 6 s.
+    """
     t = np.arange(0.0, 6.0, 0.001)
     x = np.where(t < 1.0, 0.0, np.where(t < 2.0, 0.3 * (t - 1.0), 0.3))
     vx = np.where((t >= 1.0) & (t < 2.0), 0.3, 0.0)

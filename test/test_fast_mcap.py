@@ -1,8 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""fast_mcap.FastWriter: the files it writes are byte for byte those of the mcap library's
-own Writer (the reference), for any messages, chunk sizes and compressions, and the
-library's readers read them back."""
+"""
+fast_mcap.FastWriter: its files are byte for byte those of the mcap library's own Writer.
+
+For any messages, chunk sizes and compressions (the library's Writer is the reference), and
+the library's readers read them back.
+"""
 import io
 
 from footstep_planner.bags.fast_mcap import FastWriter
@@ -17,8 +20,12 @@ message = st.tuples(st.integers(0, 2), st.integers(0, 2 ** 63 - 1), st.binary(ma
 
 
 def _write(cls, messages, cuts=None, **kwargs) -> bytes:
-    """The bytes ``cls`` writes for ``messages``: one ``add_message`` each, or with
-    ``cuts`` in ``add_messages`` batches split at those indices."""
+    """
+    Return the bytes ``cls`` writes for ``messages``.
+
+    One ``add_message`` each, or with ``cuts`` in ``add_messages`` batches split at those
+    indices.
+    """
     out = io.BytesIO()
     writer = cls(out, **kwargs)
     writer.start(profile='ros2', library='test')
@@ -70,7 +77,7 @@ def test_the_fast_path_is_taken(compression):
        st.sampled_from([CompressionType.NONE, CompressionType.ZSTD]),
        st.booleans())
 def test_batches_give_the_same_bytes_as_the_library(messages, cuts, chunk_size,
-                                                     compression, chunking):
+                                                    compression, chunking):
     kwargs = {'chunk_size': chunk_size, 'compression': compression,
               'use_chunking': chunking}
     assert _write(FastWriter, messages, cuts, **kwargs) == _write(Writer, messages, **kwargs)

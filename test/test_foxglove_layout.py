@@ -1,11 +1,14 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""doc/foxglove_layout.json, the Foxglove layout for the demo's bag: a layout Foxglove loads
-(panel ids ``Type!id``, a config for each, a layout tree over them), whose every topic is
-one the demo records (``footstep_planner.demo.session.RECORDED_TOPICS``), whose every message path
-names fields of that topic's type (the types the nodes publish and subscribe, from their
-own tables), and whose diagnostics filters name statuses and keys the planner and the
-bridge publish."""
+"""
+doc/foxglove_layout.json, the Foxglove layout for the demo's bag, against the code.
+
+A layout Foxglove loads (panel ids ``Type!id``, a config for each, a layout tree over them),
+whose every topic is one the demo records (``footstep_planner.demo.session.RECORDED_TOPICS``),
+whose every message path names fields of that topic's type (the types the nodes publish and
+subscribe, from their own tables), and whose diagnostics filters name statuses and keys the
+planner and the bridge publish.
+"""
 import json
 from pathlib import Path
 import re
@@ -51,8 +54,12 @@ def _panel_ids(layout):
 
 
 def _message_paths(layout):
-    """(panel id, message path) of every topic reference: plotted series, raw messages,
-    diagnostics topics, and the 3D panel's topics (a bare topic name)."""
+    """
+    Return (panel id, message path) of every topic reference of the layout.
+
+    Plotted series, raw messages, diagnostics topics, and the 3D panel's topics (a bare
+    topic name).
+    """
     out = []
     for panel, config in layout['configById'].items():
         out += [(panel, p['value']) for p in config.get('paths', [])]
@@ -75,9 +82,12 @@ def _recorded_types() -> dict:
 
 
 def _resolve(cls, path: str):
-    """(type of the field a message path ends on, [(filter field, value)]) for a Foxglove
-    message path ``/topic.field[:]{key=="x"}.value`` on ``cls``; AssertionError naming what
-    does not exist."""
+    """
+    Resolve a Foxglove message path ``/topic.field[:]{key=="x"}.value`` on ``cls``.
+
+    Returns (type of the field the path ends on, [(filter field, value)]); AssertionError
+    naming what does not exist.
+    """
     rest = path[len(_topic_of(path)):]
     assert ''.join(m.group(0) for m in _TOKEN.finditer(rest)) == rest, f'{path}: syntax'
     current, filters = typesupport.type_name_of(cls), []
@@ -145,7 +155,7 @@ def test_every_message_path_names_fields_of_its_topic_type(layout):
     types = _recorded_types()
     for panel, path in _message_paths(layout):
         topic = _topic_of(path)
-        assert topic in types, f'{panel}: {topic} has no type in the nodes\' tables'
+        assert topic in types, f"{panel}: {topic} has no type in the nodes' tables"
         leaf, _ = _resolve(types[topic], path)
         if panel.startswith('Plot!'):
             # numbers, or a diagnostics value (a number as text, which Foxglove plots)

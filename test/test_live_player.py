@@ -1,7 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""``footstep-planner replay --live`` over real DDS: a separate player process publishes a
-bag with /clock on this run's isolated domain; a subscriber here checks what arrives."""
+"""
+``footstep-planner replay --live`` over real DDS.
+
+A separate player process publishes a bag with /clock on this run's isolated domain; a
+subscriber here checks what arrives.
+"""
 import json
 from pathlib import Path
 import subprocess

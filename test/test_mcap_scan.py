@@ -1,9 +1,13 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Damaged MCAP files, generated from a good one: truncated at random offsets, bytes flipped
-inside chunks, summary cut off. The scan never raises, keeps every message it can prove
-intact, and reports where the damage starts. Chunk positions come from the mcap library's
-own index of the good file, not from the code under test."""
+"""
+Damaged MCAP files, generated from a good one, scanned.
+
+Truncated at random offsets, bytes flipped inside chunks, summary cut off. The scan never
+raises, keeps every message it can prove intact, and reports where the damage starts. Chunk
+positions come from the mcap library's own index of the good file, not from the code under
+test.
+"""
 from footstep_planner.bags import mcap_scan
 from footstep_planner.bags.writer import BagWriter
 from hypothesis import given, HealthCheck, settings
@@ -179,8 +183,12 @@ def test_chunk_claiming_huge_size_is_damage_not_allocation():
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(cut=st.floats(0.0, 1.0), flip=st.integers(0, 10**6), keep=st.booleans())
 def test_chunk_messages_is_iter_chunk_messages(tmp_path, good, cut, flip, keep):
-    """The replay's chunk walk gives the messages iter_chunk_messages gives (sorted by log
-    time), stopping at the same damage, and counts them per channel."""
+    """
+    Check the replay's chunk walk against iter_chunk_messages.
+
+    It gives the same messages (sorted by log time), stops at the same damage, and counts
+    them per channel.
+    """
     records, scan = _damaged_chunk(tmp_path, good, cut, flip)
     expected = sorted((m for kind, m in mcap_scan.iter_chunk_messages(records)
                        if kind == 'message'), key=lambda m: m[0])
@@ -191,8 +199,11 @@ def test_chunk_messages_is_iter_chunk_messages(tmp_path, good, cut, flip, keep):
 
 
 def _damaged_chunk(tmp_path, good, cut, flip):
-    """(one chunk's records of the good file, cut at ``cut`` and with one byte flipped,
-    the scan of the good file)."""
+    """
+    Return one chunk's records of the good file, damaged, and the good file's scan.
+
+    The records are cut at ``cut`` and have one byte flipped.
+    """
     data, *_ = good
     scan, _ = _scan_bytes(tmp_path, 'ok.mcap', data)
     buf = mcap_scan.open_buffer(tmp_path / 'ok.mcap')
@@ -211,8 +222,11 @@ def _damaged_chunk(tmp_path, good, cut, flip):
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(cut=st.floats(0.0, 1.0), flip=st.integers(0, 10**6))
 def test_chunk_summary_is_iter_chunk_messages(tmp_path, good, cut, flip):
-    """The scan's payload-free chunk walk finds the counts, time range, schema/channel
-    records and first damage that iter_chunk_messages gives."""
+    """
+    Check the scan's payload-free chunk walk against iter_chunk_messages.
+
+    It finds the same counts, time range, schema/channel records and first damage.
+    """
     records, _ = _damaged_chunk(tmp_path, good, cut, flip)
     items = list(mcap_scan.iter_chunk_messages(records))
     messages = [m for kind, m in items if kind == 'message']

@@ -1,8 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""msg_adapters.cdr_inputs: reading the planner inputs from CDR bytes agrees exactly with
-rclpy deserialisation followed by the message adapters (the independent reference): same
-samples bit for bit, or the same AdapterError text; anything unusual falls back (None)."""
+"""
+msg_adapters.cdr_inputs agrees exactly with rclpy deserialisation and the message adapters.
+
+rclpy and the adapters are the independent reference: same samples bit for bit, or the same
+AdapterError text; anything unusual falls back (None).
+"""
 import math
 
 from geometry_msgs.msg import PointStamped, WrenchStamped
@@ -33,7 +36,7 @@ def _header(msg, t, frame_id):
 
 
 def _reference(msg, convert):
-    """What the node's path gives: rclpy bytes -> rclpy message -> adapter."""
+    """Return what the node's path gives: rclpy bytes -> rclpy message -> adapter."""
     data = serialize_message(msg)
     try:
         return data, ('ok', convert(deserialize_message(data, type(msg))))
@@ -69,8 +72,8 @@ def _same(a, b) -> None:
 
 @SETTINGS
 @given(stamp, frame, frame, st.lists(mostly_finite, min_size=3, max_size=3),
-       st.lists(mostly_finite, min_size=3, max_size=3), st.lists(any_float, min_size=4,
-                                                                   max_size=4))
+       st.lists(mostly_finite, min_size=3, max_size=3),
+       st.lists(any_float, min_size=4, max_size=4))
 def test_odometry_agrees_with_rclpy_and_the_adapter(t, frame_id, child, p, v, other):
     msg = Odometry()
     _header(msg, t, frame_id)
@@ -167,8 +170,12 @@ def _joints():
 @settings(max_examples=60, deadline=None)
 @given(data=st.data())
 def test_damaged_bytes_fall_back_or_agree_with_rclpy(kind, data):
-    """Cut or flipped bytes: the fast reader either says "use rclpy" (None) or gives what
-    rclpy + the adapter give for those same bytes; it never raises anything else."""
+    """
+    Fall back to rclpy on damaged bytes, or agree with it.
+
+    Cut or flipped bytes: the fast reader either says "use rclpy" (None) or gives what
+    rclpy + the adapter give for those same bytes; it never raises anything else.
+    """
     make, convert, reader = MESSAGES[kind]
     good = bytearray(serialize_message(make()))
     if data.draw(st.booleans()):
@@ -217,9 +224,13 @@ def test_arrays_are_own_copies_not_views_of_the_bag_bytes():
 @given(st.lists(mostly_finite, min_size=6, max_size=6), stamp,
        st.sampled_from([(3, 3, 1), (3, 2, 2), (2, 3, 2), (3, 1, 3)]))
 def test_a_kept_layout_reads_new_values_and_counts_like_rclpy(values, t, counts):
-    """After a message of the same shape was read (its layout kept), another one with other
-    stamps, values (NaN, inf) or, for joints, other sequence counts of the same total
-    length still agrees exactly with rclpy + the adapter."""
+    """
+    Read new values through a kept layout exactly as rclpy + the adapter do.
+
+    After a message of the same shape was read (its layout kept), another one with other
+    stamps, values (NaN, inf) or, for joints, other sequence counts of the same total length
+    still agrees exactly.
+    """
     odom, point, wrench = _valid_odometry(), _stamped(PointStamped()), \
         _stamped(WrenchStamped(), 'l_sole')
     for msg in (odom, point, wrench, _joints()):

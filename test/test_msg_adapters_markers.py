@@ -18,8 +18,8 @@ def test_markers_clear_then_one_cube_and_label_per_step():
     cubes = [m for m in arr.markers if m.type == Marker.CUBE]
     labels = [m for m in arr.markers if m.type == Marker.TEXT_VIEW_FACING]
     assert len(cubes) == len(labels) == 2
-    assert [(c.pose.position.x, c.pose.position.y) for c in cubes] == [(0.1, -0.1),
-                                                                      (0.25, 0.12)]
+    assert [(c.pose.position.x, c.pose.position.y) for c in cubes] == [
+        (0.1, -0.1), (0.25, 0.12)]
     assert (cubes[0].scale.x, cubes[0].scale.y) == (0.2, 0.1)
     assert cubes[0].color != cubes[1].color  # left and right are told apart
     assert labels[1].text.startswith('2 L') and 't=1.300' in labels[1].text

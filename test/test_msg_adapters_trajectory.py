@@ -68,8 +68,8 @@ def test_stamp_at_plan_start_counts_time_from_the_plan_start():
 
 
 @pytest.mark.parametrize('bad', [
-    dict(positions_nan=True), dict(start=5, stop=5), dict(start=0, stop=61),
-    dict(dt=0.0), dict(names=NAMES[:11]), dict(names=NAMES[:11] + NAMES[:1])])
+    {'positions_nan': True}, {'start': 5, 'stop': 5}, {'start': 0, 'stop': 61},
+    {'dt': 0.0}, {'names': NAMES[:11]}, {'names': NAMES[:11] + NAMES[:1]}])
 def test_bad_plans_are_refused(bad):
     plan = make_plan(n=60, dt=bad.get('dt', 0.005))
     if bad.get('positions_nan'):

@@ -1,8 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The offline demo recording (bridge core + mock robot + planner runtime in one loop) and
-its replay: the replay through the real planner takes exactly the decisions taken while
-recording, and twice the same."""
+"""
+The offline demo recording (bridge core + mock robot + planner runtime in one loop) replayed.
+
+The replay through the real planner takes exactly the decisions taken while recording, and
+twice the same.
+"""
 from footstep_planner.bags.offline_demo import PERIOD_NS, record_offline_demo, steps_close, T0_NS
 from footstep_planner.bags.reader import BagReader
 from footstep_planner.bags.replay import replay_bag
@@ -54,9 +57,13 @@ def test_replay_takes_the_recorded_decisions_exactly(recording, tmp_path):
 
 
 def test_recorder_delays_do_not_change_the_replay(recording, tmp_path):
-    """A recorder that logs every bridge tick 4.3-4.7 ms late (DDS delivery, its own timer
-    and disk): the replay runs on the header stamps, so it publishes the same outputs in
-    the same ticks as from the punctual recording."""
+    """
+    Replay a late recorder's bag as the punctual one.
+
+    A recorder that logs every bridge tick 4.3-4.7 ms late (DDS delivery, its own timer and
+    disk): the replay runs on the header stamps, so it publishes the same outputs in the
+    same ticks as from the punctual recording.
+    """
     bag, _ = recording
     late = tmp_path / 'late'
     reader = BagReader(bag)
@@ -73,9 +80,13 @@ def test_recorder_delays_do_not_change_the_replay(recording, tmp_path):
 
 
 def test_decisions_do_not_depend_on_how_ticks_group_the_samples(recording, tmp_path):
-    """Ticking every 2 ms, each tick gets two COM samples (as a late tick does live): the
-    planner judges every sample, so it replans from the same samples; the plans act at
-    most a tick later (prediction to the act time) and choose the same steps within that."""
+    """
+    Take the same decisions however ticks group the samples.
+
+    Ticking every 2 ms, each tick gets two COM samples (as a late tick does live): the
+    planner judges every sample, so it replans from the same samples; the plans act at most
+    a tick later (prediction to the act time) and choose the same steps within that.
+    """
     bag, _ = recording
     every_ms = replay_bag(bag, tmp_path / 'a')
     every_2ms = replay_bag(bag, tmp_path / 'b', params={'node.tick_period_s': 0.002})
@@ -96,10 +107,13 @@ INPUTS = {'/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_states'}
 
 
 def _outputs(bag):
-    """(topic, log time ns, content) of every planner output of a replay's bag; the
-    content is the decoded message (its text: every field, floats exactly), for diagnostics
-    without the timing values. Not the CDR bytes: rclpy leaves alignment padding
-    uninitialised, so equal messages can serialise to different bytes."""
+    """
+    Return (topic, log time ns, content) of every planner output of a replay's bag.
+
+    The content is the decoded message (its text: every field, floats exactly), for
+    diagnostics without the timing values. Not the CDR bytes: rclpy leaves alignment padding
+    uninitialised, so equal messages can serialise to different bytes.
+    """
     reader = BagReader(bag)
     out = []
     for m in reader.messages():

@@ -6,7 +6,7 @@ import math
 from footstep_planner.demo.processes import start_python, stop
 
 GRACEFUL = ('import signal, sys, time\n'
-            "signal.signal(signal.SIGINT, lambda *a: sys.exit(0))\n"
+            'signal.signal(signal.SIGINT, lambda *a: sys.exit(0))\n'
             "print('up', flush=True)\n"
             'time.sleep(30)\n')
 STUBBORN = ('import signal, time\n'

@@ -1,8 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""``footstep-planner record`` over real DDS: a separate recorder process on this test run's
-isolated domain (test/conftest.py), messages published from here, then SIGINT or SIGTERM;
-the bag must be closed properly and hold exactly what was sent."""
+"""
+``footstep-planner record`` over real DDS: the bag holds exactly what was sent.
+
+A separate recorder process on this test run's isolated domain (test/conftest.py), messages
+published from here, then SIGINT or SIGTERM; the bag must be closed properly.
+"""
 import contextlib
 from pathlib import Path
 import signal
@@ -36,7 +39,7 @@ def ros_node():
 
 @contextlib.contextmanager
 def _recorder(out, *topics):
-    """A ``footstep-planner record`` process; killed on the way out if still running."""
+    """Run a ``footstep-planner record`` process; kill it on the way out if still running."""
     proc = subprocess.Popen([sys.executable, '-m', 'footstep_planner', 'record', str(out),
                              *topics], cwd=REPO, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
@@ -94,8 +97,8 @@ def test_records_named_topics_until_sigint(ros_node, tmp_path):
     texts = [reader.decode(m).data for m in reader.messages(topics=['/chatter'])]
     assert texts == [f'hello {i}' for i in range(N)]
     odoms = list(reader.messages(topics=['/odom_test']))
-    assert [reader.decode(m).pose.pose.position.x for m in odoms] == [0.01 * i for i in
-                                                                       range(N)]
+    assert [reader.decode(m).pose.pose.position.x for m in odoms] == [
+        0.01 * i for i in range(N)]
     for m in odoms:  # receive time after send time, both on this machine's clock
         assert sent_ns - 10**9 < m.publish_time_ns <= m.log_time_ns < time.time_ns()
     assert reader.topics['/odom_test'].offered_qos_profiles[0]['durability'] == \

@@ -1,12 +1,16 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Replay engine and ``footstep-planner replay``: inputs in header-stamp order on a simulated
-sensor clock (log time only for stamps on another clock), outputs in a finished bag,
-deterministic, clear failures on bags it cannot use.
+"""
+Replay engine and ``footstep-planner replay``: inputs on a simulated sensor clock, outputs.
+
+Inputs in header-stamp order on a simulated sensor clock (log time only for stamps on
+another clock), outputs in a finished bag, deterministic, clear failures on bags it cannot
+use.
 
 Most tests drive the engine with a small scripted runtime (same interface as
 PlannerRuntime) so they check the replay machinery itself; the last ones run the real
-planner over the demo's own recording."""
+planner over the demo's own recording.
+"""
 import argparse
 import io
 import json
@@ -32,7 +36,7 @@ import pytest
 from rosbag2_bags import rosbag2_bag
 from rosbags.rosbag2 import Reader as RosbagsReader
 from sensor_msgs.msg import JointState
-from sqlite_bags import DATA_BAGS, write_db3
+from sqlite_bags import write_db3
 
 REPO = Path(__file__).resolve().parents[1]
 T0_NS = 1_700_000_000_000_000_000
@@ -46,7 +50,7 @@ JOINTS = ('hip', 'knee')
 
 
 def _input_messages(k: int, push_k: int):
-    """The five inputs at sample k (1 ms apart); the COM runs off after push_k."""
+    """Return the five inputs at sample k (1 ms apart); the COM runs off after push_k."""
     t_s = (T0_NS + 1_000_000 * k) * 1e-9
     x = 0.0 if k < push_k else 0.0005 * (k - push_k)
     com = ComState(t_s, np.array([x, 0.0, 0.8]), np.array([0.5 if k >= push_k else 0, 0, 0]))
@@ -138,9 +142,8 @@ def test_inputs_reach_the_runtime_in_stamp_order_on_the_sensor_clock(input_bag, 
     assert np.allclose(np.diff(rt.ticks), 1e-3, atol=1e-6)
     # the inputs logged before a tick's instant are delivered before it
     assert rt.ticks[1] == pytest.approx(rt.seen[5][1], abs=1e-6)  # same ns, input first
-    assert summary.messages_read == {t: 400 for t in
-                                     ['/com_state', '/zmp', '/lfsensor', '/rfsensor',
-                                      '/joint_states']}
+    assert summary.messages_read == dict.fromkeys(
+        ['/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_states'], 400)
     # COM passes 0.03 m 61 samples after the push (k = 261); the tick at that sample's
     # stamp runs after it and replans
     (trigger,) = summary.triggers_s
@@ -152,9 +155,13 @@ def test_inputs_reach_the_runtime_in_stamp_order_on_the_sensor_clock(input_bag, 
 
 
 def test_a_recorder_stall_does_not_bunch_or_age_the_inputs(tmp_path):
-    """The recorder logs samples 20..89 in one burst 60 ms late (longer than the node's
-    input timeout): on the sensor clock every sample still arrives at its own stamp, one per
-    tick, and the output bag logs them there."""
+    """
+    Keep a recorder's stall from bunching or ageing the inputs.
+
+    The recorder logs samples 20..89 in one burst 60 ms late (longer than the node's input
+    timeout): on the sensor clock every sample still arrives at its own stamp, one per tick,
+    and the output bag logs them there.
+    """
     with BagWriter(tmp_path / 'stall') as writer:
         for k in range(120):
             log_ns = T0_NS + 1_000_000 * (90 if 20 <= k < 90 else k) + 50_000 + 10_000 * k
@@ -169,8 +176,12 @@ def test_a_recorder_stall_does_not_bunch_or_age_the_inputs(tmp_path):
 
 
 def test_stamps_on_another_clock_arrive_at_their_log_time(tmp_path):
-    """A robot stamping with its boot time (1 s here) against a wall-clock recorder: the
-    replay cannot use such stamps as its clock and keeps the log times."""
+    """
+    Deliver inputs stamped on another clock at their log time.
+
+    A robot stamping with its boot time (1 s here) against a wall-clock recorder: the replay
+    cannot use such stamps as its clock and keeps the log times.
+    """
     with BagWriter(tmp_path / 'boot') as writer:
         for k in range(30):
             for topic, msg in _input_messages(k, push_k=10_000):
@@ -192,8 +203,12 @@ def test_arrival_is_the_stamp_in_whole_us_unless_it_is_on_another_clock():
 
 
 def test_inputs_read_through_rclpy_arrive_as_those_read_from_the_bytes(tmp_path):
-    """A converter the CDR readers do not know goes through rclpy; its inputs get the same
-    arrival times (stamps in whole us, or log times for stamps on another clock)."""
+    """
+    Give inputs read through rclpy the arrival times of those read from the bytes.
+
+    A converter the CDR readers do not know goes through rclpy; its inputs get the same
+    arrival times (stamps in whole us, or log times for stamps on another clock).
+    """
     def extra(writer, k):
         if k == 5:  # a stamp on another clock
             msg = ma.zmp_to_point(ZmpSample(1.0, np.zeros(3)))
@@ -294,7 +309,7 @@ def test_input_topic_with_an_unknown_schema_is_refused(tmp_path):
         for role, cid in ids.items():
             writer.add_message(cid, T0_NS, b'\x00\x01\x00\x00', T0_NS)
         writer.finish()
-    with pytest.raises(MissingInputsError, match=r"/zmp \(zmp\) cannot be decoded: schema "
+    with pytest.raises(MissingInputsError, match=r'/zmp \(zmp\) cannot be decoded: schema '
                                                  r"encoding 'protobuf'"):
         _replay(path, tmp_path / 'out')
 
@@ -447,7 +462,7 @@ def test_rosbag2_bags_without_inputs_exit_2_listing_topics(bag):
 
 # -- sqlite3 bags ---------------------------------------------------------------------------
 def _db3(mcap_bag, out):
-    """The .db3 file of a sqlite3 copy of ``mcap_bag`` written at ``out``."""
+    """Return the .db3 file of a sqlite3 copy of ``mcap_bag`` written at ``out``."""
     return next(write_db3(mcap_bag, out).glob('*.db3'))
 
 
@@ -457,8 +472,12 @@ def _comparable(summary):
 
 
 def test_sqlite3_bag_replays_as_its_mcap_form_with_the_same_refusals(tmp_path):
-    """Rejected (non-finite COM, wrong frame) and undecodable inputs, counted alike; the
-    whole summary is the MCAP replay's, from the bag directory or the bare .db3."""
+    """
+    Replay a sqlite3 bag as its MCAP form, with the same refusals.
+
+    Rejected (non-finite COM, wrong frame) and undecodable inputs, counted alike; the whole
+    summary is the MCAP replay's, from the bag directory or the bare .db3.
+    """
     def extra(writer, k):
         if k == 10:   # an estimator glitch: non-finite COM
             bad = ma.com_state_to_odometry(ComState(1.0, np.zeros(3), np.zeros(3)))
@@ -521,9 +540,13 @@ def test_truncated_db3_replays_what_it_can_and_exits_3(tmp_path, monkeypatch, ca
 
 
 def test_db3_with_a_table_missing_is_a_clean_error(tmp_path, monkeypatch, capsys):
-    """No messages table: the topics are known (the inputs are there), nothing is replayed,
+    """
+    Fail cleanly on a .db3 with a table missing.
+
+    No messages table: the topics are known (the inputs are there), nothing is replayed,
     exit 3 naming the damage. No topics table in a bare .db3: nothing says what the messages
-    are, the bag is refused (exit 2) with the damage listed."""
+    are, the bag is refused (exit 2) with the damage listed.
+    """
     import sqlite3
     monkeypatch.setattr(replay_mod, 'node_inputs', lambda: (INPUTS, INPUT_TOPICS))
     monkeypatch.setattr(replay_mod, 'planner_runtime', lambda params: (ScriptedRuntime(), 1e-3))
@@ -554,7 +577,10 @@ def _footstep_paths(bag):
 
 @pytest.mark.ros
 def test_demo_recording_replays_to_the_decisions_taken_live(tmp_path):
-    """The demo (bridge + planner as separate processes over DDS, recorded with
+    """
+    Replay the demo's recording offline to the decisions the live planner took.
+
+    The demo (bridge + planner as separate processes over DDS, recorded with
     ``footstep-planner record``) replayed offline decides the push as the live planner did:
     same sides, positions within 1 mm, landing times within 1 ms.
 
@@ -564,7 +590,8 @@ def test_demo_recording_replays_to_the_decisions_taken_live(tmp_path):
     whole-body work went out, which its wall-clock budget set and no bag records (the
     replay counts work in pieces instead): on a machine too loaded for the live 1 kHz
     loops, the live robot needs more replans, and those are compared in number only when
-    the live recovery was the healthy single replan."""
+    the live recovery was the healthy single replan.
+    """
     demo = subprocess.run([sys.executable, '-m', 'footstep_planner', 'demo', '--out',
                            str(tmp_path / 'demo'), '--json'], capture_output=True, text=True,
                           cwd=REPO, timeout=600)
@@ -587,8 +614,11 @@ def test_demo_recording_replays_to_the_decisions_taken_live(tmp_path):
 
 
 def _planner_outputs(bag):
-    """(topic, log time ns, decoded text) of the plans a replay published (not the
-    diagnostics, whose timing figures vary)."""
+    """
+    Return (topic, log time ns, decoded text) of the plans a replay published.
+
+    Not the diagnostics, whose timing figures vary.
+    """
     reader = BagReader(bag)
     topics = ['/planned_footsteps', '/planned_com', '/planned_zmp', '/joint_trajectory',
               '/planner_decision']
@@ -597,9 +627,13 @@ def _planner_outputs(bag):
 
 
 def test_db3_of_a_demo_recording_replays_to_the_decisions_of_its_mcap_form(tmp_path):
-    """The offline demo's recording (the planner's inputs at 1 kHz, its outputs and
+    """
+    Replay a .db3 of a demo recording to the decisions of its MCAP form.
+
+    The offline demo's recording (the planner's inputs at 1 kHz, its outputs and
     /planner_decision) copied to a .db3: the real planner replayed over it decides as over
-    the MCAP bag -- same replans, same outputs in the same ticks -- and as while recording."""
+    the MCAP bag -- same replans, same outputs in the same ticks -- and as while recording.
+    """
     from footstep_planner.bags.offline_demo import record_offline_demo, steps_close
     mcap = tmp_path / 'demo'
     recorded = record_offline_demo(mcap, duration_s=1.5, push_time_s=0.3)

@@ -1,7 +1,11 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""replay_inputs: a bag's topics mapped to the planner's inputs by name (after --remap) and
-type; a bag lacking one is refused with a message that lists what it has and needs."""
+"""
+replay_inputs: a bag's topics mapped to the planner's inputs by name and type.
+
+By name after --remap; a bag lacking one is refused with a message that lists what it has
+and needs.
+"""
 from types import SimpleNamespace
 
 from footstep_planner.bags.reader import TopicInfo
@@ -27,8 +31,8 @@ def _reader(topics: dict, damage=()):
 @given(st.text(st.characters(whitelist_categories=('Ll',)), min_size=1, max_size=8))
 def test_names_resolve_in_the_root_namespace(name):
     assert absolute(name) == '/' + name == absolute('/' + name)
-    assert parse_remaps([f'{name}:=/x', f' /b{name} := y ']) == {f'/{name}': '/x',
-                                                                f'/b{name}': '/y'}
+    assert parse_remaps([f'{name}:=/x', f' /b{name} := y ']) == {
+        f'/{name}': '/x', f'/b{name}': '/y'}
 
 
 @pytest.mark.parametrize('item', ['a=b', ':=b', 'a:=', ' :=  '])

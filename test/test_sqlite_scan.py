@@ -1,9 +1,13 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Damaged rosbag2 sqlite3 files, made from a good one written by ``rosbags``: truncated at any
-length, bytes flipped, tables dropped. The scan never raises, keeps every row SQLite itself
-reads from the good file before the damage (rows compared with what ``sqlite3`` gives for
-the good file, not with the code under test), and says where the damage starts."""
+"""
+Damaged rosbag2 sqlite3 files, made from a good one written by ``rosbags``, scanned.
+
+Truncated at any length, bytes flipped, tables dropped. The scan never raises, keeps every
+row SQLite itself reads from the good file before the damage (rows compared with what
+``sqlite3`` gives for the good file, not with the code under test), and says where the
+damage starts.
+"""
 import sqlite3
 
 from footstep_planner.bags import sqlite_salvage, sqlite_scan
@@ -123,8 +127,7 @@ def test_truncated_anywhere_keeps_the_rows_before_the_cut(tmp_path, good, fracti
 
 
 def _sqlite_rows(path):
-    """(topic id, timestamp) of the rows stdlib sqlite3 reads, until the first error or
-    malformed row."""
+    """Return (topic id, timestamp) of the rows stdlib sqlite3 reads, up to an error or bad row."""
     conn = sqlite3.connect(f'file:{path}?mode=ro', uri=True)
     conn.execute('PRAGMA writable_schema = ON')
     out = []
@@ -264,9 +267,13 @@ def test_rows_out_of_time_order_come_out_sorted_within_a_block(tmp_path, good):
 
 
 def test_salvage_reads_the_rows_of_a_file_sqlite_cannot_walk(tmp_path, good):
-    """The messages table's root page zeroed (as a truncation that lost the B-tree's upper
+    """
+    Salvage the rows of a file SQLite cannot walk, from its pages.
+
+    The messages table's root page zeroed (as a truncation that lost the B-tree's upper
     pages leaves it): SQLite gives no row; the page salvage gives every row, exactly as the
-    good file holds them, and the scan uses it."""
+    good file holds them, and the scan uses it.
+    """
     data, rows = good
     path = tmp_path / 'no_root.db3'
     path.write_bytes(data)

@@ -68,7 +68,7 @@ class BagReader:
     An open bag: scanned here (one pass per file); iterate :meth:`messages`.
 
     Args:
-        path: a bag directory or a bare ``.mcap`` file.
+        path: a bag directory, or a bare ``.mcap`` or ``.db3`` file.
 
     Raises:
         BagError: no such bag, not a bag, or a storage or compression not supported.
