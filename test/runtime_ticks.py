@@ -3,9 +3,9 @@
 """Helpers of the PlannerRuntime tests: a warmed runtime, reset between tests; pushes."""
 import math
 
-from footstep_planner.bench.tick import standing_inputs
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
 import msg_adapters as ma
+from planner_samples import standing_inputs
 
 
 def warmed_runtime(params=None) -> PlannerRuntime:

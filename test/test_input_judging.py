@@ -3,10 +3,10 @@
 """Input judging: inputs stored or refused, COM samples paired with the ZMP of their stamp."""
 import math
 
-from footstep_planner.bench.tick import standing_inputs
 from footstep_planner.types import ComState, JointStateSample
 import hrp3l_description as hrp
 import numpy as np
+from planner_samples import standing_inputs
 import pytest
 from runtime_ticks import fresh, warmed_runtime
 

@@ -1,10 +1,10 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
 """The replan decision: dated at the act time, first window in the same tick, decision said."""
-from footstep_planner.bench.tick import standing_inputs
 import hrp3l_description as hrp
 import msg_adapters as ma
 import numpy as np
+from planner_samples import standing_inputs
 import pytest
 from runtime_ticks import fresh, push, warmed_runtime
 

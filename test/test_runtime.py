@@ -3,11 +3,11 @@
 """PlannerRuntime: one tick without ROS, its input gate, its parameters, its rebuild."""
 import math
 
-from footstep_planner.bench.tick import standing_inputs
 from footstep_planner.runtime.planner_runtime import all_param_specs, PlannerRuntime
 from footstep_planner.types import ComState
 import msg_adapters as ma
 import numpy as np
+from planner_samples import standing_inputs
 import pytest
 from runtime_ticks import diagnostic, fresh, warmed_runtime
 

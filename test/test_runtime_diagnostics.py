@@ -24,7 +24,7 @@ def test_no_inputs_means_no_replan_and_an_error_diagnostic(runtime):
 
 
 def test_a_standing_robot_reports_ok_with_its_figures(runtime):
-    from footstep_planner.bench.tick import standing_inputs
+    from planner_samples import standing_inputs
     standing_inputs(runtime, 12.0)
     name, level, message, values = diagnostic(runtime.tick(12.0))  # the result is reused
     assert name == 'footstep_planner: tick' and level == ma.OK and message == 'ok'

@@ -1,9 +1,9 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
 """Deferred work and streaming: paths on later ticks, overlapping windows, clocks ahead."""
-from footstep_planner.bench.tick import standing_inputs
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
 import msg_adapters as ma
+from planner_samples import standing_inputs
 import pytest
 from runtime_ticks import fresh, push, warmed_runtime
 
