@@ -94,11 +94,14 @@ def _window(plan: JointPlan, start: int, stop: int | None, stamp_s: float):
 
 def _fill(msg: JointTrajectory, points: list, plan: JointPlan, window, stamp_s: float,
           held: tuple = ((), [], [])) -> tuple:
-    """Write ``window`` into ``msg`` and its ``points``. ``held``: what this (pooled)
-    message holds besides the samples, ``(joint names, sec, nanosec)`` of its first points,
-    as the last fill returned it; names and times equal to those are not rewritten (a
-    plan's first window always starts at its own stamp, so its times never change).
-    Returns the new ``held``."""
+    """
+    Write ``window`` into ``msg`` and its ``points``; return the new ``held``.
+
+    ``held``: what this (pooled) message holds besides the samples, ``(joint names, sec,
+    nanosec)`` of its first points, as the last fill returned it; names and times equal to
+    those are not rewritten (a plan's first window always starts at its own stamp, so its
+    times never change).
+    """
     n_joints, n, sec, nsec, pos_flat, vel_flat = window
     fill_stamp(msg.header.stamp, stamp_s)
     names = tuple(plan.joint_names)
@@ -162,7 +165,7 @@ class TrajectoryBuilder:
         self._msgs = [JointTrajectory() for _ in range(n_buffers)]
         self._points = [[JointTrajectoryPoint() for _ in range(self.max_points)]
                         for _ in range(n_buffers)]
-        self._held = [((), [], [])] * n_buffers   # per message, see _fill
+        self._held: list[tuple] = [((), [], [])] * n_buffers   # per message, see _fill
         self._next = 0
 
     def build(self, plan: JointPlan, start: int = 0, stop: int | None = None,

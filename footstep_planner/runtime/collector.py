@@ -1,7 +1,9 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The planner node's garbage-collector regime, shared by the node and the tick benchmark
-so that the benchmark times the tick as the node runs it.
+"""
+The planner node's garbage-collector regime, shared by the node and the tick benchmark.
+
+Sharing it makes the benchmark time the tick as the node runs it.
 
 After start-up every object is frozen (the collector never scans it again) and automatic
 collection is off, so no collector pause lands inside a tick; young objects are collected
@@ -13,9 +15,13 @@ import gc
 
 
 class TickCollector:
-    """``start()`` once the hot paths are warm, ``after_tick(now_s)`` after every tick
+    """
+    Keep collector pauses out of the tick.
+
+    ``start()`` once the hot paths are warm, ``after_tick(now_s)`` after every tick
     (``now_s`` in s on the tick's clock), ``stop()`` to give the process its default
-    collector back (a benchmark inside a process that goes on)."""
+    collector back (a benchmark inside a process that goes on).
+    """
 
     def __init__(self, period_s: float = 1.0):
         self.period_s = float(period_s)
