@@ -16,11 +16,6 @@ import pytest
 DT = 0.001
 
 
-@pytest.fixture(scope='module')
-def model():
-    return hrp.load_model()
-
-
 @pytest.fixture
 def core(model):
     params = resolve(BRIDGE_PARAMS, {'watchdog_timeout_s': 1.0})

@@ -22,11 +22,6 @@ def run(driver, seconds, targets=None):
         driver.step(DT)
 
 
-@pytest.fixture(scope='module')
-def model():
-    return hrp.load_model()
-
-
 def test_standing_still_stays_put(model):
     d = MockDriver(model=model)
     d.enable()

@@ -8,11 +8,6 @@ import pinocchio as pin
 import pytest
 
 
-@pytest.fixture(scope='module')
-def model():
-    return hrp.load_model()
-
-
 def test_standing_matches_pinocchio_on_the_standing_configuration(model):
     kin = AnchoredKinematics(model=model)
     data = model.createData()

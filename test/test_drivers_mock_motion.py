@@ -7,15 +7,9 @@ from footstep_planner.bridge.drivers.mock.motion import CommandedMotion
 import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
-import pytest
 
 G = 9.80665
 DT = 0.001
-
-
-@pytest.fixture(scope='module')
-def model():
-    return hrp.load_model()
 
 
 def _motion(model):

@@ -12,11 +12,6 @@ import pinocchio as pin
 import pytest
 
 
-@pytest.fixture(scope='module')
-def model():
-    return hrp.load_model()
-
-
 def test_structure(model):
     assert model.nq == 19 and model.nv == 18
     assert list(model.names)[2:] == list(hrp.JOINT_NAMES)
