@@ -19,6 +19,12 @@ Per control period the driver runs these steps (SI units: m, s, rad, N):
    sensors (not the simulator's state) into the COM state and the ZMP for
    ``read_estimate()``.
 
+Optionally, between the commands and the servos (both off by default): an
+:class:`~footstep_planner.bridge.drivers.stabilizer.EntryBlend` that fades out the jump
+into a new trajectory (``entry_blend_s``), and the
+:class:`~footstep_planner.bridge.drivers.stabilizer.Stabilizer` (``stabilizer``), run once
+per control period on the blended command and the last period's sensors.
+
 While disabled the servos hold the posture they had when power was cut (a braked robot:
 the simulation cannot stand limp), and commands are ignored. ``ground_truth()`` gives the
 simulator's own state, for judging the estimate only.
@@ -34,6 +40,7 @@ from footstep_planner.bridge.drivers.mujoco import model as mjmodel
 from footstep_planner.bridge.drivers.mujoco.sensors import (add_sensors, contact_wrenches,
                                                             SensorReader, SIDES,
                                                             zmp_of_wrenches)
+from footstep_planner.bridge.drivers.stabilizer import EntryBlend, Stabilizer, StabilizerParams
 from footstep_planner.bridge.estimator import KinematicEstimator
 from footstep_planner.types import ImuSample, JointStateSample, WrenchSample
 import hrp3l_description as hrp
@@ -81,6 +88,8 @@ class MujocoDriver(MotorDriver):
         contact_threshold_n: the estimator's contact threshold on a sensor's normal force (N).
         fall_height_m: the robot has fallen when its waist is lower than this (m).
         model: a Pinocchio model of ``hrp3l_description.load_model()`` for the estimator.
+        stabilizer: the stabiliser's gains (``StabilizerParams``), or None to run without.
+        entry_blend_s: how long a jump into a new trajectory takes to fade out (s); 0 off.
 
     Raises:
         DriverError: a parameter out of range.
@@ -91,7 +100,8 @@ class MujocoDriver(MotorDriver):
                  servo_kp_nm_per_rad: float = 6000.0, servo_kv_nms_per_rad: float = 60.0,
                  armature_kgm2: float = 0.1, sole_length_m: float = hrp.FOOT_LENGTH_M,
                  sole_width_m: float = hrp.FOOT_WIDTH_M, push_height_m: float = PUSH_HEIGHT_M,
-                 contact_threshold_n: float = 30.0, fall_height_m: float = 0.35, model=None):
+                 contact_threshold_n: float = 30.0, fall_height_m: float = 0.35, model=None,
+                 stabilizer: StabilizerParams | None = None, entry_blend_s: float = 0.0):
         _check_positive(timestep_s=timestep_s, friction=friction, sole_width_m=sole_width_m,
                         servo_kp_nm_per_rad=servo_kp_nm_per_rad, sole_length_m=sole_length_m,
                         push_height_m=push_height_m, contact_threshold_n=contact_threshold_n,
@@ -119,6 +129,12 @@ class MujocoDriver(MotorDriver):
         self.estimator = KinematicEstimator(contact_threshold_n, model=model)
         lower, upper, velocity = hrp.joint_limits(self.estimator.model)
         self.lower, self.upper, self.velocity_limit_radps = lower, upper, velocity
+        try:
+            self.blend = EntryBlend(entry_blend_s) if entry_blend_s > 0.0 else None
+            self.stabilizer = None if stabilizer is None else Stabilizer(
+                stabilizer, self.estimator.model, sole_length_m, sole_width_m)
+        except ValueError as exc:
+            raise DriverError(f'MujocoDriver: {exc}') from exc
         self._reset(push_height_m)
 
     def _reset(self, push_height_m: float) -> None:
@@ -129,6 +145,7 @@ class MujocoDriver(MotorDriver):
         self.time_s = 0.0
         self.setpoint = data.qpos[self._qadr].copy()
         self.target = self.setpoint.copy()
+        self.command = self.setpoint.copy()
         self._enabled = False
         self._pushes: list = []
         self.rate_limited_steps = 0
@@ -141,18 +158,23 @@ class MujocoDriver(MotorDriver):
         point_w = data.xipos[self._base].copy()
         point_w[2] = push_height_m
         self._push_point_b = rot.T @ (point_w - data.xpos[self._base])
-        self._estimate = self.estimator.update(self.read_joints(), self.read_wrenches(),
-                                               self.read_imu())
+        self._estimate = self._read_and_estimate()
 
     # --- servo power and commands -------------------------------------------------------
     def enable(self) -> None:
         self.setpoint = self.data.qpos[self._qadr].copy()  # hold where it is: no jump
         self.target = self.setpoint.copy()
+        self.command = self.setpoint.copy()
+        if self.blend is not None:
+            self.blend.reset(self.command)
+        if self.stabilizer is not None:
+            self.stabilizer.reset()
         self._enabled = True
 
     def disable(self) -> None:
         self.setpoint = self.data.qpos[self._qadr].copy()  # braked where power was cut
         self.target = self.setpoint.copy()
+        self.command = self.setpoint.copy()
         self._enabled = False
 
     @property
@@ -169,7 +191,11 @@ class MujocoDriver(MotorDriver):
         """
         q = self._checked_command(positions_rad)
         if self._enabled:
-            np.clip(q, self.lower, self.upper, out=self.target)
+            np.clip(q, self.lower, self.upper, out=self.command)
+            if self.blend is not None:
+                self.blend.write(self.command, self.time_s)
+            if self.stabilizer is None and self.blend is None:
+                self.target[:] = self.command
 
     def apply_push(self, force_n, duration_s: float, profile: str = 'half_sine') -> None:
         """
@@ -198,6 +224,8 @@ class MujocoDriver(MotorDriver):
         if not (math.isfinite(dt_s) and dt_s > 0.0):
             raise DriverError(f'step: dt_s must be finite and > 0, got {dt_s!r}')
         mj, model, data = self._mj, self.model, self.data
+        if self._enabled and (self.stabilizer is not None or self.blend is not None):
+            self._stabilised_target(dt_s)
         n = max(1, math.ceil(dt_s / self.timestep_s - 1e-9))
         h = dt_s / n
         model.opt.timestep = h
@@ -211,8 +239,21 @@ class MujocoDriver(MotorDriver):
             self.time_s += h
         mj.mj_forward(model, data)
         self._pushes = [p for p in self._pushes if not p.done(self.time_s)]
-        self._estimate = self.estimator.update(self.read_joints(), self.read_wrenches(),
-                                               self.read_imu())
+        self._estimate = self._read_and_estimate()
+
+    def _read_and_estimate(self) -> tuple:
+        """Read the sensors (kept for the stabiliser) and run the estimator on them."""
+        self._readings = (self.read_joints(), self.read_wrenches(), self.read_imu())
+        return self.estimator.update(*self._readings)
+
+    def _stabilised_target(self, dt_s: float) -> None:
+        """Set the servo target: the blended command, through the stabiliser if there is one."""
+        command = self.command if self.blend is None else self.blend.output(self.time_s)
+        if self.stabilizer is not None:
+            joints, wrenches, imu = self._readings
+            command = self.stabilizer.update(command, joints, wrenches, imu, self.estimator,
+                                             dt_s)
+        np.clip(command, self.lower, self.upper, out=self.target)
 
     def _advance_setpoint(self, h_s: float) -> None:
         """Move the servo setpoint towards the target at no more than the velocity limit."""
@@ -264,8 +305,10 @@ class MujocoDriver(MotorDriver):
         mj.mj_subtreeVel(self.model, data)
         rot = data.xmat[b].reshape(3, 3)
         w, x, y, z = data.qpos[3:7]
-        wrenches = contact_wrenches(self.model, data)
-        zmp = zmp_of_wrenches(wrenches) if wrenches else np.full(2, np.nan)
+        try:
+            zmp = zmp_of_wrenches(contact_wrenches(self.model, data))
+        except ValueError:  # no contact, or contacts that carry no weight
+            zmp = np.full(2, np.nan)
         return GroundTruth(self.time_s, data.qpos[0:3].copy(), np.array([x, y, z, w]),
                            data.qvel[0:3].copy(), rot @ data.qvel[3:6],
                            data.subtree_com[b].copy(), data.subtree_linvel[b].copy(), zmp)
