@@ -130,7 +130,7 @@ class MujocoDriver(MotorDriver):
         lower, upper, velocity = hrp.joint_limits(self.estimator.model)
         self.lower, self.upper, self.velocity_limit_radps = lower, upper, velocity
         try:
-            self.blend = EntryBlend(entry_blend_s) if entry_blend_s > 0.0 else None
+            self.blend = EntryBlend(entry_blend_s) if entry_blend_s != 0.0 else None
             self.stabilizer = None if stabilizer is None else Stabilizer(
                 stabilizer, self.estimator.model, sole_length_m, sole_width_m)
         except ValueError as exc:

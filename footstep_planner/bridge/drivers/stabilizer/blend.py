@@ -70,6 +70,7 @@ class EntryBlend:
             self._offset = self.output(now_s) - q
             self._t_jump_s = now_s
             self.blends += 1
+            self._last = q.copy()  # the new trajectory's rate is not known yet: none
         self._prev, self._last = self._last, q.copy()
 
     def weight(self, now_s: float) -> float:
