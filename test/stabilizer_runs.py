@@ -1,0 +1,219 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Runs of the MuJoCo robot with and without the stabiliser, for the tests and the design note.
+
+``stand``: the standing posture held; ``push``: a half-sine push on the waist at 0.803 m
+with the posture held; ``recovery``: the paper's push with the planner's own recovery
+(``PlannerRuntime`` through ``SimulatedRobotLoop``'s chain, its driver swapped for the
+MuJoCo one). Judged from ``ground_truth()`` only. ``python test/stabilizer_runs.py``
+prints the figures of doc/design/stabiliser.md.
+"""
+from __future__ import annotations
+
+import math
+
+from footstep_planner.bridge.drivers.mujoco.driver import MujocoDriver
+from footstep_planner.bridge.drivers.stabilizer import StabilizerParams
+import hrp3l_description as hrp
+import mujoco
+import numpy as np
+
+DT_S = 0.001
+PUSH_AT_S = 0.5
+BLEND_S = 0.05
+
+
+def tilt_deg(truth) -> float:
+    """Return the waist's tilt from upright (deg) of a ``GroundTruth``."""
+    x, y, _, _ = truth.base_quat_xyzw
+    return math.degrees(math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y)))))
+
+
+def soles_xy(driver) -> np.ndarray:
+    """Return the true sole frames' positions (2, 2) m, left then right."""
+    out = []
+    for name in hrp.SOLE_FRAMES:
+        b = mujoco.mj_name2id(driver.model, mujoco.mjtObj.mjOBJ_BODY, name)
+        out.append(driver.data.xpos[b][:2].copy())
+    return np.array(out)
+
+
+def upright(truth) -> bool:
+    """Return whether the robot stands: waist above 0.45 m, tilt below 20 deg."""
+    return bool(truth.base_position[2] > 0.45 and tilt_deg(truth) < 20.0)
+
+
+def make_driver(stabilized: bool, model, **gains):
+    """Return an enabled MujocoDriver, with the stabiliser and the entry blend or bare."""
+    st = StabilizerParams(**gains) if stabilized else None
+    driver = MujocoDriver(model=model, stabilizer=st,
+                          entry_blend_s=BLEND_S if stabilized else 0.0)
+    driver.enable()
+    return driver
+
+
+def stand(model, stabilized: bool, seconds: float = 10.0) -> dict:
+    """Hold the standing posture; return the ZMP (true and estimated) and COM logs."""
+    d = make_driver(stabilized, model)
+    q = hrp.standing_leg_angles()
+    log = {'t': [], 'zmp_true': [], 'zmp_est': [], 'com': [], 'up': []}
+    for k in range(int(round(seconds / DT_S))):
+        d.write_positions(q)
+        d.step(DT_S)
+        truth = d.ground_truth()
+        log['t'].append(d.time_s)
+        log['zmp_true'].append(truth.zmp)
+        log['zmp_est'].append(d.read_estimate()[1].position[:2])
+        log['com'].append(truth.com)
+        log['up'].append(upright(truth))
+    out = {k: np.array(v) for k, v in log.items()}
+    out['centre'] = soles_xy(d).mean(axis=0)
+    return out
+
+
+def push(model, force_n: float, stabilized: bool, direction=(1.0, 0.0),
+         seconds: float = 5.0) -> bool:
+    """Push the waist (half sine, 0.1 s) with the posture held; return whether it stood."""
+    d = make_driver(stabilized, model)
+    q = hrp.standing_leg_angles()
+    for k in range(int(round(seconds / DT_S))):
+        if k == int(round(PUSH_AT_S / DT_S)):
+            d.apply_push([force_n * direction[0], force_n * direction[1], 0.0], 0.1)
+        d.write_positions(q)
+        d.step(DT_S)
+        if not upright(d.ground_truth()):
+            return False
+    return True
+
+
+def largest_survived(model, stabilized: bool, forces, direction=(1.0, 0.0)) -> float:
+    """Return the largest of the increasing ``forces`` (N) survived before the first fall."""
+    best = 0.0
+    for f in forces:
+        if not push(model, f, stabilized, direction):
+            break
+        best = f
+    return best
+
+
+def _hull(points) -> np.ndarray:
+    """Return the convex hull (K, 2) of 2-D points, counter-clockwise (monotone chain)."""
+    pts = sorted(map(tuple, np.round(points, 12)))
+    lower, upper = [], []
+    for chain, seq in ((lower, pts), (upper, reversed(pts))):
+        for p in seq:
+            while len(chain) >= 2 and np.cross(np.subtract(chain[-1], chain[-2]),
+                                               np.subtract(p, chain[-2])) <= 0:
+                chain.pop()
+            chain.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def edge_distance_m(point, driver, supporting) -> float:
+    """Return how far (m) ``point`` lies inside the supporting soles' hull (< 0: outside)."""
+    corners = []
+    for i, name in enumerate(hrp.SOLE_FRAMES):
+        if not supporting[i]:
+            continue
+        b = mujoco.mj_name2id(driver.model, mujoco.mjtObj.mjOBJ_BODY, name)
+        rot, pos = driver.data.xmat[b].reshape(3, 3), driver.data.xpos[b]
+        for sx in (-0.5, 0.5):
+            for sy in (-0.5, 0.5):
+                local = np.array([hrp.FOOT_CENTER_X_M + sx * hrp.FOOT_LENGTH_M,
+                                  sy * hrp.FOOT_WIDTH_M, 0.0])
+                corners.append((pos + rot @ local)[:2])
+    hull = _hull(np.array(corners))
+    dist = math.inf
+    for a, b in zip(hull, np.roll(hull, -1, axis=0)):
+        edge = b - a
+        normal = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)  # inwards (CCW)
+        dist = min(dist, float((np.asarray(point) - a) @ normal))
+    return dist
+
+
+def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
+             seconds: float = 5.0) -> dict:
+    """
+    Push the waist with the planner's recovery running; return the figures judged.
+
+    The chain is ``SimulatedRobotLoop``'s (PlannerRuntime, JointTrajectory messages,
+    BridgeCore, sensor messages back), its mock driver replaced by the MuJoCo one.
+    """
+    from footstep_planner.bridge.core import BridgeCore
+    from footstep_planner.bridge.params import load_bridge_params
+    from footstep_planner.sim.robot_loop import SimulatedRobotLoop
+    runtime.reset()
+    replans0 = runtime.replans
+    loop = SimulatedRobotLoop(runtime)
+    values = dict(load_bridge_params(), driver='mujoco')
+    loop.driver = d = make_driver(stabilized, model)
+    d.disable()
+    loop.core = BridgeCore(d, values, hrp.joint_limits(model))
+    t = 100.0
+    loop.arm(t)
+    near_edge = ticks = 0
+    fell_at = None
+    for k in range(int(round(seconds / DT_S))):
+        t += DT_S
+        if k == int(round(PUSH_AT_S / DT_S)):
+            d.apply_push([force_n * direction[0], force_n * direction[1], 0.0], 0.1)
+        loop.step(t)
+        truth = d.ground_truth()
+        if not upright(truth):
+            fell_at = k * DT_S
+            break
+        supporting = [bool(c) for c in d.estimator.in_contact]
+        if np.all(np.isfinite(truth.zmp)) and any(supporting):
+            ticks += 1
+            near_edge += edge_distance_m(truth.zmp, d, supporting) < 0.01
+    truth = d.ground_truth()
+    soles = soles_xy(d)
+    plan = runtime.plan
+    planned = None if plan is None else np.array([plan.left_sole[-1][:2],
+                                                  plan.right_sole[-1][:2]])
+    return {'fell_at_s': fell_at, 'upright': upright(truth), 'tilt_deg': tilt_deg(truth),
+            'base_z_m': float(truth.base_position[2]), 'soles': soles, 'planned': planned,
+            'com_from_centre_m': float(np.linalg.norm(truth.com[:2] - soles.mean(axis=0))),
+            'com_speed_mps': float(np.linalg.norm(truth.com_velocity[:2])),
+            'near_edge_share': near_edge / max(ticks, 1), 'replans': runtime.replans - replans0,
+            'blends': d.blend.blends if d.blend is not None else 0}
+
+
+def recovered(run: dict) -> bool:
+    """Return the brief's verdict: upright, at rest within 3 cm of the support centre."""
+    return bool(run['fell_at_s'] is None and run['upright'] and run['com_from_centre_m'] < 0.03
+                and run['com_speed_mps'] < 0.05)
+
+
+def _print_recoveries(pin_model) -> None:
+    from footstep_planner.config import load_param_file
+    from footstep_planner.runtime.planner_runtime import PlannerRuntime
+    rt = PlannerRuntime(load_param_file())
+    rt.warm_up()
+    for direction in ((1.0, 0.0), (-1.0, 0.0)):
+        for on in (True, False):
+            run = recovery(rt, pin_model, 597.0, direction, on)
+            print(f'recovery {direction} stabilised={on}: recovered {recovered(run)}', {
+                k: (np.round(v, 4).tolist() if isinstance(v, np.ndarray) else v)
+                for k, v in run.items()})
+
+
+if __name__ == '__main__':
+    import sys
+    pin_model = hrp.load_model()
+    if 'recovery' in sys.argv:
+        _print_recoveries(pin_model)
+        sys.exit(0)
+    for on in (False, True):
+        run = stand(pin_model, on)
+        late = run['t'] >= 2.0
+        dev = np.linalg.norm(run['zmp_est'][late] - run['centre'], axis=1)
+        print(f'stand stabilised={on}: up {run["up"].all()}, ZMP from the support centre '
+              f'after 2 s: max {dev.max() * 1e3:.2f} mm, COM x at 10 s '
+              f'{(run["com"][-1, 0] - run["centre"][0]) * 1e3:.2f} mm')
+    for direction in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0)):
+        for on in (False, True):
+            forces = range(250, 1001, 25)
+            print(f'push {direction} stabilised={on}: largest survived '
+                  f'{largest_survived(pin_model, on, forces, direction):.0f} N')
