@@ -97,14 +97,18 @@ def largest_survived(model, stabilized: bool, forces, direction=(1.0, 0.0)) -> f
     return best
 
 
+def _turn(o, a, b) -> float:
+    """Return the z of ``(a - o) x (b - o)``: > 0 for a left turn."""
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
 def _hull(points) -> np.ndarray:
     """Return the convex hull (K, 2) of 2-D points, counter-clockwise (monotone chain)."""
     pts = sorted(map(tuple, np.round(points, 12)))
     lower, upper = [], []
     for chain, seq in ((lower, pts), (upper, reversed(pts))):
         for p in seq:
-            while len(chain) >= 2 and np.cross(np.subtract(chain[-1], chain[-2]),
-                                               np.subtract(p, chain[-2])) <= 0:
+            while len(chain) >= 2 and _turn(chain[-2], chain[-1], p) <= 0:
                 chain.pop()
             chain.append(p)
     return np.array(lower[:-1] + upper[:-1])
@@ -152,32 +156,55 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
     loop.core = BridgeCore(d, values, hrp.joint_limits(model))
     t = 100.0
     loop.arm(t)
-    near_edge = ticks = 0
+    log = {'near_edge': 0, 'ticks': 0, 'airborne_ms': 0, 'est_error_max_m': 0.0,
+           'landings': [], 'first_plan': None}
     fell_at = None
+    contact = list(d.estimator.in_contact)
     for k in range(int(round(seconds / DT_S))):
         t += DT_S
         if k == int(round(PUSH_AT_S / DT_S)):
             d.apply_push([force_n * direction[0], force_n * direction[1], 0.0], 0.1)
-        loop.step(t)
+        _, result = loop.step(t)
+        if result.replanned and log['first_plan'] is None:
+            log['first_plan'] = result.plan
         truth = d.ground_truth()
         if not upright(truth):
             fell_at = k * DT_S
             break
-        supporting = [bool(c) for c in d.estimator.in_contact]
-        if np.all(np.isfinite(truth.zmp)) and any(supporting):
-            ticks += 1
-            near_edge += edge_distance_m(truth.zmp, d, supporting) < 0.01
+        _record(log, d, truth, contact, runtime.plan, t)
     truth = d.ground_truth()
     soles = soles_xy(d)
-    plan = runtime.plan
-    planned = None if plan is None else np.array([plan.left_sole[-1][:2],
-                                                  plan.right_sole[-1][:2]])
+    first = log.pop('first_plan')
+    planned = None if first is None else np.array([first.left_sole[-1][:2],
+                                                   first.right_sole[-1][:2]])
+    ticks = max(log.pop('ticks'), 1)
     return {'fell_at_s': fell_at, 'upright': upright(truth), 'tilt_deg': tilt_deg(truth),
             'base_z_m': float(truth.base_position[2]), 'soles': soles, 'planned': planned,
             'com_from_centre_m': float(np.linalg.norm(truth.com[:2] - soles.mean(axis=0))),
             'com_speed_mps': float(np.linalg.norm(truth.com_velocity[:2])),
-            'near_edge_share': near_edge / max(ticks, 1), 'replans': runtime.replans - replans0,
-            'blends': d.blend.blends if d.blend is not None else 0}
+            'near_edge_share': log.pop('near_edge') / ticks,
+            'replans': runtime.replans - replans0, 'reasons': dict(runtime.replan_reasons),
+            'blends': d.blend.blends if d.blend is not None else 0, **log}
+
+
+def _record(log: dict, d, truth, contact: list, plan, t_s: float) -> None:
+    """Add one tick to a recovery's log: ZMP near an edge, flight, estimate, landings."""
+    supporting = [bool(c) for c in d.estimator.in_contact]
+    if np.all(np.isfinite(truth.zmp)) and any(supporting):
+        log['ticks'] += 1
+        log['near_edge'] += edge_distance_m(truth.zmp, d, supporting) < 0.01
+    if not np.all(np.isfinite(truth.zmp)):
+        log['airborne_ms'] += 1
+    error = float(np.linalg.norm(d.read_estimate()[0].position[:2] - truth.com[:2]))
+    log['est_error_max_m'] = max(log['est_error_max_m'], error)
+    for i, side in enumerate(('left', 'right')):
+        if supporting[i] and not contact[i] and plan is not None:
+            k = min(max(int((t_s - plan.t0_s) / plan.dt_s), 0), plan.n_samples - 1)
+            sole = (plan.left_sole if i == 0 else plan.right_sole)[k, :2]
+            log['landings'].append((side, round(d.time_s, 3),
+                                    np.round(soles_xy(d)[i], 3).tolist(),
+                                    np.round(sole, 3).tolist()))
+        contact[i] = supporting[i]
 
 
 def recovered(run: dict) -> bool:

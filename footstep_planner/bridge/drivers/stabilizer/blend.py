@@ -41,9 +41,9 @@ class EntryBlend:
         self.duration_s = float(duration_s)
         self.jump_rad = float(jump_rad)
         self.blends = 0          # jumps blended since the last reset
-        self._last = None
-        self._prev = None
-        self._offset = None
+        self._last = np.zeros(0)     # the last two targets (rad); empty before any
+        self._prev = np.zeros(0)
+        self._offset = np.zeros(0)   # the last jump's offset (rad)
         self._t_jump_s = -math.inf
 
     def reset(self, positions_rad) -> None:
@@ -63,7 +63,7 @@ class EntryBlend:
 
         """
         q = np.asarray(target_rad, dtype=np.float64)
-        if self._last is None:
+        if self._last.shape != q.shape:
             self.reset(q)
         predicted = 2.0 * self._last - self._prev
         if self.duration_s > 0.0 and np.max(np.abs(q - predicted)) > self.jump_rad:

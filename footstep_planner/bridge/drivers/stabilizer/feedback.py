@@ -1,8 +1,10 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The stabiliser's control laws: the desired ZMP, its split between the feet, and the
-leaky integrators that turn force and posture errors into pose corrections.
+The stabiliser's control laws: the desired ZMP, its split, the corrections' integrators.
+
+The desired ZMP comes from the DCM, is split between the feet, and leaky integrators turn
+the force and posture errors into pose corrections:
 
 * DCM feedback (the form of ``lipm.simulator.DcmStabilizer``): with the LIPM (paper eq. 1)
   the DCM ``xi = c + c'/omega`` diverges from the ZMP as ``xi' = omega (xi - p)``, so the
@@ -71,8 +73,8 @@ def distribute(zmp_xy, centres_xy, supporting) -> tuple:
     if supporting[0] and supporting[1]:
         axis = centres[0] - centres[1]
         length2 = float(axis @ axis)
-        alpha = 0.5 if length2 < 1e-12 else min(1.0, max(0.0, float((p - centres[1]) @ axis)
-                                                          / length2))
+        along = float((p - centres[1]) @ axis) / length2 if length2 >= 1e-12 else 0.5
+        alpha = min(1.0, max(0.0, along))
         on_segment = centres[1] + alpha * axis
         return np.array([alpha, 1.0 - alpha]), centres + (p - on_segment)
     share = np.array([1.0 if supporting[0] else 0.0, 1.0 if supporting[1] else 0.0])

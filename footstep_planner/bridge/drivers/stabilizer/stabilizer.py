@@ -127,18 +127,40 @@ class Stabilizer:
     # --- steps 1-4 -------------------------------------------------------------------------
     def _feedback(self, estimator, frames, weights, supporting, cops, normal, dt_s) -> None:
         """Run the DCM feedback, its distribution and the ankle, force and waist laws."""
-        p, ref = self.params, self.reference
-        omega = float(weights @ ref.omega)
-        c_ref = sum(w * (o + r[:2, :2] @ v[:2]) for w, (o, r), v
-                    in zip(weights, frames, ref.com_from_sole))
-        dcm_ref = sum(w * (o + r[:2, :2] @ v) for w, (o, r), v in zip(weights, frames, ref.dcm()))
-        zmp_ref = sum(w * (o + r[:2, :2] @ v) for w, (o, r), v in zip(weights, frames, ref.zmp))
+        p = self.params
+        omega, com_ref, dcm_ref, zmp_ref = self._reference_in_world(frames, weights)
         com = np.asarray(estimator.com)[:2]
         dcm = com + np.asarray(estimator.com_velocity)[:2] / omega
         self.dcm_error = dcm - dcm_ref
-        cop_world = [o + r[:2, :2] @ c for (o, r), c in zip(frames, cops)]
-        self.zmp_measured = sum(w * c for w, c in zip(weights, cop_world))
+        self.zmp_measured = sum(w * (o + r[:2, :2] @ c)
+                                for w, (o, r), c in zip(weights, frames, cops))
         wanted = desired_zmp(zmp_ref, dcm_ref, dcm, omega, p.dcm_gain_per_s)
+        self._ankles(wanted, frames, supporting, cops, normal, dt_s)
+        force_rate = 0.0
+        if supporting[0] and supporting[1]:
+            wanted_difference = (self.share[0] - self.share[1]) * normal.sum()
+            force_rate = p.force_difference_gain_m_per_ns * (wanted_difference
+                                                             - (normal[0] - normal[1]))
+        leaky_step(self.height_difference_m, force_rate, p.force_difference_return_s,
+                   p.force_difference_limit_m, dt_s)
+        # the part of the DCM feedback the soles cannot take moves the waist instead
+        waist_rate = p.com_gain_per_s * (com_ref - com) \
+            - p.com_admittance_per_s * (wanted - self.zmp_measured)
+        leaky_step(self.waist_shift_m, waist_rate, p.waist_return_s, p.waist_limit_m, dt_s)
+
+    def _reference_in_world(self, frames, weights) -> tuple:
+        """Return ``(omega 1/s, COM, DCM, ZMP (2,) m)`` commanded, on the measured soles."""
+        ref = self.reference
+
+        def placed(local):
+            return sum(w * (o + r[:2, :2] @ v[:2]) for w, (o, r), v in zip(weights, frames, local))
+
+        return (float(weights @ ref.omega), placed(ref.com_from_sole), placed(ref.dcm()),
+                placed(ref.zmp))
+
+    def _ankles(self, wanted, frames, supporting, cops, normal, dt_s: float) -> None:
+        """Split the desired ZMP between the soles and run each ankle's damping control."""
+        p = self.params
         share, cop_d = distribute(wanted, [o + r[:2, :2] @ (hrp.FOOT_CENTER_X_M, 0.0)
                                            for o, r in frames], supporting)
         realised = np.zeros(2)
@@ -151,19 +173,8 @@ class Stabilizer:
             if supporting[i]:
                 rates[i] = ankle_rates(local, cops[i], normal[i], p.ankle_damping_nms_per_rad)
         self.share = share
-        self.zmp_desired = realised if share.sum() > 0.0 else wanted
+        self.zmp_desired = realised if share.sum() > 0.0 else np.asarray(wanted)
         leaky_step(self.ankle_rad, rates, p.ankle_return_s, p.ankle_limit_rad, dt_s)
-        force_rate = 0.0
-        if supporting[0] and supporting[1]:
-            wanted_difference = (share[0] - share[1]) * normal.sum()
-            force_rate = p.force_difference_gain_m_per_ns * (wanted_difference
-                                                             - (normal[0] - normal[1]))
-        leaky_step(self.height_difference_m, force_rate, p.force_difference_return_s,
-                   p.force_difference_limit_m, dt_s)
-        # the part of the DCM feedback the soles cannot take moves the waist instead
-        waist_rate = p.com_gain_per_s * (c_ref - com) \
-            - p.com_admittance_per_s * (wanted - self.zmp_measured)
-        leaky_step(self.waist_shift_m, waist_rate, p.waist_return_s, p.waist_limit_m, dt_s)
 
     def _attitude(self, estimator, weights, dt_s: float) -> None:
         """Turn the waist against the trunk's tilt error (IMU, via the estimator's attitude)."""
