@@ -41,7 +41,7 @@ def test_standing_the_zmp_stays_within_1_cm_of_the_support_centre(standing):
 def test_the_sag_no_longer_puts_the_com_behind_the_support_centre(standing):
     bare = standing[False]['com'][-1, 0] - standing[False]['centre'][0]
     held = standing[True]['com'][-1, 0] - standing[True]['centre'][0]
-    assert bare < -0.003            # the servos' sag: 3.5 mm behind
+    assert bare < -0.003            # the servos' sag puts it behind
     assert abs(held) < 0.001, held
 
 
