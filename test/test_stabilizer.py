@@ -197,17 +197,16 @@ def _standing_inputs(stab):
     est = _Sample(sole_position=[s - com_rel for s in soles], sole_yaw=[0.0, 0.0],
                   com=np.zeros(3), com_velocity=np.zeros(3), base_rotation=np.eye(3))
     est.com[2] = -soles[0][2] + com_rel[2]
-    joints = _Sample(positions=hrp.standing_leg_angles())
     imu = _Sample(orientation_xyzw=np.array([0.0, 0.0, 0.0, 1.0]))
-    return joints, (wrench, wrench), imu, est
+    return (wrench, wrench), imu, est
 
 
 def test_with_nothing_to_correct_only_the_sag_feed_forward_is_added(model):
     stab = Stabilizer(StabilizerParams(gravity_gain=0.0), model)
-    joints, wrenches, imu, est = _standing_inputs(stab)
+    wrenches, imu, est = _standing_inputs(stab)
     stab.reset()
     q = hrp.standing_leg_angles()
-    out = stab.update(q, joints, wrenches, imu, est, 1e-3)
+    out = stab.update(q, wrenches, imu, est, 1e-3)
     np.testing.assert_allclose(out, q, atol=1e-6)
     assert stab.ik_failures == 0
 
@@ -215,7 +214,7 @@ def test_with_nothing_to_correct_only_the_sag_feed_forward_is_added(model):
 def test_a_waist_shift_moves_the_waist_over_the_soles_by_that_much(model):
     import pinocchio as pin
     stab = Stabilizer(StabilizerParams(), model)
-    joints, wrenches, imu, est = _standing_inputs(stab)
+    wrenches, imu, est = _standing_inputs(stab)
     stab.reset()
     stab.waist_shift_m[:] = (0.02, -0.01)
     q = hrp.standing_leg_angles()

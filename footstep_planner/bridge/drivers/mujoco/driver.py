@@ -250,9 +250,8 @@ class MujocoDriver(MotorDriver):
         """Set the servo target: the blended command, through the stabiliser if there is one."""
         command = self.command if self.blend is None else self.blend.output(self.time_s)
         if self.stabilizer is not None:
-            joints, wrenches, imu = self._readings
-            command = self.stabilizer.update(command, joints, wrenches, imu, self.estimator,
-                                             dt_s)
+            _, wrenches, imu = self._readings
+            command = self.stabilizer.update(command, wrenches, imu, self.estimator, dt_s)
         np.clip(command, self.lower, self.upper, out=self.target)
 
     def _advance_setpoint(self, h_s: float) -> None:

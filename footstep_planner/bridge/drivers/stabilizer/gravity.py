@@ -22,7 +22,7 @@ import numpy as np
 
 class SagFeedForward:
     """
-    Compute the joint offsets (rad) that cancel the servos' static deflection.
+    Joint offsets (rad) that cancel the servos' static deflection under the wanted loads.
 
     Args:
         model: a Pinocchio model of ``hrp3l_description.load_model()``.

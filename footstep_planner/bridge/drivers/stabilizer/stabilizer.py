@@ -92,13 +92,12 @@ class Stabilizer:
         self.reference.reset()
         self.sag.reset()
 
-    def update(self, command_rad, joints, wrenches, imu, estimator, dt_s: float) -> np.ndarray:
+    def update(self, command_rad, wrenches, imu, estimator, dt_s: float) -> np.ndarray:
         """
         Return the joint targets for the servos for one control period.
 
         Args:
             command_rad: the commanded joints (12,) rad, ``JOINT_NAMES`` order.
-            joints: the measured JointStateSample (rad, rad/s).
             wrenches: ``(left, right)`` WrenchSample, the ground on each foot, sensor frames.
             imu: the waist ImuSample (its orientation, x, y, z, w).
             estimator: the ``KinematicEstimator`` updated with these readings.
