@@ -60,7 +60,8 @@ def test_live_play_publishes_remapped_topics_and_clock(tmp_path, storage):
     spinner.start()
     try:
         out = subprocess.run([sys.executable, '-m', 'footstep_planner', 'replay', str(bag),
-                              '--live', '--rate', '2', '--delay', '2',
+                              '--live', '--rate', '2', '--delay', '0.5',
+                              '--wait-matching-subscriptions', '1',
                               '--remap', '/com_state:=/robot/com_state', '--json'],
                              cwd=REPO, capture_output=True, text=True, timeout=120)
         time.sleep(0.3)
@@ -71,9 +72,9 @@ def test_live_play_publishes_remapped_topics_and_clock(tmp_path, storage):
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
     assert result['published'] == {'/robot/com_state': N}
-    # in order, none lost once discovery is through (a loaded machine may lose the very
-    # first ones: volatile topics, as with ros2 bag play)
-    assert len(got) >= N - 10 and got == [float(i) for i in range(N - len(got), N)]
+    assert result['unmatched'] == [], result
+    # every one, in order: playing began once this subscription had matched (reliable)
+    assert got == [float(i) for i in range(N)]
     assert clocks == sorted(clocks) and T0_NS <= clocks[0] <= T0_NS + 100_000_000
     assert T0_NS + 5_000_000 * (N - 1) - 10_000_000 <= clocks[-1] <= T0_NS + 5_000_000 * N
 

@@ -17,6 +17,8 @@ import time
 from footstep_planner.bags import typesupport
 
 CLOCK_TOPIC = '/clock'
+#: the longest wait for matching subscriptions before playing anyway (s)
+MATCH_TIMEOUT_S = 60.0
 
 
 def _qos_for(profiles):
@@ -38,7 +40,7 @@ def _qos_for(profiles):
 
 def play_live(reader, *, remap: dict | None = None, rate: float = 1.0,
               clock_hz: float = 100.0, start_delay_s: float = 1.0,
-              progress=None) -> dict:
+              wait_matching_subscriptions: int = 0, progress=None) -> dict:
     """
     Publish every readable message of ``reader`` on DDS at its recorded pace, with ``/clock``.
 
@@ -51,11 +53,15 @@ def play_live(reader, *, remap: dict | None = None, rate: float = 1.0,
         rate: bag seconds per wall-clock second.
         clock_hz: rate of ``/clock`` in bag time (Hz).
         start_delay_s: wait for subscribers to discover the publishers first (s).
+        wait_matching_subscriptions: before playing, also wait until every bag topic has
+            at least this many matched subscriptions (as ``ros2 topic pub -w``), up to
+            ``MATCH_TIMEOUT_S``; topics still short of them are listed in ``unmatched``.
         progress: called with the fraction of the bag's time span played, or None.
 
     Returns:
         Plain data: ``bag``, ``messages``, ``published`` and ``skipped`` per topic,
-        ``damage``, ``wall_time_s`` (s) and ``interrupted``.
+        ``damage``, ``wall_time_s`` (s), ``interrupted``, ``unmatched`` (topics that had
+        fewer matched subscriptions than asked when playing began) and ``match_wait_s`` (s).
 
     """
     import rclpy
@@ -63,7 +69,8 @@ def play_live(reader, *, remap: dict | None = None, rate: float = 1.0,
 
     remap = dict(remap or {})
     result: dict = {'bag': str(reader.path), 'messages': 0, 'published': {}, 'skipped': {},
-                    'damage': [], 'wall_time_s': 0.0, 'interrupted': False}
+                    'damage': [], 'wall_time_s': 0.0, 'interrupted': False,
+                    'unmatched': [], 'match_wait_s': 0.0}
     context = rclpy.Context()
     # args=[]: the CLI's own argv (e.g. --remap A:=B) must not reach rcl as ROS arguments
     rclpy.init(args=[], context=context, signal_handler_options=SignalHandlerOptions.NO)
@@ -72,6 +79,8 @@ def play_live(reader, *, remap: dict | None = None, rate: float = 1.0,
         publishers = _bag_publishers(node, reader, remap, result['skipped'])
         clock_pub = _clock_publisher(node)
         time.sleep(start_delay_s)  # let subscribers discover the new publishers
+        result['unmatched'], result['match_wait_s'] = _wait_for_matches(
+            publishers, wait_matching_subscriptions)
         wall0 = time.monotonic()
         try:
             _play(reader, publishers, clock_pub, remap, rate, clock_hz, progress, result)
@@ -142,6 +151,26 @@ def _play(reader, publishers: dict, clock_pub, remap: dict, rate: float, clock_h
         published[name] = published.get(name, 0) + 1
         if progress is not None and result['messages'] % 500 == 0:
             progress((raw.log_time_ns - first_ns) / span_ns)
+
+
+def _wait_for_matches(publishers: dict, wanted: int) -> tuple:
+    """
+    Wait until every publisher has ``wanted`` matched subscriptions, or the timeout.
+
+    Returns:
+        The topics still short of them (sorted) and the time waited (s).
+
+    """
+    t0 = time.monotonic()
+    if wanted <= 0:
+        return [], 0.0
+    while True:
+        short = sorted(pub.topic_name for pub in publishers.values()
+                       if pub.get_subscription_count() < wanted)
+        waited_s = time.monotonic() - t0
+        if not short or waited_s >= MATCH_TIMEOUT_S:
+            return short, waited_s
+        time.sleep(0.01)
 
 
 def _wait_for_acks(publishers: list) -> None:

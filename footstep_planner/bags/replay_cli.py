@@ -39,6 +39,9 @@ def add_arguments(parser) -> None:
                              'for a planner node running elsewhere')
     parser.add_argument('--delay', type=float, default=1.0, metavar='S',
                         help='with --live: wait S seconds for subscribers before playing')
+    parser.add_argument('--wait-matching-subscriptions', type=int, default=0, metavar='N',
+                        help='with --live: then wait until every topic has N matched '
+                             'subscriptions (as ros2 topic pub -w), up to 60 s')
     parser.add_argument('--json', action='store_true', help='print the summary as JSON')
     bar = parser.add_mutually_exclusive_group()
     bar.add_argument('--progress', dest='progress', action='store_true', default=None,
@@ -94,6 +97,8 @@ def _run(args) -> int:
         reader = BagReader(args.bag)
         result = play_live(reader, remap=remap, rate=args.rate or 1.0,
                            start_delay_s=max(args.delay, 0.0),
+                           wait_matching_subscriptions=max(
+                               args.wait_matching_subscriptions, 0),
                            progress=_progress(args, reader))
         _print_live(result, args.json)
         if result.get('interrupted'):
@@ -168,3 +173,5 @@ def _print_live(result: dict, as_json: bool) -> None:
         print(f'  skipped {topic}: {why}')
     for d in result['damage']:
         print(f'  damage starts in {d}')
+    for topic in result.get('unmatched', []):
+        print(f'  {topic}: fewer matched subscriptions than asked when playing began')
