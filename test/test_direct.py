@@ -54,7 +54,7 @@ def test_first_division_samples_the_thirds():
     data = np.zeros(1)
     ws = DirectWorkspace(3, 50)
     ws.minimize(ob.HARTMANN3, data, np.zeros(3), np.ones(3), max_iterations=1)
-    pts = ws.centres[:7]
+    pts = ws.buffers.centres[:7]
     expected = [[0.5] * 3]
     for i in range(3):
         for s in (1, -1):

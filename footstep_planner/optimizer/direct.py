@@ -22,6 +22,8 @@ objective is chosen by number from objectives.py (why: see there).
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
 from footstep_planner.optimizer.objectives import objective, PLACEMENT
 import numba
 import numpy as np
@@ -29,20 +31,58 @@ import numpy as np
 MAX_LEVEL = 60  # trisections of a side; 3^-60 is far below any useful resolution
 
 
-@numba.njit(cache=True, nogil=True)
-def _evaluate_at(kind, data, centre, lo, hi, xbuf):
-    for i in range(lo.shape[0]):
-        xbuf[i] = lo[i] + (hi[i] - lo[i]) * centre[i]
-    return objective(kind, xbuf, data)
+class DirectObjective(NamedTuple):
+    """What DIRECT minimises: objective number ``kind`` (objectives.py) over [lo, hi]."""
+
+    kind: int
+    data: np.ndarray   # the objective's data (the placement problem array)
+    lo: np.ndarray     # (n,) lower corner of the box
+    hi: np.ndarray     # (n,) upper corner of the box
+
+
+class DirectBudget(NamedTuple):
+    """How much one search may spend (Jones 1993: evaluations, iterations, epsilon)."""
+
+    max_evaluations: int
+    max_iterations: int
+    eps: float         # epsilon of potential optimality (eq. 3.2)
+    polish: int        # extra divisions of the incumbent's rectangle after the iterations
+
+
+class DirectBuffers(NamedTuple):
+    """
+    Preallocated storage of one search, M >= budget rectangles in n dimensions.
+
+    Rectangles live in the unit cube; S > n * MAX_LEVEL is the number of sizes.
+    """
+
+    centres: np.ndarray    # (M, n) rectangle centres
+    levels: np.ndarray     # (M, n) int64 trisections of each side
+    fvals: np.ndarray      # (M,) objective at each centre
+    tsum: np.ndarray       # (M,) int64 total trisections: the size index
+    xbuf: np.ndarray       # (n,) a centre scaled to the box
+    size_best: np.ndarray  # (S,) best f per size, then the groups' half-diagonals
+    size_idx: np.ndarray   # (S,) int64 best rectangle per size, then the picks
+    selected: np.ndarray   # (S,) int64 the groups' rectangles, largest first
+    order: np.ndarray      # (n,) int64 long sides of the rectangle being divided
+    perm: np.ndarray       # (n,) int64 where each long side's children were stored
+    wbuf: np.ndarray       # (n,) w_i of each long side
+    x_best: np.ndarray     # (n,) the minimiser, in the box
+    third: np.ndarray      # (MAX_LEVEL + 2,) 3^-l
 
 
 @numba.njit(cache=True, nogil=True)
-def _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order, perm, wbuf, third,
-            r, count, best, cap):
-    """Divide rectangle r (Jones 1993): sample c +- delta e_i along its longest sides and
-    trisect them, best w first. Returns (count, best, done); done False when the budget
-    ``cap`` (or the resolution) does not allow it, nothing evaluated then."""
-    n = lo.shape[0]
+def _evaluate_at(obj, centre, xbuf):
+    for i in range(obj.lo.shape[0]):
+        xbuf[i] = obj.lo[i] + (obj.hi[i] - obj.lo[i]) * centre[i]
+    return objective(obj.kind, xbuf, obj.data)
+
+
+@numba.njit(cache=True, nogil=True)
+def _longest_sides(levels, r, order):
+    """Return (level of the longest sides, their number) of rectangle r; their indices
+    go to ``order``."""
+    n = levels.shape[1]
     lmin = levels[r, 0]
     for i in range(1, n):
         if levels[r, i] < lmin:
@@ -52,23 +92,33 @@ def _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order, perm, wbuf,
         if levels[r, i] == lmin:
             order[n_long] = i
             n_long += 1
-    if count + 2 * n_long > cap or lmin >= MAX_LEVEL:
-        return count, best, False
-    delta = third[lmin + 1]
-    first_child = count
+    return lmin, n_long
+
+
+@numba.njit(cache=True, nogil=True)
+def _sample_long_sides(obj, buf, r, n_long, delta, count, best):
+    """Evaluate ``c +- delta e_i`` along the long sides of r (children at ``count``..)
+    and set ``w_i`` (Jones 1993, step 2); return the new (count, best)."""
+    n = obj.lo.shape[0]
+    centres, fvals = buf.centres, buf.fvals
     for a in range(n_long):
-        i = order[a]
+        i = buf.order[a]
         for sgn in (1.0, -1.0):
             for m in range(n):
                 centres[count, m] = centres[r, m]
             centres[count, i] += sgn * delta
-            fvals[count] = _evaluate_at(kind, data, centres[count], lo, hi, xbuf)
+            fvals[count] = _evaluate_at(obj, centres[count], buf.xbuf)
             if fvals[count] < fvals[best]:
                 best = count
             count += 1
-        wbuf[a] = min(fvals[count - 2], fvals[count - 1])
-    # insertion sort of the long sides by w (stable: ties keep dimension order);
-    # perm remembers where each side's two children were stored
+        buf.wbuf[a] = min(fvals[count - 2], fvals[count - 1])
+    return count, best
+
+
+@numba.njit(cache=True, nogil=True)
+def _sort_sides_by_w(wbuf, order, perm, n_long):
+    """Insertion sort of the long sides by w (stable: ties keep dimension order);
+    ``perm`` remembers where each side's two children were stored."""
     for a in range(n_long):
         perm[a] = a
     for a in range(1, n_long):
@@ -84,130 +134,190 @@ def _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order, perm, wbuf,
         wbuf[b + 1] = wa
         order[b + 1] = oa
         perm[b + 1] = pa
-    # trisect in that order: the children along the a-th best side keep the divisions of
-    # the sides before it, the centre rectangle takes them all
+
+
+@numba.njit(cache=True, nogil=True)
+def _trisect_in_order(levels, order, perm, r, n_long, first_child):
+    """Trisect r's long sides best w first: the children along the a-th best side keep
+    the divisions of the sides before it, the centre rectangle takes them all."""
+    n = levels.shape[1]
     for a in range(n_long):
         levels[r, order[a]] += 1
         c = first_child + 2 * perm[a]
         for m in range(n):
             levels[c, m] = levels[r, m]
             levels[c + 1, m] = levels[r, m]
+
+
+@numba.njit(cache=True, nogil=True)
+def _divide(obj, buf, r, count, best, cap):
+    """
+    Divide rectangle r (Jones 1993, step 2): sample and trisect its longest sides.
+
+    Returns (count, best, done); done False when the budget ``cap`` (or the resolution)
+    does not allow it, nothing evaluated then.
+    """
+    lmin, n_long = _longest_sides(buf.levels, r, buf.order)
+    if count + 2 * n_long > cap or lmin >= MAX_LEVEL:
+        return count, best, False
+    first_child = count
+    count, best = _sample_long_sides(obj, buf, r, n_long, buf.third[lmin + 1], count, best)
+    _sort_sides_by_w(buf.wbuf, buf.order, buf.perm, n_long)
+    _trisect_in_order(buf.levels, buf.order, buf.perm, r, n_long, first_child)
     return count, best, True
 
 
 @numba.njit(cache=True, nogil=True)
-def direct_kernel(kind, data, lo, hi, max_evaluations, max_iterations, eps, polish,
-                  centres, levels, fvals, xbuf, size_best, size_idx, selected, order,
-                  perm, wbuf, x_best, tsum, third):
-    """Minimise objective number ``kind`` (objectives.py) over the box [lo, hi]; returns
-    (f_best, evaluations, iterations) and writes the minimiser to ``x_best``.
-    Buffers: ``centres`` (M, n), ``levels``
-    (M, n) int64, ``fvals`` (M,), ``xbuf`` (n,), ``size_best`` (S,), ``size_idx`` (S,)
-    int64, ``selected`` (S,) int64, ``order``, ``perm`` (n,) int64, ``wbuf`` (n,), ``tsum``
-    (M,) int64, ``third`` (MAX_LEVEL + 2,), M >= max_evaluations, S > n * MAX_LEVEL."""
-    n = lo.shape[0]
-    cap = min(max_evaluations, centres.shape[0])
-    third[0] = 1.0
+def _start(obj, buf):
+    """Fill the table of 3^-l and evaluate the unit cube's centre: rectangle 0."""
+    buf.third[0] = 1.0
     for i in range(1, MAX_LEVEL + 2):
-        third[i] = third[i - 1] / 3.0
-    for i in range(n):
-        centres[0, i] = 0.5
-        levels[0, i] = 0
-    fvals[0] = _evaluate_at(kind, data, centres[0], lo, hi, xbuf)
+        buf.third[i] = buf.third[i - 1] / 3.0
+    for i in range(obj.lo.shape[0]):
+        buf.centres[0, i] = 0.5
+        buf.levels[0, i] = 0
+    buf.fvals[0] = _evaluate_at(obj, buf.centres[0], buf.xbuf)
+
+
+@numba.njit(cache=True, nogil=True)
+def _size_groups(buf, count, n):
+    """
+    Find the best rectangle of each size, compacted largest first into ``selected``.
+
+    Size index = total trisections (larger = smaller half-diagonal). Afterwards
+    ``size_best[g]`` holds group g's half-diagonal. Returns the number of groups.
+    """
+    levels, fvals, tsum, size_best, size_idx = (buf.levels, buf.fvals, buf.tsum,
+                                                buf.size_best, buf.size_idx)
+    t_max = 0
+    for r in range(count):
+        t = 0
+        for i in range(n):
+            t += levels[r, i]
+        tsum[r] = t
+        if t > t_max:
+            t_max = t
+    t_max = min(t_max, size_best.shape[0] - 1)
+    for t in range(t_max + 1):
+        size_idx[t] = -1
+    for r in range(count):
+        t = tsum[r]
+        if t > t_max:
+            continue
+        if size_idx[t] < 0 or fvals[r] < size_best[t]:
+            size_best[t] = fvals[r]
+            size_idx[t] = r
+    n_groups = 0
+    for t in range(t_max + 1):
+        j = size_idx[t]
+        if j >= 0:
+            buf.selected[n_groups] = j
+            size_best[n_groups] = _half_diagonal(levels, j, n, buf.third)
+            n_groups += 1
+    return n_groups
+
+
+@numba.njit(cache=True, nogil=True)
+def _is_potentially_optimal(buf, g, n_groups, target):
+    """
+    Test group g by Jones 1993 eq. 3.1-3.2 against the groups not yet rejected.
+
+    True when some rate K > 0 makes ``f_j - K d_j`` the lowest of all and at most
+    ``target`` (f_min - eps |f_min|).
+    """
+    fvals, selected, sizes = buf.fvals, buf.selected, buf.size_best
+    dj = sizes[g]
+    fj = fvals[selected[g]]
+    k_low = 0.0
+    k_high = np.inf
+    for u in range(n_groups):
+        if u == g or sizes[u] < 0.0:   # negative size marks a rejected group
+            continue
+        di = sizes[u]
+        k = (fvals[selected[u]] - fj) / (di - dj)
+        if k <= 0.0:
+            return False  # a larger one is no worse, or a smaller one is no better
+        if di > dj:
+            k_high = min(k_high, k)
+        else:
+            k_low = max(k_low, k)
+    if k_low > k_high:
+        return False
+    # cannot beat f_min by eps|f_min| (eq. 3.2)
+    return not (k_high < np.inf and fj - k_high * dj > target)
+
+
+@numba.njit(cache=True, nogil=True)
+def _select(buf, count, n_groups, f_min, eps):
+    """
+    Put the potentially optimal rectangles, and their ties, into ``size_idx``.
+
+    Groups are tested from the smallest up, and a smaller group already rejected no
+    longer bounds the rate from below: the order in which Gablonsky's DIRECT 2.0.4 (the
+    code behind scipy.optimize.direct) applies eq. 3.1-3.2. Returns how many.
+    """
+    target = f_min - eps * abs(f_min)
+    n_sel = 0
+    for g in range(n_groups - 1, -1, -1):
+        if _is_potentially_optimal(buf, g, n_groups, target):
+            j = buf.selected[g]
+            buf.size_idx[n_sel] = j   # groups are read from `selected`, picks go here
+            n_sel += 1
+            n_sel = _add_ties(buf.tsum, buf.fvals, count, j, buf.size_idx, n_sel)
+        else:
+            buf.size_best[g] = -buf.size_best[g]
+    return n_sel
+
+
+@numba.njit(cache=True, nogil=True)
+def direct_kernel(obj, budget, buf):
+    """
+    Minimise ``obj`` (a DirectObjective) within ``budget``, in the storage ``buf``.
+
+    One iteration finds the size groups, selects the potentially optimal rectangles
+    (Jones 1993, def. 3.1) and divides them; the search stops after
+    ``budget.max_iterations`` or before a division would exceed the evaluations. Then
+    ``budget.polish`` divisions of the incumbent's rectangle.
+
+    Returns:
+        ``(f_best, evaluations, iterations)``; the minimiser is written to ``buf.x_best``.
+
+    """
+    n = obj.lo.shape[0]
+    cap = min(budget.max_evaluations, buf.centres.shape[0])
+    _start(obj, buf)
     count = 1
     best = 0
-    # tsum[i]: total trisections of rectangle i
     iterations = 0
-    n_sizes = size_best.shape[0]
     done = cap < 1 + 2 * n
-    while iterations < max_iterations and not done:
+    while iterations < budget.max_iterations and not done:
         iterations += 1
-        # best rectangle of each size; size index = total trisections (larger = smaller d)
-        t_max = 0
-        for r in range(count):
-            t = 0
-            for i in range(n):
-                t += levels[r, i]
-            tsum[r] = t
-            if t > t_max:
-                t_max = t
-        t_max = min(t_max, n_sizes - 1)
-        for t in range(t_max + 1):
-            size_idx[t] = -1
-        for r in range(count):
-            t = tsum[r]
-            if t > t_max:
-                continue
-            if size_idx[t] < 0 or fvals[r] < size_best[t]:
-                size_best[t] = fvals[r]
-                size_idx[t] = r
-        # compact the sizes present: (half-diagonal, best f, rectangle), largest first
-        n_groups = 0
-        for t in range(t_max + 1):
-            j = size_idx[t]
-            if j >= 0:
-                selected[n_groups] = j
-                size_best[n_groups] = _half_diagonal(levels, j, n, third)
-                n_groups += 1
-        f_min = fvals[best]
-        target = f_min - eps * abs(f_min)
-        # Groups are tested from the smallest up, and a smaller group already rejected no
-        # longer bounds the rate from below: the order in which Gablonsky's DIRECT 2.0.4
-        # (the code behind scipy.optimize.direct) applies the test of eq. 3.1-3.2.
-        n_sel = 0
-        for g in range(n_groups - 1, -1, -1):
-            j = selected[g]
-            dj = size_best[g]
-            fj = fvals[j]
-            k_low = 0.0
-            k_high = np.inf
-            ok = True
-            for u in range(n_groups):
-                if u == g or size_best[u] < 0.0:   # negative size marks a rejected group
-                    continue
-                i = selected[u]
-                di = size_best[u]
-                k = (fvals[i] - fj) / (di - dj)
-                if k <= 0.0:
-                    ok = False  # a larger one is no worse, or a smaller one is no better
-                    break
-                if di > dj:
-                    k_high = min(k_high, k)
-                else:
-                    k_low = max(k_low, k)
-            if ok and k_low > k_high:
-                ok = False
-            if ok and k_high < np.inf and fj - k_high * dj > target:
-                ok = False  # cannot beat f_min by eps|f_min| (Jones 1993, eq. 3.2)
-            if ok:
-                size_idx[n_sel] = j   # groups are read from `selected`, picks go here
-                n_sel += 1
-                n_sel = _add_ties(tsum, fvals, count, j, size_idx, n_sel)
-            else:
-                size_best[g] = -dj
+        n_groups = _size_groups(buf, count, n)
+        n_sel = _select(buf, count, n_groups, buf.fvals[best], budget.eps)
         for q in range(n_sel):
-            count, best, ok = _divide(kind, data, lo, hi, xbuf, centres, levels, fvals,
-                                      order, perm, wbuf, third, size_idx[q], count, best, cap)
+            count, best, ok = _divide(obj, buf, buf.size_idx[q], count, best, cap)
             if not ok:
                 done = True
                 break
     # local polish: divide the incumbent's rectangle again, spending a few evaluations
     # where the answer is instead of stopping mid-refinement
-    for _ in range(polish):
-        count, best, ok = _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order,
-                                  perm, wbuf, third, best, count, best, cap)
+    for _ in range(budget.polish):
+        count, best, ok = _divide(obj, buf, best, count, best, cap)
         if not ok:
             break
     for i in range(n):
-        x_best[i] = lo[i] + (hi[i] - lo[i]) * centres[best, i]
-    return fvals[best], count, iterations
+        buf.x_best[i] = obj.lo[i] + (obj.hi[i] - obj.lo[i]) * buf.centres[best, i]
+    return buf.fvals[best], count, iterations
 
 
 @numba.njit(cache=True, nogil=True)
 def _add_ties(tsum, fvals, count, j, picks, n_sel):
-    """Jones 1993 divides every rectangle of the chosen size with the chosen value, not
-    just one: append the other rectangles of j's size (``tsum`` = total trisections)
-    whose f is within 1e-13 above f_j (f_j is the smallest of its size)."""
+    """
+    Append the other rectangles of j's size whose f ties with f_j (within 1e-13).
+
+    Jones 1993 divides every rectangle of the chosen size with the chosen value, not
+    just one (``tsum`` = total trisections; f_j is the smallest of its size).
+    """
     t_j = tsum[j]
     f_j = fvals[j]
     for r in range(count):
@@ -228,49 +338,62 @@ def _half_diagonal(levels, r, n, third):
     return 0.5 * np.sqrt(acc)
 
 
+def allocate_buffers(n_dims: int, max_evaluations: int) -> DirectBuffers:
+    """Return zeroed DirectBuffers for searches in ``n_dims`` of up to ``max_evaluations``."""
+    m = max_evaluations + 2 * n_dims   # the last division may overshoot by one rectangle
+    s = n_dims * MAX_LEVEL + 1
+    i64 = np.int64
+    return DirectBuffers(
+        centres=np.zeros((m, n_dims)), levels=np.zeros((m, n_dims), dtype=i64),
+        fvals=np.zeros(m), tsum=np.zeros(m, dtype=i64), xbuf=np.zeros(n_dims),
+        size_best=np.zeros(s), size_idx=np.zeros(s, dtype=i64),
+        selected=np.zeros(s, dtype=i64), order=np.zeros(n_dims, dtype=i64),
+        perm=np.zeros(n_dims, dtype=i64), wbuf=np.zeros(n_dims), x_best=np.zeros(n_dims),
+        third=np.zeros(MAX_LEVEL + 2))
+
+
 class DirectWorkspace:
-    """Preallocated storage for ``direct_kernel`` in ``n_dims`` with a budget of
-    ``max_evaluations``; ``minimize`` runs one search without allocating (except for
-    numba's small per-call table)."""
+    """
+    Preallocated storage for ``direct_kernel`` in ``n_dims`` up to ``max_evaluations``.
+
+    ``minimize`` runs one search without allocating (except for numba's small per-call
+    table).
+    """
 
     def __init__(self, n_dims: int, max_evaluations: int):
         if n_dims < 1 or max_evaluations < 1:
             raise ValueError('n_dims and max_evaluations must be >= 1')
         self.n_dims = int(n_dims)
         self.max_evaluations = int(max_evaluations)
-        m = self.max_evaluations + 2 * self.n_dims
-        self.centres = np.zeros((m, n_dims))
-        self.levels = np.zeros((m, n_dims), dtype=np.int64)
-        self.fvals = np.zeros(m)
-        self.xbuf = np.zeros(n_dims)
-        s = n_dims * MAX_LEVEL + 1
-        self.size_best = np.zeros(s)
-        self.size_idx = np.zeros(s, dtype=np.int64)
-        self.selected = np.zeros(s, dtype=np.int64)
-        self.order = np.zeros(n_dims, dtype=np.int64)
-        self.perm = np.zeros(n_dims, dtype=np.int64)
-        self.wbuf = np.zeros(n_dims)
-        self.x_best = np.zeros(n_dims)
-        self.tsum = np.zeros(m, dtype=np.int64)
-        self.third = np.zeros(MAX_LEVEL + 2)
-
-    def buffers(self) -> tuple:
-        """Return the preallocated arrays, in ``direct_kernel``'s argument order."""
-        return (self.centres, self.levels, self.fvals, self.xbuf, self.size_best,
-                self.size_idx, self.selected, self.order, self.perm, self.wbuf, self.x_best,
-                self.tsum, self.third)
+        self.buffers = allocate_buffers(self.n_dims, self.max_evaluations)
 
     def minimize(self, kind: int, data, lo, hi, max_iterations: int, eps: float = 1e-4,
                  max_evaluations: int | None = None, polish: int = 0):
-        """(x_best copy, f_best, evaluations, iterations) of DIRECT on objective ``kind``;
-        ``polish`` extra divisions of the incumbent's rectangle after the iterations."""
-        budget = self.max_evaluations if max_evaluations is None else int(max_evaluations)
-        f, count, it = direct_kernel(int(kind), data, lo, hi, budget, int(max_iterations),
-                                     float(eps), int(polish), *self.buffers())
-        return self.x_best.copy(), float(f), int(count), int(it)
+        """
+        Run DIRECT on objective number ``kind`` over the box [lo, hi].
+
+        Args:
+            kind: objective number (objectives.py); ``data`` its data array.
+            lo: (n,) lower corner of the box, in the objective's units.
+            hi: (n,) upper corner.
+            max_iterations: division rounds at most.
+            eps: epsilon of potential optimality (Jones 1993, eq. 3.2).
+            max_evaluations: evaluation budget (default: the workspace's).
+            polish: extra divisions of the incumbent's rectangle after the iterations.
+
+        Returns:
+            ``(x_best copy, f_best, evaluations, iterations)``.
+
+        """
+        budget = DirectBudget(
+            self.max_evaluations if max_evaluations is None else int(max_evaluations),
+            int(max_iterations), float(eps), int(polish))
+        f, count, it = direct_kernel(DirectObjective(int(kind), data, lo, hi), budget,
+                                     self.buffers)
+        return self.buffers.x_best.copy(), float(f), int(count), int(it)
 
     def minimize_placement(self, prob, lo, hi, max_iterations: int, eps: float = 1e-4,
                            max_evaluations: int | None = None, polish: int = 0):
-        """DIRECT on the foot placement cost for the prepared problem ``prob``."""
+        """Run DIRECT on the foot placement cost of the prepared problem ``prob``."""
         return self.minimize(PLACEMENT, prob, lo, hi, max_iterations, eps, max_evaluations,
                              polish)
