@@ -46,47 +46,20 @@ VECTOR = {'contract', 'nsz', 'nnan', 'ninf', 'reassoc'}
 
 
 @numba.njit(cache=True, nogil=True, fastmath=VECTOR)
-def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy,
-             sw_dx, sw_dy, w2, acc2, reach2):
+def _sample_squares(prob, m, offsets, com_acc, swing_acc, hip_rel, inv_w2):
     """
-    Sample k0 ..
+    Write the per-sample squares of one segment into the scratch area (pass 1, SIMD).
 
-    k_end-1 with constant ZMP q (m), the stance foot at (fx, fy) (hip lateral offset ``hip_fy``)
-    and the other foot swinging by (sw_dx, sw_dy) m.
-
-    ``ex, ey`` = eta_k0 - q (convergent component); returns the updated eta error at
-    k_end and the running maxima of the squared relative acceleration and hip-ankle
-    horizontal distance.
+    ``offsets`` = (rho^(m-j), mu^j, cos, sin, acc out, reach out) table starts;
+    ``com_acc`` = (kx, ky, fx, fy): a_j = k rho^(m-j) + f mu^j (eq. 28 per segment);
+    ``swing_acc`` = (ax, ay, az) cycloid amplitudes (m/s^2); ``hip_rel`` = hip over the
+    stance ankle at q (m). Unsigned indices: no negative-index wraparound test, so the
+    loop has no carried dependency and vectorises.
     """
-    m = k_end - k0
-    n = int(prob[pb.N_SAMPLES])
-    t_sw = m * prob[pb.DT]
-    gain_h = TWO_PI / (t_sw * t_sw)            # cycloid horizontal accel per metre (1/s^2)
-    az0 = 0.5 * prob[pb.STEP_H] * TWO_PI * gain_h  # vertical accel amplitude (m/s^2)
-    ax0 = sw_dx * gain_h
-    ay0 = sw_dy * gain_h
-    _, o_mu, o_rev_n, _ = pb.table_offsets(n)
-    o_rev = o_rev_n + n - m                    # rho^(m - j) at o_rev + j
-    o_trig = pb.trig_row(n, m)
-    o_sin = o_trig + m
-    # acceleration units: a_k = w2 (x_k - q) = kx rho^(m-j) + fx_e mu^j (eq. 28 per segment)
-    half_w2 = 0.5 * w2
-    inv_w2 = 1.0 / w2
-    kx = half_w2 * (xi_end_x - qx)
-    ky = half_w2 * (xi_end_y - qy)
-    fx_e = half_w2 * ex
-    fy_e = half_w2 * ey
-    rx = qx - fx
-    ry = qy + hip_fy - fy
-    # pass 1, element-wise (SIMD): squared accelerations and reach per sample into the
-    # scratch area; numba cannot vectorise a max reduction, so pass 2 does it with four
-    # independent running maxima
-    o_acc = pb.scratch_offset(n)
-    o_reach = o_acc + n
-    # unsigned indices: no negative-index wraparound test, so the loop vectorises
-    u_rev, u_mu = np.uint64(o_rev), np.uint64(o_mu)
-    u_cos, u_sin = np.uint64(o_trig), np.uint64(o_sin)
-    u_acc, u_reach = np.uint64(o_acc), np.uint64(o_reach)
+    u_rev, u_mu, u_cos, u_sin, u_acc, u_reach = offsets
+    kx, ky, fx_e, fy_e = com_acc
+    ax0, ay0, az0 = swing_acc
+    rx, ry = hip_rel
     for j in range(np.uint64(m)):
         r = prob[u_rev + j]
         g = prob[u_mu + j]
@@ -102,35 +75,62 @@ def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy
         hx = rx + acx * inv_w2            # hip over the stance ankle (m)
         hy = ry + acy * inv_w2
         prob[u_reach + j] = hx * hx + hy * hy
-    a0 = a1 = a2_ = a3 = acc2
-    h0 = h1 = h2 = h3 = reach2
+
+
+@numba.njit(cache=True, nogil=True, fastmath=VECTOR)
+def _running_max(prob, start, m, initial):
+    """Return the largest of ``initial`` and ``prob[start:start + m]`` (pass 2): four
+    independent running maxima, since numba cannot vectorise a max reduction."""
+    a0 = a1 = a2 = a3 = initial
     m4 = np.uint64(m - m % 4)
     for j in range(np.uint64(0), m4, np.uint64(4)):
-        v0 = prob[u_acc + j]
-        v1 = prob[u_acc + j + np.uint64(1)]
-        v2 = prob[u_acc + j + np.uint64(2)]
-        v3 = prob[u_acc + j + np.uint64(3)]
+        v0 = prob[start + j]
+        v1 = prob[start + j + np.uint64(1)]
+        v2 = prob[start + j + np.uint64(2)]
+        v3 = prob[start + j + np.uint64(3)]
         a0 = a0 if a0 > v0 else v0
         a1 = a1 if a1 > v1 else v1
-        a2_ = a2_ if a2_ > v2 else v2
+        a2 = a2 if a2 > v2 else v2
         a3 = a3 if a3 > v3 else v3
-        u0 = prob[u_reach + j]
-        u1 = prob[u_reach + j + np.uint64(1)]
-        u2 = prob[u_reach + j + np.uint64(2)]
-        u3 = prob[u_reach + j + np.uint64(3)]
-        h0 = h0 if h0 > u0 else u0
-        h1 = h1 if h1 > u1 else u1
-        h2 = h2 if h2 > u2 else u2
-        h3 = h3 if h3 > u3 else u3
     for j in range(m4, np.uint64(m)):
-        v0 = prob[u_acc + j]
-        u0 = prob[u_reach + j]
+        v0 = prob[start + j]
         a0 = a0 if a0 > v0 else v0
-        h0 = h0 if h0 > u0 else u0
-    a_max = max(max(a0, a1), max(a2_, a3))
-    h_max = max(max(h0, h1), max(h2, h3))
+    return max(max(a0, a1), max(a2, a3))
+
+
+@numba.njit(cache=True, nogil=True, fastmath=VECTOR)
+def _segment(prob, k0, k_end, q, xi_end, e, hip_fy, swing_d, w2, peaks):
+    """
+    Sample k0 .. k_end-1 with constant ZMP ``q`` (m) on the stance foot.
+
+    The stance hip's lateral offset is ``hip_fy``; the other foot swings by ``swing_d``
+    (m). ``e`` = eta_k0 - q (convergent component), ``xi_end`` = xi at k_end; ``peaks``
+    = running maxima (squared relative acceleration, squared hip-ankle horizontal
+    distance). Returns the eta error at k_end and the updated peaks.
+    """
+    qx, qy = q
+    m = k_end - k0
+    n = int(prob[pb.N_SAMPLES])
+    t_sw = m * prob[pb.DT]
+    gain_h = TWO_PI / (t_sw * t_sw)            # cycloid horizontal accel per metre (1/s^2)
+    az0 = 0.5 * prob[pb.STEP_H] * TWO_PI * gain_h  # vertical accel amplitude (m/s^2)
+    _, o_mu, o_rev_n, _ = pb.table_offsets(n)
+    o_rev = o_rev_n + n - m                    # rho^(m - j) at o_rev + j
+    o_trig = pb.trig_row(n, m)
+    o_acc = pb.scratch_offset(n)
+    offsets = (np.uint64(o_rev), np.uint64(o_mu), np.uint64(o_trig), np.uint64(o_trig + m),
+               np.uint64(o_acc), np.uint64(o_acc + n))
+    # acceleration units: a_k = w2 (x_k - q) = kx rho^(m-j) + fx_e mu^j (eq. 28 per segment)
+    half_w2 = 0.5 * w2
+    com_acc = (half_w2 * (xi_end[0] - qx), half_w2 * (xi_end[1] - qy), half_w2 * e[0],
+               half_w2 * e[1])
+    swing_acc = (swing_d[0] * gain_h, swing_d[1] * gain_h, az0)
+    hip_rel = (qx - qx, qy + hip_fy - qy)      # hip over the stance ankle at q (m)
+    _sample_squares(prob, m, offsets, com_acc, swing_acc, hip_rel, 1.0 / w2)
+    acc2 = _running_max(prob, offsets[4], m, peaks[0])
+    reach2 = _running_max(prob, offsets[5], m, peaks[1])
     g = prob[o_mu + m]
-    return ex * g, ey * g, max(acc2, a_max), max(reach2, h_max)
+    return (e[0] * g, e[1] * g), (max(peaks[0], acc2), max(peaks[1], reach2))
 
 
 @numba.njit(cache=True, nogil=True, inline='always')
@@ -141,77 +141,77 @@ def _hip2(cx, cy, hip_fy, fx, fy):
 
 
 @numba.njit(cache=True, nogil=True, fastmath=FAST)
-def evaluate_parts(z, prob):
-    """(peak relative acceleration m/s^2, step violation m, reach violation m) of
-    candidate ``z = (x1, y1, t1)``."""
-    n = int(prob[pb.N_SAMPLES])
-    nsw = int(prob[pb.N_SWING])
-    k_lift = pb.LIFT_SAMPLE
-    k1, k2, k3 = landing_samples(z[2], prob[pb.DT], nsw, n, k_lift)
-    x1 = z[0]
-    y1 = z[1]
-    x2, y2 = second_step(prob, x1, y1, k1, k2, k3)
-    x3, y3 = third_step(prob, x2, y2)
-    cx = 0.5 * (x2 + x3)
-    cy = 0.5 * (y2 + y3)
-    sgn = prob[pb.SGN]
-    hip_a = sgn * prob[pb.HIP_Y]
-    hip_b = -hip_a
+def _step_phase(prob, k0, k_end, q, xi_end, e, r, hip_fy, foot, target, w2, peaks):
+    """
+    One single-support phase: the swing foot's reach at lift-off, then its swing.
+
+    The ZMP is at the stance foot ``q`` (hip offset ``hip_fy``); the other foot, still
+    on the floor at its lift-off sample, swings from ``foot`` to ``target`` (m). ``r`` =
+    rho^(k_end - k0). Returns the eta error at k_end and the updated peaks.
+    """
+    qx, qy = q
+    cx = qx + 0.5 * ((xi_end[0] - qx) * r + e[0])
+    cy = qy + 0.5 * ((xi_end[1] - qy) * r + e[1])
+    reach2 = max(peaks[1], _hip2(cx, cy, -hip_fy, foot[0], foot[1]))
+    return _segment(prob, k0, k_end, q, xi_end, e, hip_fy,
+                    (target[0] - foot[0], target[1] - foot[1]), w2, (peaks[0], reach2))
+@numba.njit(cache=True, nogil=True, fastmath=FAST)
+def _xi_at_landings(prob, p1, p2, c, k1):
+    """
+    Return xi (m) at lift-off and at the first two landings (eq. 25-27 / com_kernel).
+
+    Backward from the held final ZMP ``c``: within a segment of constant q,
+    ``xi_start - q = rho^m (xi_end - q)``; xi at the third landing is ``c`` itself.
+    """
     o_rho = pb.RHO_POW
-    w = prob[pb.OMEGA]
-    w2 = w * w
-    mu = prob[pb.MU]
-    ax, ay = prob[pb.AX], prob[pb.AY]
+    r_sw = prob[o_rho + int(prob[pb.N_SWING])]
+    xi2 = (p2[0] + r_sw * (c[0] - p2[0]), p2[1] + r_sw * (c[1] - p2[1]))
+    xi1 = (p1[0] + r_sw * (xi2[0] - p1[0]), p1[1] + r_sw * (xi2[1] - p1[1]))
+    r_1 = prob[o_rho + k1 - pb.LIFT_SAMPLE]
     bx, by = prob[pb.BX], prob[pb.BY]
+    xil = (bx + r_1 * (xi1[0] - bx), by + r_1 * (xi1[1] - by))
+    return xil, xi1, xi2
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST)
+def _double_support_start(prob, xil, hip_a, w2):
+    """
+    Samples 0 .. LIFT_SAMPLE-1: ZMP at p0, both feet down (section IV).
+
+    Returns eta - p0 at lift-off and the peaks (squared acceleration, squared reach).
+    """
     p0x, p0y = prob[pb.P0X], prob[pb.P0Y]
-    # xi at the segment ends, backward from the held final ZMP (eq. 25-27 / com_kernel)
-    xi3x, xi3y = cx, cy
-    xi2x = x2 + prob[o_rho + nsw] * (xi3x - x2)
-    xi2y = y2 + prob[o_rho + nsw] * (xi3y - y2)
-    xi1x = x1 + prob[o_rho + nsw] * (xi2x - x1)
-    xi1y = y1 + prob[o_rho + nsw] * (xi2y - y1)
-    xil_x = bx + prob[o_rho + k1 - k_lift] * (xi1x - bx)
-    xil_y = by + prob[o_rho + k1 - k_lift] * (xi1y - by)
+    mu = prob[pb.MU]
+    k_lift = pb.LIFT_SAMPLE
     acc2 = 0.0
     reach2 = 0.0
-    # samples 0, 1: ZMP at p0, both feet down
     ex = prob[pb.ETA0X] - p0x
     ey = prob[pb.ETA0Y] - p0y
     for k in range(k_lift):
-        r = prob[o_rho + k_lift - k]
-        dx = 0.5 * ((xil_x - p0x) * r + ex)
-        dy = 0.5 * ((xil_y - p0y) * r + ey)
+        r = prob[pb.RHO_POW + k_lift - k]
+        dx = 0.5 * ((xil[0] - p0x) * r + ex)
+        dy = 0.5 * ((xil[1] - p0y) * r + ey)
         a2 = w2 * w2 * (dx * dx + dy * dy)
         if a2 > acc2:
             acc2 = a2
-        reach2 = max(reach2, _hip2(p0x + dx, p0y + dy, hip_a, ax, ay),
-                     _hip2(p0x + dx, p0y + dy, hip_b, bx, by))
+        reach2 = max(reach2, _hip2(p0x + dx, p0y + dy, hip_a, prob[pb.AX], prob[pb.AY]),
+                     _hip2(p0x + dx, p0y + dy, -hip_a, prob[pb.BX], prob[pb.BY]))
         ex *= mu
         ey *= mu
-    # lift-off samples count as contact of the swinging foot: check its reach there
-    ex += p0x - bx
-    ey += p0y - by
-    r = prob[o_rho + k1 - k_lift]
-    reach2 = max(reach2, _hip2(bx + 0.5 * ((xi1x - bx) * r + ex),
-                               by + 0.5 * ((xi1y - by) * r + ey), hip_a, ax, ay))
-    ex, ey, acc2, reach2 = _segment(prob, k_lift, k1, bx, by, xi1x, xi1y, ex, ey, bx, by,
-                                    hip_b, x1 - ax, y1 - ay, w2, acc2, reach2)
-    ex += bx - x1
-    ey += by - y1
-    r = prob[o_rho + nsw]
-    reach2 = max(reach2, _hip2(x1 + 0.5 * ((xi2x - x1) * r + ex),
-                               y1 + 0.5 * ((xi2y - y1) * r + ey), hip_b, bx, by))
-    ex, ey, acc2, reach2 = _segment(prob, k1, k2, x1, y1, xi2x, xi2y, ex, ey, x1, y1,
-                                    hip_a, x2 - bx, y2 - by, w2, acc2, reach2)
-    ex += x1 - x2
-    ey += y1 - y2
-    reach2 = max(reach2, _hip2(x2 + 0.5 * ((xi3x - x2) * r + ex),
-                               y2 + 0.5 * ((xi3y - y2) * r + ey), hip_a, x1, y1))
-    ex, ey, acc2, reach2 = _segment(prob, k2, k3, x2, y2, xi3x, xi3y, ex, ey, x2, y2,
-                                    hip_b, x3 - x1, y3 - y1, w2, acc2, reach2)
-    ex += x2 - cx
-    ey += y2 - cy
-    # third landing: xi = C from here on, COM goes straight to C (|acc| decays)
+    return (ex, ey), (acc2, reach2)
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST)
+def _after_third_landing(prob, e, c, p2, p3, k3, hip_a, w2, peaks):
+    """
+    Return the peaks including the third landing and the horizon's last sample.
+
+    From the third landing xi = C: the COM goes straight to C with decaying
+    acceleration, so only these two samples can hold a maximum.
+    """
+    n = int(prob[pb.N_SAMPLES])
+    acc2, reach2 = peaks
+    ex, ey = e
     for rep in range(2):
         if rep == 1:  # the last sample of the horizon
             f = prob[pb.table_offsets(n)[1] + (n - 1 - k3)]  # mu^(n-1-k3)
@@ -222,20 +222,67 @@ def evaluate_parts(z, prob):
         a2 = w2 * w2 * (dx * dx + dy * dy)
         if a2 > acc2:
             acc2 = a2
-        reach2 = max(reach2, _hip2(cx + dx, cy + dy, hip_a, x3, y3),
-                     _hip2(cx + dx, cy + dy, hip_b, x2, y2))
-    # kinematic limits
+        reach2 = max(reach2, _hip2(c[0] + dx, c[1] + dy, hip_a, p3[0], p3[1]),
+                     _hip2(c[0] + dx, c[1] + dy, -hip_a, p2[0], p2[1]))
+    return acc2, reach2
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST)
+def _step_violation(prob, p1, p2, t1_s):
+    """Return how far (m, s) the steps break the length, width and landing-time limits."""
+    bx, by, sgn = prob[pb.BX], prob[pb.BY], prob[pb.SGN]
     l_max, w_min, w_max = prob[pb.L_MAX], prob[pb.W_MIN], prob[pb.W_MAX]
     v_step = 0.0
-    d1 = abs(x1 - bx) - l_max
-    d2 = abs(x2 - x1) - l_max
+    d1 = abs(p1[0] - bx) - l_max
+    d2 = abs(p2[0] - p1[0]) - l_max
     v_step += max(d1, 0.0) + max(d2, 0.0)
-    wid1 = sgn * (y1 - by)           # A lies on its own side of B
-    wid2 = sgn * (y1 - y2)           # B lies on its own side of A: no crossing
+    wid1 = sgn * (p1[1] - by)        # A lies on its own side of B
+    wid2 = sgn * (p1[1] - p2[1])     # B lies on its own side of A: no crossing
     v_step += max(w_min - wid1, 0.0) + max(wid1 - w_max, 0.0)
     v_step += max(w_min - wid2, 0.0) + max(wid2 - w_max, 0.0)
     # first landing time outside its limits (the search box reaches past them)
-    v_step += max(prob[pb.T1_MIN] - z[2], 0.0) + max(z[2] - prob[pb.T1_MAX], 0.0)
+    v_step += max(prob[pb.T1_MIN] - t1_s, 0.0) + max(t1_s - prob[pb.T1_MAX], 0.0)
+    return v_step
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST)
+def evaluate_parts(z, prob):
+    """
+    Return the cost's parts for candidate ``z = (x1 m, y1 m, t1 s)``.
+
+    Steps: landings and steps (eq. 30), xi at the landings, the double-support start,
+    the three single-support phases, the settling after the third landing, the limits.
+
+    Returns:
+        ``(peak foot-to-COM acceleration m/s^2, step violation m, reach violation m)``.
+
+    """
+    nsw = int(prob[pb.N_SWING])
+    k_lift = pb.LIFT_SAMPLE
+    k1, k2, k3 = landing_samples(z[2], prob[pb.DT], nsw, int(prob[pb.N_SAMPLES]), k_lift)
+    p1 = (z[0], z[1])
+    p2 = second_step(prob, p1[0], p1[1], k1, k2, k3)
+    p3 = third_step(prob, p2[0], p2[1])
+    c = (0.5 * (p2[0] + p3[0]), 0.5 * (p2[1] + p3[1]))
+    a = (prob[pb.AX], prob[pb.AY])
+    b = (prob[pb.BX], prob[pb.BY])
+    hip_a = prob[pb.SGN] * prob[pb.HIP_Y]
+    w2 = prob[pb.OMEGA] * prob[pb.OMEGA]
+    r_sw = prob[pb.RHO_POW + nsw]
+    xil, xi1, xi2 = _xi_at_landings(prob, p1, p2, c, k1)
+    e, peaks = _double_support_start(prob, xil, hip_a, w2)
+    # A swings to P1 over B, B to P2 over P1, A from P1 to P3 over P2; at each change of
+    # support the convergent component's error moves to the new ZMP
+    e = (e[0] + (prob[pb.P0X] - b[0]), e[1] + (prob[pb.P0Y] - b[1]))
+    e, peaks = _step_phase(prob, k_lift, k1, b, xi1, e, prob[pb.RHO_POW + k1 - k_lift],
+                           -hip_a, a, p1, w2, peaks)
+    e = (e[0] + (b[0] - p1[0]), e[1] + (b[1] - p1[1]))
+    e, peaks = _step_phase(prob, k1, k2, p1, xi2, e, r_sw, hip_a, b, p2, w2, peaks)
+    e = (e[0] + (p1[0] - p2[0]), e[1] + (p1[1] - p2[1]))
+    e, peaks = _step_phase(prob, k2, k3, p2, c, e, r_sw, -hip_a, p1, p3, w2, peaks)
+    e = (e[0] + (p2[0] - c[0]), e[1] + (p2[1] - c[1]))
+    acc2, reach2 = _after_third_landing(prob, e, c, p2, p3, k3, hip_a, w2, peaks)
+    v_step = _step_violation(prob, p1, p2, z[2])
     v_reach = max(math.sqrt(reach2 + prob[pb.HLEG2]) - prob[pb.REACH], 0.0)
     return math.sqrt(acc2), v_step, v_reach
 
