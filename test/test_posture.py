@@ -3,7 +3,7 @@
 """Per-frame posture: waist from the COM, both legs by IK, COM alignment by Newton steps."""
 from footstep_planner.whole_body.kinematics import RobotKinematics
 from footstep_planner.whole_body.leg_ik import IK_OK, IK_TOO_FAR
-from footstep_planner.whole_body.posture import leg_parameters, pose_frames
+from footstep_planner.whole_body.posture import BodyModel, leg_parameters, pose_frames
 import hrp3l_description as hrp
 import numpy as np
 import pinocchio as pin
@@ -23,8 +23,8 @@ def _run(com, offset, traj, passes, gain=1.37):
     n = com.shape[1]
     base_p, q = np.zeros((n, 3)), np.zeros((n, 12))
     status = np.zeros((n, 2), dtype=np.int64)
-    fails = pose_frames(0, n, com, offset, traj, leg_parameters(), passes, gain, KIN.arrays,
-                        KIN.scratch(), base_p, q, status)
+    body = BodyModel(KIN.arrays, KIN.scratch(), leg_parameters(), passes, gain)
+    fails = pose_frames(0, n, com, offset, traj, body, passes, base_p, q, status)
     return fails, base_p, q, status
 
 

@@ -3,7 +3,7 @@
 """Iterative ZMP correction (Fig. 1): nondivergence kept, error fed back, convergence."""
 from footstep_planner.lipm.singular_lq import SingularLQ
 from footstep_planner.whole_body import zmp_correction as zc
-from footstep_planner.whole_body.generator import _Problem, WholeBodyGenerator
+from footstep_planner.whole_body.generator import WholeBodyGenerator
 import numpy as np
 import pytest
 import wb_plans
@@ -21,13 +21,12 @@ def gen():
 
 
 def _run(gen, plan, m, max_iterations, gain=0.8, tol=0.005, height_gain=0.0):
-    prob = _Problem(gen, plan, m)
-    lq, traj, legs, com_ik, arrays, scratch, work = gen._kernel_args(prob)
-    history = np.full(max_iterations + 1, np.nan)
-    its, stop = zc.correct(m, max_iterations, tol, gain, prob.x0, prob.xdot0, prob.pplan, lq,
-                           traj, legs, com_ik, arrays, scratch, work, plan.dt_s, 9.80665, 0.0,
-                           gen.kin.total_mass_kg, history, 1.0, height_gain)
-    return int(its), int(stop), history, prob
+    settings = gen.settings(plan, m)._replace(max_iterations=max_iterations, tolerance_m=tol,
+                                               gain=gain, stall_ratio=1.0,
+                                               height_gain=height_gain)
+    prob = gen.correction(plan, m, settings=settings)
+    prob.run()
+    return prob.iterations, prob.stop, prob.loop.history, prob
 
 
 def test_regenerate_com_removes_the_eq30_residual():
@@ -39,8 +38,7 @@ def test_regenerate_com_removes_the_eq30_residual():
     before = [LQ.nondivergence_residual(pref[a, 0], x0[a], v0[a], pref[a]) for a in range(2)]
     shifted = pref.copy()
     com, comdot = np.empty_like(pref), np.empty_like(pref)
-    biggest = zc.regenerate_com(shifted, x0, v0, LQ.omega, LQ.lam, LQ.mu, com, comdot,
-                                np.ones(n))
+    biggest = zc.regenerate_com(shifted, x0, v0, LQ.constants, com, comdot, np.ones(n))
     np.testing.assert_allclose(pref - shifted, np.array(before)[:, None] * np.ones((1, n)),
                                atol=1e-12)  # a constant shift by the residual
     assert biggest == pytest.approx(max(abs(r) for r in before))
@@ -56,7 +54,7 @@ def test_regenerate_com_removes_the_eq30_residual():
 def test_apply_correction_feeds_back_the_aligned_error():
     n = 50
     work = zc.allocate_work(n)
-    pref, zmp = work[0], work[9]
+    pref, zmp = work.pref, work.zmp
     pref[:] = 0.1
     pplan = np.full((2, n), 0.1)
     zmp[:] = 0.1 + np.linspace(0.0, 0.01, n)
@@ -78,7 +76,7 @@ def test_correction_converges_within_tolerance(gen, kw):
     assert hist[its] <= 0.005 < h0[0]
     assert hist[its] < 0.2 * h0[0]           # corrected much closer than uncorrected
     assert np.all(np.diff(hist[:its + 1]) < 0)
-    zmp = prob.work[9][:, :1000]
+    zmp = prob.work.zmp[:, :1000]
     assert np.max(np.hypot(*(zmp - plan.zmp_ref.T))) == pytest.approx(hist[its])
 
 
@@ -99,7 +97,7 @@ def test_growing_error_keeps_the_best_iteration(gen):
     its, stop, hist, prob = _run(gen, plan, 1000, 10, gain=1.6, tol=1e-5)
     assert stop in (zc.STOP_DIVERGED, zc.STOP_ITERATION_CAP)
     if stop == zc.STOP_DIVERGED:
-        zmp = prob.work[9][:, :1000]
+        zmp = prob.work.zmp[:, :1000]
         err = np.max(np.hypot(*(zmp - plan.zmp_ref.T)))
         assert err == pytest.approx(hist[its]) and err <= np.nanmin(hist[:its + 1]) + 1e-12
 
@@ -116,7 +114,7 @@ def test_a_shaped_shift_removes_the_residual_and_leaves_the_rest_alone():
     shape[400:] = 0.0
     shifted = pref.copy()
     com, comdot = np.empty_like(pref), np.empty_like(pref)
-    zc.regenerate_com(shifted, x0, v0, LQ.omega, LQ.lam, LQ.mu, com, comdot, shape)
+    zc.regenerate_com(shifted, x0, v0, LQ.constants, com, comdot, shape)
     np.testing.assert_array_equal(shifted[:, 400:], pref[:, 400:])
     step = pref[:, :400] - shifted[:, :400]
     np.testing.assert_allclose(step, step[:, :1].repeat(400, axis=1), atol=1e-12)
@@ -143,9 +141,9 @@ def aligned_gen():
 
 def _offset(prob, m):
     """Independent numpy form of the eq. 30-weighted mean error (zc.zmp_offset)."""
-    rho = 1.0 / prob.lq[1]
+    rho = 1.0 / prob.lipm.lam
     w = (1.0 - rho) * rho ** np.arange(m)
-    e = prob.work[9][:, :m] - prob.pplan[:, :m]
+    e = prob.work.zmp[:, :m] - prob.inputs.pplan[:, :m]
     return e @ w / w.sum()
 
 
@@ -155,9 +153,9 @@ def test_level_body_keeps_the_multilink_com_level(aligned_gen, paper_push_plan):
     for gain in (0.0, 1.0):
         _, stop, _, prob = _run(aligned_gen, plan, m, 5, tol=1e-5, height_gain=gain)
         assert stop != zc.STOP_IK_FAILED
-        z = prob.work[7][:m, 2]
+        z = prob.work.com_ml[:m, 2]
         heights[gain] = z.max() - z.min()
-        waist_z = prob.trajectory[0]
+        waist_z = prob.inputs.trajectory.waist_z
         if gain == 0.0:
             assert np.all(waist_z == aligned_gen.params['whole_body.body_height_m'])
     assert heights[0.0] > 0.008          # the swing leg lifts the COM by ~13 mm
@@ -184,9 +182,9 @@ def test_zmp_offset_is_the_weighted_mean_error_and_a_lower_bound(gen, paper_push
     plan, m = paper_push_plan, paper_push_plan.n_samples
     for max_iterations in (0, 3):
         _, _, hist, prob = _run(gen, plan, m, max_iterations)
-        got = np.array(zc.zmp_offset(prob.pplan, prob.work, m, 1.0 / prob.lq[1]))
+        got = np.array(zc.zmp_offset(prob.inputs.pplan, prob.work, m, 1.0 / prob.lipm.lam))
         np.testing.assert_allclose(got, _offset(prob, m), rtol=1e-9, atol=1e-12)
-        err = np.max(np.hypot(*(prob.work[9][:, :m] - prob.pplan[:, :m])))
+        err = np.max(np.hypot(*(prob.work.zmp[:, :m] - prob.inputs.pplan[:, :m])))
         assert err >= np.hypot(*got)
 
 
@@ -217,7 +215,7 @@ def test_beyond_offset_is_zero_exactly_at_the_fixed_point():
     rng = np.random.default_rng(3)
     n = 800
     work = zc.allocate_work(n)
-    pplan, shape, zmp = rng.normal(size=(2, n)) * 0.01, work[10], work[9]
+    pplan, shape, zmp = rng.normal(size=(2, n)) * 0.01, work.shape, work.zmp
     shape[:] = 1.0
     shape[500:] = 0.0
     c = np.array([0.02, -0.007])

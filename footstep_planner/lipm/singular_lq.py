@@ -27,10 +27,19 @@ really causes in closed form.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from footstep_planner.types import DISCRETIZATIONS
 import numba
 import numpy as np
+
+
+class LipmConstants(NamedTuple):
+    """The discrete pendulum's constants, as the compiled kernels take them (eq. 7, 28)."""
+
+    omega: float  # the paper's a = sqrt(g / z_h) (1/s)
+    lam: float    # xi_(k+1) = lam xi_k - (lam - 1) p_k: the divergent pole
+    mu: float     # eta_(k+1) = mu eta_k + (1 - mu) p_k: the convergent pole
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -191,6 +200,8 @@ class SingularLQ:
             self.lam = math.exp(ad)
             self.mu = math.exp(-ad)
         self.rho = 1.0 / self.lam
+        #: the same constants for the compiled kernels (the whole body's correction)
+        self.constants = LipmConstants(self.omega, self.lam, self.mu)
 
         # eq. 5-7
         self.A = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, dt], [-a * a * dt, a * a * dt, 1.0]])

@@ -34,12 +34,14 @@ from footstep_planner.lipm.singular_lq import SingularLQ
 from footstep_planner.optimizer.plan_builder import last_zmp_change
 from footstep_planner.types import JointPlan, RecoveryPlan
 from footstep_planner.whole_body import zmp_correction as zc
+from footstep_planner.whole_body.correction_loop import Correction
 from footstep_planner.whole_body.job import WholeBodyJob
 from footstep_planner.whole_body.joint_limits import describe_violation, LIMIT_OK, limits_kernel
 from footstep_planner.whole_body.kinematics import RobotKinematics
 from footstep_planner.whole_body.leg_ik import STATUS_TEXT
 from footstep_planner.whole_body.multilink_zmp import GRAVITY_MPS2
-from footstep_planner.whole_body.posture import leg_parameters, pose_frames
+from footstep_planner.whole_body.posture import (BodyModel, BodyTrajectory, leg_parameters,
+                                                 pose_frames)
 import hrp3l_description as hrp
 import numpy as np
 
@@ -113,69 +115,51 @@ def _check_plan(plan: RecoveryPlan) -> int:
     return n
 
 
-class _Problem:
-    """The compiled kernels' inputs for one plan (extended by two held samples)."""
+def _time_s(plan: RecoveryPlan, k: int) -> float:
+    """Return the time (s) of frame ``k`` of ``plan``."""
+    return plan.t0_s + k * plan.dt_s
 
-    def __init__(self, gen: 'WholeBodyGenerator', plan: RecoveryPlan, n_fill: int, work=None):
-        n = plan.n_samples
-        ext = n + 2
-        self.work = work if work is not None else zc.allocate_work(ext)
-        pref, offset = self.work[0], self.work[3]
-        pref[:, :n] = plan.zmp_ref.T
-        pref[:, n:] = pref[:, n - 1:n]
-        self.pplan = pref.copy()
-        # the eq. 30 residual goes to the stepping phase, not to where the robot comes to
-        # rest (zmp_correction, "Nondivergence")
-        shape = self.work[10]
-        shape[:] = 1.0
-        settled = last_zmp_change(plan.zmp_ref)
-        if settled:
-            shape[settled:] = 0.0
-        offset[:, :] = gen.standing_offset[:, None]
-        fill = min(ext, n_fill + 2)
-        eye = gen.eye(ext)
-        z = np.full(ext, gen.params['whole_body.body_height_m'])
-        soles = []
-        for sole in (plan.left_sole, plan.right_sole):
-            p = np.empty((ext, 3))
-            m = min(fill, n)
-            p[:m] = sole[:m]
-            p[m:fill] = sole[n - 1] if m == n else sole[m - 1]
-            soles.append(p)
-        # waist = scale_k COM_k + offset_k. The offset puts the first frame's multi-link COM
-        # on the measured COM; with velocity_alignment_s > 0, scale_k = 1 + (G - 1) e^(-t/tau)
-        # makes the waist lead the COM at first so the multi-link COM also starts at the
-        # measured velocity (the stance legs' mass follows the waist only partly,
-        # G = 1/(dCOM/dwaist)). Either way the waist then just follows the COM (posture.py:
-        # why not COM tracking on every frame).
-        tau = gen.params['whole_body.velocity_alignment_s']
-        lead = np.zeros(ext)
-        if tau > 0.0:
-            lead[:] = (gen.com_ik[1] - 1.0) * np.exp(-plan.dt_s * np.arange(ext) / tau)
-        self.trajectory = (z, eye, soles[0], eye, soles[1], eye, 1.0 + lead)
-        self.x0 = np.ascontiguousarray(plan.com[0], dtype=np.float64)
-        self.xdot0 = np.ascontiguousarray(plan.com_vel[0], dtype=np.float64)
-        lq = gen.lq(plan.dt_s, plan.com_height_m)
-        self.lq = (lq.omega, lq.lam, lq.mu)
-        com, base_p, q, status = self.work[1], self.work[4], self.work[5], self.work[6]
-        com[:, 0] = self.x0
-        offset[:, 0] -= lead[0] * self.x0
-        pose_frames(0, 1, com, offset, self.trajectory, gen.legs,
-                    gen.params['whole_body.com_alignment_passes'], gen.com_ik[1],
-                    gen.kin.arrays, gen._scratch, base_p, q, status)
-        aligned = offset[:, 0] + lead[0] * self.x0   # waist - COM at the first frame
-        offset[:, :] = aligned[:, None] - lead[None, :] * self.x0[:, None]
+
+def _fill_reference(plan: RecoveryPlan, work) -> np.ndarray:
+    """Write the plan's ZMP (two samples held) and the eq. 30 shift's ``shape`` into
+    ``work``; return a copy of the ZMP: what the correction aims at."""
+    n = plan.n_samples
+    work.pref[:, :n] = plan.zmp_ref.T
+    work.pref[:, n:] = work.pref[:, n - 1:n]
+    # the eq. 30 residual goes to the stepping phase, not to where the robot comes to
+    # rest (design note, "zmp_correction")
+    work.shape[:] = 1.0
+    settled = last_zmp_change(plan.zmp_ref)
+    if settled:
+        work.shape[settled:] = 0.0
+    return work.pref.copy()
+
+
+def _soles(plan: RecoveryPlan, ext: int, fill: int) -> tuple:
+    """Return both soles' positions (ext, 3) m, frames < ``fill`` set (the last held)."""
+    n = plan.n_samples
+    soles = []
+    for sole in (plan.left_sole, plan.right_sole):
+        p = np.empty((ext, 3))
+        m = min(fill, n)
+        p[:m] = sole[:m]
+        p[m:fill] = sole[n - 1] if m == n else sole[m - 1]
+        soles.append(p)
+    return tuple(soles)
 
 
 class WholeBodyGenerator:
     """
     Whole-body trajectories from recovery plans.
 
-    ``params``: ``whole_body.*`` values (defaults from WHOLE_BODY_PARAMS); ``model``: a Pinocchio
-    model (default HRP3L-JSK); ``gravity_mps2`` (m/s^2): the planner's, read from
-    ``params['gravity_mps2']`` when given there (a node's parameters carry it once for both). Call
-    ``warm_up()`` before the first tick. Not thread-safe: one generator per thread (calls share
-    work arrays).
+    Args:
+        params: ``whole_body.*`` values (defaults from WHOLE_BODY_PARAMS).
+        model: a Pinocchio model (default HRP3L-JSK).
+        gravity_mps2: the planner's g (m/s^2), read from ``params['gravity_mps2']`` when
+            given there (a node's parameters carry it once for both).
+
+    Call ``warm_up()`` before the first tick. Not thread-safe: one generator per thread
+    (calls share work arrays).
     """
 
     def __init__(self, params: dict | None = None, model=None,
@@ -188,14 +172,15 @@ class WholeBodyGenerator:
         self.gravity_mps2 = float(gravity_mps2)
         self.joint_names = self.kin.joint_names
         self.lower, self.upper, self.velocity_limit = hrp.joint_limits(self.model)
-        self.legs = leg_parameters()
-        self._scratch = self.kin.scratch()
-        self._lq_cache = {}
+        self._lq_cache: dict = {}
         self._eye = np.zeros((0, 3, 3))
-        self._window_work = {}
+        self._window_work: dict = {}
         self._checked_plan = None
         self.standing_offset = self._standing_offset()
-        self.com_ik = (0, self._com_gain())  # per-frame COM passes: none (see posture.py)
+        scratch = self.kin.scratch()
+        # per-frame COM passes: none (posture.py: why not COM tracking on every frame)
+        self.body = BodyModel(self.kin.arrays, scratch, leg_parameters(), 0,
+                              self._com_gain(scratch))
 
     # ------------------------------------------------------------- helpers
     def _standing_offset(self) -> np.ndarray:
@@ -204,9 +189,9 @@ class WholeBodyGenerator:
         q = hrp.standing_configuration()
         return q[:2] - pin.centerOfMass(self.model, data, q)[:2]
 
-    def _com_gain(self) -> float:
-        """1 / (dCOM/dwaist) with the soles fixed, at the standing posture: the legs' mass
-        moves less than the waist, so a COM error needs a larger waist step."""
+    def _com_gain(self, scratch) -> float:
+        """Return 1 / (dCOM/dwaist) with the soles fixed, at the standing posture: the
+        legs' mass moves less than the waist, so a COM error needs a larger waist step."""
         from footstep_planner.whole_body.kinematics import frame_com
         from footstep_planner.whole_body.leg_ik import LegIK
         q0 = hrp.standing_configuration()
@@ -218,16 +203,18 @@ class WholeBodyGenerator:
             q = np.concatenate([LegIK(side).solve(waist, np.eye(3), sole, np.eye(3))[0][0]
                                 for side, sole in zip(('left', 'right'), soles)])
             c = np.empty(3)
-            frame_com(waist, np.eye(3), q, self.kin.arrays, self._scratch, c)
+            frame_com(waist, np.eye(3), q, self.kin.arrays, scratch, c)
             coms.append(c[0])
         return float(2e-4 / (coms[1] - coms[0]))
 
     def eye(self, n: int) -> np.ndarray:
+        """Return n identity rotations (n, 3, 3), shared (do not write)."""
         if self._eye.shape[0] < n:
             self._eye = np.ascontiguousarray(np.broadcast_to(np.eye(3), (n, 3, 3)))
         return self._eye[:n]
 
     def lq(self, dt_s: float, com_height_m: float) -> SingularLQ:
+        """Return the Euler SingularLQ of the correction for this period and COM height."""
         key = (dt_s, com_height_m)
         if key not in self._lq_cache:
             self._lq_cache[key] = SingularLQ(dt_s, com_height_m, self.gravity_mps2, 'euler')
@@ -239,41 +226,122 @@ class WholeBodyGenerator:
             raise InputError(f'n_frames must be a positive integer, got {n_frames!r}')
         return min(int(m), plan.n_samples)
 
-    def problem(self, plan: RecoveryPlan, m: int, work=None) -> '_Problem':
-        """Return the kernels' inputs for ``plan``, its first ``m`` frames filled."""
-        return _Problem(self, plan, m, work)
-
-    def _kernel_args(self, prob: _Problem):
-        return (prob.lq, prob.trajectory, self.legs, self.com_ik, self.kin.arrays,
-                self._scratch, prob.work)
-
     def _check(self, plan: RecoveryPlan, follows_window: bool = False) -> None:
-        """``_check_plan``, except for the job of the plan whose first window was just made
-        (the trigger tick asks for both; a check takes 15 us)."""
+        """Run ``_check_plan``, except for the job of the plan whose first window was just
+        made (the trigger tick asks for both; the check is not free)."""
         if not (follows_window and plan is self._checked_plan):
             _check_plan(plan)
         self._checked_plan = None
 
+    # ------------------------------------------------------- the correction
+    def settings(self, plan: RecoveryPlan, m: int) -> zc.CorrectionSettings:
+        """Return the correction's settings for the first ``m`` frames of ``plan``."""
+        p = self.params
+        return zc.CorrectionSettings(
+            m_frames=int(m), max_iterations=int(p['whole_body.max_iterations']),
+            tolerance_m=float(p['whole_body.zmp_tolerance_m']),
+            gain=float(p['whole_body.ilc_gain']), stall_ratio=float(p['whole_body.stall_ratio']),
+            height_gain=float(p['whole_body.height_gain']), dt_s=float(plan.dt_s),
+            gravity_mps2=self.gravity_mps2, floor_z_m=float(p['whole_body.floor_height_m']),
+            total_mass_kg=self.kin.total_mass_kg)
+
+    def correction(self, plan: RecoveryPlan, m: int, work=None,
+                   settings: zc.CorrectionSettings | None = None) -> Correction:
+        """
+        Return the correction of ``plan``'s first ``m`` frames, ready to run or step.
+
+        Args:
+            plan: a checked RecoveryPlan.
+            m: frames to correct (<= plan.n_samples).
+            work: CorrectionWork of plan.n_samples + 2 samples to reuse (default: new).
+            settings: instead of ``settings(plan, m)`` (tests).
+
+        """
+        ext = plan.n_samples + 2
+        work = work if work is not None else zc.allocate_work(ext)
+        pplan = _fill_reference(plan, work)
+        work.offset[:, :] = self.standing_offset[:, None]
+        left, right = _soles(plan, ext, min(ext, m + 2))
+        eye = self.eye(ext)
+        lead = self._waist_lead(plan, ext)
+        trajectory = BodyTrajectory(np.full(ext, self.params['whole_body.body_height_m']), eye,
+                                    left, eye, right, eye, 1.0 + lead)
+        inputs = zc.CorrectionInputs(np.ascontiguousarray(plan.com[0], dtype=np.float64),
+                                     np.ascontiguousarray(plan.com_vel[0], dtype=np.float64),
+                                     pplan, trajectory)
+        self._align_first_frame(inputs, work, lead)
+        lipm = self.lq(plan.dt_s, plan.com_height_m).constants
+        return Correction(settings or self.settings(plan, m), lipm, self.body, inputs, work)
+
+    def _waist_lead(self, plan: RecoveryPlan, ext: int) -> np.ndarray:
+        """
+        Return how much the waist leads the COM, ``scale_k - 1`` (ext,).
+
+        waist = scale_k COM_k + offset_k; with velocity_alignment_s > 0,
+        ``scale_k = 1 + (G - 1) e^(-t/tau)`` makes the multi-link COM start at the measured
+        velocity too (the stance legs' mass follows the waist only partly, G = 1/(dCOM/
+        dwaist)). Either way the waist then just follows the COM.
+        """
+        tau = self.params['whole_body.velocity_alignment_s']
+        lead = np.zeros(ext)
+        if tau > 0.0:
+            lead[:] = (self.body.com_gain - 1.0) * np.exp(-plan.dt_s * np.arange(ext) / tau)
+        return lead
+
+    def _align_first_frame(self, inputs, work, lead: np.ndarray) -> None:
+        """Put the first frame's multi-link COM on the measured COM (Newton steps on the
+        waist offset, ``com_alignment_passes``) and keep that offset for every frame."""
+        x0 = inputs.x0
+        work.com[:, 0] = x0
+        work.offset[:, 0] -= lead[0] * x0
+        pose_frames(0, 1, work.com, work.offset, inputs.trajectory, self.body,
+                    self.params['whole_body.com_alignment_passes'], work.base_p, work.q,
+                    work.status)
+        aligned = work.offset[:, 0] + lead[0] * x0   # waist - COM at the first frame
+        work.offset[:, :] = aligned[:, None] - lead[None, :] * x0[:, None]
+
+    def solve(self, plan: RecoveryPlan, correction: Correction) -> 'WholeBodyPlan':
+        """Run ``correction`` to its end in one call; return the JointPlan it gives."""
+        correction.run()
+        return self.joint_plan(plan, correction)
+
     # -------------------------------------------------------------- public
     def first_window(self, plan: RecoveryPlan, n_frames: int | None = None) -> JointPlan:
-        """Return the first ``n_frames`` (default ``window_s`` worth) corrected, in one call."""
+        """
+        Return the first ``n_frames`` (default ``window_s`` worth) corrected, in one call.
+
+        Raises:
+            InputError: for a malformed plan or ``n_frames``.
+
+        """
         self._check(plan)
         self._checked_plan = plan
         m = self._frames(plan, self.params['whole_body.window_s'], n_frames)
         ext = plan.n_samples + 2
         if ext not in self._window_work:  # the work arrays are reused in every trigger tick
             self._window_work[ext] = zc.allocate_work(ext)
-        prob = _Problem(self, plan, m, self._window_work[ext])
-        return self._solve(plan, prob, m)
+        return self.solve(plan, self.correction(plan, m, self._window_work[ext]))
 
     def full(self, plan: RecoveryPlan) -> JointPlan:
-        """Return the whole horizon (``horizon_s``, at most the plan) corrected, in one call."""
+        """
+        Return the whole horizon (``horizon_s``, at most the plan) corrected, in one call.
+
+        Raises:
+            InputError: for a malformed plan.
+
+        """
         self._check(plan)
         m = self._frames(plan, self.params['whole_body.horizon_s'], None)
-        return self._solve(plan, _Problem(self, plan, m), m)
+        return self.solve(plan, self.correction(plan, m))
 
-    def job(self, plan: RecoveryPlan) -> 'WholeBodyJob':
-        """Return the whole horizon as a resumable job (``step(budget_s)`` until it returns True)."""
+    def job(self, plan: RecoveryPlan) -> WholeBodyJob:
+        """
+        Return the whole horizon as a resumable job (``step(budget_s)`` until True).
+
+        Raises:
+            InputError: for a malformed plan.
+
+        """
         self._check(plan, follows_window=True)
         return WholeBodyJob(self, plan, self._frames(plan, self.params['whole_body.horizon_s'],
                                                      None))
@@ -296,72 +364,68 @@ class WholeBodyGenerator:
         finally:
             self.params.update(saved)
 
-    # ------------------------------------------------------------ internals
-    def _solve(self, plan, prob: _Problem, m: int) -> JointPlan:
-        p = self.params
-        history = np.empty(p['whole_body.max_iterations'] + 1)
-        lq, traj, legs, com_ik, arrays, scratch, work = self._kernel_args(prob)
-        its, stop = zc.correct(m, p['whole_body.max_iterations'], p['whole_body.zmp_tolerance_m'],
-                               p['whole_body.ilc_gain'], prob.x0, prob.xdot0, prob.pplan, lq,
-                               traj, legs, com_ik, arrays, scratch, work, plan.dt_s,
-                               self.gravity_mps2,
-                               p['whole_body.floor_height_m'], self.kin.total_mass_kg, history,
-                               p['whole_body.stall_ratio'], p['whole_body.height_gain'])
-        return self._result(plan, prob, m, int(its), int(stop), float(history[its]))
-
-    def _result(self, plan, prob: _Problem, m: int, its: int, stop: int, err: float) -> JointPlan:
-        q_all, status, zmp = prob.work[5], prob.work[6], prob.work[9]
-        q = q_all[:m].copy()
+    # ------------------------------------------------------------- results
+    def joint_plan(self, plan: RecoveryPlan, correction: Correction) -> 'WholeBodyPlan':
+        """Return the JointPlan of a finished ``correction``: joints, velocities, the
+        multi-link ZMP and COM, feasibility with the reason."""
+        m, work = correction.settings.m_frames, correction.work
+        q = work.q[:m].copy()
         vel = np.empty_like(q)
-        bad_k, bad_j, kind = limits_kernel(q_all, m, plan.dt_s, self.lower, self.upper,
-                                           self.velocity_limit, vel)
-        converged = stop == zc.STOP_CONVERGED
-        tol = self.params['whole_body.zmp_tolerance_m']
-        feasible, reason = True, ''
-        ik_bad = -1
-        if stop == zc.STOP_IK_FAILED:
-            ik_bad = int(np.flatnonzero(np.any(status[:m + 2] != 0, axis=1))[0])
-        if stop == zc.STOP_IK_FAILED and not (kind != LIMIT_OK and bad_k < ik_bad):
-            leg = 0 if status[ik_bad, 0] != 0 else 1
-            feasible = False
-            reason = (f'{("left", "right")[leg]} leg unreachable at '
-                      f't={plan.t0_s + ik_bad * plan.dt_s:.3f} s (frame {ik_bad}): '
-                      f'{STATUS_TEXT[int(status[ik_bad, leg])]}')
-        elif stop == zc.STOP_FLOOR_PULL:
-            h = prob.work[8]
-            fz = np.diff(h[:m + 1, 2]) / plan.dt_s + self.kin.total_mass_kg * self.gravity_mps2
-            bad = int(np.argmin(fz))
-            feasible = False
-            t = plan.t0_s + bad * plan.dt_s
-            reason = (f'the motion needs the floor to pull at t={t:.3f} s '
-                      f'(frame {bad}): normal force {fz[bad]:.0f} N')
-        elif kind != LIMIT_OK:
-            feasible = False
-            reason = describe_violation(kind, self.joint_names[bad_j],
-                                        plan.t0_s + bad_k * plan.dt_s, q[bad_k, bad_j],
-                                        vel[bad_k, bad_j], self.lower[bad_j],
-                                        self.upper[bad_j], self.velocity_limit[bad_j])
-        elif err > self.params['whole_body.max_zmp_error_m']:
-            feasible = False
-            reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, the '
-                      f'multi-link ZMP is still {err * 1e3:.1f} mm off the plan (limit '
-                      f'{self.params["whole_body.max_zmp_error_m"] * 1e3:.0f} mm)')
-        com_ml, h = prob.work[7], prob.work[8]
-        rho = 1.0 / prob.lq[1]
-        offset = np.array(zc.zmp_offset(prob.pplan, prob.work, m, rho))
-        beyond = zc.beyond_offset(prob.pplan, prob.work, m, rho)[0]
-        if feasible and not converged:
-            reason = (f'ZMP correction: {zc.STOP_TEXT[stop]} after {its} iterations, '
-                      f'error {err * 1e3:.2f} mm > {tol * 1e3:.2f} mm, of which '
+        limits = limits_kernel(work.q, m, plan.dt_s, self.lower, self.upper,
+                               self.velocity_limit, vel)
+        reason = self._infeasibility(plan, correction, q, vel, limits)
+        rho = 1.0 / correction.lipm.lam
+        offset = np.array(zc.zmp_offset(correction.inputs.pplan, work, m, rho))
+        beyond = zc.beyond_offset(correction.inputs.pplan, work, m, rho)[0]
+        feasible = not reason
+        if feasible and correction.stop != zc.STOP_CONVERGED:
+            tol = self.params['whole_body.zmp_tolerance_m']
+            reason = (f'ZMP correction: {zc.STOP_TEXT[correction.stop]} after '
+                      f'{correction.iterations} iterations, error '
+                      f'{correction.error_m * 1e3:.2f} mm > {tol * 1e3:.2f} mm, of which '
                       f'{math.hypot(*offset) * 1e3:.1f} mm is the weighted mean offset no '
                       f'correction removes (the rest: {beyond * 1e3:.2f} mm)')
+        return self._plan(plan, correction, q, vel, feasible, reason, offset, beyond)
+
+    def _plan(self, plan, correction, q, vel, feasible, reason, offset, beyond):
+        m, work = correction.settings.m_frames, correction.work
         return WholeBodyPlan(t0_s=plan.t0_s, dt_s=plan.dt_s, joint_names=self.joint_names,
-                             positions=q, velocities=vel, zmp_multilink=zmp[:, :m].T.copy(),
-                             zmp_error_m=err, ilc_iterations=its, converged=converged,
-                             feasible=feasible, reason=reason,
-                             com_multilink=com_ml[:m, :2].copy(),
-                             com_vel_multilink=h[:m, :2] / self.kin.total_mass_kg,
+                             positions=q, velocities=vel,
+                             zmp_multilink=work.zmp[:, :m].T.copy(),
+                             zmp_error_m=correction.error_m,
+                             ilc_iterations=correction.iterations,
+                             converged=correction.stop == zc.STOP_CONVERGED, feasible=feasible,
+                             reason=reason, com_multilink=work.com_ml[:m, :2].copy(),
+                             com_vel_multilink=work.h[:m, :2] / self.kin.total_mass_kg,
                              zmp_offset_m=offset, zmp_error_beyond_offset_m=beyond)
+
+    def _infeasibility(self, plan, correction, q, vel, limits) -> str:
+        """Return why the corrected trajectory cannot be executed, '' when it can: the IK
+        (unless a joint limit is broken earlier), the floor, a joint limit, the ZMP error."""
+        bad_k, bad_j, kind = limits
+        stop, work, m = correction.stop, correction.work, correction.settings.m_frames
+        if stop == zc.STOP_IK_FAILED:
+            ik_bad = int(np.flatnonzero(np.any(work.status[:m + 2] != 0, axis=1))[0])
+            if not (kind != LIMIT_OK and bad_k < ik_bad):
+                leg = 0 if work.status[ik_bad, 0] != 0 else 1
+                return (f'{("left", "right")[leg]} leg unreachable at t={_time_s(plan, ik_bad):.3f} s '
+                        f'(frame {ik_bad}): {STATUS_TEXT[int(work.status[ik_bad, leg])]}')
+        if stop == zc.STOP_FLOOR_PULL:
+            fz = (np.diff(work.h[:m + 1, 2]) / plan.dt_s
+                  + self.kin.total_mass_kg * self.gravity_mps2)
+            bad = int(np.argmin(fz))
+            return (f'the motion needs the floor to pull at t={_time_s(plan, bad):.3f} s '
+                    f'(frame {bad}): normal force {fz[bad]:.0f} N')
+        if kind != LIMIT_OK:
+            return describe_violation(kind, self.joint_names[bad_j], _time_s(plan, bad_k),
+                                      q[bad_k, bad_j], vel[bad_k, bad_j], self.lower[bad_j],
+                                      self.upper[bad_j], self.velocity_limit[bad_j])
+        limit = self.params['whole_body.max_zmp_error_m']
+        if correction.error_m > limit:
+            return (f'ZMP correction: {zc.STOP_TEXT[stop]} after {correction.iterations} '
+                    f'iterations, the multi-link ZMP is still {correction.error_m * 1e3:.1f} '
+                    f'mm off the plan (limit {limit * 1e3:.0f} mm)')
+        return ''
 
 
 @dataclass

@@ -18,6 +18,7 @@ COM (kg m^2/s), world axes, as ``pinocchio.computeCentroidalMomentum`` defines i
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -25,13 +26,35 @@ import numpy as np
 _AXES = {'JointModelRX': 0, 'JointModelRY': 1, 'JointModelRZ': 2}
 
 
+class KinematicTree(NamedTuple):
+    """The robot's tree as flat arrays; link 0 is the waist, link j >= 1 is joint j-1's."""
+
+    parent: np.ndarray         # (n,) int64 link index of each joint's parent
+    axis: np.ndarray           # (n,) int64 rotation axis: 0 x, 1 y, 2 z
+    place_R: np.ndarray        # (n, 3, 3) joint placement rotation in the parent
+    place_p: np.ndarray        # (n, 3) joint placement in the parent (m)
+    mass: np.ndarray           # (n + 1,) link masses (kg)
+    com_local: np.ndarray      # (n + 1, 3) link COMs in the link frame (m)
+    inertia_local: np.ndarray  # (n + 1, 3, 3) inertias about the link COM (kg m^2)
+    flat_place: np.ndarray     # (n,) bool: placed without rotation (a shortcut)
+
+
+class KinematicsScratch(NamedTuple):
+    """Per-link work arrays of ``frame_state`` (n + 1 links), reused for every frame."""
+
+    org: np.ndarray    # (n + 1, 3) link origins (m)
+    rot: np.ndarray    # (n + 1, 3, 3) link orientations
+    w: np.ndarray      # (n + 1, 3) link angular velocities (rad/s)
+    vorg: np.ndarray   # (n + 1, 3) link origin velocities (m/s)
+    rc: np.ndarray     # (n + 1, 3) link COMs (m)
+
+
 class RobotKinematics:
     """
     The robot's tree as flat arrays for the numba kernels (link 0 is the waist).
 
-    Attributes: ``n_joints``, ``joint_names``, ``total_mass_kg`` and ``arrays``, the tuple
-    ``(parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place)`` the
-    kernels take (``flat_place[j]``: joint j is placed without rotation, a shortcut).
+    Attributes: ``n_joints``, ``joint_names``, ``total_mass_kg`` and ``arrays``, the
+    ``KinematicTree`` the kernels take.
     """
 
     def __init__(self, model):
@@ -68,13 +91,14 @@ class RobotKinematics:
         self.joint_names = tuple(names)
         self.total_mass_kg = float(mass.sum())
         flat_place = np.array([np.array_equal(r, np.eye(3)) for r in place_R], dtype=np.bool_)
-        self.arrays = (parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place)
+        self.arrays = KinematicTree(parent, axis, place_R, place_p, mass, com_local,
+                                    inertia_local, flat_place)
 
-    def scratch(self):
-        """Work arrays for ``frame_state`` (allocated once, reused for every frame)."""
+    def scratch(self) -> KinematicsScratch:
+        """Return work arrays for ``frame_state`` (allocated once, reused for every frame)."""
         n = self.n_joints + 1
-        return (np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 3)), np.empty((n, 3)),
-                np.empty((n, 3)))
+        return KinematicsScratch(np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 3)),
+                                 np.empty((n, 3)), np.empty((n, 3)))
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
@@ -101,35 +125,35 @@ def _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s):
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com, out_h):
-    """
-    COM (3,) m and centroidal momentum ``[P, L]`` (6,) of one frame into the outputs.
-
-    ``base_p`` (3,) m, ``base_R`` (3,3), ``q`` (n,) rad; ``base_v`` (3,) m/s and ``base_w``
-    (3,) rad/s of the waist origin in world axes; ``qd`` (n,) rad/s. ``scratch`` from
-    ``RobotKinematics.scratch()``. Returns the total mass (kg).
-    """
-    parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place = arrays
-    org, rot, w, vorg, rc = scratch
-    n = q.shape[0] + 1
+def _propagate(base_p, base_R, q, base_v, base_w, qd, tree, scratch):
+    """Place every link and give it its angular and origin velocity, root to leaves."""
+    org, rot, w, vorg = scratch.org, scratch.rot, scratch.w, scratch.vorg
     for i in range(3):
         org[0, i] = base_p[i]
         w[0, i] = base_w[i]
         vorg[0, i] = base_v[i]
         for j in range(3):
             rot[0, i, j] = base_R[i, j]
-    for j in range(1, n):
-        pj = parent[j - 1]
+    for j in range(1, q.shape[0] + 1):
+        pj = tree.parent[j - 1]
         c, s = math.cos(q[j - 1]), math.sin(q[j - 1])
-        ax = axis[j - 1]
-        flat = flat_place[j - 1]
-        _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s)
+        ax = tree.axis[j - 1]
+        _place_joint(rot, org, j, pj, tree.place_R, tree.place_p, tree.flat_place[j - 1], ax,
+                     c, s)
         dx, dy, dz = org[j, 0] - org[pj, 0], org[j, 1] - org[pj, 1], org[j, 2] - org[pj, 2]
         vorg[j, 0] = vorg[pj, 0] + w[pj, 1] * dz - w[pj, 2] * dy
         vorg[j, 1] = vorg[pj, 1] + w[pj, 2] * dx - w[pj, 0] * dz
         vorg[j, 2] = vorg[pj, 2] + w[pj, 0] * dy - w[pj, 1] * dx
         for i in range(3):
             w[j, i] = w[pj, i] + rot[j, i, ax] * qd[j - 1]
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _link_coms(tree, scratch, n, out_com):
+    """Write every link's COM to ``scratch.rc`` and the robot's to ``out_com`` (m);
+    return the total mass (kg)."""
+    org, rot, rc, mass, com_local = scratch.org, scratch.rot, scratch.rc, tree.mass, \
+        tree.com_local
     total = 0.0
     cx = cy = cz = 0.0
     for j in range(n):
@@ -140,8 +164,15 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
         cx += mass[j] * rc[j, 0]
         cy += mass[j] * rc[j, 1]
         cz += mass[j] * rc[j, 2]
-    cx, cy, cz = cx / total, cy / total, cz / total
-    out_com[0], out_com[1], out_com[2] = cx, cy, cz
+    out_com[0], out_com[1], out_com[2] = cx / total, cy / total, cz / total
+    return total
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _centroidal_momentum(tree, scratch, n, com, out_h):
+    """Sum the links' momentum ``[P, L]`` about the COM ``com`` (m) into ``out_h`` (6,)."""
+    org, rot, w, vorg, rc = scratch
+    cx, cy, cz = com[0], com[1], com[2]
     for i in range(6):
         out_h[i] = 0.0
     for j in range(n):
@@ -149,7 +180,7 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
         vx = vorg[j, 0] + w[j, 1] * dz - w[j, 2] * dy
         vy = vorg[j, 1] + w[j, 2] * dx - w[j, 0] * dz
         vz = vorg[j, 2] + w[j, 0] * dy - w[j, 1] * dx
-        m = mass[j]
+        m = tree.mass[j]
         out_h[0] += m * vx
         out_h[1] += m * vy
         out_h[2] += m * vz
@@ -161,12 +192,35 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
         l0 = rot[j, 0, 0] * w[j, 0] + rot[j, 1, 0] * w[j, 1] + rot[j, 2, 0] * w[j, 2]
         l1 = rot[j, 0, 1] * w[j, 0] + rot[j, 1, 1] * w[j, 1] + rot[j, 2, 1] * w[j, 2]
         l2 = rot[j, 0, 2] * w[j, 0] + rot[j, 1, 2] * w[j, 1] + rot[j, 2, 2] * w[j, 2]
-        ii = inertia_local[j]
+        ii = tree.inertia_local[j]
         s0 = ii[0, 0] * l0 + ii[0, 1] * l1 + ii[0, 2] * l2
         s1 = ii[1, 0] * l0 + ii[1, 1] * l1 + ii[1, 2] * l2
         s2 = ii[2, 0] * l0 + ii[2, 1] * l1 + ii[2, 2] * l2
         for i in range(3):
             out_h[3 + i] += rot[j, i, 0] * s0 + rot[j, i, 1] * s1 + rot[j, i, 2] * s2
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com, out_h):
+    """
+    Write the COM (3,) m and centroidal momentum ``[P, L]`` (6,) of one frame.
+
+    Args:
+        base_p: (3,) waist position (m); ``base_R`` (3, 3) its orientation.
+        q: (n,) joint angles (rad).
+        base_v: (3,) waist origin velocity (m/s, world); ``base_w`` (3,) its angular
+            velocity (rad/s, world); ``qd`` (n,) joint velocities (rad/s).
+        arrays: the ``KinematicTree``; ``scratch`` from ``RobotKinematics.scratch()``.
+        out_com: (3,) output COM (m); ``out_h`` (6,) output momentum (kg m/s, kg m^2/s).
+
+    Returns:
+        The total mass (kg).
+
+    """
+    n = q.shape[0] + 1
+    _propagate(base_p, base_R, q, base_v, base_w, qd, arrays, scratch)
+    total = _link_coms(arrays, scratch, n, out_com)
+    _centroidal_momentum(arrays, scratch, n, out_com, out_h)
     return total
 
 
@@ -243,8 +297,8 @@ def com_and_momentum(kin: RobotKinematics, base_p, base_R, q, dt_s: float):
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def frame_com(base_p, base_R, q, arrays, scratch, out_com):
     """COM (3,) m of one frame (positions only: cheaper than ``frame_state``)."""
-    parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place = arrays
-    org, rot = scratch[0], scratch[1]
+    parent, axis, place_R, place_p, mass, com_local, _, flat_place = arrays
+    org, rot = scratch.org, scratch.rot
     n = q.shape[0] + 1
     total = mass[0]
     cx = cy = cz = 0.0

@@ -20,18 +20,52 @@ Array layouts (N frames): ``com``/``offset`` (2, N) m; ``waist_z`` (N,) m; ``wai
 """
 from __future__ import annotations
 
-from footstep_planner.whole_body.kinematics import frame_com
+from typing import NamedTuple
+
+from footstep_planner.whole_body.kinematics import frame_com, KinematicsScratch, KinematicTree
 from footstep_planner.whole_body.leg_ik import IK_OK, leg_ik_kernel
 import hrp3l_description as hrp
 import numba
 import numpy as np
 
 
-def leg_parameters() -> tuple:
-    """``(hip_left (3,), hip_right (3,), thigh_m, shank_m, ankle_h_m)`` of the robot."""
-    return (np.array([0.0, hrp.HIP_OFFSET_Y_M, hrp.HIP_OFFSET_Z_M]),
-            np.array([0.0, -hrp.HIP_OFFSET_Y_M, hrp.HIP_OFFSET_Z_M]),
-            hrp.THIGH_LENGTH_M, hrp.SHANK_LENGTH_M, hrp.ANKLE_HEIGHT_M)
+class LegParameters(NamedTuple):
+    """The legs' geometry the closed-form IK takes (``leg_ik``)."""
+
+    hip_left: np.ndarray    # (3,) left hip joint in the waist frame (m)
+    hip_right: np.ndarray   # (3,) right hip joint in the waist frame (m)
+    thigh_m: float
+    shank_m: float
+    ankle_h_m: float        # ankle joint above the sole
+
+
+class BodyTrajectory(NamedTuple):
+    """What the posture of N frames follows: the waist's height and the soles."""
+
+    waist_z: np.ndarray     # (N,) waist height (m); the correction levels it in place
+    waist_R: np.ndarray     # (N, 3, 3) waist orientation
+    l_sole_p: np.ndarray    # (N, 3) left sole position (m)
+    l_sole_R: np.ndarray    # (N, 3, 3) left sole orientation
+    r_sole_p: np.ndarray    # (N, 3) right sole position (m)
+    r_sole_R: np.ndarray    # (N, 3, 3) right sole orientation
+    scale: np.ndarray       # (N,) waist = scale COM + offset (horizontal)
+
+
+class BodyModel(NamedTuple):
+    """The robot as the per-frame kernels take it: tree, work arrays, legs, COM gain."""
+
+    tree: KinematicTree
+    scratch: KinematicsScratch
+    legs: LegParameters
+    com_passes: int         # COM corrections of the waist offset per frame
+    com_gain: float         # waist step per COM error, about 1 / (dCOM/dwaist)
+
+
+def leg_parameters() -> LegParameters:
+    """Return the HRP3L-JSK legs' geometry."""
+    return LegParameters(np.array([0.0, hrp.HIP_OFFSET_Y_M, hrp.HIP_OFFSET_Z_M]),
+                         np.array([0.0, -hrp.HIP_OFFSET_Y_M, hrp.HIP_OFFSET_Z_M]),
+                         hrp.THIGH_LENGTH_M, hrp.SHANK_LENGTH_M, hrp.ANKLE_HEIGHT_M)
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
@@ -47,15 +81,20 @@ def _legs(k, base_p, waist_R, lp, lr, rp, rr, legs, hip, q, status):
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def pose_frames(start, stop, com, offset, trajectory, legs, com_passes, com_gain, arrays,
-                scratch, base_p, q, status):
-    """Waist position ``base_p[k] = scale_k COM_k + offset_k`` (horizontal) and joint angles
-    ``q[k]`` for frames start..stop-1.
+def pose_frames(start, stop, com, offset, trajectory, body, com_passes, base_p, q, status):
+    """
+    Pose frames start..stop-1: the waist ``scale_k COM_k + offset_k``, both legs by IK.
 
-    ``trajectory = (waist_z, waist_R, l_sole_p, l_sole_R, r_sole_p, r_sole_R, scale)``,
-    ``legs = leg_parameters()``; ``com_passes`` COM corrections of ``offset`` per frame
-    with step ``com_gain`` (about the inverse of dCOM/dwaist). Returns the number of legs
-    the IK could not reach.
+    Args:
+        com: (2, N) COM to follow (m); ``offset`` (2, N) waist offset (m), changed in
+            place by ``com_passes`` COM corrections per frame of step ``body.com_gain``.
+        trajectory: the ``BodyTrajectory``; ``body`` the ``BodyModel``.
+        base_p: (N, 3) output waist positions (m); ``q`` (N, 12) joint angles (rad);
+            ``status`` (N, 2) ``leg_ik`` codes.
+
+    Returns:
+        The number of legs the IK could not reach.
+
     """
     waist_z, waist_R, lp, lr, rp, rr, scale = trajectory
     hip = np.empty(3)
@@ -66,11 +105,11 @@ def pose_frames(start, stop, com, offset, trajectory, legs, com_passes, com_gain
             base_p[k, 0] = scale[k] * com[0, k] + offset[0, k]
             base_p[k, 1] = scale[k] * com[1, k] + offset[1, k]
             base_p[k, 2] = waist_z[k]
-            _legs(k, base_p, waist_R, lp, lr, rp, rr, legs, hip, q, status)
+            _legs(k, base_p, waist_R, lp, lr, rp, rr, body.legs, hip, q, status)
             if p == com_passes or status[k, 0] != IK_OK or status[k, 1] != IK_OK:
                 break
-            frame_com(base_p[k], waist_R[k], q[k], arrays, scratch, c)
-            offset[0, k] += com_gain * (com[0, k] - c[0])
-            offset[1, k] += com_gain * (com[1, k] - c[1])
+            frame_com(base_p[k], waist_R[k], q[k], body.tree, body.scratch, c)
+            offset[0, k] += body.com_gain * (com[0, k] - c[0])
+            offset[1, k] += body.com_gain * (com[1, k] - c[1])
         failures += (status[k, 0] != IK_OK) + (status[k, 1] != IK_OK)
     return failures

@@ -1,0 +1,173 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The one ZMP-correction loop (paper Fig. 1), resumable after any piece.
+
+``advance`` does the next piece: the COM regeneration (eq. 28 after eq. 30), the
+evaluation of up to ``chunk_frames`` frames (posture, momentum, multi-link ZMP), or the
+check (error, ``stop_code``, correction). Where the loop is lives in a ``LoopState``, so
+the same kernel serves both callers: ``correct`` runs it to the end in one compiled call
+(chunk = the whole window: ``first_window``, ``full``), and ``WholeBodyJob`` calls it a
+few pieces per planner tick. Same kernels in the same order, so the two agree bit for bit.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+from footstep_planner.lipm.singular_lq import LipmConstants
+from footstep_planner.whole_body.posture import BodyModel
+from footstep_planner.whole_body.zmp_correction import (apply_correction, CONTINUE,
+                                                        CorrectionInputs, CorrectionSettings,
+                                                        CorrectionWork, evaluate_frames,
+                                                        level_body, regenerate_com,
+                                                        STOP_DIVERGED, stop_code, zmp_error)
+import numba
+import numpy as np
+
+
+class LoopState(NamedTuple):
+    """Where the correction is; one-element arrays, so the kernels can advance it."""
+
+    cursor: np.ndarray     # (1,) int64: -1 regenerate the COM next, else next frame to evaluate
+    iteration: np.ndarray  # (1,) int64: corrections applied so far
+    fails: np.ndarray      # (1,) int64: IK failures of the current evaluation
+    fz_min_n: np.ndarray   # (1,) smallest normal force of the current evaluation (N)
+    forced: np.ndarray     # (1,) int64: STOP_DIVERGED once the best reference is restored
+    stop: np.ndarray       # (1,) int64: CONTINUE, then the STOP_* code
+    history: np.ndarray    # (max_iterations + 1,) ZMP error of every evaluation (m), NaN after
+    best_pref: np.ndarray  # (2, N) the reference before the last correction (m)
+
+
+def new_loop_state(max_iterations: int, n_samples: int) -> LoopState:
+    """Return the state of a correction that has not started."""
+    i64 = np.int64
+    return LoopState(cursor=np.full(1, -1, dtype=i64), iteration=np.zeros(1, dtype=i64),
+                     fails=np.zeros(1, dtype=i64), fz_min_n=np.full(1, np.inf),
+                     forced=np.full(1, CONTINUE, dtype=i64),
+                     stop=np.full(1, CONTINUE, dtype=i64),
+                     history=np.full(int(max_iterations) + 1, np.nan),
+                     best_pref=np.empty((2, int(n_samples))))
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _check(settings, lipm, inputs, work, loop):
+    """
+    Take the error of the evaluation just finished and decide; True when stopped.
+
+    On a growing error the best reference is restored and evaluated once more (then
+    the loop stops with STOP_DIVERGED); otherwise the error is fed back and the waist
+    levelled for the next iteration.
+    """
+    it = loop.iteration[0]
+    loop.history[it] = zmp_error(inputs.pplan, work, settings.m_frames)
+    stop = loop.forced[0]
+    if stop == CONTINUE:
+        stop = stop_code(settings, lipm, inputs.pplan, work, loop.history, it, loop.fails[0],
+                         loop.fz_min_n[0])
+        if stop == STOP_DIVERGED:
+            work.pref[:, :] = loop.best_pref
+            loop.iteration[0] = it - 1
+            loop.forced[0] = STOP_DIVERGED
+            loop.cursor[0] = -1
+            return False
+    if stop != CONTINUE:
+        loop.stop[0] = stop
+        return True
+    loop.best_pref[:, :] = work.pref
+    apply_correction(inputs.pplan, work, settings.m_frames, settings.gain)
+    if settings.height_gain > 0.0:
+        level_body(work, inputs.trajectory.waist_z, settings.m_frames, settings.height_gain)
+    loop.iteration[0] = it + 1
+    loop.cursor[0] = -1
+    return False
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def advance(settings, lipm, body, inputs, work, loop, chunk_frames):
+    """
+    Do the next piece of the correction; return True once it has stopped.
+
+    Args:
+        settings: CorrectionSettings; ``lipm`` the LipmConstants (Euler, eq. 5-7).
+        body: posture.BodyModel; ``inputs`` CorrectionInputs; ``work`` CorrectionWork.
+        loop: LoopState, advanced in place.
+        chunk_frames: frames evaluated per piece at most.
+
+    Returns:
+        True when ``loop.stop`` holds the STOP_* code; ``work`` then holds the posture
+        and ZMP after ``loop.iteration`` corrections.
+
+    """
+    cursor = loop.cursor[0]
+    if cursor < 0:
+        regenerate_com(work.pref, inputs.x0, inputs.xdot0, lipm, work.com, work.comdot,
+                       work.shape)
+        loop.cursor[0] = 0
+        loop.fails[0] = 0
+        loop.fz_min_n[0] = np.inf
+        return False
+    if cursor < settings.m_frames:
+        stop = min(settings.m_frames, cursor + chunk_frames)
+        fails, fz = evaluate_frames(cursor, stop, settings, body, inputs, work)
+        loop.fails[0] += fails
+        loop.fz_min_n[0] = min(loop.fz_min_n[0], fz)
+        loop.cursor[0] = stop
+        return False
+    return _check(settings, lipm, inputs, work, loop)
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def correct(settings, lipm, body, inputs, work, loop):
+    """
+    Run the correction to its end in one compiled call, each evaluation in one piece.
+
+    Returns:
+        ``(corrections, STOP_* code)``.
+
+    """
+    while not advance(settings, lipm, body, inputs, work, loop, settings.m_frames):
+        pass
+    return loop.iteration[0], loop.stop[0]
+
+
+class Correction:
+    """
+    One plan's ZMP correction: the kernels' inputs and where the loop is.
+
+    ``step(chunk_frames)`` does one piece (the job), ``run()`` the rest in one compiled
+    call; afterwards ``iterations``, ``stop`` and ``error_m`` tell how it ended.
+    """
+
+    def __init__(self, settings: CorrectionSettings, lipm: LipmConstants, body: BodyModel,
+                 inputs: CorrectionInputs, work: CorrectionWork):
+        self.settings, self.lipm, self.body = settings, lipm, body
+        self.inputs, self.work = inputs, work
+        self.loop = new_loop_state(settings.max_iterations, work.pref.shape[1])
+
+    @property
+    def done(self) -> bool:
+        return bool(self.loop.stop[0] != CONTINUE)
+
+    def step(self, chunk_frames: int) -> bool:
+        """Do one piece (at most ``chunk_frames`` frames evaluated); True when stopped."""
+        return bool(advance(self.settings, self.lipm, self.body, self.inputs, self.work,
+                            self.loop, int(chunk_frames)))
+
+    def run(self) -> None:
+        """Run the rest of the correction in one call."""
+        correct(self.settings, self.lipm, self.body, self.inputs, self.work, self.loop)
+
+    @property
+    def iterations(self) -> int:
+        """Return the corrections applied (the best iteration's, after a divergence)."""
+        return int(self.loop.iteration[0])
+
+    @property
+    def stop(self) -> int:
+        """Return the STOP_* code, CONTINUE while running."""
+        return int(self.loop.stop[0])
+
+    @property
+    def error_m(self) -> float:
+        """Return the ZMP error (m) of the iteration the work arrays hold."""
+        return float(self.loop.history[self.iterations])
