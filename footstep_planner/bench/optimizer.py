@@ -58,68 +58,86 @@ def pushed_states(n: int, width_m: float, seed: int = 0):
     return out
 
 
-def run(quick: bool = False) -> dict:
-    planner = FootPlacementPlanner.from_yaml()
-    planner.warm_up()
-    n_states = 100 if quick else 1000
-    states = pushed_states(n_states, planner.params['limits.nominal_width_m'])
+def _evaluation_times(planner, states) -> list:
+    """Return the time (s) per evaluation of 2000 candidates spread over each state's box
+    (a compiled loop over candidates, per call)."""
     prob = planner.problem
-    # one evaluation: a compiled loop over candidates spread over the box, per call
     _, _, _, lo, hi = planner.prepare(states[0])
     zs = lo + (hi - lo) * np.random.default_rng(1).random((2000, 3))
     _eval_batch(zs, prob)
     eval_s = []
-    for st in states[:200 if quick else 1000]:
+    for st in states:
         _, _, _, lo, hi = planner.prepare(st)
         zs[:] = lo + (hi - lo) * np.random.default_rng(2).random((2000, 3))
         t0 = time.perf_counter()
         _eval_batch(zs, prob)
         eval_s.append((time.perf_counter() - t0) / zs.shape[0])
-    opt_s, scipy_s, evals, ratio_ok, replan_s = [], [], [], [], []
-    rounds_s, rounds_ok, rounds_evals, scipy_evals = [], [], [], []
+    return eval_s
+
+
+def _scipy_direct(planner, bounds, max_iterations: int) -> tuple:
+    """Return (scipy's result, its time s) with our cost and budget."""
+    prob = planner.problem
+    t0 = time.perf_counter()
+    ref = direct(lambda v: evaluate(v, prob), bounds, maxfun=planner.max_evaluations,
+                 maxiter=max_iterations, locally_biased=False)
+    return ref, time.perf_counter() - t0
+
+
+def _searches(planner, states) -> dict:
+    """Return per state: our search's time (s) and evaluations, scipy's with the same
+    budget and with equal division rounds, whether ours is within 1 %, the replan's time."""
+    out: dict = {k: [] for k in ('opt_s', 'evals', 'scipy_s', 'scipy_evals', 'ok', 'rounds_s',
+                                 'rounds_evals', 'rounds_ok', 'replan_s')}
     clock = time.perf_counter
     for st in states:
         _, _, _, lo, hi = planner.prepare(st)
         t0 = clock()
         z, f, count = planner.optimize(lo, hi)
-        opt_s.append(clock() - t0)
-        evals.append(count)
+        out['opt_s'].append(clock() - t0)
+        out['evals'].append(count)
         bounds = list(zip(lo, hi))
-        t0 = clock()
-        ref = direct(lambda v: evaluate(v, prob), bounds, maxfun=planner.max_evaluations,
-                     maxiter=planner.max_iterations, locally_biased=False)
-        scipy_s.append(clock() - t0)
-        ratio_ok.append(f <= ref.fun + 0.01 * abs(ref.fun) + 1e-12)
-        scipy_evals.append(ref.nfev)
-        t0 = clock()
-        ref2 = direct(lambda v: evaluate(v, prob), bounds, maxfun=planner.max_evaluations,
-                      maxiter=planner.max_iterations + 1, locally_biased=False)
-        rounds_s.append(clock() - t0)
-        rounds_ok.append(f <= ref2.fun + 0.01 * abs(ref2.fun) + 1e-12)
-        rounds_evals.append(ref2.nfev)
+        for prefix, rounds in (('scipy', 0), ('rounds', 1)):
+            ref, dt = _scipy_direct(planner, bounds, planner.max_iterations + rounds)
+            out[f'{prefix}_s'].append(dt)
+            out[f'{prefix}_evals'].append(ref.nfev)
+            out['ok' if prefix == 'scipy' else 'rounds_ok'].append(
+                f <= ref.fun + 0.01 * abs(ref.fun) + 1e-12)
         t0 = clock()
         planner.replan(st)
-        replan_s.append(clock() - t0)
-    ev = summarize_us(eval_s)
-    op = summarize_us(opt_s)
-    sp = summarize_us(scipy_s)
+        out['replan_s'].append(clock() - t0)
+    return out
+
+
+def run(quick: bool = False) -> dict:
+    """Run the optimizer benchmarks; return their figures (us)."""
+    planner = FootPlacementPlanner.from_yaml()
+    planner.warm_up()
+    n_states = 100 if quick else 1000
+    states = pushed_states(n_states, planner.params['limits.nominal_width_m'])
+    ev = summarize_us(_evaluation_times(planner, states[:200 if quick else 1000]))
+    r = _searches(planner, states)
+    op = summarize_us(r['opt_s'])
+    sp = summarize_us(r['scipy_s'])
     speedup = sp['median'] / op['median']
-    within = float(np.mean(ratio_ok))
+    within = float(np.mean(r['ok']))
     return {
         'evaluation_us': ev,
         'optimization_us': op,
-        'evaluations': {'median': float(np.median(evals)), 'mean': float(np.mean(evals)),
-                        'max': int(np.max(evals)), 'budget': planner.max_evaluations,
+        'evaluations': {'median': float(np.median(r['evals'])),
+                        'mean': float(np.mean(r['evals'])), 'max': int(np.max(r['evals'])),
+                        'budget': planner.max_evaluations,
                         'iterations': planner.max_iterations},
         'scipy_direct_us': sp,
-        'scipy_evaluations_mean': float(np.mean(scipy_evals)),
-        'scipy_equal_rounds': {'direct_us': summarize_us(rounds_s),
-                               'evaluations_mean': float(np.mean(rounds_evals)),
-                               'speedup_vs_scipy': float(np.median(rounds_s) / np.median(opt_s)),
-                               'within_1pct_of_scipy': float(np.mean(rounds_ok))},
+        'scipy_evaluations_mean': float(np.mean(r['scipy_evals'])),
+        'scipy_equal_rounds': {
+            'direct_us': summarize_us(r['rounds_s']),
+            'evaluations_mean': float(np.mean(r['rounds_evals'])),
+            'speedup_vs_scipy': float(np.median(r['rounds_s']) / np.median(r['opt_s'])),
+            'within_1pct_of_scipy': float(np.mean(r['rounds_ok']))},
         'speedup_vs_scipy': float(speedup),
         'within_1pct_of_scipy': within,
-        'replan_us': summarize_us(replan_s),
+        'replan_us': summarize_us(r['replan_s']),
         'optimizer_states': n_states,
         'optimizer_targets_met': {
             'evaluation_us_median': ev['median'] <= TARGETS['evaluation_us_median'],

@@ -72,17 +72,9 @@ def _ik_figures(gen, quick):
     return 2.0 * batch / n, fk
 
 
-def run(quick: bool = False) -> dict:
-    runs = 30 if quick else 300
-    planner = FootPlacementPlanner.from_yaml()
-    planner.warm_up()
-    gen = WholeBodyGenerator()
-    gen.warm_up()
-    plans = _plans(planner, quick)
-    ik_us, fk_s = _ik_figures(gen, quick)
-
-    first, full, steps, pin_first, pin_full = [], [], [], [], []
-    zml = MultiLinkZmp(gen.model)
+def _timings(gen, plans, runs: int) -> tuple:
+    """Return the durations (s) of the first window, the full horizon and the job's steps."""
+    first, full, steps = [], [], []
     for _, plan in plans:
         first.append(time_calls(lambda: gen.first_window(plan), runs // 3 + 1))
         full.append(time_calls(lambda: gen.full(plan), max(3, runs // 30)))
@@ -93,45 +85,94 @@ def run(quick: bool = False) -> dict:
             steps.append(time.perf_counter() - t0)
             if done:
                 break
-    # baselines: one multi-link ZMP evaluation of the same frames through Pinocchio
-    _, plan0 = plans[0]
-    prob = gen.problem(plan0, plan0.n_samples)
-    gen._solve(plan0, prob, plan0.n_samples)
-    bp, q = prob.work[4], prob.work[5]
+    return np.concatenate(first), np.concatenate(full), np.array(steps)
+
+
+def _pinocchio_baselines(gen, plan, runs: int) -> tuple:
+    """Return the durations (s) of one Pinocchio evaluation of the multi-link ZMP of the
+    first window's frames and of the whole horizon's, on the corrected posture."""
+    zml = MultiLinkZmp(gen.model)
+    correction = gen.correction(plan, plan.n_samples)
+    gen.solve(plan, correction)
+    bp, q = correction.work.base_p, correction.work.q
     rot = np.tile(np.eye(3), (bp.shape[0], 1, 1))
-    pin_first = time_calls(lambda: zml.pinocchio_reference(bp[:42], rot[:42], q[:42], 0.005),
-                           max(3, runs // 10), warmup=1)
-    pin_full = time_calls(lambda: zml.pinocchio_reference(bp, rot, q, 0.005), 3, warmup=1)
+    first = time_calls(lambda: zml.pinocchio_reference(bp[:42], rot[:42], q[:42], 0.005),
+                       max(3, runs // 10), warmup=1)
+    full = time_calls(lambda: zml.pinocchio_reference(bp, rot, q, 0.005), 3, warmup=1)
+    return first, full
 
-    first = np.concatenate(first)
-    full = np.concatenate(full)
-    f_s, w_s = summarize_us(full), summarize_us(first)
-    full_ms = {k: (v / 1e3 if k != 'runs' else v) for k, v in f_s.items()}
 
-    per_plan = []
-    for push, plan in plans:
-        gen.params['whole_body.max_iterations'] = 0
-        raw = gen.full(plan)
-        gen.params['whole_body.max_iterations'] = 5
-        jp = gen.full(plan)
-        per_plan.append(dict(direction=[round(c, 3) for c in push['direction']],
-                             peak_n=push['peak_n'], planner_feasible=bool(plan.feasible),
-                             steps=[(s.side, round(s.x, 3), round(s.y, 3),
-                                     round(float(s.t_land_s), 3)) for s in plan.footsteps],
-                             uncorrected_mm=raw.zmp_error_m * 1e3,
-                             corrected_mm=jp.zmp_error_m * 1e3,
-                             lower_bound_mm=float(np.hypot(*jp.zmp_offset_m) * 1e3),
-                             beyond_offset_mm=jp.zmp_error_beyond_offset_m * 1e3,
-                             iterations=jp.ilc_iterations, converged=jp.converged,
-                             feasible=jp.feasible, reason=jp.reason))
+def _plan_figures(gen, push: dict, plan) -> dict:
+    """Return the correction's figures on one plan: uncorrected and corrected error (mm),
+    the lower bound, iterations, feasibility."""
+    gen.params['whole_body.max_iterations'] = 0
+    raw = gen.full(plan)
+    gen.params['whole_body.max_iterations'] = 5
+    jp = gen.full(plan)
+    return dict(direction=[round(c, 3) for c in push['direction']], peak_n=push['peak_n'],
+                planner_feasible=bool(plan.feasible),
+                steps=[(s.side, round(s.x, 3), round(s.y, 3), round(float(s.t_land_s), 3))
+                       for s in plan.footsteps],
+                uncorrected_mm=raw.zmp_error_m * 1e3, corrected_mm=jp.zmp_error_m * 1e3,
+                lower_bound_mm=float(np.hypot(*jp.zmp_offset_m) * 1e3),
+                beyond_offset_mm=jp.zmp_error_beyond_offset_m * 1e3,
+                iterations=jp.ilc_iterations, converged=jp.converged, feasible=jp.feasible,
+                reason=jp.reason)
+
+
+def _error_figures(per_plan: list, paper_plan) -> tuple:
+    """Return the iteration and ZMP-error summaries, the paper's push beside the same push
+    with the other choices: the waist (the paper's body link) rather than the multi-link COM
+    starting at the measured velocity, and the waist at one height."""
     paper = per_plan[0]
-    # the same push with the other choices: the waist (the paper's body link) rather than the
-    # multi-link COM starting at the measured velocity (whole_body.velocity_alignment_s = 0),
-    # and the waist at one height (whole_body.height_gain = 0)
-    body_link = WholeBodyGenerator({'whole_body.velocity_alignment_s': 0.0}).full(plans[0][1])
-    flat_waist = WholeBodyGenerator({'whole_body.height_gain': 0.0}).full(plans[0][1])
+    body_link = WholeBodyGenerator({'whole_body.velocity_alignment_s': 0.0}).full(paper_plan)
+    flat_waist = WholeBodyGenerator({'whole_body.height_gain': 0.0}).full(paper_plan)
     errors = np.array([p['corrected_mm'] for p in per_plan if p['feasible']] or [np.nan])
     iters = np.array([p['iterations'] for p in per_plan if p['feasible']] or [np.nan])
+    iterations = dict(paper_push=paper['iterations'], median=float(np.nanmedian(iters)),
+                      max=float(np.nanmax(iters)))
+    error = dict(paper_push=paper['corrected_mm'], paper_push_uncorrected=paper['uncorrected_mm'],
+                 paper_push_converged=paper['converged'], paper_push_feasible=paper['feasible'],
+                 paper_push_lower_bound=paper['lower_bound_mm'],
+                 paper_push_beyond_offset=paper['beyond_offset_mm'],
+                 paper_push_over_lower_bound=paper['corrected_mm'] / paper['lower_bound_mm'],
+                 paper_push_body_link_velocity=body_link.zmp_error_m * 1e3,
+                 paper_push_body_link_velocity_lower_bound=float(
+                     np.hypot(*body_link.zmp_offset_m) * 1e3),
+                 paper_push_waist_at_one_height=flat_waist.zmp_error_m * 1e3,
+                 median=float(np.nanmedian(errors)), p99=float(np.nanpercentile(errors, 99)))
+    return iterations, error
+
+
+def _targets(first_us: dict, full_ms: dict, paper: dict) -> dict:
+    """Return which of the issue's targets are met."""
+    return {
+        'first_200ms_median_le_500us': bool(first_us['median'] <= 500.0),
+        'full_5s_median_le_20ms': bool(full_ms['median'] <= 20.0),
+        'paper_push_le_5mm_in_le_5_iterations': bool(paper['converged']
+                                                     and paper['corrected_mm'] <= 5.0
+                                                     and paper['iterations'] <= 5),
+        # what the correction can reach: within 5 mm of its fixed point, whose error (the
+        # offset, >= the lower bound) no correction removes
+        'paper_push_le_5mm_beyond_offset_in_le_5_iterations': bool(
+            paper['beyond_offset_mm'] <= 5.0 and paper['iterations'] <= 5)}
+
+
+def run(quick: bool = False) -> dict:
+    """Run the whole-body benchmarks; return their figures (us, ms, mm)."""
+    runs = 30 if quick else 300
+    planner = FootPlacementPlanner.from_yaml()
+    planner.warm_up()
+    gen = WholeBodyGenerator()
+    gen.warm_up()
+    plans = _plans(planner, quick)
+    ik_us, fk_s = _ik_figures(gen, quick)
+    first, full, steps = _timings(gen, plans, runs)
+    pin_first, pin_full = _pinocchio_baselines(gen, plans[0][1], runs)
+    f_s, w_s = summarize_us(full), summarize_us(first)
+    full_ms = {k: (v / 1e3 if k != 'runs' else v) for k, v in f_s.items()}
+    per_plan = [_plan_figures(gen, push, plan) for push, plan in plans]
+    iterations, error = _error_figures(per_plan, plans[0][1])
     return {
         'ik_frame_us': dict(summarize_us(ik_us), baseline_pinocchio_fk_us=summarize_us(fk_s),
                             ratio_vs_pinocchio_fk=float(np.median(ik_us) / np.median(fk_s))),
@@ -141,32 +182,9 @@ def run(quick: bool = False) -> dict:
         'whole_body_5s_ms': dict(
             full_ms, baseline_one_pinocchio_zmp_evaluation_ms=float(np.median(pin_full) * 1e3),
             ratio_vs_one_pinocchio_evaluation=float(np.median(full) / np.median(pin_full))),
-        'whole_body_job_step_us': dict(summarize_us(np.array(steps)), budget_us=250.0),
-        'ilc_iterations': dict(paper_push=paper['iterations'],
-                               median=float(np.nanmedian(iters)), max=float(np.nanmax(iters))),
-        'ilc_zmp_error_mm': dict(paper_push=paper['corrected_mm'],
-                                 paper_push_uncorrected=paper['uncorrected_mm'],
-                                 paper_push_converged=paper['converged'],
-                                 paper_push_feasible=paper['feasible'],
-                                 paper_push_lower_bound=paper['lower_bound_mm'],
-                                 paper_push_beyond_offset=paper['beyond_offset_mm'],
-                                 paper_push_over_lower_bound=(paper['corrected_mm']
-                                                              / paper['lower_bound_mm']),
-                                 paper_push_body_link_velocity=body_link.zmp_error_m * 1e3,
-                                 paper_push_body_link_velocity_lower_bound=float(
-                                     np.hypot(*body_link.zmp_offset_m) * 1e3),
-                                 paper_push_waist_at_one_height=flat_waist.zmp_error_m * 1e3,
-                                 median=float(np.nanmedian(errors)),
-                                 p99=float(np.nanpercentile(errors, 99))),
+        'whole_body_job_step_us': dict(summarize_us(steps), budget_us=250.0),
+        'ilc_iterations': iterations,
+        'ilc_zmp_error_mm': error,
         'whole_body_plans': per_plan,
-        'whole_body_targets_met': {
-            'first_200ms_median_le_500us': bool(w_s['median'] <= 500.0),
-            'full_5s_median_le_20ms': bool(full_ms['median'] <= 20.0),
-            'paper_push_le_5mm_in_le_5_iterations': bool(paper['converged']
-                                                         and paper['corrected_mm'] <= 5.0
-                                                         and paper['iterations'] <= 5),
-            # what the correction can reach: within 5 mm of its fixed point, whose error
-            # (the offset, >= the lower bound) no correction removes
-            'paper_push_le_5mm_beyond_offset_in_le_5_iterations': bool(
-                paper['beyond_offset_mm'] <= 5.0 and paper['iterations'] <= 5)},
+        'whole_body_targets_met': _targets(w_s, full_ms, per_plan[0]),
     }
