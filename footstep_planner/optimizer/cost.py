@@ -45,7 +45,7 @@ FAST = {'contract', 'nsz'}
 VECTOR = {'contract', 'nsz', 'nnan', 'ninf', 'reassoc'}
 
 
-@numba.njit(cache=True, nogil=True, fastmath=VECTOR)
+@numba.njit(cache=True, nogil=True, fastmath=VECTOR, inline='always')
 def _sample_squares(prob, m, offsets, com_acc, swing_acc, hip_rel, inv_w2):
     """
     Write the per-sample squares of one segment into the scratch area (pass 1, SIMD).
@@ -77,7 +77,7 @@ def _sample_squares(prob, m, offsets, com_acc, swing_acc, hip_rel, inv_w2):
         prob[u_reach + j] = hx * hx + hy * hy
 
 
-@numba.njit(cache=True, nogil=True, fastmath=VECTOR)
+@numba.njit(cache=True, nogil=True, fastmath=VECTOR, inline='always')
 def _running_max(prob, start, m, initial):
     """Return the largest of ``initial`` and ``prob[start:start + m]`` (pass 2): four
     independent running maxima, since numba cannot vectorise a max reduction."""
@@ -140,7 +140,7 @@ def _hip2(cx, cy, hip_fy, fx, fy):
     return hx * hx + hy * hy
 
 
-@numba.njit(cache=True, nogil=True, fastmath=FAST)
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
 def _step_phase(prob, k0, k_end, q, xi_end, e, r, hip_fy, foot, target, w2, peaks):
     """
     One single-support phase: the swing foot's reach at lift-off, then its swing.
@@ -155,7 +155,7 @@ def _step_phase(prob, k0, k_end, q, xi_end, e, r, hip_fy, foot, target, w2, peak
     reach2 = max(peaks[1], _hip2(cx, cy, -hip_fy, foot[0], foot[1]))
     return _segment(prob, k0, k_end, q, xi_end, e, hip_fy,
                     (target[0] - foot[0], target[1] - foot[1]), w2, (peaks[0], reach2))
-@numba.njit(cache=True, nogil=True, fastmath=FAST)
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
 def _xi_at_landings(prob, p1, p2, c, k1):
     """
     Return xi (m) at lift-off and at the first two landings (eq. 25-27 / com_kernel).
@@ -173,7 +173,7 @@ def _xi_at_landings(prob, p1, p2, c, k1):
     return xil, xi1, xi2
 
 
-@numba.njit(cache=True, nogil=True, fastmath=FAST)
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
 def _double_support_start(prob, xil, hip_a, w2):
     """
     Samples 0 .. LIFT_SAMPLE-1: ZMP at p0, both feet down (section IV).
@@ -201,7 +201,7 @@ def _double_support_start(prob, xil, hip_a, w2):
     return (ex, ey), (acc2, reach2)
 
 
-@numba.njit(cache=True, nogil=True, fastmath=FAST)
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
 def _after_third_landing(prob, e, c, p2, p3, k3, hip_a, w2, peaks):
     """
     Return the peaks including the third landing and the horizon's last sample.
@@ -227,7 +227,7 @@ def _after_third_landing(prob, e, c, p2, p3, k3, hip_a, w2, peaks):
     return acc2, reach2
 
 
-@numba.njit(cache=True, nogil=True, fastmath=FAST)
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
 def _step_violation(prob, p1, p2, t1_s):
     """Return how far (m, s) the steps break the length, width and landing-time limits."""
     bx, by, sgn = prob[pb.BX], prob[pb.BY], prob[pb.SGN]

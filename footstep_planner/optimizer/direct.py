@@ -71,14 +71,14 @@ class DirectBuffers(NamedTuple):
     third: np.ndarray      # (MAX_LEVEL + 2,) 3^-l
 
 
-@numba.njit(cache=True, nogil=True)
-def _evaluate_at(obj, centre, xbuf):
-    for i in range(obj.lo.shape[0]):
-        xbuf[i] = obj.lo[i] + (obj.hi[i] - obj.lo[i]) * centre[i]
-    return objective(obj.kind, xbuf, obj.data)
+@numba.njit(cache=True, nogil=True, inline='always')
+def _evaluate_at(kind, data, lo, hi, centre, xbuf):
+    for i in range(lo.shape[0]):
+        xbuf[i] = lo[i] + (hi[i] - lo[i]) * centre[i]
+    return objective(kind, xbuf, data)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _longest_sides(levels, r, order):
     """Return (level of the longest sides, their number) of rectangle r; their indices
     go to ``order``."""
@@ -95,27 +95,28 @@ def _longest_sides(levels, r, order):
     return lmin, n_long
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _sample_long_sides(obj, buf, r, n_long, delta, count, best):
     """Evaluate ``c +- delta e_i`` along the long sides of r (children at ``count``..)
     and set ``w_i`` (Jones 1993, step 2); return the new (count, best)."""
-    n = obj.lo.shape[0]
-    centres, fvals = buf.centres, buf.fvals
+    kind, data, lo, hi = obj
+    n = lo.shape[0]
+    centres, fvals, order, wbuf, xbuf = buf.centres, buf.fvals, buf.order, buf.wbuf, buf.xbuf
     for a in range(n_long):
-        i = buf.order[a]
+        i = order[a]
         for sgn in (1.0, -1.0):
             for m in range(n):
                 centres[count, m] = centres[r, m]
             centres[count, i] += sgn * delta
-            fvals[count] = _evaluate_at(obj, centres[count], buf.xbuf)
+            fvals[count] = _evaluate_at(kind, data, lo, hi, centres[count], xbuf)
             if fvals[count] < fvals[best]:
                 best = count
             count += 1
-        buf.wbuf[a] = min(fvals[count - 2], fvals[count - 1])
+        wbuf[a] = min(fvals[count - 2], fvals[count - 1])
     return count, best
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _sort_sides_by_w(wbuf, order, perm, n_long):
     """Insertion sort of the long sides by w (stable: ties keep dimension order);
     ``perm`` remembers where each side's two children were stored."""
@@ -136,7 +137,7 @@ def _sort_sides_by_w(wbuf, order, perm, n_long):
         perm[b + 1] = pa
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _trisect_in_order(levels, order, perm, r, n_long, first_child):
     """Trisect r's long sides best w first: the children along the a-th best side keep
     the divisions of the sides before it, the centre rectangle takes them all."""
@@ -149,7 +150,7 @@ def _trisect_in_order(levels, order, perm, r, n_long, first_child):
             levels[c + 1, m] = levels[r, m]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _divide(obj, buf, r, count, best, cap):
     """
     Divide rectangle r (Jones 1993, step 2): sample and trisect its longest sides.
@@ -167,19 +168,20 @@ def _divide(obj, buf, r, count, best, cap):
     return count, best, True
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _start(obj, buf):
     """Fill the table of 3^-l and evaluate the unit cube's centre: rectangle 0."""
-    buf.third[0] = 1.0
+    third, centres, levels = buf.third, buf.centres, buf.levels
+    third[0] = 1.0
     for i in range(1, MAX_LEVEL + 2):
-        buf.third[i] = buf.third[i - 1] / 3.0
+        third[i] = third[i - 1] / 3.0
     for i in range(obj.lo.shape[0]):
-        buf.centres[0, i] = 0.5
-        buf.levels[0, i] = 0
-    buf.fvals[0] = _evaluate_at(obj, buf.centres[0], buf.xbuf)
+        centres[0, i] = 0.5
+        levels[0, i] = 0
+    buf.fvals[0] = _evaluate_at(obj.kind, obj.data, obj.lo, obj.hi, centres[0], buf.xbuf)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _size_groups(buf, count, n):
     """
     Find the best rectangle of each size, compacted largest first into ``selected``.
@@ -207,17 +209,18 @@ def _size_groups(buf, count, n):
         if size_idx[t] < 0 or fvals[r] < size_best[t]:
             size_best[t] = fvals[r]
             size_idx[t] = r
+    selected, third = buf.selected, buf.third
     n_groups = 0
     for t in range(t_max + 1):
         j = size_idx[t]
         if j >= 0:
-            buf.selected[n_groups] = j
-            size_best[n_groups] = _half_diagonal(levels, j, n, buf.third)
+            selected[n_groups] = j
+            size_best[n_groups] = _half_diagonal(levels, j, n, third)
             n_groups += 1
     return n_groups
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _is_potentially_optimal(buf, g, n_groups, target):
     """
     Test group g by Jones 1993 eq. 3.1-3.2 against the groups not yet rejected.
@@ -247,7 +250,7 @@ def _is_potentially_optimal(buf, g, n_groups, target):
     return not (k_high < np.inf and fj - k_high * dj > target)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _select(buf, count, n_groups, f_min, eps):
     """
     Put the potentially optimal rectangles, and their ties, into ``size_idx``.
@@ -257,15 +260,16 @@ def _select(buf, count, n_groups, f_min, eps):
     code behind scipy.optimize.direct) applies eq. 3.1-3.2. Returns how many.
     """
     target = f_min - eps * abs(f_min)
+    selected, size_idx, size_best = buf.selected, buf.size_idx, buf.size_best
     n_sel = 0
     for g in range(n_groups - 1, -1, -1):
         if _is_potentially_optimal(buf, g, n_groups, target):
-            j = buf.selected[g]
-            buf.size_idx[n_sel] = j   # groups are read from `selected`, picks go here
+            j = selected[g]
+            size_idx[n_sel] = j   # groups are read from `selected`, picks go here
             n_sel += 1
-            n_sel = _add_ties(buf.tsum, buf.fvals, count, j, buf.size_idx, n_sel)
+            n_sel = _add_ties(buf.tsum, buf.fvals, count, j, size_idx, n_sel)
         else:
-            buf.size_best[g] = -buf.size_best[g]
+            size_best[g] = -size_best[g]
     return n_sel
 
 
@@ -290,12 +294,13 @@ def direct_kernel(obj, budget, buf):
     best = 0
     iterations = 0
     done = cap < 1 + 2 * n
+    fvals, picks = buf.fvals, buf.size_idx
     while iterations < budget.max_iterations and not done:
         iterations += 1
         n_groups = _size_groups(buf, count, n)
-        n_sel = _select(buf, count, n_groups, buf.fvals[best], budget.eps)
+        n_sel = _select(buf, count, n_groups, fvals[best], budget.eps)
         for q in range(n_sel):
-            count, best, ok = _divide(obj, buf, buf.size_idx[q], count, best, cap)
+            count, best, ok = _divide(obj, buf, picks[q], count, best, cap)
             if not ok:
                 done = True
                 break
@@ -305,12 +310,13 @@ def direct_kernel(obj, budget, buf):
         count, best, ok = _divide(obj, buf, best, count, best, cap)
         if not ok:
             break
+    lo, hi, x_best, centres = obj.lo, obj.hi, buf.x_best, buf.centres
     for i in range(n):
-        buf.x_best[i] = obj.lo[i] + (obj.hi[i] - obj.lo[i]) * buf.centres[best, i]
-    return buf.fvals[best], count, iterations
+        x_best[i] = lo[i] + (hi[i] - lo[i]) * centres[best, i]
+    return fvals[best], count, iterations
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline='always')
 def _add_ties(tsum, fvals, count, j, picks, n_sel):
     """
     Append the other rectangles of j's size whose f ties with f_j (within 1e-13).

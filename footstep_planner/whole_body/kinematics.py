@@ -125,85 +125,12 @@ def _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s):
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def _propagate(base_p, base_R, q, base_v, base_w, qd, tree, scratch):
-    """Place every link and give it its angular and origin velocity, root to leaves."""
-    org, rot, w, vorg = scratch.org, scratch.rot, scratch.w, scratch.vorg
-    for i in range(3):
-        org[0, i] = base_p[i]
-        w[0, i] = base_w[i]
-        vorg[0, i] = base_v[i]
-        for j in range(3):
-            rot[0, i, j] = base_R[i, j]
-    for j in range(1, q.shape[0] + 1):
-        pj = tree.parent[j - 1]
-        c, s = math.cos(q[j - 1]), math.sin(q[j - 1])
-        ax = tree.axis[j - 1]
-        _place_joint(rot, org, j, pj, tree.place_R, tree.place_p, tree.flat_place[j - 1], ax,
-                     c, s)
-        dx, dy, dz = org[j, 0] - org[pj, 0], org[j, 1] - org[pj, 1], org[j, 2] - org[pj, 2]
-        vorg[j, 0] = vorg[pj, 0] + w[pj, 1] * dz - w[pj, 2] * dy
-        vorg[j, 1] = vorg[pj, 1] + w[pj, 2] * dx - w[pj, 0] * dz
-        vorg[j, 2] = vorg[pj, 2] + w[pj, 0] * dy - w[pj, 1] * dx
-        for i in range(3):
-            w[j, i] = w[pj, i] + rot[j, i, ax] * qd[j - 1]
-
-
-@numba.njit(cache=True, fastmath=False, nogil=True)
-def _link_coms(tree, scratch, n, out_com):
-    """Write every link's COM to ``scratch.rc`` and the robot's to ``out_com`` (m);
-    return the total mass (kg)."""
-    org, rot, rc, mass, com_local = scratch.org, scratch.rot, scratch.rc, tree.mass, \
-        tree.com_local
-    total = 0.0
-    cx = cy = cz = 0.0
-    for j in range(n):
-        for i in range(3):
-            rc[j, i] = org[j, i] + (rot[j, i, 0] * com_local[j, 0] + rot[j, i, 1] * com_local[j, 1]
-                                    + rot[j, i, 2] * com_local[j, 2])
-        total += mass[j]
-        cx += mass[j] * rc[j, 0]
-        cy += mass[j] * rc[j, 1]
-        cz += mass[j] * rc[j, 2]
-    out_com[0], out_com[1], out_com[2] = cx / total, cy / total, cz / total
-    return total
-
-
-@numba.njit(cache=True, fastmath=False, nogil=True)
-def _centroidal_momentum(tree, scratch, n, com, out_h):
-    """Sum the links' momentum ``[P, L]`` about the COM ``com`` (m) into ``out_h`` (6,)."""
-    org, rot, w, vorg, rc = scratch
-    cx, cy, cz = com[0], com[1], com[2]
-    for i in range(6):
-        out_h[i] = 0.0
-    for j in range(n):
-        dx, dy, dz = rc[j, 0] - org[j, 0], rc[j, 1] - org[j, 1], rc[j, 2] - org[j, 2]
-        vx = vorg[j, 0] + w[j, 1] * dz - w[j, 2] * dy
-        vy = vorg[j, 1] + w[j, 2] * dx - w[j, 0] * dz
-        vz = vorg[j, 2] + w[j, 0] * dy - w[j, 1] * dx
-        m = tree.mass[j]
-        out_h[0] += m * vx
-        out_h[1] += m * vy
-        out_h[2] += m * vz
-        rx, ry, rz = rc[j, 0] - cx, rc[j, 1] - cy, rc[j, 2] - cz
-        out_h[3] += m * (ry * vz - rz * vy)
-        out_h[4] += m * (rz * vx - rx * vz)
-        out_h[5] += m * (rx * vy - ry * vx)
-        # R I R^T w: the link's spin about its own COM
-        l0 = rot[j, 0, 0] * w[j, 0] + rot[j, 1, 0] * w[j, 1] + rot[j, 2, 0] * w[j, 2]
-        l1 = rot[j, 0, 1] * w[j, 0] + rot[j, 1, 1] * w[j, 1] + rot[j, 2, 1] * w[j, 2]
-        l2 = rot[j, 0, 2] * w[j, 0] + rot[j, 1, 2] * w[j, 1] + rot[j, 2, 2] * w[j, 2]
-        ii = tree.inertia_local[j]
-        s0 = ii[0, 0] * l0 + ii[0, 1] * l1 + ii[0, 2] * l2
-        s1 = ii[1, 0] * l0 + ii[1, 1] * l1 + ii[1, 2] * l2
-        s2 = ii[2, 0] * l0 + ii[2, 1] * l1 + ii[2, 2] * l2
-        for i in range(3):
-            out_h[3 + i] += rot[j, i, 0] * s0 + rot[j, i, 1] * s1 + rot[j, i, 2] * s2
-
-
-@numba.njit(cache=True, fastmath=False, nogil=True)
 def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com, out_h):
     """
     Write the COM (3,) m and centroidal momentum ``[P, L]`` (6,) of one frame.
+
+    One kernel on purpose: split into its three steps (place the links, their COMs, the
+    momentum) it ran 10-25 % slower per frame (design note, "kinematics").
 
     Args:
         base_p: (3,) waist position (m); ``base_R`` (3, 3) its orientation.
@@ -217,10 +144,64 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
         The total mass (kg).
 
     """
+    parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place = arrays
+    org, rot, w, vorg, rc = scratch
     n = q.shape[0] + 1
-    _propagate(base_p, base_R, q, base_v, base_w, qd, arrays, scratch)
-    total = _link_coms(arrays, scratch, n, out_com)
-    _centroidal_momentum(arrays, scratch, n, out_com, out_h)
+    for i in range(3):
+        org[0, i] = base_p[i]
+        w[0, i] = base_w[i]
+        vorg[0, i] = base_v[i]
+        for j in range(3):
+            rot[0, i, j] = base_R[i, j]
+    for j in range(1, n):
+        pj = parent[j - 1]
+        c, s = math.cos(q[j - 1]), math.sin(q[j - 1])
+        ax = axis[j - 1]
+        flat = flat_place[j - 1]
+        _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s)
+        dx, dy, dz = org[j, 0] - org[pj, 0], org[j, 1] - org[pj, 1], org[j, 2] - org[pj, 2]
+        vorg[j, 0] = vorg[pj, 0] + w[pj, 1] * dz - w[pj, 2] * dy
+        vorg[j, 1] = vorg[pj, 1] + w[pj, 2] * dx - w[pj, 0] * dz
+        vorg[j, 2] = vorg[pj, 2] + w[pj, 0] * dy - w[pj, 1] * dx
+        for i in range(3):
+            w[j, i] = w[pj, i] + rot[j, i, ax] * qd[j - 1]
+    total = 0.0
+    cx = cy = cz = 0.0
+    for j in range(n):
+        for i in range(3):
+            rc[j, i] = org[j, i] + (rot[j, i, 0] * com_local[j, 0] + rot[j, i, 1] * com_local[j, 1]
+                                    + rot[j, i, 2] * com_local[j, 2])
+        total += mass[j]
+        cx += mass[j] * rc[j, 0]
+        cy += mass[j] * rc[j, 1]
+        cz += mass[j] * rc[j, 2]
+    cx, cy, cz = cx / total, cy / total, cz / total
+    out_com[0], out_com[1], out_com[2] = cx, cy, cz
+    for i in range(6):
+        out_h[i] = 0.0
+    for j in range(n):
+        dx, dy, dz = rc[j, 0] - org[j, 0], rc[j, 1] - org[j, 1], rc[j, 2] - org[j, 2]
+        vx = vorg[j, 0] + w[j, 1] * dz - w[j, 2] * dy
+        vy = vorg[j, 1] + w[j, 2] * dx - w[j, 0] * dz
+        vz = vorg[j, 2] + w[j, 0] * dy - w[j, 1] * dx
+        m = mass[j]
+        out_h[0] += m * vx
+        out_h[1] += m * vy
+        out_h[2] += m * vz
+        rx, ry, rz = rc[j, 0] - cx, rc[j, 1] - cy, rc[j, 2] - cz
+        out_h[3] += m * (ry * vz - rz * vy)
+        out_h[4] += m * (rz * vx - rx * vz)
+        out_h[5] += m * (rx * vy - ry * vx)
+        # R I R^T w: the link's spin about its own COM
+        l0 = rot[j, 0, 0] * w[j, 0] + rot[j, 1, 0] * w[j, 1] + rot[j, 2, 0] * w[j, 2]
+        l1 = rot[j, 0, 1] * w[j, 0] + rot[j, 1, 1] * w[j, 1] + rot[j, 2, 1] * w[j, 2]
+        l2 = rot[j, 0, 2] * w[j, 0] + rot[j, 1, 2] * w[j, 1] + rot[j, 2, 2] * w[j, 2]
+        ii = inertia_local[j]
+        s0 = ii[0, 0] * l0 + ii[0, 1] * l1 + ii[0, 2] * l2
+        s1 = ii[1, 0] * l0 + ii[1, 1] * l1 + ii[1, 2] * l2
+        s2 = ii[2, 0] * l0 + ii[2, 1] * l1 + ii[2, 2] * l2
+        for i in range(3):
+            out_h[3 + i] += rot[j, i, 0] * s0 + rot[j, i, 1] * s1 + rot[j, i, 2] * s2
     return total
 
 

@@ -97,6 +97,7 @@ def pose_frames(start, stop, com, offset, trajectory, body, com_passes, base_p, 
 
     """
     waist_z, waist_R, lp, lr, rp, rr, scale = trajectory
+    tree, scratch, legs, _, com_gain = body   # unpacked once, not per frame
     hip = np.empty(3)
     c = np.empty(3)
     failures = 0
@@ -105,11 +106,11 @@ def pose_frames(start, stop, com, offset, trajectory, body, com_passes, base_p, 
             base_p[k, 0] = scale[k] * com[0, k] + offset[0, k]
             base_p[k, 1] = scale[k] * com[1, k] + offset[1, k]
             base_p[k, 2] = waist_z[k]
-            _legs(k, base_p, waist_R, lp, lr, rp, rr, body.legs, hip, q, status)
+            _legs(k, base_p, waist_R, lp, lr, rp, rr, legs, hip, q, status)
             if p == com_passes or status[k, 0] != IK_OK or status[k, 1] != IK_OK:
                 break
-            frame_com(base_p[k], waist_R[k], q[k], body.tree, body.scratch, c)
-            offset[0, k] += body.com_gain * (com[0, k] - c[0])
-            offset[1, k] += body.com_gain * (com[1, k] - c[1])
+            frame_com(base_p[k], waist_R[k], q[k], tree, scratch, c)
+            offset[0, k] += com_gain * (com[0, k] - c[0])
+            offset[1, k] += com_gain * (com[1, k] - c[1])
         failures += (status[k, 0] != IK_OK) + (status[k, 1] != IK_OK)
     return failures
