@@ -22,53 +22,15 @@ objective is chosen by number from objectives.py (why: see there).
 """
 from __future__ import annotations
 
-from typing import NamedTuple
-
+from footstep_planner.optimizer.direct_buffers import (allocate_buffers, DirectBudget,
+                                                       DirectBuffers, DirectObjective,
+                                                       MAX_LEVEL)
 from footstep_planner.optimizer.objectives import objective, PLACEMENT
 import numba
 import numpy as np
 
-MAX_LEVEL = 60  # trisections of a side; 3^-60 is far below any useful resolution
-
-
-class DirectObjective(NamedTuple):
-    """What DIRECT minimises: objective number ``kind`` (objectives.py) over [lo, hi]."""
-
-    kind: int
-    data: np.ndarray   # the objective's data (the placement problem array)
-    lo: np.ndarray     # (n,) lower corner of the box
-    hi: np.ndarray     # (n,) upper corner of the box
-
-
-class DirectBudget(NamedTuple):
-    """How much one search may spend (Jones 1993: evaluations, iterations, epsilon)."""
-
-    max_evaluations: int
-    max_iterations: int
-    eps: float         # epsilon of potential optimality (eq. 3.2)
-    polish: int        # extra divisions of the incumbent's rectangle after the iterations
-
-
-class DirectBuffers(NamedTuple):
-    """
-    Preallocated storage of one search, M >= budget rectangles in n dimensions.
-
-    Rectangles live in the unit cube; S > n * MAX_LEVEL is the number of sizes.
-    """
-
-    centres: np.ndarray    # (M, n) rectangle centres
-    levels: np.ndarray     # (M, n) int64 trisections of each side
-    fvals: np.ndarray      # (M,) objective at each centre
-    tsum: np.ndarray       # (M,) int64 total trisections: the size index
-    xbuf: np.ndarray       # (n,) a centre scaled to the box
-    size_best: np.ndarray  # (S,) best f per size, then the groups' half-diagonals
-    size_idx: np.ndarray   # (S,) int64 best rectangle per size, then the picks
-    selected: np.ndarray   # (S,) int64 the groups' rectangles, largest first
-    order: np.ndarray      # (n,) int64 long sides of the rectangle being divided
-    perm: np.ndarray       # (n,) int64 where each long side's children were stored
-    wbuf: np.ndarray       # (n,) w_i of each long side
-    x_best: np.ndarray     # (n,) the minimiser, in the box
-    third: np.ndarray      # (MAX_LEVEL + 2,) 3^-l
+__all__ = ['allocate_buffers', 'direct_kernel', 'DirectBudget', 'DirectBuffers',
+           'DirectObjective', 'DirectWorkspace', 'MAX_LEVEL']
 
 
 @numba.njit(cache=True, nogil=True, inline='always')
@@ -80,8 +42,11 @@ def _evaluate_at(kind, data, lo, hi, centre, xbuf):
 
 @numba.njit(cache=True, nogil=True, inline='always')
 def _longest_sides(levels, r, order):
-    """Return (level of the longest sides, their number) of rectangle r; their indices
-    go to ``order``."""
+    """
+    Return the level of rectangle r's longest sides and their number.
+
+    Their indices go to ``order``.
+    """
     n = levels.shape[1]
     lmin = levels[r, 0]
     for i in range(1, n):
@@ -97,8 +62,12 @@ def _longest_sides(levels, r, order):
 
 @numba.njit(cache=True, nogil=True, inline='always')
 def _sample_long_sides(obj, buf, r, n_long, delta, count, best):
-    """Evaluate ``c +- delta e_i`` along the long sides of r (children at ``count``..)
-    and set ``w_i`` (Jones 1993, step 2); return the new (count, best)."""
+    """
+    Evaluate ``c +- delta e_i`` along r's long sides and set their ``w_i``.
+
+    Jones 1993, step 2; the children are stored from ``count`` on. Returns the new
+    (count, best).
+    """
     kind, data, lo, hi = obj
     n = lo.shape[0]
     centres, fvals, order, wbuf, xbuf = buf.centres, buf.fvals, buf.order, buf.wbuf, buf.xbuf
@@ -118,8 +87,11 @@ def _sample_long_sides(obj, buf, r, n_long, delta, count, best):
 
 @numba.njit(cache=True, nogil=True, inline='always')
 def _sort_sides_by_w(wbuf, order, perm, n_long):
-    """Insertion sort of the long sides by w (stable: ties keep dimension order);
-    ``perm`` remembers where each side's two children were stored."""
+    """
+    Sort the long sides by w, insertion sort (stable: ties keep dimension order).
+
+    ``perm`` remembers where each side's two children were stored.
+    """
     for a in range(n_long):
         perm[a] = a
     for a in range(1, n_long):
@@ -139,8 +111,12 @@ def _sort_sides_by_w(wbuf, order, perm, n_long):
 
 @numba.njit(cache=True, nogil=True, inline='always')
 def _trisect_in_order(levels, order, perm, r, n_long, first_child):
-    """Trisect r's long sides best w first: the children along the a-th best side keep
-    the divisions of the sides before it, the centre rectangle takes them all."""
+    """
+    Trisect r's long sides, best w first (Jones 1993, step 2).
+
+    The children along the a-th best side keep the divisions of the sides before it, the
+    centre rectangle takes them all.
+    """
     n = levels.shape[1]
     for a in range(n_long):
         levels[r, order[a]] += 1
@@ -283,7 +259,7 @@ def direct_kernel(obj, budget, buf):
     ``budget.max_iterations`` or before a division would exceed the evaluations. Then
     ``budget.polish`` divisions of the incumbent's rectangle.
 
-    Returns:
+    Returns
         ``(f_best, evaluations, iterations)``; the minimiser is written to ``buf.x_best``.
 
     """
@@ -344,20 +320,6 @@ def _half_diagonal(levels, r, n, third):
     return 0.5 * np.sqrt(acc)
 
 
-def allocate_buffers(n_dims: int, max_evaluations: int) -> DirectBuffers:
-    """Return zeroed DirectBuffers for searches in ``n_dims`` of up to ``max_evaluations``."""
-    m = max_evaluations + 2 * n_dims   # the last division may overshoot by one rectangle
-    s = n_dims * MAX_LEVEL + 1
-    i64 = np.int64
-    return DirectBuffers(
-        centres=np.zeros((m, n_dims)), levels=np.zeros((m, n_dims), dtype=i64),
-        fvals=np.zeros(m), tsum=np.zeros(m, dtype=i64), xbuf=np.zeros(n_dims),
-        size_best=np.zeros(s), size_idx=np.zeros(s, dtype=i64),
-        selected=np.zeros(s, dtype=i64), order=np.zeros(n_dims, dtype=i64),
-        perm=np.zeros(n_dims, dtype=i64), wbuf=np.zeros(n_dims), x_best=np.zeros(n_dims),
-        third=np.zeros(MAX_LEVEL + 2))
-
-
 class DirectWorkspace:
     """
     Preallocated storage for ``direct_kernel`` in ``n_dims`` up to ``max_evaluations``.
@@ -387,7 +349,7 @@ class DirectWorkspace:
             max_evaluations: evaluation budget (default: the workspace's).
             polish: extra divisions of the incumbent's rectangle after the iterations.
 
-        Returns:
+        Returns
             ``(x_best copy, f_best, evaluations, iterations)``.
 
         """

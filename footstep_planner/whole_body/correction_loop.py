@@ -16,11 +16,12 @@ from typing import NamedTuple
 
 from footstep_planner.lipm.singular_lq import LipmConstants
 from footstep_planner.whole_body.posture import BodyModel
-from footstep_planner.whole_body.zmp_correction import (apply_correction, CONTINUE,
+from footstep_planner.whole_body.zmp_correction import (align_first_frame, apply_correction,
+                                                        beyond_offset, CONTINUE,
                                                         CorrectionInputs, CorrectionSettings,
                                                         CorrectionWork, evaluate_frames,
-                                                        level_body, regenerate_com,
-                                                        STOP_DIVERGED, stop_code, zmp_error)
+                                                        level_body, regenerate_com, stop_code,
+                                                        STOP_DIVERGED, zmp_error, zmp_offset)
 import numba
 import numpy as np
 
@@ -28,7 +29,7 @@ import numpy as np
 class LoopState(NamedTuple):
     """Where the correction is; one-element arrays, so the kernels can advance it."""
 
-    cursor: np.ndarray     # (1,) int64: -1 regenerate the COM next, else next frame to evaluate
+    cursor: np.ndarray     # (1,) int64: -2 align, -1 regenerate the COM, else next frame
     iteration: np.ndarray  # (1,) int64: corrections applied so far
     fails: np.ndarray      # (1,) int64: IK failures of the current evaluation
     fz_min_n: np.ndarray   # (1,) smallest normal force of the current evaluation (N)
@@ -36,17 +37,30 @@ class LoopState(NamedTuple):
     stop: np.ndarray       # (1,) int64: CONTINUE, then the STOP_* code
     history: np.ndarray    # (max_iterations + 1,) ZMP error of every evaluation (m), NaN after
     best_pref: np.ndarray  # (2, N) the reference before the last correction (m)
+    offset_m: np.ndarray   # (2,) at the stop: the eq. 30-weighted mean error (zmp_offset)
+    beyond_m: np.ndarray   # (1,) at the stop: the distance from the fixed point (m)
 
 
 def new_loop_state(max_iterations: int, n_samples: int) -> LoopState:
     """Return the state of a correction that has not started."""
     i64 = np.int64
-    return LoopState(cursor=np.full(1, -1, dtype=i64), iteration=np.zeros(1, dtype=i64),
-                     fails=np.zeros(1, dtype=i64), fz_min_n=np.full(1, np.inf),
-                     forced=np.full(1, CONTINUE, dtype=i64),
-                     stop=np.full(1, CONTINUE, dtype=i64),
-                     history=np.full(int(max_iterations) + 1, np.nan),
-                     best_pref=np.empty((2, int(n_samples))))
+    loop = LoopState(cursor=np.zeros(1, dtype=i64), iteration=np.zeros(1, dtype=i64),
+                     fails=np.zeros(1, dtype=i64), fz_min_n=np.zeros(1),
+                     forced=np.zeros(1, dtype=i64), stop=np.zeros(1, dtype=i64),
+                     history=np.empty(int(max_iterations) + 1),
+                     best_pref=np.empty((2, int(n_samples))), offset_m=np.zeros(2),
+                     beyond_m=np.zeros(1))
+    restart(loop)
+    return loop
+
+
+def restart(loop: LoopState) -> None:
+    """Set ``loop`` back to a correction that has not started (its arrays are reused)."""
+    loop.cursor[0] = -2
+    loop.iteration[0] = 0
+    loop.forced[0] = CONTINUE
+    loop.stop[0] = CONTINUE
+    loop.history.fill(np.nan)
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
@@ -71,6 +85,10 @@ def _check(settings, lipm, inputs, work, loop):
             loop.cursor[0] = -1
             return False
     if stop != CONTINUE:
+        rho = 1.0 / lipm.lam
+        loop.offset_m[0], loop.offset_m[1] = zmp_offset(inputs.pplan, work, settings.m_frames,
+                                                        rho)
+        loop.beyond_m[0] = beyond_offset(inputs.pplan, work, settings.m_frames, rho)[0]
         loop.stop[0] = stop
         return True
     loop.best_pref[:, :] = work.pref
@@ -93,12 +111,14 @@ def advance(settings, lipm, body, inputs, work, loop, chunk_frames):
         loop: LoopState, advanced in place.
         chunk_frames: frames evaluated per piece at most.
 
-    Returns:
+    Returns
         True when ``loop.stop`` holds the STOP_* code; ``work`` then holds the posture
         and ZMP after ``loop.iteration`` corrections.
 
     """
     cursor = loop.cursor[0]
+    if cursor == -2:   # the set-up's last step, done with the first COM regeneration
+        align_first_frame(settings, body, inputs, work)
     if cursor < 0:
         regenerate_com(work.pref, inputs.x0, inputs.xdot0, lipm, work.com, work.comdot,
                        work.shape)
@@ -121,7 +141,7 @@ def correct(settings, lipm, body, inputs, work, loop):
     """
     Run the correction to its end in one compiled call, each evaluation in one piece.
 
-    Returns:
+    Returns
         ``(corrections, STOP_* code)``.
 
     """
@@ -139,10 +159,14 @@ class Correction:
     """
 
     def __init__(self, settings: CorrectionSettings, lipm: LipmConstants, body: BodyModel,
-                 inputs: CorrectionInputs, work: CorrectionWork):
+                 inputs: CorrectionInputs, work: CorrectionWork, loop: LoopState | None = None):
         self.settings, self.lipm, self.body = settings, lipm, body
         self.inputs, self.work = inputs, work
-        self.loop = new_loop_state(settings.max_iterations, work.pref.shape[1])
+        if loop is None or loop.history.shape[0] != settings.max_iterations + 1:
+            loop = new_loop_state(settings.max_iterations, work.pref.shape[1])
+        else:
+            restart(loop)
+        self.loop = loop
 
     @property
     def done(self) -> bool:

@@ -10,29 +10,26 @@ until it is within ``whole_body.zmp_tolerance_m`` of the plan. Every position an
 is checked against the URDF limits; a frame outside them makes the JointPlan infeasible
 with the joint and the time named.
 
-For the 1 ms tick the work is split (ARCHITECTURE.md, "stream it"):
+For the 1 ms tick the work is split (design note doc/design/optimizer_whole_body.md,
+"generator"):
 
 * ``first_window(plan)``: the first ``window_s`` (0.2 s, 40 frames) corrected, one call;
-* ``job(plan)``: the whole horizon (5 s) as a ``WholeBodyJob`` (``whole_body_job``) whose
+* ``job(plan)``: the whole horizon (5 s) as a ``WholeBodyJob`` (``job``) whose
   ``step(budget_s)`` does pieces of at most ``chunk_frames`` frames until the budget is
   spent, so a node can spread it over ticks; ``full(plan)`` is the same in one call.
 
-Measured (bench ``whole_body``): the corrected multi-link ZMP ends within 1-5 mm of what
-the correction can reach; the rest is an offset set by the initial state and the legs'
-angular momentum that no reference correction removes (``zmp_correction``, "What cannot
-be corrected"), 5-34 mm on the benchmark pushes, 34 mm on the paper's push with the
-planner's 0.4 m first step in 0.23 s (corrected: 37 mm).
+Both run the one correction loop (``correction_loop``); ``correction(plan, m)``,
+``solve`` and ``joint_plan`` are its public steps.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 import math
 
-from footstep_planner.config import ParamSpec, resolve
+from footstep_planner.config import resolve
 from footstep_planner.exceptions import InputError
 from footstep_planner.lipm.singular_lq import SingularLQ
 from footstep_planner.optimizer.plan_builder import last_zmp_change
-from footstep_planner.types import JointPlan, RecoveryPlan
+from footstep_planner.types import RecoveryPlan
 from footstep_planner.whole_body import zmp_correction as zc
 from footstep_planner.whole_body.correction_loop import Correction
 from footstep_planner.whole_body.job import WholeBodyJob
@@ -40,79 +37,14 @@ from footstep_planner.whole_body.joint_limits import describe_violation, LIMIT_O
 from footstep_planner.whole_body.kinematics import RobotKinematics
 from footstep_planner.whole_body.leg_ik import STATUS_TEXT
 from footstep_planner.whole_body.multilink_zmp import GRAVITY_MPS2
-from footstep_planner.whole_body.posture import (BodyModel, BodyTrajectory, leg_parameters,
-                                                 pose_frames)
+from footstep_planner.whole_body.params import STRICT_PREFIXES, WHOLE_BODY_PARAMS
+from footstep_planner.whole_body.plans import check_plan, standing_plan, WholeBodyPlan
+from footstep_planner.whole_body.posture import BodyModel, BodyTrajectory, leg_parameters
 import hrp3l_description as hrp
 import numpy as np
 
-WHOLE_BODY_PARAMS = (
-    ParamSpec('whole_body.zmp_tolerance_m', 0.005,
-              'ZMP correction stops when the multi-link ZMP is this close to the plan (m)',
-              min=1e-5, max=0.1),
-    ParamSpec('whole_body.max_zmp_error_m', 0.08,
-              'a trajectory whose multi-link ZMP stays further than this from the plan after '
-              'the correction is infeasible (m); the plan puts the ZMP at the ankle, 9 cm in '
-              'front of the heel, and the correction leaves a deliberate shift of up to ~6 cm '
-              'along the push while stepping (zmp_correction, "Nondivergence")',
-              min=0.001, max=1.0),
-    ParamSpec('whole_body.max_iterations', 5, 'cap on ZMP-correction iterations', min=0, max=50),
-    ParamSpec('whole_body.stall_ratio', 0.9,
-              'stop the correction when an iteration leaves more than this share of the '
-              'error (1 = never stop early)', min=0.1, max=1.0),
-    ParamSpec('whole_body.height_gain', 1.0,
-              'share of the multi-link COM\'s height change taken off the waist height per '
-              'iteration, so the robot\'s COM stays level as the LIPM\'s (zmp_correction.'
-              'level_body); 0 = the waist height stays at body_height_m', min=0.0, max=1.5),
-    ParamSpec('whole_body.ilc_gain', 0.8, 'share of the ZMP error fed back per iteration',
-              min=0.05, max=1.5),
-    ParamSpec('whole_body.body_height_m', round(hrp.standing_waist_height_m(), 4),
-              'waist height above the floor, designed in advance (m); 0.609 = standing '
-              'posture with the COM at 0.62 m', min=0.4, max=0.7),
-    ParamSpec('whole_body.floor_height_m', 0.0, 'height of the floor the ZMP lies on (m)',
-              min=-1.0, max=1.0),
-    ParamSpec('whole_body.window_s', 0.2, 'first window, published in the trigger tick (s)',
-              min=0.01, max=1.0),
-    ParamSpec('whole_body.horizon_s', 5.0, 'length of the full joint trajectory (s)',
-              min=0.1, max=20.0),
-    ParamSpec('whole_body.com_alignment_passes', 4,
-              'Newton steps putting the first frame\'s multi-link COM on the measured COM',
-              min=0, max=20),
-    ParamSpec('whole_body.velocity_alignment_s', 0.1,
-              'if > 0, the waist leads the COM at first so that the multi-link COM starts at '
-              'the measured velocity, the lead fading with this time constant (s). 0: the '
-              'waist starts at the measured velocity, as the paper\'s body-link state, and the '
-              'multi-link COM at about 3/4 of it: the command then starts with its DCM ~4 cm '
-              'behind the measured one on the paper\'s push, which the robot\'s stabiliser '
-              'and the plan-following trigger read as an error (measured in closed loop on '
-              'the mock: a replan every tick). '
-              'The corrected ZMP error is then larger (37 mm instead of 9 mm on the paper\'s '
-              'push): with 0 the velocity mismatch happens to cancel most of the legs\' '
-              'momentum in the eq. 30 offset (zmp_correction), an agreement bought with a '
-              'command that disagrees with the state it starts from', min=0.0, max=2.0),
-    ParamSpec('whole_body.chunk_frames', 100,
-              'frames per incremental step of the full trajectory', min=5, max=2000),
-)
-STRICT_PREFIXES = ('whole_body.',)
-
-
-def _check_plan(plan: RecoveryPlan) -> int:
-    if not isinstance(plan, RecoveryPlan):
-        raise InputError(f'expected a RecoveryPlan, got {type(plan).__name__}')
-    n = plan.n_samples
-    if not (plan.dt_s > 0.0 and math.isfinite(plan.dt_s)) or not math.isfinite(plan.t0_s):
-        raise InputError(f'plan dt_s/t0_s must be finite, dt_s > 0: {plan.dt_s}, {plan.t0_s}')
-    if not (plan.com_height_m > 0.0 and math.isfinite(plan.com_height_m)):
-        raise InputError(f'plan com_height_m must be finite and > 0: {plan.com_height_m}')
-    if n < 3:
-        raise InputError(f'plan needs at least 3 samples, has {n}')
-    for name, cols in (('zmp_ref', 2), ('com', 2), ('com_vel', 2), ('left_sole', 3),
-                       ('right_sole', 3)):
-        arr = np.asarray(getattr(plan, name))
-        if arr.shape != (n, cols):
-            raise InputError(f'plan.{name} must have shape ({n}, {cols}), got {arr.shape}')
-        if not np.all(np.isfinite(arr)):
-            raise InputError(f'plan.{name} contains non-finite values')
-    return n
+__all__ = ['standing_plan', 'STRICT_PREFIXES', 'WHOLE_BODY_PARAMS', 'WholeBodyGenerator',
+           'WholeBodyPlan']
 
 
 def _time_s(plan: RecoveryPlan, k: int) -> float:
@@ -121,8 +53,12 @@ def _time_s(plan: RecoveryPlan, k: int) -> float:
 
 
 def _fill_reference(plan: RecoveryPlan, work) -> np.ndarray:
-    """Write the plan's ZMP (two samples held) and the eq. 30 shift's ``shape`` into
-    ``work``; return a copy of the ZMP: what the correction aims at."""
+    """
+    Write the plan's ZMP and the eq. 30 shift's ``shape`` into ``work``.
+
+    Two samples are held after the plan. Returns a copy of the ZMP: what the correction
+    aims at.
+    """
     n = plan.n_samples
     work.pref[:, :n] = plan.zmp_ref.T
     work.pref[:, n:] = work.pref[:, n - 1:n]
@@ -152,14 +88,15 @@ class WholeBodyGenerator:
     """
     Whole-body trajectories from recovery plans.
 
+    Call ``warm_up()`` before the first tick. Not thread-safe: one generator per thread
+    (calls share work arrays).
+
     Args:
         params: ``whole_body.*`` values (defaults from WHOLE_BODY_PARAMS).
         model: a Pinocchio model (default HRP3L-JSK).
         gravity_mps2: the planner's g (m/s^2), read from ``params['gravity_mps2']`` when
             given there (a node's parameters carry it once for both).
 
-    Call ``warm_up()`` before the first tick. Not thread-safe: one generator per thread
-    (calls share work arrays).
     """
 
     def __init__(self, params: dict | None = None, model=None,
@@ -175,7 +112,7 @@ class WholeBodyGenerator:
         self._lq_cache: dict = {}
         self._eye = np.zeros((0, 3, 3))
         self._window_work: dict = {}
-        self._checked_plan = None
+        self._checked_plan: RecoveryPlan | None = None
         self.standing_offset = self._standing_offset()
         scratch = self.kin.scratch()
         # per-frame COM passes: none (posture.py: why not COM tracking on every frame)
@@ -190,8 +127,11 @@ class WholeBodyGenerator:
         return q[:2] - pin.centerOfMass(self.model, data, q)[:2]
 
     def _com_gain(self, scratch) -> float:
-        """Return 1 / (dCOM/dwaist) with the soles fixed, at the standing posture: the
-        legs' mass moves less than the waist, so a COM error needs a larger waist step."""
+        """
+        Return 1 / (dCOM/dwaist) with the soles fixed, at the standing posture.
+
+        The legs' mass moves less than the waist, so a COM error needs a larger waist step.
+        """
         from footstep_planner.whole_body.kinematics import frame_com
         from footstep_planner.whole_body.leg_ik import LegIK
         q0 = hrp.standing_configuration()
@@ -227,10 +167,13 @@ class WholeBodyGenerator:
         return min(int(m), plan.n_samples)
 
     def _check(self, plan: RecoveryPlan, follows_window: bool = False) -> None:
-        """Run ``_check_plan``, except for the job of the plan whose first window was just
-        made (the trigger tick asks for both; the check is not free)."""
+        """
+        Check ``plan`` (``check_plan``), unless its first window was just made.
+
+        The trigger tick asks for the window and the job of the same plan; one check is enough.
+        """
         if not (follows_window and plan is self._checked_plan):
-            _check_plan(plan)
+            check_plan(plan)
         self._checked_plan = None
 
     # ------------------------------------------------------- the correction
@@ -239,6 +182,7 @@ class WholeBodyGenerator:
         p = self.params
         return zc.CorrectionSettings(
             m_frames=int(m), max_iterations=int(p['whole_body.max_iterations']),
+            com_alignment_passes=int(p['whole_body.com_alignment_passes']),
             tolerance_m=float(p['whole_body.zmp_tolerance_m']),
             gain=float(p['whole_body.ilc_gain']), stall_ratio=float(p['whole_body.stall_ratio']),
             height_gain=float(p['whole_body.height_gain']), dt_s=float(plan.dt_s),
@@ -246,7 +190,7 @@ class WholeBodyGenerator:
             total_mass_kg=self.kin.total_mass_kg)
 
     def correction(self, plan: RecoveryPlan, m: int, work=None,
-                   settings: zc.CorrectionSettings | None = None) -> Correction:
+                   settings: zc.CorrectionSettings | None = None, loop=None) -> Correction:
         """
         Return the correction of ``plan``'s first ``m`` frames, ready to run or step.
 
@@ -255,6 +199,7 @@ class WholeBodyGenerator:
             m: frames to correct (<= plan.n_samples).
             work: CorrectionWork of plan.n_samples + 2 samples to reuse (default: new).
             settings: instead of ``settings(plan, m)`` (tests).
+            loop: a LoopState to reuse (default: new).
 
         """
         ext = plan.n_samples + 2
@@ -268,10 +213,11 @@ class WholeBodyGenerator:
                                     left, eye, right, eye, 1.0 + lead)
         inputs = zc.CorrectionInputs(np.ascontiguousarray(plan.com[0], dtype=np.float64),
                                      np.ascontiguousarray(plan.com_vel[0], dtype=np.float64),
-                                     pplan, trajectory)
-        self._align_first_frame(inputs, work, lead)
+                                     pplan, trajectory, lead)
         lipm = self.lq(plan.dt_s, plan.com_height_m).constants
-        return Correction(settings or self.settings(plan, m), lipm, self.body, inputs, work)
+        # the first frame is aligned on the measured COM by the loop's first piece
+        return Correction(settings or self.settings(plan, m), lipm, self.body, inputs, work,
+                          loop)
 
     def _waist_lead(self, plan: RecoveryPlan, ext: int) -> np.ndarray:
         """
@@ -288,29 +234,17 @@ class WholeBodyGenerator:
             lead[:] = (self.body.com_gain - 1.0) * np.exp(-plan.dt_s * np.arange(ext) / tau)
         return lead
 
-    def _align_first_frame(self, inputs, work, lead: np.ndarray) -> None:
-        """Put the first frame's multi-link COM on the measured COM (Newton steps on the
-        waist offset, ``com_alignment_passes``) and keep that offset for every frame."""
-        x0 = inputs.x0
-        work.com[:, 0] = x0
-        work.offset[:, 0] -= lead[0] * x0
-        pose_frames(0, 1, work.com, work.offset, inputs.trajectory, self.body,
-                    self.params['whole_body.com_alignment_passes'], work.base_p, work.q,
-                    work.status)
-        aligned = work.offset[:, 0] + lead[0] * x0   # waist - COM at the first frame
-        work.offset[:, :] = aligned[:, None] - lead[None, :] * x0[:, None]
-
-    def solve(self, plan: RecoveryPlan, correction: Correction) -> 'WholeBodyPlan':
+    def solve(self, plan: RecoveryPlan, correction: Correction) -> WholeBodyPlan:
         """Run ``correction`` to its end in one call; return the JointPlan it gives."""
         correction.run()
         return self.joint_plan(plan, correction)
 
     # -------------------------------------------------------------- public
-    def first_window(self, plan: RecoveryPlan, n_frames: int | None = None) -> JointPlan:
+    def first_window(self, plan: RecoveryPlan, n_frames: int | None = None) -> WholeBodyPlan:
         """
         Return the first ``n_frames`` (default ``window_s`` worth) corrected, in one call.
 
-        Raises:
+        Raises
             InputError: for a malformed plan or ``n_frames``.
 
         """
@@ -319,14 +253,17 @@ class WholeBodyGenerator:
         m = self._frames(plan, self.params['whole_body.window_s'], n_frames)
         ext = plan.n_samples + 2
         if ext not in self._window_work:  # the work arrays are reused in every trigger tick
-            self._window_work[ext] = zc.allocate_work(ext)
-        return self.solve(plan, self.correction(plan, m, self._window_work[ext]))
+            self._window_work[ext] = (zc.allocate_work(ext), None)
+        work, loop = self._window_work[ext]
+        correction = self.correction(plan, m, work, loop=loop)
+        self._window_work[ext] = (work, correction.loop)
+        return self.solve(plan, correction)
 
-    def full(self, plan: RecoveryPlan) -> JointPlan:
+    def full(self, plan: RecoveryPlan) -> WholeBodyPlan:
         """
         Return the whole horizon (``horizon_s``, at most the plan) corrected, in one call.
 
-        Raises:
+        Raises
             InputError: for a malformed plan.
 
         """
@@ -336,9 +273,11 @@ class WholeBodyGenerator:
 
     def job(self, plan: RecoveryPlan) -> WholeBodyJob:
         """
-        Return the whole horizon as a resumable job (``step(budget_s)`` until True).
+        Return the whole horizon's correction as a resumable WholeBodyJob.
 
-        Raises:
+        Call its ``step(budget_s)`` until it returns True.
+
+        Raises
             InputError: for a malformed plan.
 
         """
@@ -347,8 +286,12 @@ class WholeBodyGenerator:
                                                      None))
 
     def warm_up(self) -> None:
-        """Compile and touch every kernel and Python path (seconds the first time, cached on
-        disk after), with a tolerance no plan meets so the correction branches run too."""
+        """
+        Compile and touch every kernel and Python path.
+
+        Seconds the first time, cached on disk after; with a tolerance no plan meets, so the
+        correction's branches run too.
+        """
         plan = standing_plan(n_samples=300)
         plan.zmp_ref[100:, 0] = 0.02   # a small ZMP shift: the COM moves, the legs follow
         plan.com[:], plan.com_vel[:] = 0.0, 0.0
@@ -365,18 +308,20 @@ class WholeBodyGenerator:
             self.params.update(saved)
 
     # ------------------------------------------------------------- results
-    def joint_plan(self, plan: RecoveryPlan, correction: Correction) -> 'WholeBodyPlan':
-        """Return the JointPlan of a finished ``correction``: joints, velocities, the
-        multi-link ZMP and COM, feasibility with the reason."""
+    def joint_plan(self, plan: RecoveryPlan, correction: Correction) -> WholeBodyPlan:
+        """
+        Return the JointPlan of a finished ``correction``.
+
+        Joints, velocities, the multi-link ZMP and COM, feasibility with the reason.
+        """
         m, work = correction.settings.m_frames, correction.work
         q = work.q[:m].copy()
         vel = np.empty_like(q)
         limits = limits_kernel(work.q, m, plan.dt_s, self.lower, self.upper,
                                self.velocity_limit, vel)
         reason = self._infeasibility(plan, correction, q, vel, limits)
-        rho = 1.0 / correction.lipm.lam
-        offset = np.array(zc.zmp_offset(correction.inputs.pplan, work, m, rho))
-        beyond = zc.beyond_offset(correction.inputs.pplan, work, m, rho)[0]
+        offset = correction.loop.offset_m.copy()
+        beyond = float(correction.loop.beyond_m[0])
         feasible = not reason
         if feasible and correction.stop != zc.STOP_CONVERGED:
             tol = self.params['whole_body.zmp_tolerance_m']
@@ -400,15 +345,20 @@ class WholeBodyGenerator:
                              zmp_offset_m=offset, zmp_error_beyond_offset_m=beyond)
 
     def _infeasibility(self, plan, correction, q, vel, limits) -> str:
-        """Return why the corrected trajectory cannot be executed, '' when it can: the IK
-        (unless a joint limit is broken earlier), the floor, a joint limit, the ZMP error."""
+        """
+        Return why the corrected trajectory cannot be executed, '' when it can.
+
+        In this order: the IK (unless a joint limit is broken earlier), the floor, a joint
+        limit, the ZMP error.
+        """
         bad_k, bad_j, kind = limits
         stop, work, m = correction.stop, correction.work, correction.settings.m_frames
         if stop == zc.STOP_IK_FAILED:
             ik_bad = int(np.flatnonzero(np.any(work.status[:m + 2] != 0, axis=1))[0])
             if not (kind != LIMIT_OK and bad_k < ik_bad):
                 leg = 0 if work.status[ik_bad, 0] != 0 else 1
-                return (f'{("left", "right")[leg]} leg unreachable at t={_time_s(plan, ik_bad):.3f} s '
+                t_s = _time_s(plan, ik_bad)
+                return (f'{("left", "right")[leg]} leg unreachable at t={t_s:.3f} s '
                         f'(frame {ik_bad}): {STATUS_TEXT[int(work.status[ik_bad, leg])]}')
         if stop == zc.STOP_FLOOR_PULL:
             fz = (np.diff(work.h[:m + 1, 2]) / plan.dt_s
@@ -426,38 +376,3 @@ class WholeBodyGenerator:
                     f'iterations, the multi-link ZMP is still {correction.error_m * 1e3:.1f} '
                     f'mm off the plan (limit {limit * 1e3:.0f} mm)')
         return ''
-
-
-@dataclass
-class WholeBodyPlan(JointPlan):
-    """A JointPlan plus the multi-link COM (M, 2) m and its velocity (M, 2) m/s (from the
-    momentum, forward differences) of the same frames: what the robot's COM does when it
-    executes the joints, which is not the plan's point mass (the swing leg, the ZMP
-    correction). The trigger compares the measured state with it (``trigger``).
-
-    ``zmp_offset_m`` (2,) m: the eq. 30-weighted mean of the multi-link ZMP's error over
-    the M frames (``zmp_correction.zmp_offset``); always ``zmp_error_m >= |zmp_offset_m|``.
-    Over a horizon much longer than 1/omega (the full 5 s) it is the part of the error set
-    by the initial state and the legs' angular momentum, which no correction removes.
-    ``zmp_error_beyond_offset_m``: how far the error is from the correction's fixed point
-    (``zmp_correction.beyond_offset``), i.e. what more iterations could still remove."""
-
-    com_multilink: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    com_vel_multilink: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    zmp_offset_m: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
-    zmp_error_beyond_offset_m: float = math.nan
-
-
-def standing_plan(n_samples: int = 1000, dt_s: float = 0.005, t0_s: float = 0.0) -> RecoveryPlan:
-    """Return a plan that stands still in the nominal posture (warm-up, tests, benchmarks)."""
-    n = int(n_samples)
-    y = hrp.HIP_OFFSET_Y_M
-    zeros2 = np.zeros((n, 2))
-    left = np.tile([0.0, y, 0.0], (n, 1))
-    right = np.tile([0.0, -y, 0.0], (n, 1))
-    ones = np.ones(n, dtype=bool)
-    return RecoveryPlan(t0_s=t0_s, dt_s=dt_s, com_height_m=hrp.NOMINAL_COM_HEIGHT_M,
-                        footsteps=(), zmp_ref=zeros2.copy(), com=zeros2.copy(),
-                        com_vel=zeros2.copy(), left_sole=left, right_sole=right,
-                        left_contact=ones, right_contact=ones.copy(), cost=0.0, evaluations=0,
-                        feasible=True)

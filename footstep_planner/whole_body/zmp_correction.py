@@ -62,6 +62,7 @@ class CorrectionSettings(NamedTuple):
 
     m_frames: int         # frames corrected (the window), M <= N - 2
     max_iterations: int
+    com_alignment_passes: int  # Newton steps aligning the first frame's COM
     tolerance_m: float    # converged when the ZMP error is within this
     gain: float           # share of the error fed back per iteration
     stall_ratio: float    # stop when an iteration leaves more than this share
@@ -79,6 +80,7 @@ class CorrectionInputs(NamedTuple):
     xdot0: np.ndarray     # (2,) its velocity (m/s)
     pplan: np.ndarray     # (2, N) the plan's ZMP (m)
     trajectory: BodyTrajectory  # the waist height is levelled in place
+    waist_lead: np.ndarray  # (N,) trajectory.scale - 1: how much the waist leads the COM
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
@@ -105,6 +107,26 @@ def regenerate_com(pref, x0, xdot0, lipm, com, comdot, shape):
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
+def align_first_frame(settings, body, inputs, work):
+    """
+    Put the first frame's multi-link COM on the measured COM, then keep that offset.
+
+    Newton steps on the waist offset of frame 0 (``com_alignment_passes``); every frame's
+    offset is then the aligned waist-minus-COM, less the waist lead times the COM.
+    """
+    x0, lead, offset = inputs.x0, inputs.waist_lead, work.offset
+    for ax in range(2):
+        work.com[ax, 0] = x0[ax]
+        offset[ax, 0] -= lead[0] * x0[ax]
+    pose_frames(0, 1, work.com, offset, inputs.trajectory, body, settings.com_alignment_passes,
+                work.base_p, work.q, work.status)
+    for ax in range(2):
+        aligned = offset[ax, 0] + lead[0] * x0[ax]   # waist - COM at the first frame
+        for k in range(offset.shape[1]):
+            offset[ax, k] = aligned - lead[k] * x0[ax]
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
 def evaluate_frames(start, stop, settings, body, inputs, work):
     """
     Pose frames start..stop-1 (posture up to stop+1), their momentum and multi-link ZMP.
@@ -127,8 +149,7 @@ def evaluate_frames(start, stop, settings, body, inputs, work):
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def zmp_error(pplan, work, m_frames):
-    """Return the largest horizontal distance (m) of the multi-link ZMP from ``pplan``
-    over frames < M."""
+    """Return the largest distance (m) of the multi-link ZMP from ``pplan`` (frames < M)."""
     zmp = work.zmp
     worst = 0.0
     for k in range(m_frames):
