@@ -12,7 +12,11 @@ MODEL = hrp.load_model()
 
 
 def _tilted_model(seed=0):
-    """The robot with every joint placement rotated: exercises the general (non-flat) path."""
+    """
+    Return the robot with every joint placement rotated.
+
+    It exercises the general (non-flat) path.
+    """
     model = hrp.load_model()
     rng = np.random.default_rng(seed)
     for j in range(2, model.njoints):

@@ -99,12 +99,12 @@ def test_target_on_the_ankle_centre_is_flagged():
 
 
 @pytest.mark.parametrize('bad, match', [
-    (dict(waist_pos=[np.nan, 0, 0]), 'waist_pos contains non-finite'),
-    (dict(sole_rot=np.eye(2)), 'sole_rot must have shape'),
+    ({'waist_pos': [np.nan, 0, 0]}, 'waist_pos contains non-finite'),
+    ({'sole_rot': np.eye(2)}, 'sole_rot must have shape'),
 ])
 def test_bad_input_is_a_clear_error(bad, match):
-    args = dict(waist_pos=np.zeros(3), waist_rot=np.eye(3), sole_pos=[0, 0.09, -0.5],
-                sole_rot=np.eye(3))
+    args = {'waist_pos': np.zeros(3), 'waist_rot': np.eye(3), 'sole_pos': [0, 0.09, -0.5],
+            'sole_rot': np.eye(3)}
     args.update(bad)
     with pytest.raises(ValueError, match=match):
         LegIK('left').solve(**args)

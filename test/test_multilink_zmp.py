@@ -16,9 +16,10 @@ Q0 = hrp.standing_configuration()
 
 def _wiggle(t):
     """
-    A smooth whole-body motion: waist sways and bobs, every joint oscillates.
+    Return q (19,), v (18,), a (18,) of a smooth whole-body motion at time t.
 
-    Returns q (19,), v (18,), a (18,) at time t (waist upright, so local = world axes).
+    The waist sways and bobs, every joint oscillates; the waist is upright, so local =
+    world axes.
     """
     w = np.linspace(3.0, 7.0, 12)
     amp = np.linspace(0.05, 0.15, 12)

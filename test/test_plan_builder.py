@@ -1,7 +1,10 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Plan assembly: world frame, clock, held tail, COM from the core; the zero-step test
-against an explicit convex hull (lipm_sim)."""
+"""
+Plan assembly: world frame, clock, held tail, COM from the core.
+
+The zero-step test is checked against an explicit convex hull (lipm_sim).
+"""
 from footstep_planner.lipm.simulator import support_polygon
 from footstep_planner.lipm.singular_lq import SingularLQ
 from footstep_planner.optimizer.plan_builder import (build_zero_step_plan, inside_double_support,

@@ -135,8 +135,8 @@ def test_swinging_foot_steps_first_and_may_land_sooner():
                                           ('zmp', (None, 0.0)), ('left_sole', (0.0,)),
                                           ('time_s', math.nan), ('com_vel', (500.0, 0.0))])
 def test_bad_state_raises_input_error_naming_the_field(field, value):
-    kw = dict(zmp=(0, 0), com=(0, 0), com_vel=(0.5, 0), left_sole=(0, 0.09),
-              right_sole=(0, -0.09), time_s=0.0)
+    kw = {'zmp': (0, 0), 'com': (0, 0), 'com_vel': (0.5, 0), 'left_sole': (0, 0.09),
+          'right_sole': (0, -0.09), 'time_s': 0.0}
     kw[field] = value
     with pytest.raises(InputError, match=field):
         PLANNER.replan(PlannerState(**kw))

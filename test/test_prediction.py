@@ -33,9 +33,13 @@ def test_standing_holds_the_measured_zmp():
 @given(t0=st.floats(0.0, 2e9), start=st.integers(-50, 1100), lead_ms=st.floats(0.0, 300.0),
        frac=st.floats(0.0, 1.0))
 def test_pieces_cover_the_interval_and_carry_the_offset(t0, start, lead_ms, frac):
-    """The pieces tile [from, to] exactly (the loop ends for any times, also on sample
-    boundaries far from 0 where the floor of (t - t0)/dt rounds), each the command's ZMP
-    plus the offset measured at the start."""
+    """
+    Check that the pieces tile [from, to] exactly and carry the offset.
+
+    The loop ends for any times, also on sample boundaries far from 0 where the floor of
+    (t - t0)/dt rounds; each piece is the command's ZMP plus the offset measured at the
+    start.
+    """
     dt = 0.005
     ref = np.stack([np.arange(1001) * 1e-3, np.zeros(1001)], axis=1)
     t_from = t0 + (start + frac) * dt

@@ -238,10 +238,10 @@ def test_eq30_converges_to_the_continuous_capture_point_condition_at_first_order
 
 
 @pytest.mark.parametrize('kwargs, name', [
-    (dict(dt_s=0.0), 'dt_s'), (dict(dt_s=-1e-3), 'dt_s'), (dict(com_height_m=0), 'com_height_m'),
-    (dict(com_height_m=float('nan')), 'com_height_m'), (dict(gravity_mps2=float('inf')),
-                                                        'gravity_mps2'),
-    (dict(discretization='rk4'), 'discretization')])
+    ({'dt_s': 0.0}, 'dt_s'), ({'dt_s': -1e-3}, 'dt_s'), ({'com_height_m': 0}, 'com_height_m'),
+    ({'com_height_m': float('nan')}, 'com_height_m'),
+    ({'gravity_mps2': float('inf')}, 'gravity_mps2'),
+    ({'discretization': 'rk4'}, 'discretization')])
 def test_bad_construction_is_refused_with_the_argument_named(kwargs, name):
     with pytest.raises(ValueError, match=name):
         SingularLQ(**kwargs)

@@ -12,8 +12,12 @@ import pytest
 
 
 def cycloid(tau, distance_m, height_m: float, duration_s: float):
-    """The module docstring's formulas, continuous (the independent reference): offset
-    along the swing (m), height (m), their velocities (m/s) and accelerations (m/s^2)."""
+    """
+    Return the module docstring's cycloid, continuous (the independent reference).
+
+    Offset along the swing (m), height (m), their velocities (m/s) and accelerations
+    (m/s^2).
+    """
     tau = np.asarray(tau, dtype=np.float64)
     th = TWO_PI * tau
     s, c = np.sin(th), np.cos(th)

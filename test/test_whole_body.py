@@ -33,8 +33,12 @@ def gen():
 
 
 def _configuration(plan, joint_plan, k):
-    """The full Pinocchio configuration of frame k: the waist is not in the JointPlan, so it
-    is recovered from the left leg (any waist pose with both soles right would do)."""
+    """
+    Return the full Pinocchio configuration of frame k.
+
+    The waist is not in the JointPlan, so it is recovered from the left leg (any waist pose
+    with both soles right would do).
+    """
     data = MODEL.createData()
     q = hrp.standing_configuration()
     q[7:] = joint_plan.positions[k]
@@ -168,9 +172,12 @@ def test_velocity_alignment_makes_the_com_velocity_continuous():
 
 @pytest.mark.parametrize('name', ['forward', 'backward', 'diagonal'])
 def test_the_commanded_com_is_the_robots_and_ends_where_the_plan_ends(gen, name):
-    """``com_multilink`` is the COM Pinocchio finds in the joint trajectory; with the
-    packaged config it starts at the measured state and, the eq. 30 shift kept to the
-    stepping phase, comes to rest on the plan's final support, not a residual away."""
+    """
+    Check ``com_multilink`` against Pinocchio's COM of the joint trajectory.
+
+    With the packaged config it starts at the measured state and, the eq. 30 shift kept to
+    the stepping phase, comes to rest on the plan's final support, not a residual away.
+    """
     plan = PLANS[name]
     jp = gen.full(plan)
     assert jp.feasible, jp.reason

@@ -22,8 +22,8 @@ def gen():
 
 def _run(gen, plan, m, max_iterations, gain=0.8, tol=0.005, height_gain=0.0):
     settings = gen.settings(plan, m)._replace(max_iterations=max_iterations, tolerance_m=tol,
-                                               gain=gain, stall_ratio=1.0,
-                                               height_gain=height_gain)
+                                              gain=gain, stall_ratio=1.0,
+                                              height_gain=height_gain)
     prob = gen.correction(plan, m, settings=settings)
     prob.run()
     return prob.iterations, prob.stop, prob.loop.history, prob
@@ -66,8 +66,8 @@ def test_apply_correction_feeds_back_the_aligned_error():
     np.testing.assert_allclose(pref[:, n - 2:], pref[:, n - 3:n - 2].repeat(2, axis=1))
 
 
-@pytest.mark.parametrize('kw', [dict(vx0=0.0), dict(vx0=0.2), dict(vx0=-0.2),
-                                dict(vx0=0.2, vy0=0.1, first='left')])
+@pytest.mark.parametrize('kw', [{'vx0': 0.0}, {'vx0': 0.2}, {'vx0': -0.2},
+                                {'vx0': 0.2, 'vy0': 0.1, 'first': 'left'}])
 def test_correction_converges_within_tolerance(gen, kw):
     plan = wb_plans.step_plan(**kw)
     its0, _, h0, _ = _run(gen, plan, 1000, 0)
@@ -125,7 +125,7 @@ def test_a_shaped_shift_removes_the_residual_and_leaves_the_rest_alone():
 
 @pytest.fixture(scope='module')
 def paper_push_plan():
-    """The planner's plan for the paper's push (597 N forward), as the bench makes it."""
+    """Return the planner's plan for the paper's push (597 N forward), as the bench does."""
     from footstep_planner.bench.whole_body import PAPER_PUSH, push_state
     from footstep_planner.optimizer.planner import FootPlacementPlanner
     planner = FootPlacementPlanner.from_yaml()
@@ -164,9 +164,13 @@ def test_level_body_keeps_the_multilink_com_level(aligned_gen, paper_push_plan):
 
 def test_a_level_body_lets_the_correction_converge_on_the_paper_push(aligned_gen,
                                                                      paper_push_plan):
-    """With the waist at one height the error grows after two iterations (the vertical
-    terms are not a constant the projection removes); levelled, it falls every iteration
-    and ends within 10 % of the bound no correction can go below."""
+    """
+    Check that levelling the body makes the error fall every iteration on the paper's push.
+
+    With the waist at one height the error grows after two iterations (the vertical terms
+    are not a constant the projection removes); levelled, it falls every iteration and ends
+    within 10 % of the bound no correction can go below.
+    """
     plan, m = paper_push_plan, paper_push_plan.n_samples
     _, stop_flat, h_flat, _ = _run(aligned_gen, plan, m, 5, tol=1e-5)
     its, stop, hist, prob = _run(aligned_gen, plan, m, 5, tol=1e-5, height_gain=1.0)
@@ -191,9 +195,13 @@ def test_zmp_offset_is_the_weighted_mean_error_and_a_lower_bound(gen, paper_push
 @pytest.mark.parametrize('height_gain', [0.0, 1.0])
 def test_the_correction_moves_the_offset_little_and_the_error_towards_it(
         aligned_gen, paper_push_plan, height_gain):
-    """The offset is set by the initial state and the legs' momentum, not by the reference
-    (zmp_correction, "What cannot be corrected"): iterations that cut the error by 5x move
-    it by less than 20 %, and with a level body the error ends near it."""
+    """
+    Check that the correction moves the offset little and the error towards it.
+
+    The offset is set by the initial state and the legs' momentum, not by the reference
+    (design note, "zmp_correction"): iterations that cut the error by 5x move it by less
+    than 20 %, and with a level body the error ends near it.
+    """
     plan, m = paper_push_plan, paper_push_plan.n_samples
     offsets, errors = [], []
     for max_iterations in (0, 1, 3, 5):
@@ -210,8 +218,11 @@ def test_the_correction_moves_the_offset_little_and_the_error_towards_it(
 
 
 def test_beyond_offset_is_zero_exactly_at_the_fixed_point():
-    """An error that is a multiple of ``shape`` is the correction's fixed point: distance 0
-    and the level is the multiple; any other error is some distance from it."""
+    """
+    Check that an error that is a multiple of ``shape`` is the correction's fixed point.
+
+    Distance 0 and the level is the multiple; any other error is some distance from it.
+    """
     rng = np.random.default_rng(3)
     n = 800
     work = zc.allocate_work(n)

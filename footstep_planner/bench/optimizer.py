@@ -41,14 +41,14 @@ def _eval_batch(zs, prob):
 def pushed_states(n: int, width_m: float, seed: int = 0):
     """``n`` varied states just after a push: DCM outside the support, some mid-step."""
     rng = np.random.default_rng(seed)
-    out = []
+    out: list = []
     while len(out) < n:
         ang = rng.uniform(0, 2 * math.pi)
         speed = rng.uniform(0.25, 1.3)
         com = rng.uniform(-0.04, 0.04, 2)
         zmp = rng.uniform([-0.06, -0.06], [0.06, 0.06])
-        contacts = (True, True) if rng.random() < 0.8 else ((True, False) if rng.random() < 0.5
-                                                          else (False, True))
+        contacts = (True, True) if rng.random() < 0.8 else (
+            (True, False) if rng.random() < 0.5 else (False, True))
         out.append(PlannerState(zmp=tuple(zmp), com=tuple(com),
                                 com_vel=(speed * math.cos(ang), speed * math.sin(ang)),
                                 left_sole=(rng.uniform(-0.03, 0.03), width_m / 2),
@@ -59,8 +59,11 @@ def pushed_states(n: int, width_m: float, seed: int = 0):
 
 
 def _evaluation_times(planner, states) -> list:
-    """Return the time (s) per evaluation of 2000 candidates spread over each state's box
-    (a compiled loop over candidates, per call)."""
+    """
+    Return the time (s) per evaluation, one batch per state.
+
+    A compiled loop over 2000 candidates spread over each state's box, per call.
+    """
     prob = planner.problem
     _, _, _, lo, hi = planner.prepare(states[0])
     zs = lo + (hi - lo) * np.random.default_rng(1).random((2000, 3))
@@ -85,8 +88,12 @@ def _scipy_direct(planner, bounds, max_iterations: int) -> tuple:
 
 
 def _searches(planner, states) -> dict:
-    """Return per state: our search's time (s) and evaluations, scipy's with the same
-    budget and with equal division rounds, whether ours is within 1 %, the replan's time."""
+    """
+    Return the per-state figures of our search, scipy's and the replan.
+
+    Our search's time (s) and evaluations, scipy's with the same budget and with equal
+    division rounds, whether ours is within 1 %, the replan's time (s).
+    """
     out: dict = {k: [] for k in ('opt_s', 'evals', 'scipy_s', 'scipy_evals', 'ok', 'rounds_s',
                                  'rounds_evals', 'rounds_ok', 'replan_s')}
     clock = time.perf_counter

@@ -25,11 +25,11 @@ import numpy as np
 
 TARGETS = {'whole_body_first_200ms_us_median': 500.0, 'whole_body_5s_ms_median': 20.0,
            'ilc_zmp_error_mm': 5.0, 'ilc_iterations': 5}
-PAPER_PUSH = dict(direction=(1.0, 0.0), peak_n=597.0)
+PAPER_PUSH = {'direction': (1.0, 0.0), 'peak_n': 597.0}
 
 
 def push_state(direction, peak_n, width_m, duration_s=0.1, trigger_m=0.03) -> PlannerState:
-    """Return the state when a standing robot pushed by a half-sine force has moved ``trigger_m``."""
+    """Return the state when a robot pushed by a half-sine force has moved ``trigger_m`` (m)."""
     sim = LipmSimulator(dt_s=0.001)
     stab = DcmStabilizer(sim.omega)
     d = np.asarray(direction, float) / np.linalg.norm(direction)
@@ -48,7 +48,7 @@ def push_state(direction, peak_n, width_m, duration_s=0.1, trigger_m=0.03) -> Pl
 
 def _plans(planner, quick):
     width = planner.params['limits.nominal_width_m']
-    pushes = [PAPER_PUSH] + [dict(direction=(math.cos(a), math.sin(a)), peak_n=f)
+    pushes = [PAPER_PUSH] + [{'direction': (math.cos(a), math.sin(a)), 'peak_n': f}
                              for f in (300.0, 400.0)
                              for a in np.linspace(0, 2 * math.pi, 4 if quick else 8,
                                                   endpoint=False)]
@@ -89,8 +89,11 @@ def _timings(gen, plans, runs: int) -> tuple:
 
 
 def _pinocchio_baselines(gen, plan, runs: int) -> tuple:
-    """Return the durations (s) of one Pinocchio evaluation of the multi-link ZMP of the
-    first window's frames and of the whole horizon's, on the corrected posture."""
+    """
+    Return the durations (s) of one Pinocchio multi-link ZMP evaluation.
+
+    Of the first window's frames and of the whole horizon's, on the corrected posture.
+    """
     zml = MultiLinkZmp(gen.model)
     correction = gen.correction(plan, plan.n_samples)
     gen.solve(plan, correction)
@@ -103,44 +106,53 @@ def _pinocchio_baselines(gen, plan, runs: int) -> tuple:
 
 
 def _plan_figures(gen, push: dict, plan) -> dict:
-    """Return the correction's figures on one plan: uncorrected and corrected error (mm),
-    the lower bound, iterations, feasibility."""
+    """
+    Return the correction's figures on one plan.
+
+    Uncorrected and corrected error (mm), the lower bound, iterations, feasibility.
+    """
     gen.params['whole_body.max_iterations'] = 0
     raw = gen.full(plan)
     gen.params['whole_body.max_iterations'] = 5
     jp = gen.full(plan)
-    return dict(direction=[round(c, 3) for c in push['direction']], peak_n=push['peak_n'],
-                planner_feasible=bool(plan.feasible),
-                steps=[(s.side, round(s.x, 3), round(s.y, 3), round(float(s.t_land_s), 3))
-                       for s in plan.footsteps],
-                uncorrected_mm=raw.zmp_error_m * 1e3, corrected_mm=jp.zmp_error_m * 1e3,
-                lower_bound_mm=float(np.hypot(*jp.zmp_offset_m) * 1e3),
-                beyond_offset_mm=jp.zmp_error_beyond_offset_m * 1e3,
-                iterations=jp.ilc_iterations, converged=jp.converged, feasible=jp.feasible,
-                reason=jp.reason)
+    return {'direction': [round(c, 3) for c in push['direction']], 'peak_n': push['peak_n'],
+            'planner_feasible': bool(plan.feasible),
+            'steps': [(s.side, round(s.x, 3), round(s.y, 3), round(float(s.t_land_s), 3))
+                      for s in plan.footsteps],
+            'uncorrected_mm': raw.zmp_error_m * 1e3, 'corrected_mm': jp.zmp_error_m * 1e3,
+            'lower_bound_mm': float(np.hypot(*jp.zmp_offset_m) * 1e3),
+            'beyond_offset_mm': jp.zmp_error_beyond_offset_m * 1e3,
+            'iterations': jp.ilc_iterations, 'converged': jp.converged, 'feasible': jp.feasible,
+            'reason': jp.reason}
 
 
 def _error_figures(per_plan: list, paper_plan) -> tuple:
-    """Return the iteration and ZMP-error summaries, the paper's push beside the same push
-    with the other choices: the waist (the paper's body link) rather than the multi-link COM
-    starting at the measured velocity, and the waist at one height."""
+    """
+    Return the iteration and ZMP-error summaries.
+
+    The paper's push beside the same push with the other choices: the waist (the paper's
+    body link) rather than the multi-link COM starting at the measured velocity, and the
+    waist at one height.
+    """
     paper = per_plan[0]
     body_link = WholeBodyGenerator({'whole_body.velocity_alignment_s': 0.0}).full(paper_plan)
     flat_waist = WholeBodyGenerator({'whole_body.height_gain': 0.0}).full(paper_plan)
     errors = np.array([p['corrected_mm'] for p in per_plan if p['feasible']] or [np.nan])
     iters = np.array([p['iterations'] for p in per_plan if p['feasible']] or [np.nan])
-    iterations = dict(paper_push=paper['iterations'], median=float(np.nanmedian(iters)),
-                      max=float(np.nanmax(iters)))
-    error = dict(paper_push=paper['corrected_mm'], paper_push_uncorrected=paper['uncorrected_mm'],
-                 paper_push_converged=paper['converged'], paper_push_feasible=paper['feasible'],
-                 paper_push_lower_bound=paper['lower_bound_mm'],
-                 paper_push_beyond_offset=paper['beyond_offset_mm'],
-                 paper_push_over_lower_bound=paper['corrected_mm'] / paper['lower_bound_mm'],
-                 paper_push_body_link_velocity=body_link.zmp_error_m * 1e3,
-                 paper_push_body_link_velocity_lower_bound=float(
-                     np.hypot(*body_link.zmp_offset_m) * 1e3),
-                 paper_push_waist_at_one_height=flat_waist.zmp_error_m * 1e3,
-                 median=float(np.nanmedian(errors)), p99=float(np.nanpercentile(errors, 99)))
+    iterations = {'paper_push': paper['iterations'], 'median': float(np.nanmedian(iters)),
+                  'max': float(np.nanmax(iters))}
+    error = {'paper_push': paper['corrected_mm'],
+             'paper_push_uncorrected': paper['uncorrected_mm'],
+             'paper_push_converged': paper['converged'],
+             'paper_push_feasible': paper['feasible'],
+             'paper_push_lower_bound': paper['lower_bound_mm'],
+             'paper_push_beyond_offset': paper['beyond_offset_mm'],
+             'paper_push_over_lower_bound': paper['corrected_mm'] / paper['lower_bound_mm'],
+             'paper_push_body_link_velocity': body_link.zmp_error_m * 1e3,
+             'paper_push_body_link_velocity_lower_bound': float(
+                 np.hypot(*body_link.zmp_offset_m) * 1e3),
+             'paper_push_waist_at_one_height': flat_waist.zmp_error_m * 1e3,
+             'median': float(np.nanmedian(errors)), 'p99': float(np.nanpercentile(errors, 99))}
     return iterations, error
 
 

@@ -1,7 +1,9 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Where the robot will be when a new command acts: the LIPM run forward from a measured
-sample to the execution time of the replan's first trajectory point.
+"""
+Where the robot will be when a new command acts: the LIPM run forward.
+
+From a measured sample to the execution time of the replan's first trajectory point.
 
 Between the sample's stamp ``s`` and the execution time ``t_exec`` the robot still follows
 the command it has. The prediction assumes its balance control keeps the ZMP offset from
@@ -41,8 +43,10 @@ def lipm_forward(com, com_vel, zmp_pieces, omega: float):
 
 
 def command_zmp_pieces(zmp_meas, t_from_s: float, t_to_s: float, command=None):
-    """Return the ZMP pieces from ``t_from_s`` to ``t_to_s`` (s): the command's ZMP plus the
-    offset measured at ``t_from_s``.
+    """
+    Return the ZMP pieces (m) from ``t_from_s`` to ``t_to_s`` (s).
+
+    The command's ZMP plus the offset measured at ``t_from_s``.
 
     Args:
         zmp_meas: measured ZMP (x, y) m at ``t_from_s``.
@@ -51,6 +55,7 @@ def command_zmp_pieces(zmp_meas, t_from_s: float, t_to_s: float, command=None):
         command: ``(t0_s, dt_s, zmp_ref (N, 2) m)`` of the running plan, or None while
             standing (the measured ZMP is then held). Before ``t0_s`` and after the last
             sample the end values hold.
+
     """
     if t_to_s <= t_from_s:
         return []

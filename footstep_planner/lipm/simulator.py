@@ -6,8 +6,9 @@ An independent continuous-time LIPM with a DCM stabiliser, for push benchmarks a
 Not the planner's model: the COM obeys ``m x'' = m omega^2 (x - p) + F`` integrated by RK4
 (zero-order hold of the ZMP over each step), so a plan made with the planner's discrete
 model meets the real pendulum's dynamics here. Like a real robot, a stabiliser under the
-planner moves the ZMP inside the sole to track the planned divergent component
-(NOTES.md "Closing the loop"): without it any state error grows like e^(omega t).
+planner moves the ZMP inside the sole to track the planned divergent component: without it
+any state error grows like e^(omega t) (design note doc/design/optimizer_whole_body.md,
+"simulator").
 """
 from __future__ import annotations
 
@@ -37,8 +38,11 @@ class LipmSimulator:
         self.time_s = 0.0
 
     def step(self, zmp, force_n=(0.0, 0.0)) -> None:
-        """Advance ``dt_s`` with the ZMP ``zmp`` (2,) m held and a horizontal external force
-        ``force_n`` (2,) N on the COM (RK4)."""
+        """
+        Advance ``dt_s`` (RK4) with the ZMP held and an external force on the COM.
+
+        ``zmp`` (2,) m is held over the step; ``force_n`` (2,) N is horizontal.
+        """
         p = np.asarray(zmp, dtype=float)
         f = np.asarray(force_n, dtype=float) / self.mass_kg
         w2 = self.omega ** 2
@@ -81,7 +85,7 @@ class DcmStabilizer:
         xi_plan = np.asarray(com_plan) + np.asarray(com_vel_plan) / self.omega
         offset = (1.0 + self.gain_per_s / self.omega) * (xi - xi_plan)
         return np.asarray(zmp_plan, dtype=float) + np.clip(offset, -self.max_offset_m,
-                                                          self.max_offset_m)
+                                                           self.max_offset_m)
 
 
 def sole_corners(center_xy, yaw_rad: float = 0.0, length_m: float = FOOT_LENGTH_M,
@@ -103,7 +107,8 @@ def convex_hull(points) -> np.ndarray:
     def cross(o, a, b):
         return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
-    lower, upper = [], []
+    lower: list = []
+    upper: list = []
     for p in pts:
         while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
             lower.pop()
@@ -126,8 +131,11 @@ def support_polygon(soles_in_contact, length_m: float = FOOT_LENGTH_M,
 
 
 def clip_to_polygon(point, polygon) -> np.ndarray:
-    """``point`` (2,) if inside the counter-clockwise ``polygon`` (K, 2), else the nearest
-    point on its boundary: the ZMP cannot leave the support."""
+    """
+    Return ``point`` (2,) m, or the nearest point of ``polygon`` if it is outside.
+
+    ``polygon`` (K, 2) m is counter-clockwise: the ZMP cannot leave the support.
+    """
     p = np.asarray(point, dtype=float)
     poly = np.asarray(polygon, dtype=float)
     edges = np.roll(poly, -1, axis=0) - poly

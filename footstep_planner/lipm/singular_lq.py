@@ -14,9 +14,10 @@ Riccati solution gives
 
 Two discretisations of the pendulum are offered. ``'euler'`` is the paper's (eq. 5-7,
 ``lam = 1 + a dt``): use it to reproduce the paper. ``'exact'`` is the zero-order-hold
-solution of the continuous pendulum (``lam = e^(a dt)``, see NOTES.md "Euler versus the real
-pendulum"): use it for what drives a robot. The gains K*, P*, f* are always the paper's
-Euler ones; the discretisation only changes the nondivergence condition and the COM.
+solution of the continuous pendulum (``lam = e^(a dt)``; design note
+doc/design/optimizer_whole_body.md, "singular_lq"): use it for what drives a robot. The
+gains K*, P*, f* are always the paper's Euler ones; the discretisation only changes the
+nondivergence condition and the COM.
 
 Numerics: eq. 28 run forward multiplies rounding by ``lam^N`` (1e25 at N = 3000, 5 ms).
 ``com_trajectory`` therefore runs the divergent component ``xi = x + xdot/a`` backward
@@ -208,7 +209,7 @@ class SingularLQ:
         self.b = np.array([dt, 0.0, 0.0])
         self.c = np.array([1.0, 0.0, 0.0])
         lam_e = self._lam_euler
-        # eq. 16 (first entry read as lam/dt + a/lam, NOTES.md)
+        # eq. 16 (first entry read as lam/dt + a/lam: the design note, "singular_lq")
         self.K_star = np.array([lam_e / dt + a / lam_e, -(2.0 + ad) / dt,
                                 -(2.0 + ad) / (a * dt)])
         # eq. 19 (symmetric)

@@ -79,8 +79,11 @@ def _sample_squares(prob, m, offsets, com_acc, swing_acc, hip_rel, inv_w2):
 
 @numba.njit(cache=True, nogil=True, fastmath=VECTOR, inline='always')
 def _running_max(prob, start, m, initial):
-    """Return the largest of ``initial`` and ``prob[start:start + m]`` (pass 2): four
-    independent running maxima, since numba cannot vectorise a max reduction."""
+    """
+    Return the largest of ``initial`` and ``prob[start:start + m]`` (pass 2).
+
+    Four independent running maxima, since numba cannot vectorise a max reduction.
+    """
     a0 = a1 = a2 = a3 = initial
     m4 = np.uint64(m - m % 4)
     for j in range(np.uint64(0), m4, np.uint64(4)):
@@ -155,6 +158,8 @@ def _step_phase(prob, k0, k_end, q, xi_end, e, r, hip_fy, foot, target, w2, peak
     reach2 = max(peaks[1], _hip2(cx, cy, -hip_fy, foot[0], foot[1]))
     return _segment(prob, k0, k_end, q, xi_end, e, hip_fy,
                     (target[0] - foot[0], target[1] - foot[1]), w2, (peaks[0], reach2))
+
+
 @numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
 def _xi_at_landings(prob, p1, p2, c, k1):
     """
@@ -176,9 +181,10 @@ def _xi_at_landings(prob, p1, p2, c, k1):
 @numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
 def _double_support_start(prob, xil, hip_a, w2):
     """
-    Samples 0 .. LIFT_SAMPLE-1: ZMP at p0, both feet down (section IV).
+    Sample the double-support start: 0 .. LIFT_SAMPLE-1, ZMP at p0.
 
-    Returns eta - p0 at lift-off and the peaks (squared acceleration, squared reach).
+    Both feet are down (section IV). Returns eta - p0 at lift-off and the peaks (squared
+    acceleration, squared reach).
     """
     p0x, p0y = prob[pb.P0X], prob[pb.P0Y]
     mu = prob[pb.MU]
@@ -253,7 +259,7 @@ def evaluate_parts(z, prob):
     Steps: landings and steps (eq. 30), xi at the landings, the double-support start,
     the three single-support phases, the settling after the third landing, the limits.
 
-    Returns:
+    Returns
         ``(peak foot-to-COM acceleration m/s^2, step violation m, reach violation m)``.
 
     """

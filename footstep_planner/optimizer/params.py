@@ -30,8 +30,8 @@ OPTIMIZER_PARAMS = (
     ParamSpec('planner.direct_epsilon', 1e-4,
               "DIRECT's epsilon of potential optimality (Jones 1993)", min=0.0, max=1.0),
     ParamSpec('planner.direct_polish_divisions', 0,
-              'after the iterations, divide the best rectangle this many more times '
-              '(<= 2 x 3 evaluations each, within the evaluation budget)', min=0, max=50),
+              'divisions of the best rectangle after the iterations, within the evaluation '
+              'budget', min=0, max=50),
     ParamSpec('planner.step_duration_s', 0.3,
               'single-support time of the second and third recovery steps (s)',
               min=0.1, max=1.0),
@@ -49,8 +49,8 @@ OPTIMIZER_PARAMS = (
               'a zero-step plan needs its ZMP this far inside the support polygon (m)',
               min=0.0, max=0.1),
     ParamSpec('planner.search_margin_fraction', 0.25,
-              'DIRECT box reaches this fraction of each range past the limits, so the '
-              'first samples lie on the limits (0 = box equals the limits)', min=0.0, max=1.0),
+              'fraction of each range the DIRECT box reaches past the limits '
+              '(0 = the box equals the limits)', min=0.0, max=1.0),
     ParamSpec('planner.penalty_offset_mps2', 1000.0,
               'cost added to any candidate that violates a limit (m/s^2)', min=1.0, max=1e9),
     ParamSpec('planner.penalty_gain_mps2_per_m', 10000.0,

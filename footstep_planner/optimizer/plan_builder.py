@@ -8,7 +8,7 @@ horizon (>= 5 s, paper section V: "the joint trajectory for the succeeding five 
 and the COM of the whole extended reference comes from the core's stable
 ``com_trajectory`` (eq. 28), so it settles on the final support instead of drifting.
 
-Zero-step plans (NOTES.md, end): when the ZMP that satisfies eq. 30 without a step lies
+Zero-step plans: when the ZMP that satisfies eq. 30 without a step lies
 inside the support, the plan only shifts the ZMP. With both soles flat and axis-aligned
 (the planner does not turn the feet) the support polygon is the convex hull of two equal
 rectangles, i.e. the Minkowski sum of one rectangle with the segment joining the sole
@@ -27,9 +27,12 @@ import numpy as np
 
 @numba.njit(cache=True, nogil=True)
 def last_zmp_change(zmp_ref) -> int:
-    """Return the first sample (index) of the last constant stretch of ``zmp_ref`` (N, 2) m: the
-    sample after its last ZMP change, 0 if it never changes. Scanned from the end, where a
-    plan's final support is (a few us for a 5 s plan; ``np.flatnonzero`` took 16 us)."""
+    """
+    Return the sample after the last ZMP change of ``zmp_ref`` (N, 2) m, 0 if none.
+
+    The first sample of the last constant stretch, scanned from the end, where a plan's
+    final support is (design note, "plan_builder").
+    """
     for k in range(zmp_ref.shape[0] - 1, 0, -1):
         if zmp_ref[k, 0] != zmp_ref[k - 1, 0] or zmp_ref[k, 1] != zmp_ref[k - 1, 1]:
             return k
@@ -78,9 +81,12 @@ def build_step_plan(prob, z, lq, t0_s: float, n_out: int, a_side: str, origin,
 
 def build_zero_step_plan(lq, t0_s: float, n_out: int, p0, target, centre, k_return: int,
                          left_xy, right_xy, com0, vel0, reason: str) -> RecoveryPlan:
-    """No step: the ZMP moves to ``target`` (m) at sample 2 (``problem.LIFT_SAMPLE``) and
-    to ``centre`` (m) at ``k_return`` (eq. 30 holds when ``target`` comes from
-    ``zero_step_target``)."""
+    """
+    Return the plan without a step: the ZMP moves to ``target``, then to ``centre``.
+
+    To ``target`` (m) at sample 2 (``problem.LIFT_SAMPLE``) and to ``centre`` (m) at
+    ``k_return``; eq. 30 holds when ``target`` comes from ``zero_step_target``.
+    """
     ref = np.empty((n_out, 2))
     ref[:pb.LIFT_SAMPLE] = p0
     ref[pb.LIFT_SAMPLE:k_return] = target
@@ -124,8 +130,11 @@ def inside_double_support(point, left_xy, right_xy, sole_length_m: float,
 
 def zero_step_target(p0: float, xi0: float, rho: float, centre: float = 0.0,
                      rho_return: float = 0.0) -> float:
-    """ZMP (m) held from sample 2 (``problem.LIFT_SAMPLE``) until the return sample
-    ``k_r`` (then the ZMP goes back to ``centre``) that satisfies eq. 30 without any step:
+    """
+    Return the ZMP (m) that satisfies eq. 30 without a step.
+
+    It is held from sample 2 (``problem.LIFT_SAMPLE``) until the return sample ``k_r``, then
+    the ZMP goes back to ``centre``:
 
         0 = p0 - xi0 + rho^2 (q - p0) + rho^k_r (centre - q)
 

@@ -41,8 +41,12 @@ MAX_SPAN_M = 100.0             # largest plausible distance between COM, ZMP and
 
 @dataclass(frozen=True)
 class PlannerState:
-    """Measured state: ZMP, COM (m), COM velocity (m/s), soles (m) in the world frame,
-    ``time_s`` (s) on the clock the plan will use, and which feet are on the floor."""
+    """
+    Measured state of the robot, in the world frame.
+
+    ZMP, COM (m), COM velocity (m/s), soles (m), ``time_s`` (s) on the clock the plan will
+    use, and which feet are on the floor.
+    """
 
     zmp: tuple
     com: tuple
@@ -65,8 +69,8 @@ class PlannerState:
         vals = {}
         for name in ('zmp', 'com', 'com_vel', 'left_sole', 'right_sole'):
             raw = getattr(self, name)
-            # the runtime's per-tick state: plain float pairs, checked without numpy (~1 us
-            # instead of ~8 us a state; the generic path below gives the same answers)
+            # the runtime's per-tick state: plain float pairs, checked without numpy (design
+            # note, "planner"); the generic path below gives the same answers
             if type(raw) is tuple and len(raw) == 2 and type(raw[0]) is float \
                     and type(raw[1]) is float:
                 if not (math.isfinite(raw[0]) and math.isfinite(raw[1])):
@@ -141,15 +145,18 @@ class FootPlacementPlanner:
 
     # ------------------------------------------------------------------ trigger
     def should_replan(self, state: PlannerState) -> bool:
-        """Return True when ``state`` calls for a new plan (body shift, or off the running plan)."""
+        """Return True when ``state`` calls for a new plan (body shift, or off the plan)."""
         s = state.validated()
         return self.trigger.observe(s.com, s.com_vel, s.time_s)
 
     # ------------------------------------------------------------------ search
     def prepare(self, state: PlannerState):
-        """Fill the problem array for a step plan from ``state``; returns (validated state,
-        first foot 'left'/'right', local-frame origin = stance sole (m), search box lo, hi
-        in that frame: x1 m, y1 m, t1 s after the state's time)."""
+        """
+        Fill the problem array for a step plan from ``state``.
+
+        Returns (validated state, first foot 'left'/'right', local-frame origin = stance sole
+        (m), search box lo, hi in that frame: x1 m, y1 m, t1 s after the state's time).
+        """
         s = state.validated()
         p = self.params
         w = self.omega
@@ -182,9 +189,13 @@ class FootPlacementPlanner:
         return z, f, count
 
     def _zero_step(self, s: PlannerState):
-        """Return the zero-step plan when it suffices, else None: the ZMP moves to a target inside
-        the support at sample 2 and back to the support centre at the end of the optimised
-        horizon, so the COM is caught and returns to the centre (eq. 30 holds)."""
+        """
+        Return the zero-step plan when it suffices, else None.
+
+        The ZMP moves to a target inside the support at sample 2 and back to the support
+        centre at the end of the optimised horizon, so the COM is caught and returns to the
+        centre (eq. 30 holds).
+        """
         if not (s.left_contact and s.right_contact):
             return None
         p = self.params
@@ -233,8 +244,11 @@ class FootPlacementPlanner:
         return plan
 
     def warm_up(self) -> None:
-        """Compile and run every path once (both feet, swinging, zero-step), so the first
-        real replan is fast; the trigger and last plan are reset afterwards."""
+        """
+        Compile and run every path once (both feet, swinging, zero-step).
+
+        So the first real replan is fast; the trigger and last plan are reset afterwards.
+        """
         h = 0.5 * self.params['limits.nominal_width_m']
         for vel, contacts in (((0.6, 0.2), (True, True)), ((0.6, -0.2), (True, True)),
                               ((0.3, 0.0), (True, False)), ((0.0, 0.0), (True, True))):

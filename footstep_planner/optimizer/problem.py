@@ -70,8 +70,11 @@ def problem_size(n: int) -> int:
 
 
 def new_problem(params: dict, omega: float, lam: float, mu: float) -> np.ndarray:
-    """Return a problem array with the model, limits and tables filled in; the state is set later
-    by ``set_state`` (once per replan, no allocation)."""
+    """
+    Return a problem array with the model, limits and tables filled in.
+
+    The state is set later by ``set_state`` (once per replan, no allocation).
+    """
     n = int(params['planner.horizon_samples'])
     prob = np.zeros(problem_size(n))
     dt = params['dt_s']

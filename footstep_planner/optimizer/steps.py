@@ -49,9 +49,12 @@ def first_foot(xi_y: float, left_y: float, right_y: float, left_contact: bool = 
 
 @numba.njit(cache=True, nogil=True)
 def landing_samples(t1_s, dt_s, n_swing, n_samples, k_lift):
-    """Sample indices (k1, k2, k3) of the three landings for a first landing at ``t1_s``
-    (s after the replan); later steps follow every ``n_swing`` samples. k1 is clamped so
-    that the first swing lasts at least one sample and the third landing is in the horizon.
+    """
+    Return the sample indices (k1, k2, k3) of the three landings.
+
+    For a first landing at ``t1_s`` (s after the replan); later steps follow every
+    ``n_swing`` samples. k1 is clamped so that the first swing lasts at least one sample and
+    the third landing is in the horizon.
     """
     k1 = int(t1_s / dt_s + 0.5)
     if k1 < k_lift + 1:
@@ -86,14 +89,13 @@ def third_step(prob, x2, y2):
 
 
 def search_box(prob: np.ndarray, margin_fraction: float = 0.0):
-    """Bounds (lo, hi) of the DIRECT box (x1 m, y1 m, t1 s): the first step within the
-    step length and width limits around the stance foot B, on A's side of it, landing
-    within the state's window ``prob[T1_MIN] .. prob[T1_MAX]`` (``set_state``).
+    """
+    Return the bounds (lo, hi) of the DIRECT box (x1 m, y1 m, t1 s).
 
-    ``margin_fraction`` widens each side by that fraction of its range. DIRECT never
-    samples a box's faces, only centres of thirds; with 1/4 the first samples (1/6 and
-    5/6 of the box) fall exactly on the limits, where the hardest pushes need the step
-    (longest, earliest). Candidates past a limit are penalised by the cost.
+    The first step lies within the step length and width limits around the stance foot B,
+    on A's side of it, landing within the state's window ``prob[T1_MIN] .. prob[T1_MAX]``
+    (``set_state``). ``margin_fraction`` widens each side by that fraction of its range, so
+    that DIRECT's first samples fall on the limits (design note, "params (optimizer)").
     """
     bx, by, sgn = prob[pb.BX], prob[pb.BY], prob[pb.SGN]
     length = prob[pb.L_MAX]

@@ -61,10 +61,14 @@ def fill_swing(pos, acc, contact, sx, sy, ex, ey, k_start, k_end, dt_s, height_m
 
 def swing_segment(start_xy, end_xy, k_start: int, k_end: int, dt_s: float,
                   height_m: float, n: int):
-    """Sole position (n, 3) m and acceleration (n, 3) m/s^2 on the sample grid for one swing
-    from ``start_xy`` at sample ``k_start`` to ``end_xy`` at ``k_end``; the foot rests at
-    the start before and at the end after. Also the contact flags (n,) (False in the air:
-    samples k_start + 1 .. k_end - 1; lift-off and touch-down samples touch the floor)."""
+    """
+    Return one swing's sole position, acceleration and contacts on the sample grid.
+
+    From ``start_xy`` at sample ``k_start`` to ``end_xy`` at ``k_end``; the foot rests at
+    the start before and at the end after. Position (n, 3) m, acceleration (n, 3) m/s^2,
+    contact flags (n,) (False in the air: samples k_start + 1 .. k_end - 1; lift-off and
+    touch-down samples touch the floor).
+    """
     pos = np.empty((n, 3))
     acc = np.empty((n, 3))
     contact = np.empty(n, dtype=np.bool_)

@@ -18,11 +18,15 @@ LIMIT_OK, LIMIT_LOWER, LIMIT_UPPER, LIMIT_VELOCITY = 0, 1, 2, 3
 
 @numba.njit(cache=True, nogil=True)
 def limits_kernel(q_all, m, dt_s, lower, upper, vlim, vel):
-    """Velocities (rad/s) of frames < m into ``vel`` (m, J) and the first frame/joint
-    outside the limits: ``(k, j, kind)``, kind ``LIMIT_OK`` (and k = j = -1) if none.
+    """
+    Write the velocities of frames < m and return the first limit broken.
+
+    Velocities (rad/s) into ``vel`` (m, J); returns ``(k, j, kind)`` of the first
+    frame/joint outside the limits, kind ``LIMIT_OK`` (and k = j = -1) if none.
 
     ``q_all`` (>= m + 1, J) rad (frame m is read for the last difference); ``lower``,
-    ``upper`` (J,) rad; ``vlim`` (J,) rad/s; ``dt_s`` the frame period (s)."""
+    ``upper`` (J,) rad; ``vlim`` (J,) rad/s; ``dt_s`` the frame period (s).
+    """
     n_j = q_all.shape[1]
     found_k, found_j, found = -1, -1, LIMIT_OK
     for k in range(m):

@@ -4,9 +4,10 @@
 Compiled forward kinematics, COM and centroidal momentum of the robot, per frame.
 
 Pinocchio is the reference; it is too slow to call 1000 times per ILC iteration from
-Python (~10 us per frame), so this module reads the kinematic tree (revolute joints about
-x, y or z under a free-flyer root) out of a ``pinocchio.Model`` once and evaluates it in
-numba. ``test/test_kinematics.py`` checks every quantity against Pinocchio.
+Python (design note doc/design/optimizer_whole_body.md, "kinematics"), so this module
+reads the kinematic tree (revolute joints about x, y or z under a free-flyer root) out of
+a ``pinocchio.Model`` once and evaluates it in numba. ``test/test_kinematics.py`` checks
+every quantity against Pinocchio.
 
 Velocities of a joint trajectory are forward differences over one sample (the paper's
 "numerical differentiation"), on R^3 x SO(3) for the waist:
@@ -103,8 +104,12 @@ class RobotKinematics:
 
 @numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
 def _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s):
-    """Joint j's frame from its parent's: ``R = R_parent R_place R_axis(q)`` with
-    ``(c, s) = (cos q, sin q)``, ``origin = origin_parent + R_parent p_place``."""
+    """
+    Place joint j's frame from its parent's.
+
+    ``R = R_parent R_place R_axis(q)`` with ``(c, s) = (cos q, sin q)``,
+    ``origin = origin_parent + R_parent p_place``.
+    """
     for i in range(3):
         if flat:  # joint placed without rotation (every joint of HRP3L-JSK)
             m0, m1, m2 = rot[pj, i, 0], rot[pj, i, 1], rot[pj, i, 2]
@@ -140,7 +145,7 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
         arrays: the ``KinematicTree``; ``scratch`` from ``RobotKinematics.scratch()``.
         out_com: (3,) output COM (m); ``out_h`` (6,) output momentum (kg m/s, kg m^2/s).
 
-    Returns:
+    Returns
         The total mass (kg).
 
     """
@@ -208,7 +213,9 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def rotation_rate(r0, r1, dt_s, out):
     """
-    World angular velocity (rad/s) taking ``r0`` to ``r1`` in ``dt_s``: ``r0 log(r0^T r1) / dt``.
+    Write the world angular velocity (rad/s) taking ``r0`` to ``r1`` in ``dt_s``.
+
+    ``out = r0 log(r0^T r1) / dt``.
     """
     m00 = r0[0, 0] * r1[0, 0] + r0[1, 0] * r1[1, 0] + r0[2, 0] * r1[2, 0]
     m11 = r0[0, 1] * r1[0, 1] + r0[1, 1] * r1[1, 1] + r0[2, 1] * r1[2, 1]

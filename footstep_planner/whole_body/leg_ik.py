@@ -108,9 +108,13 @@ def leg_ik_kernel(hip_p, body_R, sole_p, sole_R, thigh_m, shank_m, ankle_h_m, ou
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def legs_ik_batch(waist_p, waist_R, sole_p, sole_R, hip_offset, thigh_m, shank_m,
                   ankle_h_m, out, status):
-    """``leg_ik_kernel`` for every frame: ``waist_p`` (N,3), ``waist_R`` (N,3,3), ``sole_p``
-    (N,3), ``sole_R`` (N,3,3), ``hip_offset`` (3,) hip centre in the waist frame (m).
-    Writes ``out`` (N,6) rad and ``status`` (N,); returns the number of failed frames."""
+    """
+    Run ``leg_ik_kernel`` for every frame; return the number of failed frames.
+
+    ``waist_p`` (N,3) m, ``waist_R`` (N,3,3), ``sole_p`` (N,3) m, ``sole_R`` (N,3,3),
+    ``hip_offset`` (3,) hip centre in the waist frame (m). Writes ``out`` (N,6) rad and
+    ``status`` (N,).
+    """
     hip = np.empty(3)
     failures = 0
     for k in range(waist_p.shape[0]):

@@ -35,9 +35,12 @@ MIN_NORMAL_FORCE_FRACTION = 1e-3
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def zmp_from_momentum(com, h, dt_s, start, stop, total_mass_kg, gravity_mps2, floor_z_m,
                       out):
-    """ZMP (m) of frames ``start..stop-1`` into ``out[0, k]``, ``out[1, k]`` (``out`` is
-    (2, N)); needs ``h[k + 1]``. Returns the smallest normal force f_z (N) seen; where it
-    is below a thousandth of the weight the ZMP is undefined and the COM is written."""
+    """
+    Write the ZMP (m) of frames ``start..stop-1``; return the smallest f_z (N).
+
+    Into ``out[0, k]``, ``out[1, k]`` (``out`` is (2, N)); needs ``h[k + 1]``. Where f_z is
+    below a thousandth of the weight the ZMP is undefined and the COM is written.
+    """
     fz_min = np.inf
     weight = total_mass_kg * gravity_mps2
     for k in range(start, stop):
@@ -80,9 +83,15 @@ class MultiLinkZmp:
         self.floor_z_m = float(floor_z_m)
 
     def compute(self, base_p, base_R, q, dt_s: float) -> np.ndarray:
-        """ZMP (N-2, 2) m of an N-frame trajectory: waist ``base_p`` (N,3) m, ``base_R``
-        (N,3,3), joints ``q`` (N,12) rad, period ``dt_s``. Raises InfeasibleTargetError if
-        the motion would need the floor to pull (f_z <= 0)."""
+        """
+        Return the ZMP (N-2, 2) m of an N-frame trajectory.
+
+        Waist ``base_p`` (N,3) m, ``base_R`` (N,3,3), joints ``q`` (N,12) rad, period ``dt_s``.
+
+        Raises
+            InfeasibleTargetError: if the motion would need the floor to pull (f_z <= 0).
+
+        """
         com, h = com_and_momentum(self.kin, base_p, base_R, q, dt_s)
         if com.shape[0] < 2:
             raise ValueError('need at least 3 frames for the ZMP')
@@ -96,8 +105,11 @@ class MultiLinkZmp:
         return out[:, :-1].T.copy()
 
     def pinocchio_reference(self, base_p, base_R, q, dt_s: float) -> np.ndarray:
-        """Return the same ZMP computed with Pinocchio (slow; for tests and benchmarks):
-        ``pinocchio.computeCentroidalMomentum`` with forward-difference velocities."""
+        """
+        Return the same ZMP computed with Pinocchio (slow; for tests and benchmarks).
+
+        ``pinocchio.computeCentroidalMomentum`` with forward-difference velocities.
+        """
         model, data = self.model, self.model.createData()
         n = q.shape[0]
         hs = np.empty((n - 1, 6))

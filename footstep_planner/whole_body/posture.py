@@ -9,10 +9,8 @@ horizontal waist position follows the (LIPM) COM: the waist is put at ``COM + of
 (the legs' mass moves less than the waist). The whole-body generator does this for the
 first frame only, so that the trajectory starts at the measured COM, and keeps that offset:
 tracking the LIPM COM on every frame makes the waist counter-swing against the swing leg,
-adding angular momentum the ZMP correction must absorb, and costs 4 more COM evaluations a
-frame. Measured with the shipped defaults (4 passes a frame against none): the corrected
-error is 45.8 instead of 36.9 mm on the paper's push (x1.24) and x0.72-1.07 on the test
-step plans; before the body was levelled and the start velocity-aligned it was x1.8-50.
+adding angular momentum the ZMP correction must absorb (design note
+doc/design/optimizer_whole_body.md, "posture").
 
 Array layouts (N frames): ``com``/``offset`` (2, N) m; ``waist_z`` (N,) m; ``waist_R``,
 ``sole_R`` (N,3,3); ``sole_p`` (N,3) m; joint angles ``q`` (N,12) rad, left leg then right;
@@ -83,6 +81,8 @@ def _legs(k, base_p, waist_R, lp, lr, rp, rr, legs, hip, q, status):
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def pose_frames(start, stop, com, offset, trajectory, body, com_passes, base_p, q, status):
     """
+    Pose frames start..stop-1: the waist ``scale_k COM_k + offset_k``, legs by IK.
+
     Pose frames start..stop-1: the waist ``scale_k COM_k + offset_k``, both legs by IK.
 
     Args:
@@ -92,7 +92,7 @@ def pose_frames(start, stop, com, offset, trajectory, body, com_passes, base_p, 
         base_p: (N, 3) output waist positions (m); ``q`` (N, 12) joint angles (rad);
             ``status`` (N, 2) ``leg_ik`` codes.
 
-    Returns:
+    Returns
         The number of legs the IK could not reach.
 
     """
