@@ -45,21 +45,52 @@ FAST = {'contract', 'nsz'}
 VECTOR = {'contract', 'nsz', 'nnan', 'ninf', 'reassoc'}
 
 
-@numba.njit(cache=True, nogil=True, fastmath=VECTOR, inline='always')
-def _sample_squares(prob, m, offsets, com_acc, swing_acc, hip_rel, inv_w2):
+@numba.njit(cache=True, nogil=True, fastmath=VECTOR)
+def _segment(prob, k0, k_end, q, xi_end, e, hip_fy, swing_d, w2, peaks):
     """
-    Write the per-sample squares of one segment into the scratch area (pass 1, SIMD).
+    Sample k0 .. k_end-1 with constant ZMP ``q`` (m) on the stance foot.
 
-    ``offsets`` = (rho^(m-j), mu^j, cos, sin, acc out, reach out) table starts;
-    ``com_acc`` = (kx, ky, fx, fy): a_j = k rho^(m-j) + f mu^j (eq. 28 per segment);
-    ``swing_acc`` = (ax, ay, az) cycloid amplitudes (m/s^2); ``hip_rel`` = hip over the
-    stance ankle at q (m). Unsigned indices: no negative-index wraparound test, so the
-    loop has no carried dependency and vectorises.
+    The stance hip's lateral offset is ``hip_fy``; the other foot swings by ``swing_d``
+    (m). ``e`` = eta_k0 - q (convergent component), ``xi_end`` = xi at k_end; ``peaks``
+    = running maxima (squared relative acceleration, squared hip-ankle horizontal
+    distance). Returns the eta error at k_end and the updated peaks. One kernel on
+    purpose: split into its two passes it ran 5-9 % slower (design note, "cost").
     """
-    u_rev, u_mu, u_cos, u_sin, u_acc, u_reach = offsets
-    kx, ky, fx_e, fy_e = com_acc
-    ax0, ay0, az0 = swing_acc
-    rx, ry = hip_rel
+    qx, qy = q
+    fx, fy = q                  # the stance foot is where the ZMP is
+    xi_end_x, xi_end_y = xi_end
+    ex, ey = e
+    sw_dx, sw_dy = swing_d
+    acc2, reach2 = peaks
+    m = k_end - k0
+    n = int(prob[pb.N_SAMPLES])
+    t_sw = m * prob[pb.DT]
+    gain_h = TWO_PI / (t_sw * t_sw)            # cycloid horizontal accel per metre (1/s^2)
+    az0 = 0.5 * prob[pb.STEP_H] * TWO_PI * gain_h  # vertical accel amplitude (m/s^2)
+    ax0 = sw_dx * gain_h
+    ay0 = sw_dy * gain_h
+    _, o_mu, o_rev_n, _ = pb.table_offsets(n)
+    o_rev = o_rev_n + n - m                    # rho^(m - j) at o_rev + j
+    o_trig = pb.trig_row(n, m)
+    o_sin = o_trig + m
+    # acceleration units: a_k = w2 (x_k - q) = kx rho^(m-j) + fx_e mu^j (eq. 28 per segment)
+    half_w2 = 0.5 * w2
+    inv_w2 = 1.0 / w2
+    kx = half_w2 * (xi_end_x - qx)
+    ky = half_w2 * (xi_end_y - qy)
+    fx_e = half_w2 * ex
+    fy_e = half_w2 * ey
+    rx = qx - fx
+    ry = qy + hip_fy - fy
+    # pass 1, element-wise (SIMD): squared accelerations and reach per sample into the
+    # scratch area; numba cannot vectorise a max reduction, so pass 2 does it with four
+    # independent running maxima
+    o_acc = pb.scratch_offset(n)
+    o_reach = o_acc + n
+    # unsigned indices: no negative-index wraparound test, so the loop vectorises
+    u_rev, u_mu = np.uint64(o_rev), np.uint64(o_mu)
+    u_cos, u_sin = np.uint64(o_trig), np.uint64(o_sin)
+    u_acc, u_reach = np.uint64(o_acc), np.uint64(o_reach)
     for j in range(np.uint64(m)):
         r = prob[u_rev + j]
         g = prob[u_mu + j]
@@ -75,65 +106,35 @@ def _sample_squares(prob, m, offsets, com_acc, swing_acc, hip_rel, inv_w2):
         hx = rx + acx * inv_w2            # hip over the stance ankle (m)
         hy = ry + acy * inv_w2
         prob[u_reach + j] = hx * hx + hy * hy
-
-
-@numba.njit(cache=True, nogil=True, fastmath=VECTOR, inline='always')
-def _running_max(prob, start, m, initial):
-    """
-    Return the largest of ``initial`` and ``prob[start:start + m]`` (pass 2).
-
-    Four independent running maxima, since numba cannot vectorise a max reduction.
-    """
-    a0 = a1 = a2 = a3 = initial
+    a0 = a1 = a2_ = a3 = acc2
+    h0 = h1 = h2 = h3 = reach2
     m4 = np.uint64(m - m % 4)
     for j in range(np.uint64(0), m4, np.uint64(4)):
-        v0 = prob[start + j]
-        v1 = prob[start + j + np.uint64(1)]
-        v2 = prob[start + j + np.uint64(2)]
-        v3 = prob[start + j + np.uint64(3)]
+        v0 = prob[u_acc + j]
+        v1 = prob[u_acc + j + np.uint64(1)]
+        v2 = prob[u_acc + j + np.uint64(2)]
+        v3 = prob[u_acc + j + np.uint64(3)]
         a0 = a0 if a0 > v0 else v0
         a1 = a1 if a1 > v1 else v1
-        a2 = a2 if a2 > v2 else v2
+        a2_ = a2_ if a2_ > v2 else v2
         a3 = a3 if a3 > v3 else v3
+        u0 = prob[u_reach + j]
+        u1 = prob[u_reach + j + np.uint64(1)]
+        u2 = prob[u_reach + j + np.uint64(2)]
+        u3 = prob[u_reach + j + np.uint64(3)]
+        h0 = h0 if h0 > u0 else u0
+        h1 = h1 if h1 > u1 else u1
+        h2 = h2 if h2 > u2 else u2
+        h3 = h3 if h3 > u3 else u3
     for j in range(m4, np.uint64(m)):
-        v0 = prob[start + j]
+        v0 = prob[u_acc + j]
+        u0 = prob[u_reach + j]
         a0 = a0 if a0 > v0 else v0
-    return max(max(a0, a1), max(a2, a3))
-
-
-@numba.njit(cache=True, nogil=True, fastmath=VECTOR)
-def _segment(prob, k0, k_end, q, xi_end, e, hip_fy, swing_d, w2, peaks):
-    """
-    Sample k0 .. k_end-1 with constant ZMP ``q`` (m) on the stance foot.
-
-    The stance hip's lateral offset is ``hip_fy``; the other foot swings by ``swing_d``
-    (m). ``e`` = eta_k0 - q (convergent component), ``xi_end`` = xi at k_end; ``peaks``
-    = running maxima (squared relative acceleration, squared hip-ankle horizontal
-    distance). Returns the eta error at k_end and the updated peaks.
-    """
-    qx, qy = q
-    m = k_end - k0
-    n = int(prob[pb.N_SAMPLES])
-    t_sw = m * prob[pb.DT]
-    gain_h = TWO_PI / (t_sw * t_sw)            # cycloid horizontal accel per metre (1/s^2)
-    az0 = 0.5 * prob[pb.STEP_H] * TWO_PI * gain_h  # vertical accel amplitude (m/s^2)
-    _, o_mu, o_rev_n, _ = pb.table_offsets(n)
-    o_rev = o_rev_n + n - m                    # rho^(m - j) at o_rev + j
-    o_trig = pb.trig_row(n, m)
-    o_acc = pb.scratch_offset(n)
-    offsets = (np.uint64(o_rev), np.uint64(o_mu), np.uint64(o_trig), np.uint64(o_trig + m),
-               np.uint64(o_acc), np.uint64(o_acc + n))
-    # acceleration units: a_k = w2 (x_k - q) = kx rho^(m-j) + fx_e mu^j (eq. 28 per segment)
-    half_w2 = 0.5 * w2
-    com_acc = (half_w2 * (xi_end[0] - qx), half_w2 * (xi_end[1] - qy), half_w2 * e[0],
-               half_w2 * e[1])
-    swing_acc = (swing_d[0] * gain_h, swing_d[1] * gain_h, az0)
-    hip_rel = (qx - qx, qy + hip_fy - qy)      # hip over the stance ankle at q (m)
-    _sample_squares(prob, m, offsets, com_acc, swing_acc, hip_rel, 1.0 / w2)
-    acc2 = _running_max(prob, offsets[4], m, peaks[0])
-    reach2 = _running_max(prob, offsets[5], m, peaks[1])
+        h0 = h0 if h0 > u0 else u0
+    a_max = max(max(a0, a1), max(a2_, a3))
+    h_max = max(max(h0, h1), max(h2, h3))
     g = prob[o_mu + m]
-    return (e[0] * g, e[1] * g), (max(peaks[0], acc2), max(peaks[1], reach2))
+    return (ex * g, ey * g), (max(acc2, a_max), max(reach2, h_max))
 
 
 @numba.njit(cache=True, nogil=True, inline='always')

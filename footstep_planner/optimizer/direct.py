@@ -33,21 +33,25 @@ __all__ = ['allocate_buffers', 'direct_kernel', 'DirectBudget', 'DirectBuffers',
            'DirectObjective', 'DirectWorkspace', 'MAX_LEVEL']
 
 
-@numba.njit(cache=True, nogil=True, inline='always')
-def _evaluate_at(kind, data, lo, hi, centre, xbuf):
+@numba.njit(cache=True, nogil=True)
+def _evaluate_at(kind, data, centre, lo, hi, xbuf):
+    """Return objective ``kind`` at a unit-cube ``centre`` scaled to the box [lo, hi]."""
     for i in range(lo.shape[0]):
         xbuf[i] = lo[i] + (hi[i] - lo[i]) * centre[i]
     return objective(kind, xbuf, data)
 
 
-@numba.njit(cache=True, nogil=True, inline='always')
-def _longest_sides(levels, r, order):
+@numba.njit(cache=True, nogil=True)
+def _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order, perm, wbuf, third,
+            r, count, best, cap):
     """
-    Return the level of rectangle r's longest sides and their number.
+    Divide rectangle r (Jones 1993, step 2): sample and trisect its longest sides.
 
-    Their indices go to ``order``.
+    Samples ``c +- delta e_i`` along the longest sides, then trisects them in the order
+    of ``w_i``, best first. Returns (count, best, done); done False when the budget
+    ``cap`` (or the resolution) does not allow it, nothing evaluated then.
     """
-    n = levels.shape[1]
+    n = lo.shape[0]
     lmin = levels[r, 0]
     for i in range(1, n):
         if levels[r, i] < lmin:
@@ -57,41 +61,23 @@ def _longest_sides(levels, r, order):
         if levels[r, i] == lmin:
             order[n_long] = i
             n_long += 1
-    return lmin, n_long
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def _sample_long_sides(obj, buf, r, n_long, delta, count, best):
-    """
-    Evaluate ``c +- delta e_i`` along r's long sides and set their ``w_i``.
-
-    Jones 1993, step 2; the children are stored from ``count`` on. Returns the new
-    (count, best).
-    """
-    kind, data, lo, hi = obj
-    n = lo.shape[0]
-    centres, fvals, order, wbuf, xbuf = buf.centres, buf.fvals, buf.order, buf.wbuf, buf.xbuf
+    if count + 2 * n_long > cap or lmin >= MAX_LEVEL:
+        return count, best, False
+    delta = third[lmin + 1]
+    first_child = count
     for a in range(n_long):
         i = order[a]
         for sgn in (1.0, -1.0):
             for m in range(n):
                 centres[count, m] = centres[r, m]
             centres[count, i] += sgn * delta
-            fvals[count] = _evaluate_at(kind, data, lo, hi, centres[count], xbuf)
+            fvals[count] = _evaluate_at(kind, data, centres[count], lo, hi, xbuf)
             if fvals[count] < fvals[best]:
                 best = count
             count += 1
         wbuf[a] = min(fvals[count - 2], fvals[count - 1])
-    return count, best
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def _sort_sides_by_w(wbuf, order, perm, n_long):
-    """
-    Sort the long sides by w, insertion sort (stable: ties keep dimension order).
-
-    ``perm`` remembers where each side's two children were stored.
-    """
+    # insertion sort of the long sides by w (stable: ties keep dimension order);
+    # perm remembers where each side's two children were stored
     for a in range(n_long):
         perm[a] = a
     for a in range(1, n_long):
@@ -107,192 +93,128 @@ def _sort_sides_by_w(wbuf, order, perm, n_long):
         wbuf[b + 1] = wa
         order[b + 1] = oa
         perm[b + 1] = pa
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def _trisect_in_order(levels, order, perm, r, n_long, first_child):
-    """
-    Trisect r's long sides, best w first (Jones 1993, step 2).
-
-    The children along the a-th best side keep the divisions of the sides before it, the
-    centre rectangle takes them all.
-    """
-    n = levels.shape[1]
+    # trisect in that order: the children along the a-th best side keep the divisions of
+    # the sides before it, the centre rectangle takes them all
     for a in range(n_long):
         levels[r, order[a]] += 1
         c = first_child + 2 * perm[a]
         for m in range(n):
             levels[c, m] = levels[r, m]
             levels[c + 1, m] = levels[r, m]
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def _divide(obj, buf, r, count, best, cap):
-    """
-    Divide rectangle r (Jones 1993, step 2): sample and trisect its longest sides.
-
-    Returns (count, best, done); done False when the budget ``cap`` (or the resolution)
-    does not allow it, nothing evaluated then.
-    """
-    lmin, n_long = _longest_sides(buf.levels, r, buf.order)
-    if count + 2 * n_long > cap or lmin >= MAX_LEVEL:
-        return count, best, False
-    first_child = count
-    count, best = _sample_long_sides(obj, buf, r, n_long, buf.third[lmin + 1], count, best)
-    _sort_sides_by_w(buf.wbuf, buf.order, buf.perm, n_long)
-    _trisect_in_order(buf.levels, buf.order, buf.perm, r, n_long, first_child)
     return count, best, True
 
 
-@numba.njit(cache=True, nogil=True, inline='always')
-def _start(obj, buf):
-    """Fill the table of 3^-l and evaluate the unit cube's centre: rectangle 0."""
-    third, centres, levels = buf.third, buf.centres, buf.levels
+@numba.njit(cache=True, nogil=True)
+def _search(kind, data, lo, hi, max_evaluations, max_iterations, eps, polish, centres, levels,
+            fvals, xbuf, size_best, size_idx, selected, order, perm, wbuf, x_best, tsum,
+            third):
+    """
+    Run the search of ``direct_kernel`` on its unpacked arguments.
+
+    One kernel on purpose: split into named steps taking the bundles (size groups,
+    selection, division) it ran 14 % slower on Hartmann-3 and 7 % on the placement cost
+    (design note, "direct"). Each iteration: the best rectangle of each size, the
+    potentially optimal ones (eq. 3.1-3.2) and their ties, their division.
+    """
+    n = lo.shape[0]
+    cap = min(max_evaluations, centres.shape[0])
     third[0] = 1.0
     for i in range(1, MAX_LEVEL + 2):
         third[i] = third[i - 1] / 3.0
-    for i in range(obj.lo.shape[0]):
+    for i in range(n):
         centres[0, i] = 0.5
         levels[0, i] = 0
-    buf.fvals[0] = _evaluate_at(obj.kind, obj.data, obj.lo, obj.hi, centres[0], buf.xbuf)
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def _size_groups(buf, count, n):
-    """
-    Find the best rectangle of each size, compacted largest first into ``selected``.
-
-    Size index = total trisections (larger = smaller half-diagonal). Afterwards
-    ``size_best[g]`` holds group g's half-diagonal. Returns the number of groups.
-    """
-    levels, fvals, tsum, size_best, size_idx = (buf.levels, buf.fvals, buf.tsum,
-                                                buf.size_best, buf.size_idx)
-    t_max = 0
-    for r in range(count):
-        t = 0
-        for i in range(n):
-            t += levels[r, i]
-        tsum[r] = t
-        if t > t_max:
-            t_max = t
-    t_max = min(t_max, size_best.shape[0] - 1)
-    for t in range(t_max + 1):
-        size_idx[t] = -1
-    for r in range(count):
-        t = tsum[r]
-        if t > t_max:
-            continue
-        if size_idx[t] < 0 or fvals[r] < size_best[t]:
-            size_best[t] = fvals[r]
-            size_idx[t] = r
-    selected, third = buf.selected, buf.third
-    n_groups = 0
-    for t in range(t_max + 1):
-        j = size_idx[t]
-        if j >= 0:
-            selected[n_groups] = j
-            size_best[n_groups] = _half_diagonal(levels, j, n, third)
-            n_groups += 1
-    return n_groups
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def _is_potentially_optimal(buf, g, n_groups, target):
-    """
-    Test group g by Jones 1993 eq. 3.1-3.2 against the groups not yet rejected.
-
-    True when some rate K > 0 makes ``f_j - K d_j`` the lowest of all and at most
-    ``target`` (f_min - eps |f_min|).
-    """
-    fvals, selected, sizes = buf.fvals, buf.selected, buf.size_best
-    dj = sizes[g]
-    fj = fvals[selected[g]]
-    k_low = 0.0
-    k_high = np.inf
-    for u in range(n_groups):
-        if u == g or sizes[u] < 0.0:   # negative size marks a rejected group
-            continue
-        di = sizes[u]
-        k = (fvals[selected[u]] - fj) / (di - dj)
-        if k <= 0.0:
-            return False  # a larger one is no worse, or a smaller one is no better
-        if di > dj:
-            k_high = min(k_high, k)
-        else:
-            k_low = max(k_low, k)
-    if k_low > k_high:
-        return False
-    # cannot beat f_min by eps|f_min| (eq. 3.2)
-    return not (k_high < np.inf and fj - k_high * dj > target)
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def _select(buf, count, n_groups, f_min, eps):
-    """
-    Put the potentially optimal rectangles, and their ties, into ``size_idx``.
-
-    Groups are tested from the smallest up, and a smaller group already rejected no
-    longer bounds the rate from below: the order in which Gablonsky's DIRECT 2.0.4 (the
-    code behind scipy.optimize.direct) applies eq. 3.1-3.2. Returns how many.
-    """
-    target = f_min - eps * abs(f_min)
-    selected, size_idx, size_best = buf.selected, buf.size_idx, buf.size_best
-    n_sel = 0
-    for g in range(n_groups - 1, -1, -1):
-        if _is_potentially_optimal(buf, g, n_groups, target):
-            j = selected[g]
-            size_idx[n_sel] = j   # groups are read from `selected`, picks go here
-            n_sel += 1
-            n_sel = _add_ties(buf.tsum, buf.fvals, count, j, size_idx, n_sel)
-        else:
-            size_best[g] = -size_best[g]
-    return n_sel
-
-
-@numba.njit(cache=True, nogil=True)
-def direct_kernel(obj, budget, buf):
-    """
-    Minimise ``obj`` (a DirectObjective) within ``budget``, in the storage ``buf``.
-
-    One iteration finds the size groups, selects the potentially optimal rectangles
-    (Jones 1993, def. 3.1) and divides them; the search stops after
-    ``budget.max_iterations`` or before a division would exceed the evaluations. Then
-    ``budget.polish`` divisions of the incumbent's rectangle.
-
-    Returns
-        ``(f_best, evaluations, iterations)``; the minimiser is written to ``buf.x_best``.
-
-    """
-    n = obj.lo.shape[0]
-    cap = min(budget.max_evaluations, buf.centres.shape[0])
-    _start(obj, buf)
+    fvals[0] = _evaluate_at(kind, data, centres[0], lo, hi, xbuf)
     count = 1
     best = 0
+    # tsum[i]: total trisections of rectangle i
     iterations = 0
+    n_sizes = size_best.shape[0]
     done = cap < 1 + 2 * n
-    fvals, picks = buf.fvals, buf.size_idx
-    while iterations < budget.max_iterations and not done:
+    while iterations < max_iterations and not done:
         iterations += 1
-        n_groups = _size_groups(buf, count, n)
-        n_sel = _select(buf, count, n_groups, fvals[best], budget.eps)
+        # best rectangle of each size; size index = total trisections (larger = smaller d)
+        t_max = 0
+        for r in range(count):
+            t = 0
+            for i in range(n):
+                t += levels[r, i]
+            tsum[r] = t
+            if t > t_max:
+                t_max = t
+        t_max = min(t_max, n_sizes - 1)
+        for t in range(t_max + 1):
+            size_idx[t] = -1
+        for r in range(count):
+            t = tsum[r]
+            if t > t_max:
+                continue
+            if size_idx[t] < 0 or fvals[r] < size_best[t]:
+                size_best[t] = fvals[r]
+                size_idx[t] = r
+        # compact the sizes present: (half-diagonal, best f, rectangle), largest first
+        n_groups = 0
+        for t in range(t_max + 1):
+            j = size_idx[t]
+            if j >= 0:
+                selected[n_groups] = j
+                size_best[n_groups] = _half_diagonal(levels, j, n, third)
+                n_groups += 1
+        f_min = fvals[best]
+        target = f_min - eps * abs(f_min)
+        # Groups are tested from the smallest up, and a smaller group already rejected no
+        # longer bounds the rate from below: the order in which Gablonsky's DIRECT 2.0.4
+        # (the code behind scipy.optimize.direct) applies the test of eq. 3.1-3.2.
+        n_sel = 0
+        for g in range(n_groups - 1, -1, -1):
+            j = selected[g]
+            dj = size_best[g]
+            fj = fvals[j]
+            k_low = 0.0
+            k_high = np.inf
+            ok = True
+            for u in range(n_groups):
+                if u == g or size_best[u] < 0.0:   # negative size marks a rejected group
+                    continue
+                i = selected[u]
+                di = size_best[u]
+                k = (fvals[i] - fj) / (di - dj)
+                if k <= 0.0:
+                    ok = False  # a larger one is no worse, or a smaller one is no better
+                    break
+                if di > dj:
+                    k_high = min(k_high, k)
+                else:
+                    k_low = max(k_low, k)
+            if ok and k_low > k_high:
+                ok = False
+            if ok and k_high < np.inf and fj - k_high * dj > target:
+                ok = False  # cannot beat f_min by eps|f_min| (Jones 1993, eq. 3.2)
+            if ok:
+                size_idx[n_sel] = j   # groups are read from `selected`, picks go here
+                n_sel += 1
+                n_sel = _add_ties(tsum, fvals, count, j, size_idx, n_sel)
+            else:
+                size_best[g] = -dj
         for q in range(n_sel):
-            count, best, ok = _divide(obj, buf, picks[q], count, best, cap)
+            count, best, ok = _divide(kind, data, lo, hi, xbuf, centres, levels, fvals,
+                                      order, perm, wbuf, third, size_idx[q], count, best, cap)
             if not ok:
                 done = True
                 break
     # local polish: divide the incumbent's rectangle again, spending a few evaluations
     # where the answer is instead of stopping mid-refinement
-    for _ in range(budget.polish):
-        count, best, ok = _divide(obj, buf, best, count, best, cap)
+    for _ in range(polish):
+        count, best, ok = _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order,
+                                  perm, wbuf, third, best, count, best, cap)
         if not ok:
             break
-    lo, hi, x_best, centres = obj.lo, obj.hi, buf.x_best, buf.centres
     for i in range(n):
         x_best[i] = lo[i] + (hi[i] - lo[i]) * centres[best, i]
     return fvals[best], count, iterations
 
 
-@numba.njit(cache=True, nogil=True, inline='always')
+@numba.njit(cache=True, nogil=True)
 def _add_ties(tsum, fvals, count, j, picks, n_sel):
     """
     Append the other rectangles of j's size whose f ties with f_j (within 1e-13).
@@ -313,11 +235,43 @@ def _add_ties(tsum, fvals, count, j, picks, n_sel):
 
 @numba.njit(cache=True, nogil=True, inline='always')
 def _half_diagonal(levels, r, n, third):
+    """Return the half-diagonal of rectangle r in the unit cube."""
     acc = 0.0
     for i in range(n):
         s = third[levels[r, i]]
         acc += s * s
     return 0.5 * np.sqrt(acc)
+
+
+@numba.njit(cache=True, nogil=True)
+def direct_kernel(obj, budget, buf):
+    """
+    Minimise ``obj`` (a DirectObjective) within ``budget``, in the storage ``buf``.
+
+    The search stops after ``budget.max_iterations`` or before a division would exceed
+    the evaluations; then ``budget.polish`` divisions of the incumbent's rectangle.
+
+    Returns
+        ``(f_best, evaluations, iterations)``; the minimiser is written to ``buf.x_best``.
+
+    """
+    kind, data, lo, hi = obj
+    return _search(kind, data, lo, hi, budget.max_evaluations, budget.max_iterations,
+                   budget.eps, budget.polish, buf.centres, buf.levels, buf.fvals, buf.xbuf,
+                   buf.size_best, buf.size_idx, buf.selected, buf.order, buf.perm, buf.wbuf,
+                   buf.x_best, buf.tsum, buf.third)
+
+
+@numba.njit(cache=True, nogil=True)
+def _direct_from_python(objective, budget, buffers):
+    """
+    Run ``direct_kernel`` on the bundles passed from Python as plain tuples.
+
+    numba's dispatcher takes plain tuples from Python several times faster than
+    NamedTuples (design note, "direct"); the names are put back here, at no cost.
+    """
+    return direct_kernel(DirectObjective(*objective), DirectBudget(*budget),
+                         DirectBuffers(*buffers))
 
 
 class DirectWorkspace:
@@ -334,6 +288,7 @@ class DirectWorkspace:
         self.n_dims = int(n_dims)
         self.max_evaluations = int(max_evaluations)
         self.buffers = allocate_buffers(self.n_dims, self.max_evaluations)
+        self._buffers_tuple = tuple(self.buffers)   # what crosses into numba
 
     def minimize(self, kind: int, data, lo, hi, max_iterations: int, eps: float = 1e-4,
                  max_evaluations: int | None = None, polish: int = 0):
@@ -353,11 +308,10 @@ class DirectWorkspace:
             ``(x_best copy, f_best, evaluations, iterations)``.
 
         """
-        budget = DirectBudget(
-            self.max_evaluations if max_evaluations is None else int(max_evaluations),
-            int(max_iterations), float(eps), int(polish))
-        f, count, it = direct_kernel(DirectObjective(int(kind), data, lo, hi), budget,
-                                     self.buffers)
+        budget = (self.max_evaluations if max_evaluations is None else int(max_evaluations),
+                  int(max_iterations), float(eps), int(polish))   # a DirectBudget's fields
+        f, count, it = _direct_from_python((int(kind), data, lo, hi), budget,
+                                           self._buffers_tuple)
         return self.buffers.x_best.copy(), float(f), int(count), int(it)
 
     def minimize_placement(self, prob, lo, hi, max_iterations: int, eps: float = 1e-4,

@@ -15,7 +15,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from footstep_planner.lipm.singular_lq import LipmConstants
-from footstep_planner.whole_body.posture import BodyModel
+from footstep_planner.whole_body.kinematics import KinematicsScratch, KinematicTree
+from footstep_planner.whole_body.posture import BodyModel, BodyTrajectory, LegParameters
 from footstep_planner.whole_body.zmp_correction import (align_first_frame, apply_correction,
                                                         beyond_offset, CONTINUE,
                                                         CorrectionInputs, CorrectionSettings,
@@ -63,7 +64,7 @@ def restart(loop: LoopState) -> None:
     loop.history.fill(np.nan)
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
+@numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
 def _check(settings, lipm, inputs, work, loop):
     """
     Take the error of the evaluation just finished and decide; True when stopped.
@@ -150,6 +151,48 @@ def correct(settings, lipm, body, inputs, work, loop):
     return loop.iteration[0], loop.stop[0]
 
 
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _named(settings, lipm, body, inputs, work, loop):
+    """Return the bundles passed from Python as plain tuples as their NamedTuples."""
+    tree, scratch, legs, passes, gain = body
+    x0, xdot0, pplan, trajectory, lead = inputs
+    return (CorrectionSettings(*settings), LipmConstants(*lipm),
+            BodyModel(KinematicTree(*tree), KinematicsScratch(*scratch), LegParameters(*legs),
+                      passes, gain),
+            CorrectionInputs(x0, xdot0, pplan, BodyTrajectory(*trajectory), lead),
+            CorrectionWork(*work), LoopState(*loop))
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _advance_from_python(settings, lipm, body, inputs, work, loop, chunk_frames):
+    s, c, b, i, w, lp = _named(settings, lipm, body, inputs, work, loop)
+    return advance(s, c, b, i, w, lp, chunk_frames)
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _correct_from_python(settings, lipm, body, inputs, work, loop):
+    s, c, b, i, w, lp = _named(settings, lipm, body, inputs, work, loop)
+    return correct(s, c, b, i, w, lp)
+
+
+def _plain(bundle):
+    """Return a NamedTuple bundle as plain tuples, nested ones too."""
+    return tuple(_plain(v) if isinstance(v, tuple) else v for v in bundle)
+
+
+_PLAIN: dict = {}   # id -> (bundle, plain): the long-lived bundles (body, work, loop)
+
+
+def _plain_once(bundle):
+    """Return ``_plain(bundle)``, remembered for the few long-lived bundles."""
+    hit = _PLAIN.get(id(bundle))
+    if hit is None or hit[0] is not bundle:
+        if len(_PLAIN) >= 16:
+            _PLAIN.clear()
+        hit = _PLAIN[id(bundle)] = (bundle, _plain(bundle))
+    return hit[1]
+
+
 class Correction:
     """
     One plan's ZMP correction: the kernels' inputs and where the loop is.
@@ -167,6 +210,12 @@ class Correction:
         else:
             restart(loop)
         self.loop = loop
+        # numba's dispatcher takes plain tuples from Python several times faster than
+        # NamedTuples (design note, "correction_loop"): the bundles cross as plain tuples
+        x0, xdot0, pplan, trajectory, lead = inputs
+        self._args = (tuple(settings), tuple(lipm), _plain_once(body),
+                      (x0, xdot0, pplan, tuple(trajectory), lead), _plain_once(work),
+                      _plain_once(loop))
 
     @property
     def done(self) -> bool:
@@ -174,12 +223,11 @@ class Correction:
 
     def step(self, chunk_frames: int) -> bool:
         """Do one piece (at most ``chunk_frames`` frames evaluated); True when stopped."""
-        return bool(advance(self.settings, self.lipm, self.body, self.inputs, self.work,
-                            self.loop, int(chunk_frames)))
+        return bool(_advance_from_python(*self._args, int(chunk_frames)))
 
     def run(self) -> None:
         """Run the rest of the correction in one call."""
-        correct(self.settings, self.lipm, self.body, self.inputs, self.work, self.loop)
+        _correct_from_python(*self._args)
 
     @property
     def iterations(self) -> int:
