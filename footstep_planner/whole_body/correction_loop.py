@@ -101,7 +101,7 @@ def _check(settings, lipm, inputs, work, loop):
     return False
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
+@numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
 def advance(settings, lipm, body, inputs, work, loop, chunk_frames):
     """
     Do the next piece of the correction; return True once it has stopped.
@@ -180,14 +180,14 @@ def _plain(bundle):
     return tuple(_plain(v) if isinstance(v, tuple) else v for v in bundle)
 
 
-_PLAIN: dict = {}   # id -> (bundle, plain): the long-lived bundles (body, work, loop)
+_PLAIN: dict = {}   # id -> (bundle, plain): the generators' BodyModels
 
 
 def _plain_once(bundle):
-    """Return ``_plain(bundle)``, remembered for the few long-lived bundles."""
+    """Return ``_plain(bundle)``, remembered for the few long-lived nested bundles."""
     hit = _PLAIN.get(id(bundle))
     if hit is None or hit[0] is not bundle:
-        if len(_PLAIN) >= 16:
+        if len(_PLAIN) >= 8:
             _PLAIN.clear()
         hit = _PLAIN[id(bundle)] = (bundle, _plain(bundle))
     return hit[1]
@@ -214,8 +214,7 @@ class Correction:
         # NamedTuples (design note, "correction_loop"): the bundles cross as plain tuples
         x0, xdot0, pplan, trajectory, lead = inputs
         self._args = (tuple(settings), tuple(lipm), _plain_once(body),
-                      (x0, xdot0, pplan, tuple(trajectory), lead), _plain_once(work),
-                      _plain_once(loop))
+                      (x0, xdot0, pplan, tuple(trajectory), lead), tuple(work), tuple(loop))
 
     @property
     def done(self) -> bool:
