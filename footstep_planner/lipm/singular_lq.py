@@ -14,9 +14,10 @@ Riccati solution gives
 
 Two discretisations of the pendulum are offered. ``'euler'`` is the paper's (eq. 5-7,
 ``lam = 1 + a dt``): use it to reproduce the paper. ``'exact'`` is the zero-order-hold
-solution of the continuous pendulum (``lam = e^(a dt)``, see NOTES.md "Euler versus the real
-pendulum"): use it for what drives a robot. The gains K*, P*, f* are always the paper's
-Euler ones; the discretisation only changes the nondivergence condition and the COM.
+solution of the continuous pendulum (``lam = e^(a dt)``; design note
+doc/design/optimizer_whole_body.md, "singular_lq"): use it for what drives a robot. The
+gains K*, P*, f* are always the paper's Euler ones; the discretisation only changes the
+nondivergence condition and the COM.
 
 Numerics: eq. 28 run forward multiplies rounding by ``lam^N`` (1e25 at N = 3000, 5 ms).
 ``com_trajectory`` therefore runs the divergent component ``xi = x + xdot/a`` backward
@@ -27,10 +28,19 @@ really causes in closed form.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from footstep_planner.types import DISCRETIZATIONS
 import numba
 import numpy as np
+
+
+class LipmConstants(NamedTuple):
+    """The discrete pendulum's constants, as the compiled kernels take them (eq. 7, 28)."""
+
+    omega: float  # the paper's a = sqrt(g / z_h) (1/s)
+    lam: float    # xi_(k+1) = lam xi_k - (lam - 1) p_k: the divergent pole
+    mu: float     # eta_(k+1) = mu eta_k + (1 - mu) p_k: the convergent pole
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -233,13 +243,15 @@ class SingularLQ:
             self.lam = math.exp(ad)
             self.mu = math.exp(-ad)
         self.rho = 1.0 / self.lam
+        #: the same constants for the compiled kernels (the whole body's correction)
+        self.constants = LipmConstants(self.omega, self.lam, self.mu)
 
         # eq. 5-7
         self.A = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, dt], [-a * a * dt, a * a * dt, 1.0]])
         self.b = np.array([dt, 0.0, 0.0])
         self.c = np.array([1.0, 0.0, 0.0])
         lam_e = self._lam_euler
-        # eq. 16 (first entry read as lam/dt + a/lam, NOTES.md)
+        # eq. 16 (first entry read as lam/dt + a/lam: the design note, "singular_lq")
         self.K_star = np.array([lam_e / dt + a / lam_e, -(2.0 + ad) / dt,
                                 -(2.0 + ad) / (a * dt)])
         # eq. 19 (symmetric)

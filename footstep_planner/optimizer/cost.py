@@ -46,18 +46,22 @@ VECTOR = {'contract', 'nsz', 'nnan', 'ninf', 'reassoc'}
 
 
 @numba.njit(cache=True, nogil=True, fastmath=VECTOR)
-def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy,
-             sw_dx, sw_dy, w2, acc2, reach2):
+def _segment(prob, k0, k_end, q, xi_end, e, hip_fy, swing_d, w2, peaks):
     """
-    Sample k0 ..
+    Sample k0 .. k_end-1 with constant ZMP ``q`` (m) on the stance foot.
 
-    k_end-1 with constant ZMP q (m), the stance foot at (fx, fy) (hip lateral offset ``hip_fy``)
-    and the other foot swinging by (sw_dx, sw_dy) m.
-
-    ``ex, ey`` = eta_k0 - q (convergent component); returns the updated eta error at
-    k_end and the running maxima of the squared relative acceleration and hip-ankle
-    horizontal distance.
+    The stance hip's lateral offset is ``hip_fy``; the other foot swings by ``swing_d``
+    (m). ``e`` = eta_k0 - q (convergent component), ``xi_end`` = xi at k_end; ``peaks``
+    = running maxima (squared relative acceleration, squared hip-ankle horizontal
+    distance). Returns the eta error at k_end and the updated peaks. One kernel on
+    purpose: split into its two passes it ran 5-9 % slower (design note, "cost").
     """
+    qx, qy = q
+    fx, fy = q                  # the stance foot is where the ZMP is
+    xi_end_x, xi_end_y = xi_end
+    ex, ey = e
+    sw_dx, sw_dy = swing_d
+    acc2, reach2 = peaks
     m = k_end - k0
     n = int(prob[pb.N_SAMPLES])
     t_sw = m * prob[pb.DT]
@@ -130,7 +134,7 @@ def _segment(prob, k0, k_end, qx, qy, xi_end_x, xi_end_y, ex, ey, fx, fy, hip_fy
     a_max = max(max(a0, a1), max(a2_, a3))
     h_max = max(max(h0, h1), max(h2, h3))
     g = prob[o_mu + m]
-    return ex * g, ey * g, max(acc2, a_max), max(reach2, h_max)
+    return (ex * g, ey * g), (max(acc2, a_max), max(reach2, h_max))
 
 
 @numba.njit(cache=True, nogil=True, inline='always')
@@ -140,78 +144,81 @@ def _hip2(cx, cy, hip_fy, fx, fy):
     return hx * hx + hy * hy
 
 
-@numba.njit(cache=True, nogil=True, fastmath=FAST)
-def evaluate_parts(z, prob):
-    """(peak relative acceleration m/s^2, step violation m, reach violation m) of
-    candidate ``z = (x1, y1, t1)``."""
-    n = int(prob[pb.N_SAMPLES])
-    nsw = int(prob[pb.N_SWING])
-    k_lift = pb.LIFT_SAMPLE
-    k1, k2, k3 = landing_samples(z[2], prob[pb.DT], nsw, n, k_lift)
-    x1 = z[0]
-    y1 = z[1]
-    x2, y2 = second_step(prob, x1, y1, k1, k2, k3)
-    x3, y3 = third_step(prob, x2, y2)
-    cx = 0.5 * (x2 + x3)
-    cy = 0.5 * (y2 + y3)
-    sgn = prob[pb.SGN]
-    hip_a = sgn * prob[pb.HIP_Y]
-    hip_b = -hip_a
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
+def _step_phase(prob, k0, k_end, q, xi_end, e, r, hip_fy, foot, target, w2, peaks):
+    """
+    One single-support phase: the swing foot's reach at lift-off, then its swing.
+
+    The ZMP is at the stance foot ``q`` (hip offset ``hip_fy``); the other foot, still
+    on the floor at its lift-off sample, swings from ``foot`` to ``target`` (m). ``r`` =
+    rho^(k_end - k0). Returns the eta error at k_end and the updated peaks.
+    """
+    qx, qy = q
+    cx = qx + 0.5 * ((xi_end[0] - qx) * r + e[0])
+    cy = qy + 0.5 * ((xi_end[1] - qy) * r + e[1])
+    reach2 = max(peaks[1], _hip2(cx, cy, -hip_fy, foot[0], foot[1]))
+    return _segment(prob, k0, k_end, q, xi_end, e, hip_fy,
+                    (target[0] - foot[0], target[1] - foot[1]), w2, (peaks[0], reach2))
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
+def _xi_at_landings(prob, p1, p2, c, k1):
+    """
+    Return xi (m) at lift-off and at the first two landings (eq. 25-27 / com_kernel).
+
+    Backward from the held final ZMP ``c``: within a segment of constant q,
+    ``xi_start - q = rho^m (xi_end - q)``; xi at the third landing is ``c`` itself.
+    """
     o_rho = pb.RHO_POW
-    w = prob[pb.OMEGA]
-    w2 = w * w
-    mu = prob[pb.MU]
-    ax, ay = prob[pb.AX], prob[pb.AY]
+    r_sw = prob[o_rho + int(prob[pb.N_SWING])]
+    xi2 = (p2[0] + r_sw * (c[0] - p2[0]), p2[1] + r_sw * (c[1] - p2[1]))
+    xi1 = (p1[0] + r_sw * (xi2[0] - p1[0]), p1[1] + r_sw * (xi2[1] - p1[1]))
+    r_1 = prob[o_rho + k1 - pb.LIFT_SAMPLE]
     bx, by = prob[pb.BX], prob[pb.BY]
+    xil = (bx + r_1 * (xi1[0] - bx), by + r_1 * (xi1[1] - by))
+    return xil, xi1, xi2
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
+def _double_support_start(prob, xil, hip_a, w2):
+    """
+    Sample the double-support start: 0 .. LIFT_SAMPLE-1, ZMP at p0.
+
+    Both feet are down (section IV). Returns eta - p0 at lift-off and the peaks (squared
+    acceleration, squared reach).
+    """
     p0x, p0y = prob[pb.P0X], prob[pb.P0Y]
-    # xi at the segment ends, backward from the held final ZMP (eq. 25-27 / com_kernel)
-    xi3x, xi3y = cx, cy
-    xi2x = x2 + prob[o_rho + nsw] * (xi3x - x2)
-    xi2y = y2 + prob[o_rho + nsw] * (xi3y - y2)
-    xi1x = x1 + prob[o_rho + nsw] * (xi2x - x1)
-    xi1y = y1 + prob[o_rho + nsw] * (xi2y - y1)
-    xil_x = bx + prob[o_rho + k1 - k_lift] * (xi1x - bx)
-    xil_y = by + prob[o_rho + k1 - k_lift] * (xi1y - by)
+    mu = prob[pb.MU]
+    k_lift = pb.LIFT_SAMPLE
     acc2 = 0.0
     reach2 = 0.0
-    # samples 0, 1: ZMP at p0, both feet down
     ex = prob[pb.ETA0X] - p0x
     ey = prob[pb.ETA0Y] - p0y
     for k in range(k_lift):
-        r = prob[o_rho + k_lift - k]
-        dx = 0.5 * ((xil_x - p0x) * r + ex)
-        dy = 0.5 * ((xil_y - p0y) * r + ey)
+        r = prob[pb.RHO_POW + k_lift - k]
+        dx = 0.5 * ((xil[0] - p0x) * r + ex)
+        dy = 0.5 * ((xil[1] - p0y) * r + ey)
         a2 = w2 * w2 * (dx * dx + dy * dy)
         if a2 > acc2:
             acc2 = a2
-        reach2 = max(reach2, _hip2(p0x + dx, p0y + dy, hip_a, ax, ay),
-                     _hip2(p0x + dx, p0y + dy, hip_b, bx, by))
+        reach2 = max(reach2, _hip2(p0x + dx, p0y + dy, hip_a, prob[pb.AX], prob[pb.AY]),
+                     _hip2(p0x + dx, p0y + dy, -hip_a, prob[pb.BX], prob[pb.BY]))
         ex *= mu
         ey *= mu
-    # lift-off samples count as contact of the swinging foot: check its reach there
-    ex += p0x - bx
-    ey += p0y - by
-    r = prob[o_rho + k1 - k_lift]
-    reach2 = max(reach2, _hip2(bx + 0.5 * ((xi1x - bx) * r + ex),
-                               by + 0.5 * ((xi1y - by) * r + ey), hip_a, ax, ay))
-    ex, ey, acc2, reach2 = _segment(prob, k_lift, k1, bx, by, xi1x, xi1y, ex, ey, bx, by,
-                                    hip_b, x1 - ax, y1 - ay, w2, acc2, reach2)
-    ex += bx - x1
-    ey += by - y1
-    r = prob[o_rho + nsw]
-    reach2 = max(reach2, _hip2(x1 + 0.5 * ((xi2x - x1) * r + ex),
-                               y1 + 0.5 * ((xi2y - y1) * r + ey), hip_b, bx, by))
-    ex, ey, acc2, reach2 = _segment(prob, k1, k2, x1, y1, xi2x, xi2y, ex, ey, x1, y1,
-                                    hip_a, x2 - bx, y2 - by, w2, acc2, reach2)
-    ex += x1 - x2
-    ey += y1 - y2
-    reach2 = max(reach2, _hip2(x2 + 0.5 * ((xi3x - x2) * r + ex),
-                               y2 + 0.5 * ((xi3y - y2) * r + ey), hip_a, x1, y1))
-    ex, ey, acc2, reach2 = _segment(prob, k2, k3, x2, y2, xi3x, xi3y, ex, ey, x2, y2,
-                                    hip_b, x3 - x1, y3 - y1, w2, acc2, reach2)
-    ex += x2 - cx
-    ey += y2 - cy
-    # third landing: xi = C from here on, COM goes straight to C (|acc| decays)
+    return (ex, ey), (acc2, reach2)
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
+def _after_third_landing(prob, e, c, p2, p3, k3, hip_a, w2, peaks):
+    """
+    Return the peaks including the third landing and the horizon's last sample.
+
+    From the third landing xi = C: the COM goes straight to C with decaying
+    acceleration, so only these two samples can hold a maximum.
+    """
+    n = int(prob[pb.N_SAMPLES])
+    acc2, reach2 = peaks
+    ex, ey = e
     for rep in range(2):
         if rep == 1:  # the last sample of the horizon
             f = prob[pb.table_offsets(n)[1] + (n - 1 - k3)]  # mu^(n-1-k3)
@@ -222,20 +229,67 @@ def evaluate_parts(z, prob):
         a2 = w2 * w2 * (dx * dx + dy * dy)
         if a2 > acc2:
             acc2 = a2
-        reach2 = max(reach2, _hip2(cx + dx, cy + dy, hip_a, x3, y3),
-                     _hip2(cx + dx, cy + dy, hip_b, x2, y2))
-    # kinematic limits
+        reach2 = max(reach2, _hip2(c[0] + dx, c[1] + dy, hip_a, p3[0], p3[1]),
+                     _hip2(c[0] + dx, c[1] + dy, -hip_a, p2[0], p2[1]))
+    return acc2, reach2
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
+def _step_violation(prob, p1, p2, t1_s):
+    """Return how far (m, s) the steps break the length, width and landing-time limits."""
+    bx, by, sgn = prob[pb.BX], prob[pb.BY], prob[pb.SGN]
     l_max, w_min, w_max = prob[pb.L_MAX], prob[pb.W_MIN], prob[pb.W_MAX]
     v_step = 0.0
-    d1 = abs(x1 - bx) - l_max
-    d2 = abs(x2 - x1) - l_max
+    d1 = abs(p1[0] - bx) - l_max
+    d2 = abs(p2[0] - p1[0]) - l_max
     v_step += max(d1, 0.0) + max(d2, 0.0)
-    wid1 = sgn * (y1 - by)           # A lies on its own side of B
-    wid2 = sgn * (y1 - y2)           # B lies on its own side of A: no crossing
+    wid1 = sgn * (p1[1] - by)        # A lies on its own side of B
+    wid2 = sgn * (p1[1] - p2[1])     # B lies on its own side of A: no crossing
     v_step += max(w_min - wid1, 0.0) + max(wid1 - w_max, 0.0)
     v_step += max(w_min - wid2, 0.0) + max(wid2 - w_max, 0.0)
     # first landing time outside its limits (the search box reaches past them)
-    v_step += max(prob[pb.T1_MIN] - z[2], 0.0) + max(z[2] - prob[pb.T1_MAX], 0.0)
+    v_step += max(prob[pb.T1_MIN] - t1_s, 0.0) + max(t1_s - prob[pb.T1_MAX], 0.0)
+    return v_step
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST)
+def evaluate_parts(z, prob):
+    """
+    Return the cost's parts for candidate ``z = (x1 m, y1 m, t1 s)``.
+
+    Steps: landings and steps (eq. 30), xi at the landings, the double-support start,
+    the three single-support phases, the settling after the third landing, the limits.
+
+    Returns
+        ``(peak foot-to-COM acceleration m/s^2, step violation m, reach violation m)``.
+
+    """
+    nsw = int(prob[pb.N_SWING])
+    k_lift = pb.LIFT_SAMPLE
+    k1, k2, k3 = landing_samples(z[2], prob[pb.DT], nsw, int(prob[pb.N_SAMPLES]), k_lift)
+    p1 = (z[0], z[1])
+    p2 = second_step(prob, p1[0], p1[1], k1, k2, k3)
+    p3 = third_step(prob, p2[0], p2[1])
+    c = (0.5 * (p2[0] + p3[0]), 0.5 * (p2[1] + p3[1]))
+    a = (prob[pb.AX], prob[pb.AY])
+    b = (prob[pb.BX], prob[pb.BY])
+    hip_a = prob[pb.SGN] * prob[pb.HIP_Y]
+    w2 = prob[pb.OMEGA] * prob[pb.OMEGA]
+    r_sw = prob[pb.RHO_POW + nsw]
+    xil, xi1, xi2 = _xi_at_landings(prob, p1, p2, c, k1)
+    e, peaks = _double_support_start(prob, xil, hip_a, w2)
+    # A swings to P1 over B, B to P2 over P1, A from P1 to P3 over P2; at each change of
+    # support the convergent component's error moves to the new ZMP
+    e = (e[0] + (prob[pb.P0X] - b[0]), e[1] + (prob[pb.P0Y] - b[1]))
+    e, peaks = _step_phase(prob, k_lift, k1, b, xi1, e, prob[pb.RHO_POW + k1 - k_lift],
+                           -hip_a, a, p1, w2, peaks)
+    e = (e[0] + (b[0] - p1[0]), e[1] + (b[1] - p1[1]))
+    e, peaks = _step_phase(prob, k1, k2, p1, xi2, e, r_sw, hip_a, b, p2, w2, peaks)
+    e = (e[0] + (p1[0] - p2[0]), e[1] + (p1[1] - p2[1]))
+    e, peaks = _step_phase(prob, k2, k3, p2, c, e, r_sw, -hip_a, p1, p3, w2, peaks)
+    e = (e[0] + (p2[0] - c[0]), e[1] + (p2[1] - c[1]))
+    acc2, reach2 = _after_third_landing(prob, e, c, p2, p3, k3, hip_a, w2, peaks)
+    v_step = _step_violation(prob, p1, p2, z[2])
     v_reach = max(math.sqrt(reach2 + prob[pb.HLEG2]) - prob[pb.REACH], 0.0)
     return math.sqrt(acc2), v_step, v_reach
 

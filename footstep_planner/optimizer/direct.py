@@ -22,15 +22,20 @@ objective is chosen by number from objectives.py (why: see there).
 """
 from __future__ import annotations
 
+from footstep_planner.optimizer.direct_buffers import (allocate_buffers, DirectBudget,
+                                                       DirectBuffers, DirectObjective,
+                                                       MAX_LEVEL)
 from footstep_planner.optimizer.objectives import objective, PLACEMENT
 import numba
 import numpy as np
 
-MAX_LEVEL = 60  # trisections of a side; 3^-60 is far below any useful resolution
+__all__ = ['allocate_buffers', 'direct_kernel', 'DirectBudget', 'DirectBuffers',
+           'DirectObjective', 'DirectWorkspace', 'MAX_LEVEL']
 
 
 @numba.njit(cache=True, nogil=True)
 def _evaluate_at(kind, data, centre, lo, hi, xbuf):
+    """Return objective ``kind`` at a unit-cube ``centre`` scaled to the box [lo, hi]."""
     for i in range(lo.shape[0]):
         xbuf[i] = lo[i] + (hi[i] - lo[i]) * centre[i]
     return objective(kind, xbuf, data)
@@ -39,9 +44,13 @@ def _evaluate_at(kind, data, centre, lo, hi, xbuf):
 @numba.njit(cache=True, nogil=True)
 def _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order, perm, wbuf, third,
             r, count, best, cap):
-    """Divide rectangle r (Jones 1993): sample c +- delta e_i along its longest sides and
-    trisect them, best w first. Returns (count, best, done); done False when the budget
-    ``cap`` (or the resolution) does not allow it, nothing evaluated then."""
+    """
+    Divide rectangle r (Jones 1993, step 2): sample and trisect its longest sides.
+
+    Samples ``c +- delta e_i`` along the longest sides, then trisects them in the order
+    of ``w_i``, best first. Returns (count, best, done); done False when the budget
+    ``cap`` (or the resolution) does not allow it, nothing evaluated then.
+    """
     n = lo.shape[0]
     lmin = levels[r, 0]
     for i in range(1, n):
@@ -96,15 +105,17 @@ def _divide(kind, data, lo, hi, xbuf, centres, levels, fvals, order, perm, wbuf,
 
 
 @numba.njit(cache=True, nogil=True)
-def direct_kernel(kind, data, lo, hi, max_evaluations, max_iterations, eps, polish,
-                  centres, levels, fvals, xbuf, size_best, size_idx, selected, order,
-                  perm, wbuf, x_best, tsum, third):
-    """Minimise objective number ``kind`` (objectives.py) over the box [lo, hi]; returns
-    (f_best, evaluations, iterations) and writes the minimiser to ``x_best``.
-    Buffers: ``centres`` (M, n), ``levels``
-    (M, n) int64, ``fvals`` (M,), ``xbuf`` (n,), ``size_best`` (S,), ``size_idx`` (S,)
-    int64, ``selected`` (S,) int64, ``order``, ``perm`` (n,) int64, ``wbuf`` (n,), ``tsum``
-    (M,) int64, ``third`` (MAX_LEVEL + 2,), M >= max_evaluations, S > n * MAX_LEVEL."""
+def _search(kind, data, lo, hi, max_evaluations, max_iterations, eps, polish, centres, levels,
+            fvals, xbuf, size_best, size_idx, selected, order, perm, wbuf, x_best, tsum,
+            third):
+    """
+    Run the search of ``direct_kernel`` on its unpacked arguments.
+
+    One kernel on purpose: split into named steps taking the bundles (size groups,
+    selection, division) it ran 14 % slower on Hartmann-3 and 7 % on the placement cost
+    (design note, "direct"). Each iteration: the best rectangle of each size, the
+    potentially optimal ones (eq. 3.1-3.2) and their ties, their division.
+    """
     n = lo.shape[0]
     cap = min(max_evaluations, centres.shape[0])
     third[0] = 1.0
@@ -205,9 +216,12 @@ def direct_kernel(kind, data, lo, hi, max_evaluations, max_iterations, eps, poli
 
 @numba.njit(cache=True, nogil=True)
 def _add_ties(tsum, fvals, count, j, picks, n_sel):
-    """Jones 1993 divides every rectangle of the chosen size with the chosen value, not
-    just one: append the other rectangles of j's size (``tsum`` = total trisections)
-    whose f is within 1e-13 above f_j (f_j is the smallest of its size)."""
+    """
+    Append the other rectangles of j's size whose f ties with f_j (within 1e-13).
+
+    Jones 1993 divides every rectangle of the chosen size with the chosen value, not
+    just one (``tsum`` = total trisections; f_j is the smallest of its size).
+    """
     t_j = tsum[j]
     f_j = fvals[j]
     for r in range(count):
@@ -221,6 +235,7 @@ def _add_ties(tsum, fvals, count, j, picks, n_sel):
 
 @numba.njit(cache=True, nogil=True, inline='always')
 def _half_diagonal(levels, r, n, third):
+    """Return the half-diagonal of rectangle r in the unit cube."""
     acc = 0.0
     for i in range(n):
         s = third[levels[r, i]]
@@ -228,49 +243,79 @@ def _half_diagonal(levels, r, n, third):
     return 0.5 * np.sqrt(acc)
 
 
+@numba.njit(cache=True, nogil=True)
+def direct_kernel(obj, budget, buf):
+    """
+    Minimise ``obj`` (a DirectObjective) within ``budget``, in the storage ``buf``.
+
+    The search stops after ``budget.max_iterations`` or before a division would exceed
+    the evaluations; then ``budget.polish`` divisions of the incumbent's rectangle.
+
+    Returns
+        ``(f_best, evaluations, iterations)``; the minimiser is written to ``buf.x_best``.
+
+    """
+    kind, data, lo, hi = obj
+    return _search(kind, data, lo, hi, budget.max_evaluations, budget.max_iterations,
+                   budget.eps, budget.polish, buf.centres, buf.levels, buf.fvals, buf.xbuf,
+                   buf.size_best, buf.size_idx, buf.selected, buf.order, buf.perm, buf.wbuf,
+                   buf.x_best, buf.tsum, buf.third)
+
+
+@numba.njit(cache=True, nogil=True)
+def _direct_from_python(objective, budget, buffers):
+    """
+    Run ``direct_kernel`` on the bundles passed from Python as plain tuples.
+
+    numba's dispatcher takes plain tuples from Python several times faster than
+    NamedTuples (design note, "direct"); the names are put back here, at no cost.
+    """
+    return direct_kernel(DirectObjective(*objective), DirectBudget(*budget),
+                         DirectBuffers(*buffers))
+
+
 class DirectWorkspace:
-    """Preallocated storage for ``direct_kernel`` in ``n_dims`` with a budget of
-    ``max_evaluations``; ``minimize`` runs one search without allocating (except for
-    numba's small per-call table)."""
+    """
+    Preallocated storage for ``direct_kernel`` in ``n_dims`` up to ``max_evaluations``.
+
+    ``minimize`` runs one search without allocating (except for numba's small per-call
+    table).
+    """
 
     def __init__(self, n_dims: int, max_evaluations: int):
         if n_dims < 1 or max_evaluations < 1:
             raise ValueError('n_dims and max_evaluations must be >= 1')
         self.n_dims = int(n_dims)
         self.max_evaluations = int(max_evaluations)
-        m = self.max_evaluations + 2 * self.n_dims
-        self.centres = np.zeros((m, n_dims))
-        self.levels = np.zeros((m, n_dims), dtype=np.int64)
-        self.fvals = np.zeros(m)
-        self.xbuf = np.zeros(n_dims)
-        s = n_dims * MAX_LEVEL + 1
-        self.size_best = np.zeros(s)
-        self.size_idx = np.zeros(s, dtype=np.int64)
-        self.selected = np.zeros(s, dtype=np.int64)
-        self.order = np.zeros(n_dims, dtype=np.int64)
-        self.perm = np.zeros(n_dims, dtype=np.int64)
-        self.wbuf = np.zeros(n_dims)
-        self.x_best = np.zeros(n_dims)
-        self.tsum = np.zeros(m, dtype=np.int64)
-        self.third = np.zeros(MAX_LEVEL + 2)
-
-    def buffers(self) -> tuple:
-        """Return the preallocated arrays, in ``direct_kernel``'s argument order."""
-        return (self.centres, self.levels, self.fvals, self.xbuf, self.size_best,
-                self.size_idx, self.selected, self.order, self.perm, self.wbuf, self.x_best,
-                self.tsum, self.third)
+        self.buffers = allocate_buffers(self.n_dims, self.max_evaluations)
+        self._buffers_tuple = tuple(self.buffers)   # what crosses into numba
 
     def minimize(self, kind: int, data, lo, hi, max_iterations: int, eps: float = 1e-4,
                  max_evaluations: int | None = None, polish: int = 0):
-        """(x_best copy, f_best, evaluations, iterations) of DIRECT on objective ``kind``;
-        ``polish`` extra divisions of the incumbent's rectangle after the iterations."""
-        budget = self.max_evaluations if max_evaluations is None else int(max_evaluations)
-        f, count, it = direct_kernel(int(kind), data, lo, hi, budget, int(max_iterations),
-                                     float(eps), int(polish), *self.buffers())
-        return self.x_best.copy(), float(f), int(count), int(it)
+        """
+        Run DIRECT on objective number ``kind`` over the box [lo, hi].
+
+        Args:
+            kind: objective number (objectives.py); ``data`` its data array.
+            lo: (n,) lower corner of the box, in the objective's units.
+            hi: (n,) upper corner.
+            max_iterations: division rounds at most.
+            eps: epsilon of potential optimality (Jones 1993, eq. 3.2).
+            max_evaluations: evaluation budget (default: the workspace's).
+            polish: extra divisions of the incumbent's rectangle after the iterations.
+
+        Returns
+            ``(x_best copy, f_best, evaluations, iterations)``.
+
+        """
+        budget = (self.max_evaluations if max_evaluations is None else int(max_evaluations),
+                  int(max_iterations), float(eps), int(polish))   # a DirectBudget's fields
+        f, count, it = _direct_from_python((int(kind), data, lo, hi), budget,
+                                           self._buffers_tuple)
+        return self.buffers.x_best.copy(), float(f), int(count), int(it)
 
     def minimize_placement(self, prob, lo, hi, max_iterations: int, eps: float = 1e-4,
                            max_evaluations: int | None = None, polish: int = 0):
-        """DIRECT on the foot placement cost for the prepared problem ``prob``."""
+        """Run DIRECT on the foot placement cost of the prepared problem ``prob``."""
         return self.minimize(PLACEMENT, prob, lo, hi, max_iterations, eps, max_evaluations,
                              polish)

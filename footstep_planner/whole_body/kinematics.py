@@ -4,9 +4,10 @@
 Compiled forward kinematics, COM and centroidal momentum of the robot, per frame.
 
 Pinocchio is the reference; it is too slow to call 1000 times per ILC iteration from
-Python (~10 us per frame), so this module reads the kinematic tree (revolute joints about
-x, y or z under a free-flyer root) out of a ``pinocchio.Model`` once and evaluates it in
-numba. ``test/test_kinematics.py`` checks every quantity against Pinocchio.
+Python (design note doc/design/optimizer_whole_body.md, "kinematics"), so this module
+reads the kinematic tree (revolute joints about x, y or z under a free-flyer root) out of
+a ``pinocchio.Model`` once and evaluates it in numba. ``test/test_kinematics.py`` checks
+every quantity against Pinocchio.
 
 Velocities of a joint trajectory are forward differences over one sample (the paper's
 "numerical differentiation"), on R^3 x SO(3) for the waist:
@@ -18,6 +19,7 @@ COM (kg m^2/s), world axes, as ``pinocchio.computeCentroidalMomentum`` defines i
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -25,13 +27,35 @@ import numpy as np
 _AXES = {'JointModelRX': 0, 'JointModelRY': 1, 'JointModelRZ': 2}
 
 
+class KinematicTree(NamedTuple):
+    """The robot's tree as flat arrays; link 0 is the waist, link j >= 1 is joint j-1's."""
+
+    parent: np.ndarray         # (n,) int64 link index of each joint's parent
+    axis: np.ndarray           # (n,) int64 rotation axis: 0 x, 1 y, 2 z
+    place_R: np.ndarray        # (n, 3, 3) joint placement rotation in the parent
+    place_p: np.ndarray        # (n, 3) joint placement in the parent (m)
+    mass: np.ndarray           # (n + 1,) link masses (kg)
+    com_local: np.ndarray      # (n + 1, 3) link COMs in the link frame (m)
+    inertia_local: np.ndarray  # (n + 1, 3, 3) inertias about the link COM (kg m^2)
+    flat_place: np.ndarray     # (n,) bool: placed without rotation (a shortcut)
+
+
+class KinematicsScratch(NamedTuple):
+    """Per-link work arrays of ``frame_state`` (n + 1 links), reused for every frame."""
+
+    org: np.ndarray    # (n + 1, 3) link origins (m)
+    rot: np.ndarray    # (n + 1, 3, 3) link orientations
+    w: np.ndarray      # (n + 1, 3) link angular velocities (rad/s)
+    vorg: np.ndarray   # (n + 1, 3) link origin velocities (m/s)
+    rc: np.ndarray     # (n + 1, 3) link COMs (m)
+
+
 class RobotKinematics:
     """
     The robot's tree as flat arrays for the numba kernels (link 0 is the waist).
 
-    Attributes: ``n_joints``, ``joint_names``, ``total_mass_kg`` and ``arrays``, the tuple
-    ``(parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place)`` the
-    kernels take (``flat_place[j]``: joint j is placed without rotation, a shortcut).
+    Attributes: ``n_joints``, ``joint_names``, ``total_mass_kg`` and ``arrays``, the
+    ``KinematicTree`` the kernels take.
     """
 
     def __init__(self, model):
@@ -68,19 +92,24 @@ class RobotKinematics:
         self.joint_names = tuple(names)
         self.total_mass_kg = float(mass.sum())
         flat_place = np.array([np.array_equal(r, np.eye(3)) for r in place_R], dtype=np.bool_)
-        self.arrays = (parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place)
+        self.arrays = KinematicTree(parent, axis, place_R, place_p, mass, com_local,
+                                    inertia_local, flat_place)
 
-    def scratch(self):
-        """Work arrays for ``frame_state`` (allocated once, reused for every frame)."""
+    def scratch(self) -> KinematicsScratch:
+        """Return work arrays for ``frame_state`` (allocated once, reused for every frame)."""
         n = self.n_joints + 1
-        return (np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 3)), np.empty((n, 3)),
-                np.empty((n, 3)))
+        return KinematicsScratch(np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 3)),
+                                 np.empty((n, 3)), np.empty((n, 3)))
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
 def _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s):
-    """Joint j's frame from its parent's: ``R = R_parent R_place R_axis(q)`` with
-    ``(c, s) = (cos q, sin q)``, ``origin = origin_parent + R_parent p_place``."""
+    """
+    Place joint j's frame from its parent's.
+
+    ``R = R_parent R_place R_axis(q)`` with ``(c, s) = (cos q, sin q)``,
+    ``origin = origin_parent + R_parent p_place``.
+    """
     for i in range(3):
         if flat:  # joint placed without rotation (every joint of HRP3L-JSK)
             m0, m1, m2 = rot[pj, i, 0], rot[pj, i, 1], rot[pj, i, 2]
@@ -103,11 +132,22 @@ def _place_joint(rot, org, j, pj, place_R, place_p, flat, ax, c, s):
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com, out_h):
     """
-    COM (3,) m and centroidal momentum ``[P, L]`` (6,) of one frame into the outputs.
+    Write the COM (3,) m and centroidal momentum ``[P, L]`` (6,) of one frame.
 
-    ``base_p`` (3,) m, ``base_R`` (3,3), ``q`` (n,) rad; ``base_v`` (3,) m/s and ``base_w``
-    (3,) rad/s of the waist origin in world axes; ``qd`` (n,) rad/s. ``scratch`` from
-    ``RobotKinematics.scratch()``. Returns the total mass (kg).
+    One kernel on purpose: split into its three steps (place the links, their COMs, the
+    momentum) it ran 10-25 % slower per frame (design note, "kinematics").
+
+    Args:
+        base_p: (3,) waist position (m); ``base_R`` (3, 3) its orientation.
+        q: (n,) joint angles (rad).
+        base_v: (3,) waist origin velocity (m/s, world); ``base_w`` (3,) its angular
+            velocity (rad/s, world); ``qd`` (n,) joint velocities (rad/s).
+        arrays: the ``KinematicTree``; ``scratch`` from ``RobotKinematics.scratch()``.
+        out_com: (3,) output COM (m); ``out_h`` (6,) output momentum (kg m/s, kg m^2/s).
+
+    Returns
+        The total mass (kg).
+
     """
     parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place = arrays
     org, rot, w, vorg, rc = scratch
@@ -173,7 +213,9 @@ def frame_state(base_p, base_R, q, base_v, base_w, qd, arrays, scratch, out_com,
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def rotation_rate(r0, r1, dt_s, out):
     """
-    World angular velocity (rad/s) taking ``r0`` to ``r1`` in ``dt_s``: ``r0 log(r0^T r1) / dt``.
+    Write the world angular velocity (rad/s) taking ``r0`` to ``r1`` in ``dt_s``.
+
+    ``out = r0 log(r0^T r1) / dt``.
     """
     m00 = r0[0, 0] * r1[0, 0] + r0[1, 0] * r1[1, 0] + r0[2, 0] * r1[2, 0]
     m11 = r0[0, 1] * r1[0, 1] + r0[1, 1] * r1[1, 1] + r0[2, 1] * r1[2, 1]
@@ -243,8 +285,8 @@ def com_and_momentum(kin: RobotKinematics, base_p, base_R, q, dt_s: float):
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def frame_com(base_p, base_R, q, arrays, scratch, out_com):
     """COM (3,) m of one frame (positions only: cheaper than ``frame_state``)."""
-    parent, axis, place_R, place_p, mass, com_local, inertia_local, flat_place = arrays
-    org, rot = scratch[0], scratch[1]
+    parent, axis, place_R, place_p, mass, com_local, _, flat_place = arrays
+    org, rot = scratch.org, scratch.rot
     n = q.shape[0] + 1
     total = mass[0]
     cx = cy = cz = 0.0
