@@ -1,6 +1,7 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""Every source file names its copyright holder and its licence (package.xml's).
+"""
+Every source file names its copyright holder and its licence (package.xml's).
 
 The ament_copyright wheel is not published for Jazzy on PyPI, so this checks what it
 checks, in the SPDX form: a copyright line and the licence identifier in the file's head.

@@ -1,6 +1,7 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The layers of the data flow hold (import-linter's contracts in setup.cfg), no cycles.
+"""
+The layers of the data flow hold (import-linter's contracts in setup.cfg), no cycles.
 
 A cycle among modules is found with grimp (import-linter's graph): the strongly
 connected components of the import graph, by Tarjan's algorithm, must be single modules.

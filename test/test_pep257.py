@@ -1,6 +1,7 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""ament_pep257 with the ament convention, as ``ros2 pkg create`` sets it up.
+"""
+ament_pep257 with the ament convention, as ``ros2 pkg create`` sets it up.
 
 Two codes are added to the ignored ones: D406 and D407 ask for numpy's section headings
 (no colon, a dashed underline), and the docstrings here use Google's ``Args:``,
@@ -15,5 +16,5 @@ import pytest
 @pytest.mark.pep257
 def test_pep257(monkeypatch):
     monkeypatch.chdir(ROOT)
-    rc = main(argv=['--add-ignore', 'D406', 'D407', *CHECKED])
+    rc = main(argv=[*CHECKED, '--add-ignore', 'D406', 'D407'])
     assert rc == 0, 'Found code style errors / warnings (printed above)'

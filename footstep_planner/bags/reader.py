@@ -126,7 +126,7 @@ class BagReader:
     # -- summary properties ---------------------------------------------------------------
     @property
     def complete(self) -> bool:
-        """True if every file was read to its footer without damage."""
+        """Return True if every file was read to its footer without damage."""
         return not self.damage and all(s.complete for s in self._scans)
 
     @property

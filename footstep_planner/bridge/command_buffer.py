@@ -47,7 +47,7 @@ class CommandBuffer:
     # --- state ----------------------------------------------------------------------------
     @property
     def active(self) -> bool:
-        """True while a trajectory is loaded (until its last point has been reached)."""
+        """Return True while a trajectory is loaded (until its last point is reached)."""
         return self._n > 0
 
     def hold(self, positions=None) -> None:

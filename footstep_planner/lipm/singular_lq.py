@@ -141,8 +141,11 @@ def com_kernel(x0, xdot0, pref, a, lam, mu, residual_tol, x_out, xdot_out):
 
 @numba.njit(cache=True, fastmath={'contract'}, nogil=True)
 def com_prefix_kernel(x0, xdot0, pref, a, lam, mu, residual_tol, n_keep, x_out, xdot_out):
-    """``com_kernel`` for the first ``n_keep`` samples only: the same operations, so the
-    same values, for a caller that reads no further (a whole-body window of M frames).
+    """
+    Run ``com_kernel`` for the first ``n_keep`` samples only.
+
+    The same operations, so the same values, for a caller that reads no further (a
+    whole-body window of M frames).
 
     The divergent component still runs backward over the whole reference (eq. 25-27: the
     COM at sample k depends on every later reference sample, and the eq. 30 residual on

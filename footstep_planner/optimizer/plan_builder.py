@@ -51,8 +51,11 @@ def _com(lq, com0, vel0, ref):
 @numba.njit(cache=True, nogil=True)
 def step_plan_arrays(prob, x1, y1, x2, y2, x3, y3, k1, k2, k3, n_out, origin_x, origin_y,
                      com0_x, com0_y, vel0_x, vel0_y, omega, lam, mu, residual_tol_m):
-    """Every sample array of a three-step plan in one compiled pass (the tick builds the
-    whole 5 s plan: Python-level slicing and checks cost more than the arithmetic).
+    """
+    Build every sample array of a three-step plan in one compiled pass.
+
+    One pass because the tick builds the whole 5 s plan, and Python-level slicing and
+    checks cost more than the arithmetic.
 
     The stepped ZMP reference (``steps.zmp_reference``: p0 for samples 0, 1, stance foot B,
     P1, P2, then the centre of P2 and P3), the COM of eq. 28 from it (``com_kernel``, the

@@ -64,7 +64,7 @@ class ReplanTrigger:
 
     @property
     def following(self) -> bool:
-        """True while a plan has started and not yet been found executed."""
+        """Return True while a plan has started and not yet been found executed."""
         return self._reference is not None
 
     def reset(self, origin_xy=None) -> None:

@@ -93,6 +93,6 @@ class OutputDelay:
 
     @property
     def estimate_s(self) -> float:
-        """The delay to plan with (s): the largest recent measurement, else the assumed."""
+        """Return the delay to plan with (s): the largest recent measurement, else the assumed."""
         measured = self.stats.recent_max(self.window)
         return self.assumed_s if math.isnan(measured) else max(measured, 0.0)
