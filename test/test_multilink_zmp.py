@@ -50,10 +50,10 @@ def test_compiled_equals_pinocchio_reference():
 
 def test_point_mass_following_eq28_gives_the_reference_exactly():
     """
-    A rigid robot (joints frozen) moved by eq.
+    A rigid robot (joints frozen) moved by eq. 28 has its ZMP equal to pref.
 
-    28 has its ZMP equal to pref, sample by sample: the difference quotients are aligned with the
-    reference (no delay left).
+    Sample by sample: the difference quotients are aligned with the reference (no delay
+    left).
     """
     lq = SingularLQ(0.005, hrp.NOMINAL_COM_HEIGHT_M, discretization='euler')
     n = 200

@@ -306,9 +306,10 @@ def evaluate(z, prob):
 
 def reference_cost(prob: np.ndarray, z, lq) -> tuple:
     """
-    Brute-force ``evaluate_parts``: whole arrays, the core's ``com_trajectory`` (eq.
+    Compute ``evaluate_parts`` by brute force, the independent reference.
 
-    28) and every sample of the horizon. ``lq`` is the SingularLQ of the same model.
+    Whole arrays, the core's ``com_trajectory`` (eq. 28) and every sample of the horizon.
+    ``lq`` is the SingularLQ of the same model.
     """
     n = int(prob[pb.N_SAMPLES])
     ref = zmp_reference(prob, z, n)
