@@ -181,7 +181,7 @@ def test_long_horizon_stays_finite_where_forward_integration_blows_up():
     x, v = lq.com_trajectory(0.0, xdot0, ref)
     assert np.all(np.isfinite(x)) and abs(x[-1] - 0.05) < 1e-9 and abs(v[-1]) < 1e-9
     xf, _ = lq.forward_integration(0.0, xdot0, ref)
-    assert abs(xf[-1] - 0.05) > 1.0  # NOTES.md's trap: rounding times lam^3000
+    assert abs(xf[-1] - 0.05) > 1.0  # the numerical trap: rounding times lam^3000
 
 
 def test_residual_is_vectorised_over_candidates():
