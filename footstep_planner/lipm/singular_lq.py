@@ -218,6 +218,9 @@ class SingularLQ:
         residual_tol_m: an eq. 30 residual at or below this (m) is rounding and is not
             propagated by ``com_trajectory``.
 
+    Raises:
+        ValueError: a non-positive or non-finite figure, or an unknown discretization.
+
     """
 
     def __init__(self, dt_s: float = 0.005, com_height_m: float = 0.62,
@@ -302,12 +305,22 @@ class SingularLQ:
     # ----------------------------------------------------- nondivergence (eq. 30)
     def nondivergence_residual(self, p0, x0, xdot0, zmp_ref):
         """
-        Right-hand side of eq. 30 in m; zero means the COM will not diverge.
+        Return the right-hand side of eq. 30 (m); zero means the COM will not diverge.
 
-        ``p0`` current ZMP (m), ``x0`` COM (m), ``xdot0`` COM velocity (m/s) on one axis.
-        ``zmp_ref`` (N,) or (M, N) candidate references (m): sample 0 is the current ZMP
-        (replaced by ``p0``), sample 1 equals it in the paper's use (section IV), the tail
-        is held after the last sample. Returns a float, or shape (M,) for 2-D input.
+        Args:
+            p0: current ZMP on one axis (m).
+            x0: COM position on that axis (m).
+            xdot0: COM velocity (m/s).
+            zmp_ref: (N,) or (M, N) candidate references (m): sample 0 is the current ZMP
+                (replaced by ``p0``), sample 1 equals it in the paper's use (section IV),
+                the tail is held after the last sample.
+
+        Returns:
+            The residual (m): a float, or shape (M,) for 2-D input.
+
+        Raises:
+            ValueError: a non-finite state or a malformed reference.
+
         """
         p0 = _check_finite_scalar('p0', p0)
         x0 = _check_finite_scalar('x0', x0)
@@ -321,12 +334,23 @@ class SingularLQ:
     # ------------------------------------------------------------------ COM
     def com_trajectory(self, x0, xdot0, zmp_ref):
         """
-        COM position (m) and velocity (m/s) of eq. 28 for every reference sample.
+        Return the COM position (m) and velocity (m/s) of eq. 28 for every sample.
 
-        Returns ``(x, xdot)``, each shaped like ``zmp_ref``, with ``x[..., 0] == x0``:
-        ``x[k]`` is the state at the start of sample k, driven by ``zmp_ref[k]``.
         Accurate for any horizon (see the module docstring); a reference that violates
         eq. 30 diverges as ``lam^k`` exactly as eq. 28 does.
+
+        Args:
+            x0: COM position at sample 0 on one axis (m).
+            xdot0: its velocity (m/s).
+            zmp_ref: (N,) or (M, N) reference ZMP (m).
+
+        Returns:
+            ``(x, xdot)``, each shaped like ``zmp_ref``, with ``x[..., 0] == x0``:
+            ``x[k]`` is the state at the start of sample k, driven by ``zmp_ref[k]``.
+
+        Raises:
+            ValueError: a non-finite state or a malformed reference.
+
         """
         x0 = _check_finite_scalar('x0', x0)
         xdot0 = _check_finite_scalar('xdot0', xdot0)
