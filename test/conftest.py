@@ -17,3 +17,32 @@ def model():
     """Return a fresh Pinocchio model of HRP3L-JSK, one per test module (tests may modify it)."""
     import hrp3l_description as hrp
     return hrp.load_model()
+
+
+@pytest.fixture(scope='module')
+def planner():
+    """Return a FootPlacementPlanner with the node's parameter file, compiled and warm."""
+    from footstep_planner.optimizer.planner import FootPlacementPlanner
+    planner = FootPlacementPlanner.from_yaml()
+    planner.warm_up()
+    return planner
+
+
+@pytest.fixture
+def pushed_state(planner):
+    """
+    Return a factory of pushed states: standing on both feet at the nominal width.
+
+    ``pushed_state(vel, com=(0.03, 0.0), t=2.0, offset=(0.0, 0.0), contacts=(True, True))``:
+    the COM just past the 0.03 m trigger with velocity ``vel`` (m/s), the ZMP and the soles
+    around ``offset`` (m), at time ``t`` (s).
+    """
+    from footstep_planner.optimizer.planner import PlannerState
+    width_m = planner.params['limits.nominal_width_m']
+
+    def make(vel, com=(0.03, 0.0), t=2.0, offset=(0.0, 0.0), contacts=(True, True)):
+        ox, oy = offset
+        return PlannerState(zmp=(ox, oy), com=(com[0] + ox, com[1] + oy), com_vel=vel,
+                            left_sole=(ox, oy + width_m / 2), right_sole=(ox, oy - width_m / 2),
+                            time_s=t, left_contact=contacts[0], right_contact=contacts[1])
+    return make

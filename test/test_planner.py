@@ -45,9 +45,9 @@ def _check_limits(plan, state):
         assert d[contact[:n]].max() <= reach + 1e-9
 
 
-def test_plan_has_every_field_on_the_state_clock():
-    state = _state((0.6, 0.1))
-    plan = PLANNER.replan(state)
+def test_plan_has_every_field_on_the_state_clock(planner, pushed_state):
+    state = pushed_state((0.6, 0.1))
+    plan = planner.replan(state)
     assert isinstance(plan, RecoveryPlan)
     assert plan.feasible and plan.reason == ''
     assert plan.t0_s == 2.0 and plan.dt_s == 0.005 and plan.com_height_m == 0.62
@@ -113,9 +113,9 @@ def test_infeasible_push_gives_least_bad_flagged_plan():
     assert plan.cost >= P['planner.penalty_offset_mps2']
 
 
-def test_translation_invariance():
-    a = PLANNER.replan(_state((0.7, -0.15)))
-    b = PLANNER.replan(_state((0.7, -0.15), offset=(123.4, -56.7)))
+def test_translation_invariance(planner, pushed_state):
+    a = planner.replan(pushed_state((0.7, -0.15)))
+    b = planner.replan(pushed_state((0.7, -0.15), offset=(123.4, -56.7)))
     for sa, sb in zip(a.footsteps, b.footsteps):
         assert sa.side == sb.side and sa.t_land_s == sb.t_land_s
         assert sb.x - 123.4 == pytest.approx(sa.x, abs=1e-9)
