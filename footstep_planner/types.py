@@ -159,21 +159,44 @@ class ImuSample:
     linear_acceleration: np.ndarray
 
 
+#: what a command echo answers (its ``source``): a joint trajectory the bridge took, or an
+#: output probe it echoed at once
+ECHO_TRAJECTORY, ECHO_PROBE = 'joint_trajectory', 'output_probe'
+ECHO_SOURCES = (ECHO_TRAJECTORY, ECHO_PROBE)
+
+
 @dataclass
 class CommandEcho:
     """
-    What the bridge applies: which joint trajectory it follows since when.
+    What the bridge received: which joint trajectory it follows since when, or a probe.
 
     At ``stamp_s`` (s, bridge clock) it started following the joint trajectory whose header
     stamp is ``trajectory_stamp_s`` (s; the plan's identity, shared by every window of one
-    plan). Sent on ``command_echo`` as a ``sensor_msgs/TimeReference`` (``header.stamp`` =
-    ``stamp_s``, ``time_ref`` = ``trajectory_stamp_s``), so the planner can tell which
-    command the robot executed when a sample was taken, and how late its trajectories
-    arrive.
+    plan), or, with ``source`` ``ECHO_PROBE``, it received the output probe stamped
+    ``trajectory_stamp_s``. Sent on ``command_echo`` as a ``sensor_msgs/TimeReference``
+    (``header.stamp`` = ``stamp_s``, ``time_ref`` = ``trajectory_stamp_s``, ``source`` =
+    ``source``), so the planner can tell which command the robot executed when a sample
+    was taken, and how late its messages arrive.
     """
 
     stamp_s: float
     trajectory_stamp_s: float
+    source: str = ECHO_TRAJECTORY
+
+
+@dataclass
+class OutputProbe:
+    """
+    A probe of the output delay, published at ``stamp_s`` (s, robot clock).
+
+    The planner sends it on ``output_probe``, through the transport its trajectories take,
+    and the bridge echoes it at once. Why: the first trajectory goes out only after a push,
+    too late to learn the delay it will meet from its own echo. Sent as a
+    ``sensor_msgs/TimeReference`` (``header.stamp`` = ``time_ref`` = ``stamp_s``,
+    ``source`` = ``ECHO_PROBE``).
+    """
+
+    stamp_s: float
 
 
 @dataclass

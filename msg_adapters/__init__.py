@@ -14,8 +14,9 @@ from msg_adapters.errors import AdapterError
 from msg_adapters.inputs import (com_state_to_odometry, decision_to_time_reference,
                                  echo_to_time_reference, imu_sample_to_msg, imu_to_sample,
                                  joint_state_sample_to_msg, joint_state_to_sample,
-                                 odometry_to_com_state, point_to_zmp, time_reference_to_decision,
-                                 time_reference_to_echo, wrench_sample_to_msg, wrench_to_sample,
+                                 odometry_to_com_state, point_to_zmp, probe_to_time_reference,
+                                 time_reference_to_decision, time_reference_to_echo,
+                                 time_reference_to_probe, wrench_sample_to_msg, wrench_to_sample,
                                  zmp_to_point)
 from msg_adapters.markers import footsteps_to_markers
 from msg_adapters.paths import (footsteps_to_path, path_to_arrays, path_to_footsteps,
@@ -32,7 +33,7 @@ __all__ = [
     'wrench_to_sample', 'wrench_sample_to_msg', 'joint_state_to_sample',
     'joint_state_sample_to_msg', 'imu_to_sample', 'imu_sample_to_msg',
     'time_reference_to_echo', 'echo_to_time_reference', 'decision_to_time_reference',
-    'time_reference_to_decision',
+    'time_reference_to_decision', 'probe_to_time_reference', 'time_reference_to_probe',
     'footsteps_to_markers', 'SOLE_FRAMES', 'footsteps_to_path', 'path_to_footsteps',
     'path_to_arrays', 'plan_path_pieces', 'plan_to_com_path', 'plan_to_zmp_path',
     'RobotStateMessages', 'time_to_s', 's_to_time', 'duration_to_s', 's_to_duration',

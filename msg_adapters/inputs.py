@@ -11,8 +11,9 @@ Units are SI throughout: m, m/s, rad, rad/s, N, N m, m/s^2, s.
 """
 from __future__ import annotations
 
-from footstep_planner.types import (CommandEcho, ComState, DecisionRecord, ImuSample,
-                                    JointStateSample, WrenchSample, ZmpSample)
+from footstep_planner.types import (CommandEcho, ComState, DecisionRecord, ECHO_PROBE,
+                                    ECHO_SOURCES, ImuSample, JointStateSample, OutputProbe,
+                                    WrenchSample, ZmpSample)
 from geometry_msgs.msg import PointStamped, WrenchStamped
 from msg_adapters.errors import AdapterError, require_finite, require_shape
 from msg_adapters.fields import set_xyz
@@ -276,25 +277,76 @@ def time_reference_to_echo(msg: TimeReference) -> CommandEcho:
     """
     Read the bridge's CommandEcho from its TimeReference.
 
-    ``header.stamp`` is when the bridge took the trajectory stamped ``time_ref`` (s, both on
-    the bridge's clock).
+    ``header.stamp`` is when the bridge took the trajectory (or received the output probe,
+    as ``source`` says) stamped ``time_ref`` (s, both on the bridge's clock).
 
     Raises:
-        AdapterError: a non-finite time.
+        AdapterError: a non-finite time, or a ``source`` not in ``ECHO_SOURCES``.
 
     """
     stamp_s, ref_s = time_to_s(msg.header.stamp), time_to_s(msg.time_ref)
     require_finite('command_echo', np.array([stamp_s, ref_s]))
-    return CommandEcho(stamp_s=stamp_s, trajectory_stamp_s=ref_s)
+    if msg.source not in ECHO_SOURCES:
+        raise AdapterError(f"command_echo: source '{msg.source}' is not one of "
+                           f'{list(ECHO_SOURCES)}')
+    return CommandEcho(stamp_s=stamp_s, trajectory_stamp_s=ref_s, source=msg.source)
 
 
-def echo_to_time_reference(e: CommandEcho, source: str = 'joint_trajectory') -> TimeReference:
-    """Build the TimeReference of a CommandEcho (``source`` names what is echoed)."""
+def echo_to_time_reference(e: CommandEcho) -> TimeReference:
+    """
+    Build the TimeReference of a CommandEcho (its ``source`` names what is echoed).
+
+    Raises:
+        AdapterError: a ``source`` not in ``ECHO_SOURCES``.
+
+    """
+    if e.source not in ECHO_SOURCES:
+        raise AdapterError(f"CommandEcho.source '{e.source}' is not one of "
+                           f'{list(ECHO_SOURCES)}')
     msg = TimeReference()
     fill_stamp(msg.header.stamp, e.stamp_s)
     fill_stamp(msg.time_ref, e.trajectory_stamp_s)
-    msg.source = source
+    msg.source = e.source
     return msg
+
+
+# --- the planner's output probe: sensor_msgs/TimeReference ------------------------------
+
+def probe_to_time_reference(p: OutputProbe) -> TimeReference:
+    """
+    Build the TimeReference of an OutputProbe.
+
+    ``header.stamp`` = ``time_ref`` = when it was published (s, robot clock), ``source`` =
+    ``output_probe``.
+
+    Raises:
+        AdapterError: a non-finite stamp.
+
+    """
+    msg = TimeReference()
+    fill_stamp(msg.header.stamp, p.stamp_s)
+    fill_stamp(msg.time_ref, p.stamp_s)
+    msg.source = ECHO_PROBE
+    return msg
+
+
+def time_reference_to_probe(msg: TimeReference) -> OutputProbe:
+    """
+    Read an OutputProbe from its TimeReference (see ``probe_to_time_reference``).
+
+    Its ``header.stamp`` identifies it.
+
+    Raises:
+        AdapterError: another ``source``, or stamps the two fields disagree on (not a probe).
+
+    """
+    if msg.source != ECHO_PROBE:
+        raise AdapterError(f"output_probe: source '{msg.source}', expected '{ECHO_PROBE}'")
+    stamp, ref = msg.header.stamp, msg.time_ref
+    if (stamp.sec, stamp.nanosec) != (ref.sec, ref.nanosec) or stamp.nanosec >= 1_000_000_000:
+        raise AdapterError(f'output_probe: header.stamp {stamp.sec}.{stamp.nanosec:09d} and '
+                           f'time_ref {ref.sec}.{ref.nanosec:09d} must be the same valid time')
+    return OutputProbe(stamp_s=time_to_s(stamp))
 
 
 # --- the planner's decision record: sensor_msgs/TimeReference ---------------------------

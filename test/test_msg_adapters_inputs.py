@@ -4,7 +4,9 @@
 import math
 
 from footstep_planner.exceptions import InputError
-from footstep_planner.types import ComState, ImuSample, JointStateSample, WrenchSample, ZmpSample
+from footstep_planner.timing.latency import stamp_key
+from footstep_planner.types import (CommandEcho, ComState, ImuSample, JointStateSample,
+                                    OutputProbe, WrenchSample, ZmpSample)
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -127,3 +129,43 @@ def test_imu_non_unit_quaternion_is_refused_unless_orientation_is_absent():
         ma.imu_to_sample(msg)
     msg.orientation_covariance[0] = -1.0  # REP-145: no orientation estimate
     ma.imu_to_sample(msg)
+
+
+# --- command echoes and output probes: sensor_msgs/TimeReference -------------------------
+
+@pytest.mark.parametrize('source', ['joint_trajectory', 'output_probe'])
+def test_echo_round_trip_keeps_what_it_echoes(source):
+    back = ma.time_reference_to_echo(ma.echo_to_time_reference(
+        CommandEcho(1.7e9 + 0.25, 1.7e9 + 0.2, source)))
+    assert back.source == source
+    assert back.stamp_s == pytest.approx(1.7e9 + 0.25, abs=1e-6)
+    assert back.trajectory_stamp_s == pytest.approx(1.7e9 + 0.2, abs=1e-6)
+
+
+def test_an_echo_of_something_else_is_refused():
+    msg = ma.echo_to_time_reference(CommandEcho(2.0, 1.0))
+    msg.source = 'ntp'
+    with pytest.raises(ma.AdapterError, match="source 'ntp'"):
+        ma.time_reference_to_echo(msg)
+    with pytest.raises(ma.AdapterError, match='source'):
+        ma.echo_to_time_reference(CommandEcho(2.0, 1.0, 'ntp'))
+
+
+def test_probe_round_trip_and_its_stamp_is_its_identity():
+    msg = ma.probe_to_time_reference(OutputProbe(1.7e9 + 0.123456789))
+    assert msg.source == 'output_probe' and msg.header.stamp == msg.time_ref
+    back = ma.time_reference_to_probe(msg).stamp_s
+    assert back == pytest.approx(1.7e9 + 0.123456789, abs=1e-6)
+    assert stamp_key(back) == stamp_key(1.7e9 + 0.123456789)   # how its echo is matched
+
+
+def test_what_is_not_a_probe_is_refused():
+    msg = ma.probe_to_time_reference(OutputProbe(5.0))
+    msg.time_ref.nanosec = 7
+    with pytest.raises(ma.AdapterError, match='same valid time'):
+        ma.time_reference_to_probe(msg)
+    echo = ma.echo_to_time_reference(CommandEcho(5.0, 5.0))
+    with pytest.raises(ma.AdapterError, match="source 'joint_trajectory'"):
+        ma.time_reference_to_probe(echo)
+    with pytest.raises(ma.AdapterError, match='non-finite'):
+        ma.probe_to_time_reference(OutputProbe(math.nan))
