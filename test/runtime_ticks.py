@@ -4,6 +4,8 @@
 import math
 
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
+from footstep_planner.timing.latency import OutputDelay
+from footstep_planner.types import CommandEcho, ECHO_PROBE
 import msg_adapters as ma
 from planner_samples import standing_inputs
 
@@ -16,11 +18,26 @@ def warmed_runtime(params=None) -> PlannerRuntime:
 
 
 def fresh(runtime: PlannerRuntime) -> PlannerRuntime:
-    """Return ``runtime`` standing, without inputs, with diagnostics due at the next tick."""
+    """Return ``runtime`` standing, without inputs, with diagnostics and a probe due now."""
     runtime.reset()
     runtime.inputs.clear()
     runtime._next_diag_s = -math.inf
+    runtime._next_probe_s, runtime.probes_sent = -math.inf, 0
+    runtime.output_delay = OutputDelay(runtime.params['node.output_delay_s'])
+    runtime._refused_reported = 0
     return runtime
+
+
+def probes(result) -> list:
+    """Return the OutputProbes among the tick's outputs."""
+    return [ma.time_reference_to_probe(m) for t, m in result.outputs if t == 'output_probe']
+
+
+def echo_probes(runtime, result, delay_s: float) -> None:
+    """Let the bridge take this tick's probes ``delay_s`` (s) after they were sent."""
+    for probe in probes(result):
+        runtime.on_input('command_echo', CommandEcho(probe.stamp_s + delay_s, probe.stamp_s,
+                                                     ECHO_PROBE), probe.stamp_s + delay_s)
 
 
 def diagnostic(result):

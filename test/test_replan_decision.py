@@ -1,12 +1,16 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
 """The replan decision: dated at the act time, first window in the same tick, decision said."""
+import dataclasses
+
+from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.runtime.planner_runtime import PlannerRuntime
 import hrp3l_description as hrp
 import msg_adapters as ma
 import numpy as np
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import fresh, push, warmed_runtime
+from runtime_ticks import echo_probes, fresh, probes, push, warmed_runtime
 
 
 @pytest.fixture(scope='module')
@@ -60,3 +64,101 @@ def test_a_standing_state_predicted_ahead_keeps_its_zmp_and_moves_by_the_lipm(ru
     ahead = runtime.predicted_state(state, 26.05)
     assert ahead.time_s == pytest.approx(26.05) and ahead.zmp == state.zmp
     assert ahead.com[0] > state.com[0] and ahead.com_vel[0] > state.com_vel[0]
+
+
+def test_the_first_plan_is_dated_with_the_delay_the_probes_measured(runtime):
+    t = 20.0
+    for k in range(301):   # 0.3 s standing: three probes, echoed 50 ms later
+        t = 20.0 + k * 1e-3
+        standing_inputs(runtime, t)
+        echo_probes(runtime, runtime.tick(t), 0.050)
+    assert runtime.output_delay.estimate_s == pytest.approx(0.050, abs=1e-9)
+    res = push(runtime, t + 0.001)
+    assert res.replanned and not probes(res)     # no probe in a replan's tick
+    traj = [m for topic, m in res.outputs if topic == 'joint_trajectory']
+    act_s = t + 0.001 + runtime.params['node.tick_period_s'] + 0.050 + \
+        runtime.params['node.command_margin_s']
+    assert ma.time_to_s(traj[0].header.stamp) == pytest.approx(act_s, abs=1e-6)
+    diag = runtime.diagnostics(t)['output_delay']
+    assert diag['source'] == 'probe' and diag['probe']['p99'] == pytest.approx(50.0)
+
+
+# ------------------------------------------------------- an infeasible first window
+def _make_infeasible(window):
+    return dataclasses.replace(window, feasible=False, reason='made infeasible by the test')
+
+
+def test_an_infeasible_first_window_with_nothing_running_is_retried_with_a_slower_step(
+        runtime, monkeypatch):
+    calls, real = [], runtime.whole_body.first_window
+
+    def first_window(plan, n_frames=None):
+        calls.append(plan)
+        window = real(plan, n_frames)
+        return _make_infeasible(window) if len(calls) == 1 else window
+    monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
+    standing_inputs(runtime, 60.0)
+    runtime.tick(60.0)
+    res = push(runtime, 60.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    assert len(calls) == 2 and res.plan is calls[1] and res.plan.feasible
+    retry_s = runtime.params['node.retry_first_step_time_min_s']
+    assert res.plan.footsteps[0].t_land_s - res.plan.t0_s >= retry_s - 0.003
+    assert any('retried with the first landing' in e and e.endswith('feasible')
+               for e in res.events), res.events
+    traj = [m for topic, m in res.outputs if topic == 'joint_trajectory']
+    assert len(traj) == 1 and runtime.planner.last_plan is res.plan
+
+
+def test_a_failed_retry_keeps_the_first_plan_and_sends_nothing(runtime, monkeypatch):
+    calls, real = [], runtime.whole_body.first_window
+
+    def first_window(plan, n_frames=None):
+        calls.append(plan)
+        return _make_infeasible(real(plan, n_frames))
+    monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
+    standing_inputs(runtime, 62.0)
+    runtime.tick(62.0)
+    res = push(runtime, 62.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    assert res.replanned and not [m for topic, m in res.outputs if topic == 'joint_trajectory']
+    assert len(calls) == 2 and res.plan is calls[0]
+    assert runtime.plan is res.plan and runtime.planner.last_plan is res.plan
+    assert any('nothing sent' in e for e in res.events), res.events
+
+
+@pytest.mark.parametrize('why', ['switched off', 'a least-bad step plan'])
+def test_no_retry_when_switched_off_or_the_steps_cannot_capture(why):
+    rt = PlannerRuntime({'node.retry_first_step_time_min_s': 0.0 if why == 'switched off'
+                         else 0.25})
+    rt.warm_up()
+    calls, real = [], rt.whole_body.first_window
+
+    def first_window(plan, n_frames=None):
+        calls.append(plan)
+        return _make_infeasible(real(plan, n_frames))
+    rt.whole_body.first_window = first_window
+    if why == 'a least-bad step plan':   # a push beyond the steps' reach: slower reaches less
+        replan = rt.planner.replan
+
+        def least_bad(state, **kwargs):
+            plan = replan(state, **kwargs)
+            plan.feasible, plan.reason = False, 'made a least-bad plan by the test'
+            return plan
+        rt.planner.replan = least_bad
+    standing_inputs(rt, 64.0)
+    rt.tick(64.0)
+    res = push(rt, 64.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    assert res.replanned and len(calls) == 1
+    assert not any('retried' in e for e in res.events)
+
+
+def test_a_caller_may_ask_the_planner_for_a_slower_first_step():
+    planner = FootPlacementPlanner.from_yaml()
+    half_width_m = 0.5 * planner.params['limits.nominal_width_m']
+    state = PlannerState(zmp=(0.0, 0.0), com=(-0.035, 0.0), com_vel=(-0.6, 0.0),
+                         left_sole=(0.0, half_width_m), right_sole=(0.0, -half_width_m),
+                         time_s=2.0)
+    fast = planner.replan(state)
+    slow = planner.replan(state, first_step_time_min_s=0.25)
+    assert fast.footsteps[0].t_land_s - state.time_s < 0.25 - 0.003
+    assert slow.feasible and slow.footsteps[0].t_land_s - state.time_s >= 0.25 - 0.003
+    assert planner.replan(state).params.tolist() == fast.params.tolist()   # nothing kept

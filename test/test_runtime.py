@@ -9,7 +9,7 @@ import msg_adapters as ma
 import numpy as np
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import diagnostic, fresh, warmed_runtime
+from runtime_ticks import diagnostic, echo_probes, fresh, probes, warmed_runtime
 
 
 @pytest.fixture(scope='module')
@@ -22,13 +22,16 @@ def runtime(warm_runtime):
     return fresh(warm_runtime)
 
 
-def test_standing_robot_does_not_trigger_and_publishes_only_diagnostics(runtime):
-    for k in range(50):
+def test_standing_robot_does_not_trigger_and_publishes_only_diagnostics_and_probes(runtime):
+    sent = []
+    for k in range(250):
         standing_inputs(runtime, 10.0 + k * 1e-3)
         res = runtime.tick(10.0 + k * 1e-3)
         assert not res.replanned
-        assert all(topic == '/diagnostics' for topic, _ in res.outputs)
-    assert runtime.stats.ticks >= 50
+        assert all(topic in ('/diagnostics', 'output_probe') for topic, _ in res.outputs)
+        sent += [k for topic, _ in res.outputs if topic == 'output_probe']
+    assert sent == [0, 100, 200]      # from the first tick on, every node.probe_period_s
+    assert runtime.stats.ticks >= 250
 
 
 def test_stale_input_stops_replanning(runtime):
@@ -68,3 +71,31 @@ def test_a_rebuilt_runtime_estimates_the_soles_afresh():
     new.adopt_inputs(old)
     s = new.planner_state(70.001)
     assert abs(s.left_sole[0] - 0.6) < 0.05 and abs(s.right_sole[0] - 0.6) < 0.05
+
+
+# ----------------------------------------------------------------- the output probes
+def test_probes_go_out_before_any_input_on_their_period_grid():
+    rt = PlannerRuntime({'node.probe_period_s': 0.05})
+    sent = []
+    for t in (1.0, 1.001, 1.049, 1.05, 1.07, 1.2, 1.21):   # 1.2: ticks stalled past one
+        sent += [(t, p.stamp_s) for p in probes(rt.tick(t))]
+    assert [t for t, _ in sent] == [1.0, 1.05, 1.2]
+    assert all(abs(t - stamp) < 1e-9 for t, stamp in sent) and rt.probes_sent == 3
+    assert not probes(PlannerRuntime({'node.probe_period_s': 0.0}).tick(1.0))
+
+
+def test_probes_are_stamped_on_the_robots_clock():
+    rt = PlannerRuntime({'node.clock_offset_s': 250.0})
+    assert probes(rt.tick(1.0))[0].stamp_s == pytest.approx(251.0, abs=1e-9)
+
+
+def test_a_rebuilt_runtime_keeps_the_measured_output_delay():
+    old = PlannerRuntime()
+    echo_probes(old, old.tick(80.0), 0.030)   # the first: sent before the connection
+    echo_probes(old, old.tick(80.1), 0.030)
+    old.tick(80.15)
+    new = PlannerRuntime()
+    new.adopt_inputs(old)
+    assert new.output_delay.estimate_s == pytest.approx(0.030)
+    assert new.probes_sent == 2 and not probes(new.tick(80.16))
+    assert probes(new.tick(80.2))

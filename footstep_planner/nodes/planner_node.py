@@ -16,7 +16,10 @@ Subscribes (best effort, history ``INPUT_DEPTH``): ``com_state`` (nav_msgs/Odome
 ``zmp`` (geometry_msgs/PointStamped), ``lfsensor``/``rfsensor`` (geometry_msgs/WrenchStamped),
 ``joint_states`` (sensor_msgs/JointState), and (reliable) the bridge's ``command_echo``
 (sensor_msgs/TimeReference). Publishes: ``joint_trajectory`` (trajectory_msgs/JointTrajectory,
-RELIABLE depth 1), ``planned_com``/``planned_zmp``/``planned_footsteps`` (nav_msgs/Path),
+RELIABLE depth 1), ``output_probe`` (sensor_msgs/TimeReference, the QoS of
+``joint_trajectory``, every ``node.probe_period_s``: the bridge echoes it on
+``command_echo``, which measures the output delay before any trajectory is sent),
+``planned_com``/``planned_zmp``/``planned_footsteps`` (nav_msgs/Path),
 ``planned_footstep_markers`` (visualization_msgs/MarkerArray), ``planner_decision``
 (sensor_msgs/TimeReference, one per replan: ``header.stamp`` = act time, ``time_ref`` = the
 sample planned from), ``/diagnostics``. All names are remappable.
@@ -53,7 +56,10 @@ OUTPUTS = {
     'joint_trajectory': JointTrajectory, 'planned_com': Path, 'planned_zmp': Path,
     'planned_footsteps': Path, 'planned_footstep_markers': MarkerArray,
     '/diagnostics': DiagnosticArray, 'planner_decision': TimeReference,
+    'output_probe': TimeReference,
 }
+#: outputs that must meet the delay of the trajectories: their QoS
+COMMAND_OUTPUTS = ('joint_trajectory', 'output_probe')
 
 
 class PolledInputs:
@@ -120,8 +126,8 @@ class FootstepPlannerNode(Node):
 
         self._inputs = PolledInputs(self, INPUT_QOS, ECHO_QOS)
         reliable = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
-        self._pubs = {'joint_trajectory': self.create_publisher(JointTrajectory,
-                                                                'joint_trajectory', reliable)}
+        self._pubs = {topic: self.create_publisher(OUTPUTS[topic], topic, reliable)
+                      for topic in COMMAND_OUTPUTS}
         for topic, msg_type in OUTPUTS.items():
             if topic not in self._pubs:
                 self._pubs[topic] = self.create_publisher(msg_type, topic, 10)

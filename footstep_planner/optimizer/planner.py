@@ -146,10 +146,12 @@ class FootPlacementPlanner:
         return self.trigger.observe(s.com, s.com_vel, s.time_s)
 
     # ------------------------------------------------------------------ search
-    def prepare(self, state: PlannerState):
+    def prepare(self, state: PlannerState, first_step_time_min_s: float | None = None):
         """Fill the problem array for a step plan from ``state``; returns (validated state,
         first foot 'left'/'right', local-frame origin = stance sole (m), search box lo, hi
-        in that frame: x1 m, y1 m, t1 s after the state's time)."""
+        in that frame: x1 m, y1 m, t1 s after the state's time). ``first_step_time_min_s``
+        (s), when given, is the earliest first landing instead of the parameters' (kept
+        below ``planner.first_step_time_max_s``)."""
         s = state.validated()
         p = self.params
         w = self.omega
@@ -169,6 +171,8 @@ class FootPlacementPlanner:
         t_min = p['planner.first_step_time_min_swinging_s' if swinging
                   else 'planner.first_step_time_min_s']
         t_max = p['planner.first_step_time_max_s']
+        if first_step_time_min_s is not None:
+            t_min = min(max(t_min, float(first_step_time_min_s)), 0.9 * t_max)
         pb.set_state(self.problem, local(s.zmp), local(xi), local(eta), local(sole_a),
                      (0.0, 0.0), side == 'left', t_min, t_max)
         lo, hi = search_box(self.problem, p['planner.search_margin_fraction'])
@@ -202,9 +206,13 @@ class FootPlacementPlanner:
                                     k_return, s.left_sole, s.right_sole, s.com, s.com_vel,
                                     'zero-step: the divergent component is inside the support')
 
-    def replan(self, state: PlannerState) -> RecoveryPlan:
+    def replan(self, state: PlannerState,
+               first_step_time_min_s: float | None = None) -> RecoveryPlan:
         """
         Return a RecoveryPlan from ``state`` (see the module docstring); never NaN.
+
+        ``first_step_time_min_s`` (s): the earliest first landing, when the caller needs a
+        slower first step than ``planner.first_step_time_min_s`` allows (``prepare``).
 
         Raises InputError (a ValueError) for a non-finite or implausible state, before any
         work. An unrecoverable push gives the least-bad plan with ``feasible=False``.
@@ -212,7 +220,7 @@ class FootPlacementPlanner:
         s = state.validated()
         plan = self._zero_step(s)
         if plan is None:
-            s, side, origin, lo, hi = self.prepare(s)
+            s, side, origin, lo, hi = self.prepare(s, first_step_time_min_s)
             z, f, count = self.optimize(lo, hi)
             acc, v_step, v_reach = evaluate_parts(z, self.problem)
             feasible = v_step + v_reach == 0.0

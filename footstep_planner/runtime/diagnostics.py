@@ -6,9 +6,10 @@ Diagnostics of the planner's tick: its figures as plain data and as ``/diagnosti
 A mixin of :class:`~footstep_planner.runtime.planner_runtime.PlannerRuntime`. The figures
 cover the last statistics window (``node.stats_window_ticks``): the tick's work and its
 start-to-start periods, the replans and their reasons, the inputs' ages and rejections, the
-measured output delay and the node's own I/O. The message's level says the most urgent
-problem: inputs missing or stale (ERROR), then samples refused as too old, an infeasible
-plan, tick overruns (WARN), each counted since the last report.
+measured output delay (per source: probes, trajectory echoes) and the node's own I/O. The
+message's level says the most urgent problem: inputs missing or stale (ERROR), then samples
+refused as too old, an infeasible plan, command echoes refused, output probes unanswered,
+tick overruns (WARN), each counted since the last report.
 """
 from __future__ import annotations
 
@@ -19,6 +20,10 @@ from footstep_planner.timing.latency import DelayStats, OutputDelay
 from footstep_planner.timing.tick_stats import TickStats
 from footstep_planner.types import RecoveryPlan
 import msg_adapters as ma
+
+#: output probes sent without an echo before the diagnostics warn that the output delay is
+#: still the assumed one (the first few are in flight)
+UNANSWERED_PROBES = 10
 
 
 class RuntimeDiagnostics:
@@ -40,8 +45,10 @@ class RuntimeDiagnostics:
     _echoes_seen: bool
     _inputs_ok: bool
     _input_problem: str
+    probes_sent: int
     _overruns_reported: int
     _stale_reported: int
+    _refused_reported: int
 
     def diagnostics(self, now_s: float) -> dict:
         """
@@ -70,6 +77,7 @@ class RuntimeDiagnostics:
                 'output_delay_ms': self.output_delay.stats.summary_ms(),
                 'io_ms': self.io_stats.summary_ms(),
                 'output_delay_estimate_s': self.output_delay.estimate_s,
+                'output_delay': self.output_delay.summary_ms(), 'probes_sent': self.probes_sent,
                 'stale_samples': self.stale_samples, 'kept_running': self.kept_running,
                 'echo_missing': self.echo_missing, 'echoes_seen': self._echoes_seen,
                 'replan_reasons': dict(self.replan_reasons),
@@ -79,6 +87,17 @@ class RuntimeDiagnostics:
     def diagnostics_msg(self, now_s: float):
         """Return ``diagnostics(now_s)`` as a DiagnosticArray (``footstep_planner: tick``)."""
         d = self.diagnostics(now_s)
+        values = self._diagnostic_values(d)
+        level, message = self._diagnostic_level(d)
+        self._overruns_reported = d['overruns']
+        self._stale_reported = d['stale_samples']
+        self._refused_reported = d['output_delay']['refused']
+        return ma.diagnostics_to_msg(now_s, [('footstep_planner: tick', level, message,
+                                              values)])
+
+    @staticmethod
+    def _diagnostic_values(d: dict) -> dict:
+        """Return the key-value strings of the message, from the figures ``d``."""
         tick = d['tick_us']
         values = {'tick_p50_us': f"{tick['p50']:.1f}", 'tick_p99_us': f"{tick['p99']:.1f}",
                   'tick_max_us': f"{tick['max']:.1f}", 'overruns': str(d['overruns']),
@@ -95,6 +114,13 @@ class RuntimeDiagnostics:
                        'kept_running': str(d['kept_running']),
                        'echo_missing': str(d['echo_missing']),
                        'output_delay_estimate_ms': f"{d['output_delay_estimate_s'] * 1e3:.2f}"})
+        od = d['output_delay']
+        values.update({f'output_delay_{source}_{q}_ms': f'{od[source][q]:.2f}'
+                       for source in ('probe', 'trajectory') for q in ('p50', 'p99')})
+        values.update({'output_delay_source': od['source'], 'probes_sent': str(d['probes_sent']),
+                       'echoes_refused': str(od['refused']),
+                       'probes_before_connection': str(od['before_connection']),
+                       'last_echo_refusal': od['last_refusal']})
         values.update({f'replans_{r.replace(" ", "_")}': str(n)
                        for r, n in d['replan_reasons'].items()})
         per = d['period_us']
@@ -102,19 +128,26 @@ class RuntimeDiagnostics:
                        'period_p99_us': f"{per['p99']:.1f}",
                        'period_max_us': f"{per['max']:.1f}",
                        'late_periods': str(d['late_periods'])})
+        return values
+
+    def _diagnostic_level(self, d: dict) -> tuple:
+        """Return ``(level, message)``: the most urgent problem in ``d`` since the last report."""
+        od = d['output_delay']
         if not d['inputs_ok']:
-            level, message = ma.ERROR, f"not replanning: {d['input_problem']}"
-        elif d['stale_samples'] > self._stale_reported:
-            level, message = ma.WARN, (f"{d['stale_samples'] - self._stale_reported} COM "
-                                       f'samples older than node.max_input_age_s refused')
-        elif self.plan is not None and d['plan_feasible'] is False:
-            level, message = ma.WARN, 'last plan infeasible: ' + self.plan.reason
-        elif d['overruns'] > self._overruns_reported:
-            level, message = ma.WARN, (f"{d['overruns'] - self._overruns_reported} tick "
-                                       f'overruns since the last report')
-        else:
-            level, message = ma.OK, 'ok'
-        self._overruns_reported = d['overruns']
-        self._stale_reported = d['stale_samples']
-        return ma.diagnostics_to_msg(now_s, [('footstep_planner: tick', level, message,
-                                              values)])
+            return ma.ERROR, f"not replanning: {d['input_problem']}"
+        if d['stale_samples'] > self._stale_reported:
+            return ma.WARN, (f"{d['stale_samples'] - self._stale_reported} COM "
+                             f'samples older than node.max_input_age_s refused')
+        if self.plan is not None and d['plan_feasible'] is False:
+            return ma.WARN, 'last plan infeasible: ' + self.plan.reason
+        if od['refused'] > self._refused_reported:
+            return ma.WARN, (f"{od['refused'] - self._refused_reported} command echoes "
+                             f"refused: {od['last_refusal']}")
+        if od['source'] == 'assumed' and d['probes_sent'] > UNANSWERED_PROBES:
+            return ma.WARN, (f"{d['probes_sent']} output probes unanswered: planning with the "
+                             'assumed output delay (node.output_delay_s); does the bridge echo '
+                             'output_probe?')
+        if d['overruns'] > self._overruns_reported:
+            return ma.WARN, (f"{d['overruns'] - self._overruns_reported} tick "
+                             f'overruns since the last report')
+        return ma.OK, 'ok'

@@ -10,7 +10,8 @@ own stamp: the decisions are then a function of the sample stream alone, not of 
 timing. A sample older than ``node.max_input_age_s`` is refused for planning; one taken
 before the last new command acted is not judged (it shows the old command, which the replan
 already answered: one disturbance, one replan). The command echoes say from when the
-samples show the new command.
+samples show the new command; they and the echoes of the output probes measure the output
+delay.
 """
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerStat
 from footstep_planner.runtime.input_buffer import InputBuffer
 from footstep_planner.runtime.sole_estimator import SoleEstimator
 from footstep_planner.timing.latency import DelayStats, OutputDelay, stamp_key
-from footstep_planner.types import RecoveryPlan
+from footstep_planner.types import ECHO_PROBE, RecoveryPlan
 
 
 class InputJudging:
@@ -83,13 +84,16 @@ class InputJudging:
 
         The echo of the newest plan says from when its samples show the new command.
         Without an echo within ``node.echo_wait_s`` of the act time, judging resumes at
-        that time. ``now_r``: now on the robot's clock (s).
+        that time. A probe's echo only measures the output delay. ``now_r``: now on the
+        robot's clock (s).
         """
         echoes = self.inputs.echoes
         while echoes:
             echo = echoes.popleft()
-            self._echoes_seen = True
             self.output_delay.echoed(echo)
+            if echo.source == ECHO_PROBE:
+                continue
+            self._echoes_seen = True
             if self._awaiting is not None and \
                     stamp_key(echo.trajectory_stamp_s) == stamp_key(self._awaiting[0]):
                 self._judge_from_s = max(self._awaiting[1], echo.stamp_s)

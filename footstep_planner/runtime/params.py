@@ -20,9 +20,23 @@ RUNTIME_PARAMS = (
     ParamSpec('node.output_delay_s', 0.01,
               'publication-to-execution delay of a trajectory until echoes measure it (s)',
               min=0.0, max=1.0),
+    ParamSpec('node.probe_period_s', 0.1,
+              'an output probe goes to the bridge this often from start-up on, so the '
+              'output delay is measured before the first plan (s; 0: no probes)',
+              min=0.0, max=10.0),
+    ParamSpec('node.output_delay_window', 50,
+              'measured output delays (probes and trajectory echoes, newest) the estimate '
+              'is taken over', min=1, max=1000),
+    ParamSpec('node.output_delay_percentile', 95.0,
+              'the output delay planned with is this percentile of its window (%)',
+              min=0.0, max=100.0),
     ParamSpec('node.command_margin_s', 0.005,
               'margin added to the output delay when dating a new plan (s)',
               min=0.0, max=0.5),
+    ParamSpec('node.retry_first_step_time_min_s', 0.25,
+              "with a new plan's first window infeasible and nothing feasible running, plan "
+              'once more with the first landing no earlier than this (s; 0: no retry)',
+              min=0.0, max=2.0),
     ParamSpec('node.echo_wait_s', 0.1,
               'after a new plan acts, wait this long for its echo before judging (s)',
               min=0.0, max=1.0),

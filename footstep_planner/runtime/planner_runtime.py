@@ -9,18 +9,24 @@ clock, which is the planner's clock plus ``node.clock_offset_s``; plans are date
 robot's clock. Each ``tick(now_s)``:
 
 1. checks that every input is present (received within ``node.input_timeout_s``) and takes
-   the bridge's command echoes, which measure the output delay (``input_judging``);
+   the bridge's command echoes: they, and the echoes of the output probes, measure the
+   output delay (``input_judging``);
 2. shows the trigger (paper V) every COM sample received since the last tick, each with the
    ZMP and forces of its stamp (``input_judging``);
 3. on a trigger predicts the state at the time the new command will act, plans from there
    and returns the first window of the whole-body trajectory; a replan whose first window
-   is infeasible leaves a feasible running plan in place (``replan_decision``);
+   is infeasible leaves a feasible running plan in place, and with none running is tried
+   once more with a slower first step, adopted only within the step limits
+   (``replan_decision``);
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
    trajectory and streams it in overlapping windows, each sent early enough for the output
    delay (``window_streaming``);
 5. publishes each decision (``planner_decision``), the replan's footsteps in the next tick,
    the planned paths one per tick once the whole body is done, and diagnostics (with input
-   ages and output delays) at ``node.diagnostics_period_s`` (``diagnostics``).
+   ages and output delays) at ``node.diagnostics_period_s`` (``diagnostics``);
+6. every ``node.probe_period_s`` (not in a replan's tick) sends an output probe, which the
+   bridge echoes at once: the output delay is measured from start-up on, before the first
+   trajectory (sent after the push) could measure it.
 
 Ticks allocate little: the outputs list and the ring buffers are reused, the trajectory
 messages come from a pool, and nothing logs.
@@ -43,6 +49,7 @@ from footstep_planner.runtime.sole_estimator import SoleEstimator
 from footstep_planner.runtime.window_streaming import WindowStreaming
 from footstep_planner.timing.latency import DelayStats, OutputDelay
 from footstep_planner.timing.tick_stats import TickStats
+from footstep_planner.types import ECHO_PROBE, OutputProbe
 from footstep_planner.whole_body.generator import WholeBodyGenerator
 import msg_adapters as ma
 
@@ -110,12 +117,16 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self._result = TickResult()
         self._overruns_reported = 0
         self._stale_reported = 0
+        self._refused_reported = 0
         self._sole_estimator = SoleEstimator()
         self.clock_offset_s = p['node.clock_offset_s']
         self.input_age = DelayStats(1000)          # COM sample ages when judged (s)
         # the node's I/O per tick outside tick() (draining inputs, publishing; s)
         self.io_stats = DelayStats(p['node.stats_window_ticks'])
-        self.output_delay = OutputDelay(p['node.output_delay_s'])
+        self.output_delay = OutputDelay(p['node.output_delay_s'], p['node.output_delay_window'],
+                                        p['node.output_delay_percentile'])
+        self._next_probe_s = -math.inf  # when the next output probe is due (s, robot clock)
+        self.probes_sent = 0
         self.stale_samples = 0          # COM samples refused for planning: too old
         self.kept_running = 0           # infeasible replans that left the running plan
         self.echo_missing = 0           # new plans whose echo did not come in time
@@ -164,9 +175,13 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         Carry the latest inputs and counters over from the runtime this one replaces.
 
         Not the soles: ``other``'s estimate dates from before its plans moved the feet, and this
-        runtime has no plan to read them from, so it estimates them afresh.
+        runtime has no plan to read them from, so it estimates them afresh. The output
+        delay's measurements and the probes in flight carry over too.
         """
         self.inputs.adopt(other.inputs)
+        self.output_delay.adopt(other.output_delay)
+        self._next_probe_s = other._next_probe_s
+        self.probes_sent = other.probes_sent
 
     # ------------------------------------------------------------------ tick
     def tick(self, now_s: float) -> TickResult:
@@ -205,12 +220,30 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
             self._replan(state, now_r, res, t_start)
         else:
             self._background(now_r, res, t_start)
+            self._probe(now_r, res)
         if now_s >= self._next_diag_s:
             self._next_diag_s = now_s + self.params['node.diagnostics_period_s']
             res.outputs.append(('/diagnostics', self.diagnostics_msg(now_s)))
         res.duration_s = time.perf_counter() - t_start
         self.stats.record(t_start, res.duration_s)
         return res
+
+    def _probe(self, now_r: float, res: TickResult) -> None:
+        """
+        Send an output probe if one is due, stamped with its publication time.
+
+        Its echo measures the output delay from that stamp (``now_r``: now, s, robot clock).
+        Probes keep to the period's grid, so a late tick does not shift the later ones.
+        """
+        period_s = self.params['node.probe_period_s']
+        if period_s <= 0.0 or now_r < self._next_probe_s:
+            return
+        self._next_probe_s += period_s
+        if self._next_probe_s <= now_r:   # the first probe, or ticks stalled past one
+            self._next_probe_s = now_r + period_s
+        res.outputs.append(('output_probe', ma.probe_to_time_reference(OutputProbe(now_r))))
+        self.output_delay.sent(now_r, now_r, ECHO_PROBE)
+        self.probes_sent += 1
 
 
 __all__ = ['all_param_specs', 'INPUT_TOPICS', 'PlannerRuntime', 'RUNTIME_PARAMS',

@@ -8,9 +8,12 @@ the measured state is predicted to the time the new command will act (now + this
 the measured output delay + a margin), under the command the robot follows
 (``lipm.prediction``: the LIPM of eq. 1 run over the commanded ZMP), and planned from
 there. The plan is adopted when its first whole-body window is feasible or nothing feasible
-runs; otherwise the running plan stays. Each decision goes out as a ``planner_decision``
-(the sample planned from and the act time), so a replay of the recording dates its plans
-as the live node did.
+runs; otherwise the running plan stays. With nothing feasible running, an infeasible first
+window of a step plan within its limits is tried once more with a slower first step
+(``node.retry_first_step_time_min_s``): the point-mass plan does not see the legs'
+dynamics, which a fast long first step makes the multi-link ZMP follow. Each decision goes
+out as a ``planner_decision`` (the sample planned from and the act time), so a replay of
+the recording dates its plans as the live node did.
 """
 from __future__ import annotations
 
@@ -110,8 +113,12 @@ class ReplanDecision:
         if t_exec is None:
             t_exec = self.act_time_s(now_r)
         before = self.planner.trigger.snapshot()
-        plan = self.planner.replan(self.predicted_state(state, t_exec))
+        predicted = self.predicted_state(state, t_exec)
+        plan = self.planner.replan(predicted)
         window = self.whole_body.first_window(plan)
+        if not window.feasible and plan.feasible and not self._commanding() and \
+                self.params['node.retry_first_step_time_min_s'] > 0.0:
+            plan, window = self._retry_slower(predicted, plan, window, res)
         self.replans += 1
         res.replanned, res.plan = True, plan
         res.events.append(f'replan t={now_r:.3f}s ({reason}) cost={plan.cost:.3f} '
@@ -128,7 +135,9 @@ class ReplanDecision:
                               f'{window.reason}')
             self.replan_latency_s = time.perf_counter() - t_start
             return
-        if window.feasible:
+        if not window.feasible:   # nothing runs: adopted, but nothing to send
+            res.events.append(f'first window infeasible, nothing sent: {window.reason}')
+        else:
             res.outputs.append(('joint_trajectory', self._builder.build(
                 window, 0, window.n_frames, stamp_s=plan.t0_s)))
             self.output_delay.sent(plan.t0_s, now_r)
@@ -137,6 +146,34 @@ class ReplanDecision:
                 self._judge_from_s, self._awaiting = math.inf, (plan.t0_s, t_exec)
         self.replan_latency_s = time.perf_counter() - t_start
         self._adopt(plan, window, now_r, res)
+
+    def _retry_slower(self, predicted: PlannerState, plan: RecoveryPlan, window,
+                      res) -> tuple:
+        """
+        Plan once more from ``predicted`` with a slower first step: ``(plan, window)`` to use.
+
+        Called when the first window of ``plan`` (a step plan within its limits) is
+        infeasible and nothing feasible runs. The slower plan is taken when its first window
+        is feasible; else ``plan`` and ``window`` stay, and the planner follows ``plan``
+        again. (A least-bad plan's push is beyond the steps' reach: a slower step reaches
+        less, so none is retried.)
+        """
+        retry_s = self.params['node.retry_first_step_time_min_s']
+        slower = self.planner.replan(predicted, first_step_time_min_s=retry_s)
+        slower_window = self.whole_body.first_window(slower)
+        if not slower_window.feasible:
+            outcome = slower_window.reason
+        elif slower.feasible:
+            outcome = 'feasible'
+        else:
+            outcome = 'feasible, its steps past the limits: ' + slower.reason
+        res.events.append(f'first window infeasible ({window.reason}); retried with the '
+                          f'first landing >= {retry_s:.3f} s: {outcome}')
+        if slower_window.feasible:   # taken even past the step limits: else nothing is sent
+            return slower, slower_window
+        self.planner.last_plan = plan
+        self.planner.trigger.plan_started(plan)
+        return plan, window
 
     def _commanding(self) -> bool:
         """Return True while the robot follows a feasible trajectory of the running plan."""
