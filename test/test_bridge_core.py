@@ -7,7 +7,7 @@ from footstep_planner.bridge.core import BridgeCore
 from footstep_planner.bridge.drivers.mock.driver import MockDriver
 from footstep_planner.bridge.params import BRIDGE_PARAMS
 from footstep_planner.config import resolve
-from footstep_planner.types import JointPlan
+from footstep_planner.types import CommandEcho, JointPlan, OutputProbe
 import hrp3l_description as hrp
 import msg_adapters as ma
 import numpy as np
@@ -192,3 +192,25 @@ def test_state_samples_are_stamped_and_an_estimate_may_be_missing(core, monkeypa
     monkeypatch.setattr(core.driver, 'read_estimate', lambda: None)
     joints, left, right, imu, com, zmp = core.state_samples(13.0)
     assert com is None and zmp is None and joints.stamp_s == imu.stamp_s == 13.0
+
+
+def _probe_status(core):
+    return next(s for s in core.diagnostics(0.0) if s[0].endswith('output probes'))
+
+
+def test_a_probe_is_echoed_at_once_even_disarmed_and_moves_nothing(core):
+    echo, reason = core.on_probe(ma.probe_to_time_reference(OutputProbe(41.5)), 41.55)
+    assert reason == '' and echo.source == 'output_probe'
+    assert echo.stamp_s == 41.55 and echo.trajectory_stamp_s == pytest.approx(41.5, abs=1e-9)
+    assert core.probes_echoed == 1 and core.accepted == core.ignored == 0
+    assert not core.buffer.active and not core.driver.enabled
+    assert _probe_status(core)[1] == ma.OK
+
+
+def test_a_malformed_probe_is_refused_counted_and_reported(core):
+    bad = ma.echo_to_time_reference(CommandEcho(1.0, 1.0))   # a trajectory's echo
+    echo, reason = core.on_probe(bad, 2.0)
+    assert echo is None and 'output_probe' in reason
+    name, level, message, values = _probe_status(core)
+    assert level == ma.WARN and message == reason
+    assert values['refused'] == 1 and values['echoed'] == 0

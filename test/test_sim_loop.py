@@ -98,10 +98,12 @@ def pushed_run(loop, t0_s, n_ticks, push_tick=10, step=None):
 
 def undelayed_step(loop, now_s):
     """
-    Step as the loop did before latency and echoes existed.
+    Step as the loop did before latency and trajectory echoes existed.
 
-    Inputs go straight to the planner, its trajectories straight to the bridge.
+    Inputs go straight to the planner, its trajectories straight to the bridge, and the
+    output probes' echoes straight back.
     """
+    import msg_adapters as ma
     loop.core.tick(now_s)
     loop._ticks += 1
     sensors = []
@@ -114,6 +116,9 @@ def undelayed_step(loop, now_s):
     for topic, msg in result.outputs:
         if topic == 'joint_trajectory':
             loop.core.on_trajectory(msg, now_s)
+        elif topic == 'output_probe':
+            echo = ma.echo_to_time_reference(loop.core.on_probe(msg, now_s)[0])
+            loop.runtime.on_input('command_echo', ma.time_reference_to_echo(echo), now_s)
     return sensors, result
 
 
@@ -187,7 +192,8 @@ def test_an_output_delay_hands_the_bridge_each_trajectory_late_and_intact():
         assert received == content and abs(t_got - t_sent - 0.25) < 1e-6
     core = loop.core
     assert core.accepted + core.rejected + core.ignored == len(got)
-    assert loop.in_flight()[1] == len(sent) - len(got)
+    probes = sum(topic == 'output_probe' for _, _, _, outputs, _ in log for topic, _ in outputs)
+    assert loop.in_flight()[1] == len(sent) - len(got) + probes - loop.probe_echoes_sent
 
 
 def _content(msg):
@@ -214,12 +220,14 @@ def test_each_accepted_trajectory_is_echoed_to_the_planner_and_recorded(input_de
     loop.core.on_trajectory = on_trajectory
     log = pushed_run(loop, 85.0, 500)
     recorded = [(t, time_reference_to_echo(m)) for _, t, sensors, _, _ in log
-                for topic, m in sensors if topic == '/command_echo']
+                for topic, m in sensors
+                if topic == '/command_echo' and m.source == 'joint_trajectory']
     assert len(accepted) >= 2 and loop.echoes_sent == len(accepted) == len(recorded)
     for (t_accept, stamp), (t_rec, echo) in zip(accepted, recorded):
         assert t_rec == t_accept and echo.trajectory_stamp_s == stamp
         assert abs(echo.stamp_s - t_accept) < 1e-9   # the message carries whole ns
-    echoes = [(e, t) for role, e, t in rt.received if role == 'command_echo']
+    echoes = [(e, t) for role, e, t in rt.received
+              if role == 'command_echo' and e.source == 'joint_trajectory']
     delivered = [(e.stamp_s, e.trajectory_stamp_s, t) for e, t in echoes]
     expected = [(e.stamp_s, e.trajectory_stamp_s, t + input_delay_s) for t, e in recorded
                 if t + input_delay_s < 85.5]
@@ -240,7 +248,7 @@ def test_a_runtime_that_does_not_take_echoes_gets_none():
     log = pushed_run(loop, 95.0, 300)
     assert loop.core.accepted >= 1 and loop.echoes_sent == loop.core.accepted
     assert sum(topic == '/command_echo' for _, _, s, _, _ in log for topic, _ in s) == \
-        loop.echoes_sent
+        loop.echoes_sent + loop.probe_echoes_sent and loop.probe_echoes_sent >= 3
 
 
 @pytest.mark.parametrize('kwargs', [{'input_delay_s': -0.01}, {'output_delay_s': float('nan')},
@@ -248,3 +256,56 @@ def test_a_runtime_that_does_not_take_echoes_gets_none():
 def test_negative_or_non_finite_delays_are_refused(kwargs):
     with pytest.raises(ValueError, match='finite and >= 0'):
         SimulatedRobotLoop(PlannerRuntime(), **kwargs)
+
+
+# ------------------------------------------------------------------ the output probes
+@pytest.mark.parametrize('input_delay_s', [0.0, 0.030])
+def test_probes_cross_the_output_delay_and_their_echoes_the_input_delay(input_delay_s):
+    rt = RecordingRuntime()
+    rt.warm_up()
+    loop = SimulatedRobotLoop(rt, input_delay_s=input_delay_s, output_delay_s=0.050)
+    probes, bridge = [], loop.core.on_probe
+
+    def on_probe(msg, now_s):
+        probes.append(now_s)
+        return bridge(msg, now_s)
+    loop.core.on_probe = on_probe
+    sent = []
+    loop.arm(110.0)
+    for k in range(400):
+        _, res = loop.step(110.0 + k * 1e-3)
+        sent += [110.0 + k * 1e-3 for topic, _ in res.outputs if topic == 'output_probe']
+    assert len(sent) == 4 and len(probes) == 4
+    assert all(abs(got - t - 0.050) < 1e-6 for t, got in zip(sent, probes))
+    echoes = [(e, t) for role, e, t in rt.received if role == 'command_echo']
+    assert [e.source for e, _ in echoes] == ['output_probe'] * 4
+    assert all(abs(t - e.stamp_s - input_delay_s) < 1e-6 for e, t in echoes)
+    assert rt.output_delay.estimate_s == pytest.approx(0.050, abs=1e-6)
+    assert rt.output_delay.source == 'probe' and rt.output_delay.refused == 0
+
+
+def test_the_first_plan_of_a_50ms_output_delay_is_dated_with_the_measured_delay():
+    """
+    Date the first plan with the delay the probes measured before the push.
+
+    Not node.output_delay_s: its trajectory then reaches the bridge before it acts.
+    """
+    from msg_adapters import time_to_s
+    rt = PlannerRuntime(DETERMINISTIC)
+    rt.warm_up()
+    loop = SimulatedRobotLoop(rt, output_delay_s=0.050)
+    arrived, bridge = [], loop.core.on_trajectory
+
+    def on_trajectory(msg, now_s):
+        arrived.append((now_s, time_to_s(msg.header.stamp)))
+        return bridge(msg, now_s)
+    loop.core.on_trajectory = on_trajectory
+    log = pushed_run(loop, 120.0, 700, push_tick=500)
+    _, t, _, outputs, _ = next(entry for entry in log if entry[4] is not None)
+    decision = next(m for topic, m in outputs if topic == 'planner_decision')
+    act_s = time_to_s(decision.header.stamp)
+    p = rt.params
+    assert act_s == pytest.approx(t + p['node.tick_period_s'] + 0.050 + p['node.command_margin_s'],
+                                  abs=1e-6)
+    received_s, stamp_s = arrived[0]
+    assert stamp_s == pytest.approx(act_s, abs=1e-6) and received_s < act_s

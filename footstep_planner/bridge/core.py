@@ -10,7 +10,9 @@ trajectory's points or their spacing), write it to the driver and advance the dr
 the elapsed time. Incoming
 trajectories are validated by ``msg_adapters.trajectory_to_arrays`` like ros2_control's
 JointTrajectoryController (plus NaN/Inf and limits); a rejected one is counted with its
-reason and the current one keeps running. Arming, e-stop and watchdog are
+reason and the current one keeps running. The planner's output probes are echoed at once,
+whatever the safety state: the planner measures the output delay with them before it sends
+any trajectory. Arming, e-stop and watchdog are
 :class:`~footstep_planner.bridge.safety.SafetySupervisor`'s. Times in s (bridge clock).
 """
 from __future__ import annotations
@@ -23,7 +25,7 @@ from footstep_planner.bridge.drivers.base import DriverError
 from footstep_planner.bridge.safety import ARMED, ESTOPPED, SafetySupervisor
 from footstep_planner.exceptions import InputError
 from footstep_planner.timing.tick_stats import TickStats
-from footstep_planner.types import CommandEcho
+from footstep_planner.types import CommandEcho, ECHO_PROBE
 import msg_adapters as ma
 import numpy as np
 
@@ -63,6 +65,9 @@ class BridgeCore:
         self.last_rejection = ''
         self.echo: CommandEcho | None = None  # of the last accepted trajectory
         self.lateness_s = np.full(100, np.nan)  # of the last 100 accepted trajectories (s)
+        self.probes_echoed = 0
+        self.probes_refused = 0
+        self.last_probe_refusal = ''
         self.guarded = 0            # commands the final guard stopped (must stay 0)
         self.rate_limited = 0       # ticks whose command the joint/velocity limits changed
         self.pushes = 0
@@ -112,6 +117,30 @@ class BridgeCore:
         self.watchdog_interrupted = False
         self.accepted += 1
         return True, 'accepted'
+
+    def on_probe(self, msg, now_s: float) -> tuple:
+        """
+        Take an output probe received at ``now_s``: its echo, to send at once.
+
+        Never touches the motors, whatever the safety state.
+
+        Args:
+            msg: sensor_msgs/TimeReference (``msg_adapters.probe_to_time_reference``).
+            now_s: receive time (s, bridge clock).
+
+        Returns:
+            ``(CommandEcho, '')``, or ``(None, reason)`` for a malformed probe (counted).
+
+        """
+        try:
+            probe = ma.time_reference_to_probe(msg)
+        except InputError as exc:
+            self.probes_refused += 1
+            self.last_probe_refusal = str(exc)
+            return None, self.last_probe_refusal
+        self.probes_echoed += 1
+        return CommandEcho(stamp_s=now_s, trajectory_stamp_s=probe.stamp_s,
+                           source=ECHO_PROBE), ''
 
     def arm(self, now_s: float) -> tuple:
         """
@@ -272,7 +301,7 @@ class BridgeCore:
 
     def diagnostics(self, now_s: float) -> list:
         """
-        Report safety, watchdog, trajectories, tick and driver.
+        Report safety, watchdog, trajectories, output probes, tick and driver.
 
         Args:
             now_s: now (s, bridge clock), for the watchdog's silence.
@@ -308,6 +337,10 @@ class BridgeCore:
                      'ignored': self.ignored, 'following': self.buffer.active,
                      'last_rejection': self.last_rejection, 'guarded': self.guarded,
                      'limited': self.rate_limited, **self._lateness_ms()}))
+        out.append((f'{NAME}: output probes', ma.WARN if self.probes_refused else ma.OK,
+                    self.last_probe_refusal or 'no refusal',
+                    {'echoed': self.probes_echoed, 'refused': self.probes_refused,
+                     'last_refusal': self.last_probe_refusal}))
         s = self.stats.summary_us()
         work, period = s['work'], s['period']
         out.append((f'{NAME}: tick', ma.WARN if self.stats.overruns else ma.OK,

@@ -7,7 +7,9 @@ A thin shell over :class:`footstep_planner.bridge.core.BridgeCore` (all decision
 there and are unit-tested without ROS); this file only does parameters, QoS, timers,
 services and message conversion (``msg_adapters``).
 
-Subscribes: ``joint_trajectory`` (trajectory_msgs/JointTrajectory, RELIABLE depth 10) and
+Subscribes: ``joint_trajectory`` (trajectory_msgs/JointTrajectory, RELIABLE depth 10),
+``output_probe`` (sensor_msgs/TimeReference, the QoS of ``joint_trajectory``: the
+planner's probes of its output delay, echoed at once on ``command_echo``) and
 ``external_force`` (geometry_msgs/WrenchStamped: ``wrench.force`` is the push force in N in
 the ``frame_id`` world frame — its peak for ``push.profile: half_sine`` — and the push lasts
 ``push.duration_s`` (a parameter: the message has no duration field); header.frame_id must
@@ -15,10 +17,11 @@ be empty or ``frame_id``). Publishes with sensor-data QoS: ``joint_states``,
 ``lfsensor``/``rfsensor``, ``imu``, and for the robot's state estimator ``com_state``
 (nav_msgs/Odometry, child frame ``com``) and ``zmp``; ``/diagnostics`` every
 ``diagnostics_period_s``; ``command_echo`` (sensor_msgs/TimeReference, RELIABLE depth 10:
-``header.stamp`` = when an accepted trajectory was taken, ``time_ref`` = its header stamp),
-so the planner knows which command the robot followed when. Services: ``~/enable``
-(std_srvs/SetBool: true arms, false disarms) and ``~/emergency_stop`` (std_srvs/Trigger:
-freeze, latched until disarm + arm).
+``header.stamp`` = when an accepted trajectory (``source`` ``joint_trajectory``) or a probe
+(``source`` ``output_probe``) was received, ``time_ref`` = its header stamp), so the planner
+knows which command the robot followed when, and how late its messages arrive. Services:
+``~/enable`` (std_srvs/SetBool: true arms, false disarms) and ``~/emergency_stop``
+(std_srvs/Trigger: freeze, latched until disarm + arm).
 """
 from __future__ import annotations
 
@@ -60,6 +63,9 @@ class Hrp3lBridgeNode(Node):
         # depth 10, not 1: every trajectory is validated in arrival order; with depth 1 a
         # malformed one arriving before the executor took a good one would replace it unseen
         self.create_subscription(JointTrajectory, 'joint_trajectory', self._on_trajectory,
+                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        # the probe takes the trajectories' QoS and executor, so it meets their delay
+        self.create_subscription(TimeReference, 'output_probe', self._on_probe,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.create_subscription(WrenchStamped, 'external_force', self._on_force,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
@@ -109,6 +115,14 @@ class Hrp3lBridgeNode(Node):
             self._pub_echo.publish(ma.echo_to_time_reference(self.core.echo))
         else:
             self.get_logger().warning(f'joint_trajectory not followed: {reason}',
+                                      throttle_duration_sec=1.0)
+
+    def _on_probe(self, msg: TimeReference) -> None:
+        echo, reason = self.core.on_probe(msg, self._now_s())
+        if echo is not None:
+            self._pub_echo.publish(ma.echo_to_time_reference(echo))
+        else:
+            self.get_logger().warning(f'output_probe not echoed: {reason}',
                                       throttle_duration_sec=1.0)
 
     def _on_force(self, msg: WrenchStamped) -> None:

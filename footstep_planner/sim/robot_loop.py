@@ -20,7 +20,9 @@ delays 0 (the default) every message reaches the other side in the tick that sen
 The bridge's command echo: whenever the bridge accepts a joint trajectory it sends a
 ``CommandEcho`` (when, on its clock, it took the trajectory of which header stamp) back on
 ``/command_echo``, through the input delay like the sensors, so the planner can tell which
-command the robot was executing when a sample was taken. It is delivered only to a
+command the robot was executing when a sample was taken. The planner's output probes take
+the trajectories' way (the same output delay line, in order with them) and the bridge
+echoes each at once on ``/command_echo`` the same way. An echo is delivered only to a
 runtime that says ``accepts_command_echo``; it is always in the step's message list, so a
 recording keeps it.
 """
@@ -37,6 +39,8 @@ import numpy as np
 
 #: the echo's topic, and its role on the planner side
 ECHO_TOPIC, ECHO_ROLE = '/command_echo', 'command_echo'
+#: the planner's outputs that go to the bridge, through the output delay
+TO_BRIDGE = ('joint_trajectory', 'output_probe')
 
 
 class SimulatedRobotLoop:
@@ -48,7 +52,8 @@ class SimulatedRobotLoop:
         bridge_params_path: bridge parameter file (default: the packaged bridge.yaml).
         input_delay_s: latency (s) of every message the bridge sends the planner (the
             sensor topics and the command echo), >= 0.
-        output_delay_s: latency (s) of the planner's joint trajectories to the bridge, >= 0.
+        output_delay_s: latency (s) of the planner's joint trajectories (and output probes)
+            to the bridge, >= 0.
         input_jitter_s, output_jitter_s: extra latency (s) per message, uniform in
             ``[0, jitter]``; a message never overtakes an earlier one of its topic.
         rng: ``numpy.random.Generator`` (or seed) drawing the jitter; default seed 0.
@@ -75,7 +80,8 @@ class SimulatedRobotLoop:
         DelayLine(input_delay_s, input_jitter_s)  # refuse bad input delays now, not later
         self._inputs: dict = {}   # topic -> DelayLine of (sequence number, role, sample)
         self._sequence = 0        # send order: breaks ties between topics due at one tick
-        self.echoes_sent = 0      # command echoes the bridge sent
+        self.echoes_sent = 0      # command echoes of trajectories the bridge sent
+        self.probe_echoes_sent = 0   # and of output probes
 
     def arm(self, now_s: float) -> None:
         ok, why = self.core.arm(now_s)
@@ -93,7 +99,8 @@ class SimulatedRobotLoop:
         Run one tick of both nodes at ``now_s`` (s, the shared simulated clock).
 
         Returns ``(messages the bridge sent [(topic, msg)], TickResult)``: the state topics,
-        and ``/command_echo`` for each trajectory it accepted this tick. The TickResult is
+        and ``/command_echo`` for each trajectory it accepted and each probe it received this
+        tick. The TickResult is
         the runtime's reused object: consume it before the next step.
         """
         self.core.tick(now_s)
@@ -107,16 +114,17 @@ class SimulatedRobotLoop:
         self._deliver_inputs(now_s)
         result = self.runtime.tick(now_s)
         for topic, msg in result.outputs:
-            if topic == 'joint_trajectory':
-                self._output.put(_copy_message(msg) if self._copy_outputs else msg, now_s)
-        for _, msg in self._output.pop_due(now_s):
-            self._to_bridge(msg, now_s, sensors)
+            if topic in TO_BRIDGE:
+                self._output.put((topic, _copy_message(msg) if self._copy_outputs else msg),
+                                 now_s)
+        for _, (topic, msg) in self._output.pop_due(now_s):
+            self._to_bridge(topic, msg, now_s, sensors)
         # an echo due now reaches the planner now, before its next tick (as a callback would)
         self._deliver_inputs(now_s)
         return sensors, result
 
     def in_flight(self) -> tuple:
-        """Return ``(messages on their way to the planner, trajectories to the bridge)``."""
+        """Return the messages in flight: ``(to the planner, to the bridge)``."""
         return sum(len(line) for line in self._inputs.values()), len(self._output)
 
     # ------------------------------------------------------------------ transport
@@ -143,15 +151,26 @@ class SimulatedRobotLoop:
         for _, (_, role, sample) in due:
             self.runtime.on_input(role, sample, now_s)
 
-    def _to_bridge(self, msg, now_s: float, sent: list) -> None:
-        """Hand the bridge a trajectory at ``now_s``; it echoes one it accepts."""
-        accepted, _ = self.core.on_trajectory(msg, now_s)
-        if not accepted:
-            return
-        echo = ma.echo_to_time_reference(CommandEcho(
-            stamp_s=now_s, trajectory_stamp_s=ma.time_to_s(msg.header.stamp)))
+    def _to_bridge(self, topic: str, msg, now_s: float, sent: list) -> None:
+        """
+        Hand the bridge a trajectory or a probe at ``now_s`` (s).
+
+        It echoes a trajectory it accepts, and a probe at once (as the bridge node does).
+        """
+        if topic == 'output_probe':
+            probe_echo, _ = self.core.on_probe(msg, now_s)
+            if probe_echo is None:
+                return
+            echo = ma.echo_to_time_reference(probe_echo)
+            self.probe_echoes_sent += 1
+        else:
+            accepted, _ = self.core.on_trajectory(msg, now_s)
+            if not accepted:
+                return
+            echo = ma.echo_to_time_reference(CommandEcho(
+                stamp_s=now_s, trajectory_stamp_s=ma.time_to_s(msg.header.stamp)))
+            self.echoes_sent += 1
         sent.append((ECHO_TOPIC, echo))
-        self.echoes_sent += 1
         if getattr(self.runtime, 'accepts_command_echo', False):
             self._send_input(ECHO_TOPIC, ECHO_ROLE, ma.time_reference_to_echo(echo), now_s)
 
