@@ -5,6 +5,7 @@ import dataclasses
 
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
+from footstep_planner.runtime.replan_decision import RETRY_TRIES
 import hrp3l_description as hrp
 import msg_adapters as ma
 import numpy as np
@@ -120,9 +121,67 @@ def test_a_failed_retry_keeps_the_first_plan_and_sends_nothing(runtime, monkeypa
     runtime.tick(62.0)
     res = push(runtime, 62.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
     assert res.replanned and not [m for topic, m in res.outputs if topic == 'joint_trajectory']
-    assert len(calls) == 2 and res.plan is calls[0]
+    assert 2 <= len(calls) <= 1 + RETRY_TRIES and res.plan is calls[0]
     assert runtime.plan is res.plan and runtime.planner.last_plan is res.plan
     assert any('nothing sent' in e for e in res.events), res.events
+
+
+def _limits_from(runtime, monkeypatch, limit_s):
+    """Make every plan asked for a first landing later than ``limit_s`` (s) past the limits."""
+    asked, replan = [], runtime.planner.replan
+
+    def replan_within(state, first_step_time_min_s=None):
+        plan = replan(state, first_step_time_min_s=first_step_time_min_s)
+        asked.append((first_step_time_min_s, plan))
+        if first_step_time_min_s is not None and first_step_time_min_s > limit_s:
+            plan.feasible, plan.reason = False, 'made past the step limits by the test'
+        return plan
+    monkeypatch.setattr(runtime.planner, 'replan', replan_within)
+    return asked
+
+
+def test_a_retry_takes_the_slowest_first_step_within_the_limits_never_one_past(
+        runtime, monkeypatch):
+    calls, real = [], runtime.whole_body.first_window
+
+    def first_window(plan, n_frames=None):   # the whole body of any retry passes
+        calls.append(plan)
+        window = real(plan, n_frames)
+        if len(calls) == 1:
+            return _make_infeasible(window)
+        return dataclasses.replace(window, feasible=True, reason='')
+    monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
+    asked = _limits_from(runtime, monkeypatch, 0.22)
+    standing_inputs(runtime, 66.0)
+    runtime.tick(66.0)
+    res = push(runtime, 66.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))   # a 0.17 s first step
+    retried = [t for t, _ in asked if t is not None]
+    assert retried[0] == runtime.params['node.retry_first_step_time_min_s']
+    assert retried == sorted(retried, reverse=True) and retried[-1] <= 0.22
+    assert res.plan is calls[-1] is asked[-1][1] and res.plan.feasible
+    past = [plan for t, plan in asked if t is not None and t > 0.22]
+    assert len(past) == 2 and not any(plan is c for plan in past for c in calls)
+    assert any('past the step limits' not in e and e.endswith('feasible')
+               for e in res.events if 'retried' in e), res.events
+    assert [m for topic, m in res.outputs if topic == 'joint_trajectory']
+
+
+def test_a_retry_with_every_slower_step_past_the_limits_sends_nothing(runtime, monkeypatch):
+    calls, real = [], runtime.whole_body.first_window
+
+    def first_window(plan, n_frames=None):
+        calls.append(plan)
+        return _make_infeasible(real(plan, n_frames))
+    monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
+    asked = _limits_from(runtime, monkeypatch, 0.0)
+    standing_inputs(runtime, 68.0)
+    runtime.tick(68.0)
+    res = push(runtime, 68.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))
+    assert len(asked) == 1 + RETRY_TRIES and len(calls) == 1 and res.plan is calls[0]
+    assert not [m for topic, m in res.outputs if topic == 'joint_trajectory']
+    assert runtime.planner.last_plan is res.plan
+    retry = next(e for e in res.events if 'retried' in e)
+    assert retry.count('past the step limits') == RETRY_TRIES, retry
 
 
 @pytest.mark.parametrize('why', ['switched off', 'a least-bad step plan'])

@@ -16,8 +16,7 @@ robot's clock. Each ``tick(now_s)``:
 3. on a trigger predicts the state at the time the new command will act, plans from there
    and returns the first window of the whole-body trajectory; a replan whose first window
    is infeasible leaves a feasible running plan in place, and with none running is tried
-   once more with a slower first step, adopted only within the step limits
-   (``replan_decision``);
+   again with slower first steps, adopted only within the step limits (``replan_decision``);
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
    trajectory and streams it in overlapping windows, each sent early enough for the output
    delay (``window_streaming``);

@@ -9,9 +9,10 @@ the measured output delay + a margin), under the command the robot follows
 (``lipm.prediction``: the LIPM of eq. 1 run over the commanded ZMP), and planned from
 there. The plan is adopted when its first whole-body window is feasible or nothing feasible
 runs; otherwise the running plan stays. With nothing feasible running, an infeasible first
-window of a step plan within its limits is tried once more with a slower first step
-(``node.retry_first_step_time_min_s``): the point-mass plan does not see the legs'
-dynamics, which a fast long first step makes the multi-link ZMP follow. Each decision goes
+window of a step plan within its limits is tried again with slower first steps
+(``node.retry_first_step_time_min_s`` down to the failed plan's own), and only a plan within
+the step limits is taken: the point-mass plan does not see the legs' dynamics, which a fast
+long first step makes the multi-link ZMP follow. Each decision goes
 out as a ``planner_decision`` (the sample planned from and the act time), so a replay of
 the recording dates its plans as the live node did.
 """
@@ -28,6 +29,23 @@ from footstep_planner.types import DecisionRecord, JointPlan, RecoveryPlan
 from footstep_planner.whole_body.generator import WholeBodyGenerator
 from footstep_planner.whole_body.job import WholeBodyJob
 import msg_adapters as ma
+import numpy as np
+
+#: earliest first landings a retry tries, from node.retry_first_step_time_min_s down to the
+#: failed plan's own: each costs a replan (and a first window when within the step limits)
+RETRY_TRIES = 5
+
+
+def _retry_minima(retry_s: float, first_s: float) -> list:
+    """
+    Return the earliest first landings a retry tries (s), slowest first.
+
+    ``RETRY_TRIES`` of them, evenly from ``retry_s`` down to the failed plan's own first
+    landing ``first_s`` (one, ``retry_s``, when that is not earlier).
+    """
+    if first_s >= retry_s:
+        return [retry_s]
+    return [float(t) for t in np.linspace(retry_s, first_s, RETRY_TRIES)]
 
 
 def _once(build, *args):
@@ -153,24 +171,29 @@ class ReplanDecision:
         Plan once more from ``predicted`` with a slower first step: ``(plan, window)`` to use.
 
         Called when the first window of ``plan`` (a step plan within its limits) is
-        infeasible and nothing feasible runs. The slower plan is taken when its first window
-        is feasible; else ``plan`` and ``window`` stay, and the planner follows ``plan``
-        again. (A least-bad plan's push is beyond the steps' reach: a slower step reaches
-        less, so none is retried.)
+        infeasible and nothing feasible runs. The earliest first landing tried goes from
+        ``node.retry_first_step_time_min_s`` down to ``plan``'s own (``RETRY_TRIES``); the
+        first plan within the step limits whose first window is feasible is taken: a plan
+        past the limits is never sent. Without one, ``plan`` and ``window`` stay and the
+        planner follows ``plan`` again. (A least-bad ``plan``'s push is beyond the steps'
+        reach: a slower step reaches less, so it is not retried.)
         """
         retry_s = self.params['node.retry_first_step_time_min_s']
-        slower = self.planner.replan(predicted, first_step_time_min_s=retry_s)
-        slower_window = self.whole_body.first_window(slower)
-        if not slower_window.feasible:
-            outcome = slower_window.reason
-        elif slower.feasible:
-            outcome = 'feasible'
-        else:
-            outcome = 'feasible, its steps past the limits: ' + slower.reason
+        first_s = plan.footsteps[0].t_land_s - plan.t0_s
+        tried = []
+        for t_min_s in _retry_minima(retry_s, first_s):
+            slower = self.planner.replan(predicted, first_step_time_min_s=t_min_s)
+            if not slower.feasible:
+                tried.append(f'>= {t_min_s:.3f} s past the step limits')
+                continue
+            slower_window = self.whole_body.first_window(slower)
+            if slower_window.feasible:
+                res.events.append(f'first window infeasible ({window.reason}); retried with '
+                                  f'the first landing >= {t_min_s:.3f} s: feasible')
+                return slower, slower_window
+            tried.append(f'>= {t_min_s:.3f} s: {slower_window.reason}')
         res.events.append(f'first window infeasible ({window.reason}); retried with the '
-                          f'first landing >= {retry_s:.3f} s: {outcome}')
-        if slower_window.feasible:   # taken even past the step limits: else nothing is sent
-            return slower, slower_window
+                          f"first landing {'; '.join(tried)}")
         self.planner.last_plan = plan
         self.planner.trigger.plan_started(plan)
         return plan, window
