@@ -647,3 +647,51 @@ def test_db3_of_a_demo_recording_replays_to_the_decisions_of_its_mcap_form(tmp_p
     assert from_db3.published == from_mcap.published
     assert from_db3.messages_read == from_mcap.messages_read
     assert _planner_outputs(tmp_path / 'replay_db3') == _planner_outputs(tmp_path / 'replay_mcap')
+
+
+def _record_live(path, output_delay_s: float, duration_s: float = 1.2, push_at_s: float = 0.5):
+    """
+    Record the simulated loop with ``output_delay_s`` (s) of output delay, as a recorder would.
+
+    Everything the demo records: inputs, echoes, probes, outputs, decisions. Returns the live
+    decisions as ``ReplaySummary.replans`` lists them, and the planner's estimate (s).
+    """
+    from footstep_planner.bags.replay_summary import _plan_record
+    from footstep_planner.runtime.planner_runtime import PlannerRuntime
+    from footstep_planner.sim.robot_loop import SimulatedRobotLoop
+    runtime = PlannerRuntime({'node.deterministic_work': True})
+    runtime.warm_up()
+    loop = SimulatedRobotLoop(runtime, output_delay_s=output_delay_s)
+    decisions = []
+    with BagWriter(path) as writer:
+        loop.arm(T0_NS * 1e-9)
+        for k in range(int(round(duration_s * 1000))):
+            t_ns = T0_NS + k * 1_000_000
+            if k == int(round(push_at_s * 1000)):
+                loop.push([597.0, 0.0, 0.0])
+            sensors, result = loop.step(t_ns * 1e-9)
+            for topic, msg in sensors + [(replay_mod.absolute(t), m) for t, m in result.outputs]:
+                writer.write_message(topic, msg, t_ns)
+            if result.replanned:
+                decisions.append(_plan_record(t_ns * 1e-9, result.plan))
+    return decisions, runtime.output_delay.estimate_s
+
+
+def test_a_replay_of_a_new_bag_measures_the_live_output_delay_from_its_probes(tmp_path):
+    """
+    Date the replayed plans as live from the recorded probes and their echoes.
+
+    The live planner dates a plan with the output delay its probes measured; without the
+    recorded decisions (``/planner_decision`` remapped away) the replay dates its plans with
+    the same measured delay, so it takes the same decisions; it sends no probes itself.
+    """
+    from footstep_planner.bags.offline_demo import steps_close
+    live, estimate_s = _record_live(tmp_path / 'live', output_delay_s=0.020)
+    assert live and estimate_s == pytest.approx(0.020, abs=1e-6)
+    summary = replay_bag(tmp_path / 'live', tmp_path / 'replay',
+                         remap={'/planner_decision': '/live_decision'})
+    assert summary.ok and summary.rejected == {}
+    assert steps_close(live, summary.replans, 0.0, 0.0), (live, summary.replans)
+    assert '/output_probe' not in summary.published
+    probes = BagReader(tmp_path / 'replay').topics['/output_probe'].message_count
+    assert probes == BagReader(tmp_path / 'live').topics['/output_probe'].message_count

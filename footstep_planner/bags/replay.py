@@ -25,7 +25,10 @@ same outputs in the same ticks, every time; only the diagnostics' timing figures
 The planner's state time is the COM sample's header stamp, as live; a live plan is dated
 when it would act (input age and measured output delay), which the replay takes from the
 recorded ``/planner_decision`` when the bag has it, so it plans from the same instant to
-the same act time as the live node did.
+the same act time as the live node did. The bridge's ``/command_echo`` and the live
+``/output_probe`` are replayed when the bag has them (optional inputs): the runtime then
+measures the output delay the live node measured. An echo answers what a tick published,
+so it arrives just after the tick of its stamp (``_AFTER_ITS_TICK``).
 
 Inputs are read from their CDR bytes by ``msg_adapters.cdr_inputs`` (the adapters' exact
 results, several times faster than rclpy messages) and copied to the output bag as read.
@@ -47,7 +50,8 @@ from footstep_planner.bags.reader import BagReader, DecodeError, RawMessage
 # re-exported: the replay's public names, as the command line and the tests import them
 from footstep_planner.bags.replay_inputs import (absolute, MissingInputsError,  # noqa: F401
                                                  parse_remaps, resolve_inputs)
-from footstep_planner.bags.replay_runtime import node_inputs, planner_runtime, recorded_act_times
+from footstep_planner.bags.replay_runtime import (live_delay_inputs, node_inputs, planner_runtime,
+                                                  recorded_act_times)
 from footstep_planner.bags.replay_summary import _plan_record, ReplaySummary
 from footstep_planner.bags.writer import BagWriter
 from footstep_planner.exceptions import BagError, InputError
@@ -59,6 +63,8 @@ import yaml
 MAX_RECORDER_LAG_NS = 1_000_000_000
 #: output topics published RELIABLE with depth 1 by the node (the others depth 10)
 _DEPTH_ONE = ('/joint_trajectory',)
+#: roles whose message answers what a tick published at its stamp: they arrive 1 ns later
+_AFTER_ITS_TICK = ('command_echo',)
 _arrival = itemgetter(0)
 
 
@@ -80,14 +86,15 @@ class ReplayEngine:
     One pass of a bag through a runtime.
 
     ``inputs`` maps role -> (message class, converter), as the node's; ``runtime`` has
-    ``on_input``, ``reject``, ``tick``.
+    ``on_input``, ``reject``, ``tick``. ``required`` names the roles the bag must have
+    (default: all of ``input_topics``).
     """
 
     MAX_REASONS = 10
 
     def __init__(self, reader: BagReader, runtime, *, inputs: dict,
                  input_topics: dict, remap: dict | None = None, tick_period_s: float = 0.001,
-                 rate: float | None = None, progress=None):
+                 rate: float | None = None, progress=None, required=None):
         self.reader, self.runtime = reader, runtime
         self.writer: BagWriter | None = None
         self.inputs = inputs
@@ -97,7 +104,7 @@ class ReplayEngine:
                              if (fast := cdr_reader_for(convert)) is not None}
         self.remap = dict(remap or {})
         types = {role: typesupport.type_name_of(cls) for role, (cls, _) in inputs.items()}
-        self.roles = resolve_inputs(reader, self.remap, input_topics, types)
+        self.roles = resolve_inputs(reader, self.remap, input_topics, types, required)
         self.period_ns = int(round(tick_period_s * 1e9))
         if self.period_ns <= 0:
             raise BagError(f'tick period must be positive, got {tick_period_s} s')
@@ -211,7 +218,9 @@ class ReplayEngine:
             if stamp_s is None:
                 return log_ns, role, sample, None
             stamp_ns = round(stamp_s * 1e9)
-        return arrival_time_ns(stamp_ns, log_ns), role, sample, None
+        # (the echoes come this way: no CDR reader; after the tick of their stamp)
+        after = 1 if role in _AFTER_ITS_TICK else 0
+        return arrival_time_ns(stamp_ns, log_ns) + after, role, sample, None
 
     def _release(self, due: list) -> None:
         """Deliver inputs (sorted by arrival) at their arrival, after the ticks due before."""
@@ -360,17 +369,21 @@ def replay_bag(bag, out=None, *, params: dict | None = None, remap: dict | None 
     out = Path(out) if out is not None else default_output_path(bag)
     if out.resolve() == bag.resolve():
         raise BagError(f'--out {out} is the input bag')
+    required = None
     if runtime is None:
         inputs, input_topics = node_inputs()
         # refuse an unusable bag before paying for the planner's warm-up
         resolve_inputs(reader, remap or {}, input_topics,
                        {r: typesupport.type_name_of(c) for r, (c, _) in inputs.items()})
+        required = list(input_topics)
+        optional, optional_topics = live_delay_inputs()
+        inputs, input_topics = {**inputs, **optional}, {**input_topics, **optional_topics}
         runtime, tick_period_s = planner_runtime(params)
         if hasattr(runtime, 'recorded_act_times'):   # (tests substitute scripted runtimes)
             runtime.recorded_act_times.update(recorded_act_times(reader, remap or {}))
     engine = ReplayEngine(reader, runtime, inputs=inputs, input_topics=input_topics,
                           remap=remap, tick_period_s=tick_period_s, rate=rate,
-                          progress=progress)
+                          progress=progress, required=required)
     overwrite = out.is_dir() and _is_previous_replay(out)
     writer = BagWriter(out, overwrite=overwrite, compression=OUTPUT_COMPRESSION,
                        custom_data={REPLAY_MARK: str(bag)})

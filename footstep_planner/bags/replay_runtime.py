@@ -5,7 +5,10 @@ The planner node's runtime and inputs, set up for a replay.
 
 A replay runs what the node runs: its input table, its runtime warmed up the same way (with
 the deferred work counted per tick, so outputs land in the same ticks every time) and the
-act times the live node gave its decisions, read back from the bag.
+act times the live node gave its decisions, read back from the bag. The live node's output
+probes and the bridge's echoes, when the bag has them, are replayed too, so the replay
+plans with the output delay they measured live; the replay sends no probes of its own (no
+bridge would echo them).
 """
 from __future__ import annotations
 
@@ -22,6 +25,20 @@ def node_inputs() -> tuple:
     from footstep_planner.runtime.planner_runtime import INPUT_TOPICS
     from msg_adapters.planner_inputs import REQUIRED_INPUTS as INPUTS
     return INPUTS, INPUT_TOPICS
+
+
+def live_delay_inputs() -> tuple:
+    """
+    Return the optional inputs that replay the live output-delay measurements.
+
+    As ``(table, topics)``: role -> (message class, msg_adapters converter), and role ->
+    the node's topic, for the bridge's ``command_echo`` and the live ``output_probe``.
+    """
+    from msg_adapters.inputs import time_reference_to_probe
+    from msg_adapters.planner_inputs import OPTIONAL_INPUTS
+    from sensor_msgs.msg import TimeReference
+    table = dict(OPTIONAL_INPUTS, output_probe=(TimeReference, time_reference_to_probe))
+    return table, {role: role for role in table}
 
 
 def recorded_act_times(reader: BagReader, remap: dict) -> dict:
@@ -49,11 +66,12 @@ def planner_runtime(params: dict | None):
     Return (runtime, tick period s): the node's runtime, warmed up like the node does.
 
     Its deferred work is counted in pieces per tick (``node.deterministic_work``) so that every
-    output goes out in the same tick on every replay.
+    output goes out in the same tick on every replay; it sends no output probes.
     """
     from footstep_planner.runtime.planner_runtime import PlannerRuntime
     params = dict(params or {})
     params['node.deterministic_work'] = True
+    params['node.probe_period_s'] = 0.0   # the live probes come from the bag
     runtime = PlannerRuntime(params)
     runtime.warm_up()
     return runtime, runtime.params['node.tick_period_s']

@@ -23,7 +23,7 @@ from footstep_planner.resources import share_path
 RECORDED_TOPICS = ('/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_states', '/imu',
                    '/external_force', '/joint_trajectory', '/planned_com', '/planned_zmp',
                    '/planned_footsteps', '/planned_footstep_markers', '/diagnostics',
-                   '/command_echo', '/planner_decision')
+                   '/command_echo', '/planner_decision', '/output_probe')
 
 
 def progress(msg: str) -> None:

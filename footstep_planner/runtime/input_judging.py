@@ -43,8 +43,11 @@ class InputJudging:
         """
         Store the latest sample of an input, received at ``now_s`` (s, planner clock).
 
+        A replay also hands over the probes the live planner sent (role ``'output_probe'``,
+        an OutputProbe), so that the recorded echoes measure the delay they measured live.
+
         Args:
-            role: one of ``INPUT_ROLES`` or ``'command_echo'``.
+            role: one of ``INPUT_ROLES``, ``'command_echo'`` or ``'output_probe'``.
             sample: our type for the role (``msg_adapters`` converts the messages).
             now_s: receive time (s, planner clock).
 
@@ -56,6 +59,9 @@ class InputJudging:
             KeyError: for an unknown role (a programming error).
 
         """
+        if role == 'output_probe':
+            self.output_delay.sent(sample.stamp_s, sample.stamp_s, ECHO_PROBE)
+            return True
         return self.inputs.store(role, sample, now_s)
 
     def reject(self, role: str, reason: str) -> bool:
