@@ -35,7 +35,7 @@ RUNTIME_PARAMS = (
               min=0.0, max=0.5),
     ParamSpec('node.retry_first_step_time_min_s', 0.25,
               "with a new plan's first window infeasible and nothing feasible running, plan "
-              'again with the first landing no earlier than this, down to the first plan\'s '
+              "again with the first landing no earlier than this, down to the first plan's "
               'own, within the step limits (s; 0: no retry)',
               min=0.0, max=2.0),
     ParamSpec('node.echo_wait_s', 0.1,

@@ -142,6 +142,15 @@ def test_push_recovery_over_dds(stack):
         future = ear.enable.call_async(SetBool.Request(data=True))
         assert ear.spin(10.0, future.done) and future.result().success
         ear.spin(0.5)
+
+        def delay_probed():   # the bridge echoes the planner's probes: a measured delay
+            d = ear.diag.get('footstep_planner: tick')
+            return d is not None and d[2].get('output_delay_source') == 'probe'
+        assert ear.spin(5.0, delay_probed), ear.diag.get('footstep_planner: tick')
+        tick = ear.diag['footstep_planner: tick'][2]
+        print(f"output delay before the push: probe p50 {tick['output_delay_probe_p50_ms']} "
+              f"ms, p99 {tick['output_delay_probe_p99_ms']} ms, planned with "
+              f"{tick['output_delay_estimate_ms']} ms")
         origin = ear.com[-1][1].copy()
         push = WrenchStamped()
         push.header.frame_id = 'odom'
@@ -174,6 +183,11 @@ def test_push_recovery_over_dds(stack):
             ear.traj_pub.publish(bad)
             ear.spin(0.05)
         ear.spin(4.0)
+        tick = ear.diag['footstep_planner: tick'][2]
+        print(f"output delay after the recovery: probe p50 {tick['output_delay_probe_p50_ms']}"
+              f" / p99 {tick['output_delay_probe_p99_ms']} ms, trajectory echo p50 "
+              f"{tick['output_delay_trajectory_p50_ms']} / p99 "
+              f"{tick['output_delay_trajectory_p99_ms']} ms ({tick['output_delay_source']})")
         assert (_rejections(ear.diag) or 0) >= before + 2, ear.diag
         # recovered: at rest over the support the plan ends on
         t, pos, vel = ear.com[-1]
