@@ -150,12 +150,20 @@ class FootPlacementPlanner:
         return self.trigger.observe(s.com, s.com_vel, s.time_s)
 
     # ------------------------------------------------------------------ search
-    def prepare(self, state: PlannerState):
+    def prepare(self, state: PlannerState, first_step_time_min_s: float | None = None):
         """
         Fill the problem array for a step plan from ``state``.
 
-        Returns (validated state, first foot 'left'/'right', local-frame origin = stance sole
-        (m), search box lo, hi in that frame: x1 m, y1 m, t1 s after the state's time).
+        Args:
+            state: the measured (or predicted) state.
+            first_step_time_min_s: the earliest first landing (s after the state's time)
+                instead of the parameters' (kept below ``planner.first_step_time_max_s``),
+                or None.
+
+        Returns:
+            (validated state, first foot 'left'/'right', local-frame origin = stance sole
+            (m), search box lo, hi in that frame: x1 m, y1 m, t1 s after the state's time).
+
         """
         s = state.validated()
         p = self.params
@@ -176,6 +184,8 @@ class FootPlacementPlanner:
         t_min = p['planner.first_step_time_min_swinging_s' if swinging
                   else 'planner.first_step_time_min_s']
         t_max = p['planner.first_step_time_max_s']
+        if first_step_time_min_s is not None:
+            t_min = min(max(t_min, float(first_step_time_min_s)), 0.9 * t_max)
         pb.set_state(self.problem, local(s.zmp), local(xi), local(eta), local(sole_a),
                      (0.0, 0.0), side == 'left', t_min, t_max)
         lo, hi = search_box(self.problem, p['planner.search_margin_fraction'])
@@ -213,17 +223,31 @@ class FootPlacementPlanner:
                                     k_return, s.left_sole, s.right_sole, s.com, s.com_vel,
                                     'zero-step: the divergent component is inside the support')
 
-    def replan(self, state: PlannerState) -> RecoveryPlan:
+    def replan(self, state: PlannerState,
+               first_step_time_min_s: float | None = None) -> RecoveryPlan:
         """
         Return a RecoveryPlan from ``state`` (see the module docstring); never NaN.
 
-        Raises InputError (a ValueError) for a non-finite or implausible state, before any
-        work. An unrecoverable push gives the least-bad plan with ``feasible=False``.
+        An unrecoverable push gives the least-bad plan with ``feasible=False``.
+
+        Args:
+            state: the measured (or predicted) state: ZMP, COM (m, m/s), soles (m),
+                contacts, time (s).
+            first_step_time_min_s: the earliest first landing (s), when the caller needs
+                a slower first step than ``planner.first_step_time_min_s`` allows.
+
+        Returns:
+            The RecoveryPlan: footsteps, landing times, sampled ZMP/COM/soles (section IV),
+            or a zero-step plan (only a ZMP shift) when the DCM is already supported.
+
+        Raises:
+            InputError: a non-finite or implausible state, before any work.
+
         """
         s = state.validated()
         plan = self._zero_step(s)
         if plan is None:
-            s, side, origin, lo, hi = self.prepare(s)
+            s, side, origin, lo, hi = self.prepare(s, first_step_time_min_s)
             z, f, count = self.optimize(lo, hi)
             acc, v_step, v_reach = evaluate_parts(z, self.problem)
             feasible = v_step + v_reach == 0.0
