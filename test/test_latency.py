@@ -70,6 +70,20 @@ def test_the_estimate_is_a_high_percentile_of_the_window_not_the_last_or_the_max
     assert od.estimate_s == pytest.approx(0.020)
 
 
+def test_a_few_start_up_stalls_do_not_date_the_next_plans_by_the_stall():
+    """
+    Plan with the transport's delay, not with a few stalls among the probes.
+
+    Live, probe echoes at start-up (discovery, the recorder joining) took 100-333 ms a few
+    times among 2-5 ms ones; a 95th percentile then planned with 92 ms for 5 s.
+    """
+    od = connected(OutputDelay(0.01, window=50))          # the default percentile
+    for k in range(50):
+        stalled = k in (3, 4, 10, 11, 12)                   # 5 of 50: one tenth of the window
+        probe_round_trip(od, T0_S + 0.1 * k, 0.300 if stalled else 0.003)
+    assert od.estimate_s == pytest.approx(0.003)
+
+
 def test_the_estimate_follows_a_change_of_the_transport_within_its_window():
     od = connected(OutputDelay(0.01, window=20))
     for k in range(20):

@@ -27,7 +27,7 @@ RUNTIME_PARAMS = (
     ParamSpec('node.output_delay_window', 50,
               'measured output delays (probes and trajectory echoes, newest) the estimate '
               'is taken over', min=1, max=1000),
-    ParamSpec('node.output_delay_percentile', 95.0,
+    ParamSpec('node.output_delay_percentile', 75.0,
               'the output delay planned with is this percentile of its window (%)',
               min=0.0, max=100.0),
     ParamSpec('node.command_margin_s', 0.005,

@@ -79,15 +79,16 @@ class OutputDelay:
     Args:
         assumed_s: the delay used until an echo has measured it (s).
         window: measurements (of either source, newest) the estimate is taken over.
-        percentile: the estimate is this percentile of the window (0-100): high, so that a
-            plan rarely reaches the bridge after it should act, yet not the maximum, which
-            one stalled message would set for a whole window.
+        percentile: the estimate is this percentile of the window (0-100): above the
+            median, so that a plan rarely reaches the bridge after it should act, yet low
+            enough that a minority of stalled messages (a quarter of the window at 75)
+            does not date every plan by the stall for a whole window.
         max_s: a measured delay longer than this (s) is refused: no plan should be dated
             that far ahead, and the message was held up, not representative.
 
     """
 
-    def __init__(self, assumed_s: float, window: int = 50, percentile: float = 95.0,
+    def __init__(self, assumed_s: float, window: int = 50, percentile: float = 75.0,
                  max_s: float = 1.0):
         self.assumed_s = float(assumed_s)
         self.window = int(window)
