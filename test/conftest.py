@@ -46,3 +46,17 @@ def pushed_state(planner):
                             left_sole=(ox, oy + width_m / 2), right_sole=(ox, oy - width_m / 2),
                             time_s=t, left_contact=contacts[0], right_contact=contacts[1])
     return make
+
+
+@pytest.fixture(scope='module')
+def warm_runtime():
+    """Return a PlannerRuntime with the default parameters, compiled and warm (one a module)."""
+    from runtime_ticks import warmed_runtime
+    return warmed_runtime()
+
+
+@pytest.fixture
+def runtime(warm_runtime):
+    """Return the module's warm PlannerRuntime, standing and without inputs (each test)."""
+    from runtime_ticks import fresh
+    return fresh(warm_runtime)

@@ -8,17 +8,6 @@ import hrp3l_description as hrp
 import numpy as np
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import fresh, warmed_runtime
-
-
-@pytest.fixture(scope='module')
-def warm_runtime():
-    return warmed_runtime()
-
-
-@pytest.fixture
-def runtime(warm_runtime):
-    return fresh(warm_runtime)
 
 
 def test_wrong_joint_names_are_rejected_and_counted(runtime):

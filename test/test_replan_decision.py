@@ -11,17 +11,7 @@ import msg_adapters as ma
 import numpy as np
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import echo_probes, fresh, probes, push, warmed_runtime
-
-
-@pytest.fixture(scope='module')
-def warm_runtime():
-    return warmed_runtime()
-
-
-@pytest.fixture
-def runtime(warm_runtime):
-    return fresh(warm_runtime)
+from runtime_ticks import echo_probes, probes, push
 
 
 def test_push_replans_and_sends_the_first_window_in_the_same_tick(runtime):

@@ -9,17 +9,7 @@ import msg_adapters as ma
 import numpy as np
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import diagnostic, echo_probes, fresh, probes, warmed_runtime
-
-
-@pytest.fixture(scope='module')
-def warm_runtime():
-    return warmed_runtime()
-
-
-@pytest.fixture
-def runtime(warm_runtime):
-    return fresh(warm_runtime)
+from runtime_ticks import diagnostic, echo_probes, probes
 
 
 def test_standing_robot_does_not_trigger_and_publishes_only_diagnostics_and_probes(runtime):

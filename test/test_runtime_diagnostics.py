@@ -7,17 +7,7 @@ from footstep_planner.types import CommandEcho, ECHO_PROBE
 import msg_adapters as ma
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import diagnostic, echo_probes, fresh, warmed_runtime
-
-
-@pytest.fixture(scope='module')
-def warm_runtime():
-    return warmed_runtime()
-
-
-@pytest.fixture
-def runtime(warm_runtime):
-    return fresh(warm_runtime)
+from runtime_ticks import diagnostic, echo_probes
 
 
 def test_no_inputs_means_no_replan_and_an_error_diagnostic(runtime):

@@ -5,17 +5,7 @@ from footstep_planner.runtime.planner_runtime import PlannerRuntime
 import msg_adapters as ma
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import fresh, push, warmed_runtime
-
-
-@pytest.fixture(scope='module')
-def warm_runtime():
-    return warmed_runtime()
-
-
-@pytest.fixture
-def runtime(warm_runtime):
-    return fresh(warm_runtime)
+from runtime_ticks import push
 
 
 def test_after_a_replan_paths_follow_on_later_ticks_and_windows_stream(runtime):
