@@ -24,8 +24,14 @@ $(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml
 	ln -sf ../lib/footstep_planner/footstep-planner $(VENV)/bin/footstep-planner
 	@touch $(STAMP)
 
+# and compile the planner's kernels into it once, so that neither the demo's planner node nor
+# the tests pay the compilation (cold: about 50 s of the planner's warm-up on 2 cores)
 $(NUMBA_CACHE)/.sources: $(SOURCES) | $(STAMP)
-	@rm -rf $(NUMBA_CACHE) && mkdir -p $(NUMBA_CACHE) && touch $@
+	@rm -rf $(NUMBA_CACHE) && mkdir -p $(NUMBA_CACHE)
+	$(PY) -c "from footstep_planner.config import load_param_file; \
+	from footstep_planner.runtime.planner_runtime import PlannerRuntime; \
+	PlannerRuntime(load_param_file()).warm_up()"
+	@touch $@
 
 demo: $(STAMP) $(NUMBA_CACHE)/.sources
 	$(VENV)/bin/footstep-planner demo --out out/demo
