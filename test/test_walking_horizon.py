@@ -118,3 +118,23 @@ def test_a_goal_list_is_walked_and_ends_standing_on_it():
     walker.start(standing(), VelocityCommand())
     with pytest.raises(InputError):   # already walking
         walker.start(standing(), VelocityCommand())
+
+
+def test_regenerating_every_sample_continues_the_same_walk():
+    """A regeneration from the pattern's own state continues its reference (eq. 30 ~0)."""
+    per_step, per_sample = Walker(), Walker()
+    for w in (per_step, per_sample):
+        w.start(standing(), VelocityCommand(0.2, 0.0, 0.3))
+    gap, shifts = 0.0, []
+    for i in range(6000):
+        t = i * 0.001
+        a = per_step.tick(t)
+        pat = per_sample.pattern
+        if i % 5 == 0 and t < per_sample.next_regeneration_s - 1e-9:
+            per_sample.regenerate(pat.state_at(int(round((t - pat.t0_s) / pat.dt_s))))
+            shifts.append(float(np.max(np.abs(per_sample.pattern.zmp_shift_m))))
+        b = per_sample.tick(t)
+        gap = max(gap, math.hypot(a.com[0] - b.com[0], a.com[1] - b.com[1]))
+    assert len(shifts) > 1000
+    assert max(shifts[1:]) < 1e-4      # 3 s preview: the tail's truncation only
+    assert gap < 1e-3

@@ -25,7 +25,7 @@ from typing import Sequence
 from footstep_planner.exceptions import InputError
 from footstep_planner.walking.footsteps import (closing_landing, first_side, goal_poses,
                                                 other_side, schedule, SolePose, step_limits,
-                                                velocity_poses, VelocityCommand)
+                                                velocity_poses, VelocityCommand, WalkingStep)
 from footstep_planner.walking.pattern import (WalkingPattern, WalkingPatternGenerator,
                                               WalkingSample, WalkingState)
 
@@ -56,6 +56,7 @@ class Walker:
         self.next_regeneration_s = math.inf
         self.regenerations = 0
         self.stop_time_s = math.inf
+        self.last_landed: WalkingStep | None = None
 
     # ---------------------------------------------------------------- commands
     def start(self, state: WalkingState, command: VelocityCommand | None = None,
@@ -91,6 +92,7 @@ class Walker:
             self.mode = WALKING
         self._first_lift_s = t_lift
         self.stop_time_s = math.inf
+        self.last_landed = None
         self._first_side = first_side(self.command)
         self.steps = ()
         return self.regenerate(state)
@@ -130,6 +132,9 @@ class Walker:
         Steps in flight at ``state.time_s`` are kept; later ones follow the command.
         """
         t0 = state.time_s
+        landed = [s for s in self._history() if s.t_land_s <= t0 + 1e-9]
+        if landed:
+            self.last_landed = landed[-1]
         kept = tuple(s for s in self.steps if s.t_lift_s <= t0 < s.t_land_s)
         steps = kept + self._free_steps(state, kept)
         self.steps = steps
@@ -150,7 +155,7 @@ class Walker:
         feet = {'left': SolePose(*state.left), 'right': SolePose(*state.right)}
         for s in kept:
             feet[s.side] = s.pose
-        last = kept[-1] if kept else self._last_landed(state.time_s)
+        last = kept[-1] if kept else self.last_landed
         if last is None:
             side, t_lift = self._first_side, max(self._first_lift_s, state.time_s)
         else:
@@ -170,10 +175,6 @@ class Walker:
         poses = velocity_poses(feet, side, self.command, max(count, 1), gen.period_s,
                                self.limits)
         return schedule(poses, t_lift, gen.swing_s, gen.period_s)
-
-    def _last_landed(self, time_s: float):
-        landed = [s for s in self._history() if s.t_land_s <= time_s + 1e-9]
-        return landed[-1] if landed else None
 
     def _history(self) -> tuple:
         return self.steps if self.goal_steps is None else tuple(self.goal_steps)

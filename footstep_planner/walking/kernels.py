@@ -8,8 +8,11 @@ below), because a pattern is regenerated at every landing from the 1 ms tick and
 Python-level slicing would cost more than the arithmetic (as ``plan_builder``):
 
 1. the reference ZMP, piecewise linear through knots (held at the stance sole during
-   single support, moving linearly between the soles during double support), samples
-   0 and 1 at the current ZMP (paper section IV: ``p_ref_0 = p_ref_1 = p0``);
+   single support, moving linearly between the soles during double support), sample 0
+   at the current ZMP. Only sample 0: the paper's search fixes samples 0 and 1
+   (section IV, ``p_ref_0 = p_ref_1 = p0``), but a pattern regenerated from its own
+   state must continue its own reference, and a reference always held at ``p0`` for
+   one more sample would never move if regenerated every sample (design note);
 2. per axis, the eq. 30 residual of that reference with the last sample held (the
    boundary condition at the end of the preview), removed by a ZMP shift ``d`` that
    decays linearly to 0 over one double-support window: the smallest change of the
@@ -129,8 +132,7 @@ def fill_zmp(knots, grid, table):
             x = knots.x[j - 1] + f * (knots.x[j] - knots.x[j - 1])
             y = knots.y[j - 1] + f * (knots.y[j] - knots.y[j - 1])
         table[k, ZX], table[k, ZY] = x, y
-    for k in range(min(2, grid.n)):
-        table[k, ZX], table[k, ZY] = grid.p0x, grid.p0y
+    table[0, ZX], table[0, ZY] = grid.p0x, grid.p0y
 
 
 @numba.njit(cache=True, nogil=True)

@@ -222,10 +222,12 @@ class WalkingPatternGenerator:
 
     def _shift_window(self, state: WalkingState, steps, stopping: bool) -> tuple:
         """
-        Return the eq. 30 shift's window (samples): the first double support from sample 2.
+        Return the eq. 30 shift's window (samples): the first double support from sample 1.
 
         At least half the double-support time (>= 2 samples) long; one step period from
-        sample 2 when there is none (no double support configured).
+        sample 1 when there is none (no double support configured). Double support ends at
+        a lift-off, so a regeneration inside it continues the previous shifted reference,
+        a straight line to the lift-off, exactly.
         """
         t0 = state.time_s
         windows = []
@@ -239,10 +241,10 @@ class WalkingPatternGenerator:
             windows.append((k_last, k_last + self._k(self.shift_s)))
         need = max(2, self._k(0.5 * self.double_support_s))
         for a, b in windows:
-            a, b = max(a, 2), min(b, self.n)
+            a, b = max(a, 1), min(b, self.n)
             if b - a >= need:
                 return a, b
-        return 2, min(self.n, 2 + max(self._k(self.period_s), 2))
+        return 1, min(self.n, 1 + max(self._k(self.period_s), 2))
 
     def generate(self, state: WalkingState, steps: Sequence[WalkingStep],
                  stopping: bool = False) -> WalkingPattern:
