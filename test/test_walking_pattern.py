@@ -176,3 +176,30 @@ def test_regeneration_at_a_landing_continues_the_com_exactly():
     plan = again.recovery_plan()
     assert plan.zmp_ref.shape == (GEN.n, 2) and plan.left_sole.flags.c_contiguous
     assert plan.footsteps[0].t_land_s == steps[1].t_land_s
+
+
+@pytest.mark.parametrize('t_rel', [0.0, 0.1, 0.18, 0.5])
+def test_the_eq30_shift_takes_the_double_support_that_needs_least(t_rel):
+    steps = walk_steps(GEN, VelocityCommand(0.2, 0.0, 0.0), 6, stop=False)
+    base = GEN.generate(standing(), steps)
+    k = int(round((steps[1].t_land_s + t_rel) / GEN.dt_s))
+    state = base.state_at(k)
+    later = tuple(s for s in steps if s.t_land_s > state.time_s + 1e-9)
+    shifts = []
+    for dv in (0.0, 0.02, 0.04):
+        pushed = state._replace(com_vel=(state.com_vel[0], state.com_vel[1] + dv))
+        pattern = GEN.generate(pushed, later)
+        a, b = GEN._shift_window(pushed, later, False)
+        w = GEN._shift_weight(a, b)
+        assert pattern.zmp_shift_m[1] == pytest.approx(-pattern.eq30_residual_m[1] / w,
+                                                       rel=1e-9, abs=1e-15)
+        # no other double-support window would need a smaller shift
+        for s0, s1 in zip(later, later[1:]):
+            a2 = max(int(round((s0.t_land_s - pushed.time_s) / GEN.dt_s)), 1)
+            b2 = min(int(round((s1.t_lift_s - pushed.time_s) / GEN.dt_s)), GEN.n)
+            if b2 - a2 >= 2:
+                assert GEN._shift_weight(a2, b2) <= w + 1e-15
+        shifts.append(pattern.zmp_shift_m[1])
+    # a velocity error of the state is answered linearly (eq. 30 is linear in xi0)
+    assert shifts[2] - shifts[1] == pytest.approx(shifts[1] - shifts[0], rel=1e-6)
+    assert shifts[1] - shifts[0] > 0.0   # a push to the left: the ZMP moves left

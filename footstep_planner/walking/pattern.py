@@ -222,12 +222,14 @@ class WalkingPatternGenerator:
 
     def _shift_window(self, state: WalkingState, steps, stopping: bool) -> tuple:
         """
-        Return the eq. 30 shift's window (samples): the first double support from sample 1.
+        Return the eq. 30 shift's window (samples): the double support that needs least.
 
-        At least half the double-support time (>= 2 samples) long; one step period from
-        sample 1 when there is none (no double support configured). Double support ends at
-        a lift-off, so a regeneration inside it continues the previous shifted reference,
-        a straight line to the lift-off, exactly.
+        Of the double-support windows from sample 1 on (one step period from sample 1 when
+        there is none), the one with the largest weight ``W`` of ``kernels.eq30_shift``,
+        so the smallest shift removes the residual: the current double support unless
+        little of it is left. Double support ends at a lift-off, so a regeneration inside
+        it continues the previous shifted reference, a straight line to the lift-off,
+        exactly.
         """
         t0 = state.time_s
         windows = []
@@ -239,12 +241,19 @@ class WalkingPatternGenerator:
         if stopping and steps:
             k_last = self._k(steps[-1].t_land_s - t0)
             windows.append((k_last, k_last + self._k(self.shift_s)))
-        need = max(2, self._k(0.5 * self.double_support_s))
+        best, best_w = (1, min(self.n, 1 + max(self._k(self.period_s), 2))), 0.0
         for a, b in windows:
             a, b = max(a, 1), min(b, self.n)
-            if b - a >= need:
-                return a, b
-        return 1, min(self.n, 1 + max(self._k(self.period_s), 2))
+            if b - a >= 2:
+                w = self._shift_weight(a, b)
+                if w > best_w:
+                    best, best_w = (a, b), w
+        return best
+
+    def _shift_weight(self, a: int, b: int) -> float:
+        """Return ``W`` of ``kernels.eq30_shift`` for the window a..b (closed form)."""
+        rho, span = self.lq.rho, b - a
+        return rho ** a - rho ** (a + 1) * (1.0 - rho ** span) / ((1.0 - rho) * span)
 
     def generate(self, state: WalkingState, steps: Sequence[WalkingStep],
                  stopping: bool = False) -> WalkingPattern:
