@@ -140,6 +140,9 @@ def test_soles_land_on_the_footsteps_turn_smoothly_and_touch_down_in_contact():
         assert np.all(np.diff(yaw) * np.sign(yaw[-1] - yaw[0] + 1e-15) >= -1e-15)
         # the cycloid: the yaw rate is zero at lift-off and touch-down
         assert abs(yaw[1] - yaw[0]) < 1e-3 * abs(yaw[-1] - yaw[0]) + 1e-12
+        left, right, body = pattern.yaws_rad()
+        assert (left if st_.side == 'left' else right)[k1] == st_.yaw_rad
+        assert body[k1] == pytest.approx(0.5 * (left[k1] + right[k1]))
         peak = t[k0:k1 + 1, c0 + 2].max()
         assert peak == pytest.approx(LONG.params['walking.swing_height_m'], rel=1e-3)
 

@@ -139,6 +139,18 @@ class WalkingPattern:
         r = self.table[k]
         return SolePose(float(r[c0]), float(r[c0 + 1]), float(r[c0 + 3]))
 
+    def yaws_rad(self) -> tuple:
+        """
+        Return the left sole's, the right sole's and the waist's yaw (n,) each, rad.
+
+        The waist's is the soles' mean (they differ by at most ``max_yaw_per_step_rad``
+        and are unwrapped, so the mean is the bisector): what the whole body's waist
+        rotation ``Rz`` follows until a planned body yaw replaces it (design note).
+        """
+        left = self.table[:, kn.LYAW].copy()
+        right = self.table[:, kn.RYAW].copy()
+        return left, right, 0.5 * (left + right)
+
     def recovery_plan(self) -> RecoveryPlan:
         """
         Return the pattern as a ``types.RecoveryPlan`` for the whole body and streaming.
