@@ -157,6 +157,15 @@ def clip_landing(stance: SolePose, side: str, landing: SolePose, lim: StepLimits
     ankle is within the leg's horizontal reach of its hip at mid double support (COM at
     the feet's midpoint, hip ``hip_offset_y_m`` beside it).
 
+    Args:
+        stance: the stance sole's pose (m, rad).
+        side: the landing foot, 'left' or 'right'.
+        landing: the wanted landing pose (m, rad).
+        lim: the step limits.
+
+    Returns:
+        The landing pose within the limits (m, rad); ``landing`` (to rounding) when it is.
+
     Raises:
         InputError: an unknown side or a non-finite pose.
 
@@ -303,6 +312,16 @@ def schedule(poses: Sequence, t_first_lift_s: float, swing_s: float,
     Return the WalkingSteps of ``[(side, SolePose)]``: one lift-off every period.
 
     Step i lifts at ``t_first_lift_s + i period_s`` and lands ``swing_s`` later (s).
+
+    Args:
+        poses: the landings in order, ``(side, SolePose)`` (m, rad).
+        t_first_lift_s: the first lift-off (s).
+        swing_s: single-support time (s).
+        period_s: lift-off to lift-off (s).
+
+    Returns:
+        The WalkingSteps, a tuple.
+
     """
     out = []
     for i, (side, pose) in enumerate(poses):

@@ -111,6 +111,12 @@ class Walker:
         """
         Return the pattern at ``time_s`` (s); regenerate it first at a landing.
 
+        Args:
+            time_s: the tick's time (s, the clock of the start state), non-decreasing.
+
+        Returns:
+            The WalkingSample: ZMP, COM (m), COM velocity (m/s), soles (m, rad), contacts.
+
         Raises:
             InputError: not started.
 
@@ -129,7 +135,19 @@ class Walker:
         """
         Return the pattern from ``state`` with the footsteps re-planned (module docstring).
 
-        Steps in flight at ``state.time_s`` are kept; later ones follow the command.
+        Steps in flight at ``state.time_s`` are kept; later ones follow the command (or
+        the goal list).
+
+        Args:
+            state: the pattern's own state (``WalkingPattern.state_at``) or a measured one
+                (s, m, m/s; soles m, rad, a foot in the air at its lift-off pose).
+
+        Returns:
+            The new WalkingPattern, also ``self.pattern``.
+
+        Raises:
+            InputError: a non-finite state.
+
         """
         t0 = state.time_s
         landed = [s for s in self._history() if s.t_land_s <= t0 + 1e-9]

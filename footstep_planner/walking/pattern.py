@@ -102,6 +102,13 @@ class WalkingPattern:
         Return the pattern at ``time_s`` (s), held before its start and after its end.
 
         Linear interpolation between samples: a 1 ms tick between the 5 ms samples.
+
+        Args:
+            time_s: the time (s, the pattern's clock).
+
+        Returns:
+            The WalkingSample (m, m/s, rad; contacts of the sample at or before).
+
         """
         f = (time_s - self.t0_s) / self.dt_s
         last = self.table.shape[0] - 1
@@ -121,6 +128,13 @@ class WalkingPattern:
 
         The soles are the floor poses of the steps landed by then (a foot in the air:
         where it lifted off).
+
+        Args:
+            k: the sample index, 0 .. n_samples - 1.
+
+        Returns:
+            The WalkingState at ``t0_s + k dt_s`` (s, m, m/s, rad).
+
         """
         row = self.table[k].tolist()
         t = self.t0_s + k * self.dt_s
