@@ -147,11 +147,15 @@ def test_soles_land_on_the_footsteps_turn_smoothly_and_touch_down_in_contact():
         assert peak == pytest.approx(LONG.params['walking.swing_height_m'], rel=1e-3)
 
 
-def test_start_and_stop_end_in_double_support_with_the_com_at_rest_over_the_centre():
+@pytest.mark.parametrize('stop_tick', [0, 1800])
+def test_start_and_stop_end_in_double_support_with_the_com_at_rest_over_the_centre(stop_tick):
     walker = Walker({'walking.preview_horizon_s': 6.0})
     walker.start(standing(), VelocityCommand(0.15, 0.0, 0.2))
+    start = walker.pattern
+    k_lift = int(round(walker.steps[0].t_lift_s / start.dt_s))
+    assert start.table[:k_lift + 1, kn.LC].all() and start.table[:k_lift + 1, kn.RC].all()
     for i in range(6000):
-        if i == 1800:
+        if i == stop_tick:
             walker.request_stop()
         s = walker.tick(i * 1e-3)
     assert walker.mode == 'standing'
