@@ -42,3 +42,55 @@ def test_bad_values_are_refused_by_name(tmp_path, override, match):
     path.write_text(yaml.safe_dump(doc))
     with pytest.raises(ConfigurationError, match=match):
         load_bridge_params(path)
+
+
+def _mujoco_values(**changes):
+    return dict(load_bridge_params(), driver='mujoco', **changes)
+
+
+def test_driver_kwargs_build_the_mujoco_driver_with_its_parameters():
+    from footstep_planner.bridge.drivers.mujoco.driver import MujocoDriver
+    from footstep_planner.bridge.params import stabilizer_params
+    import mujoco
+    values = _mujoco_values(**{'mujoco.friction': 1.1, 'mujoco.servo_kp_nm_per_rad': 5000.0,
+                               'stabilizer.servo_kp_nm_per_rad': 5000.0,
+                               'mujoco.servo_kv_nms_per_rad': 45.0,
+                               'stabilizer.dcm_gain_per_s': 3.0, 'entry_blend_s': 0.08})
+    d = MujocoDriver(**driver_kwargs(values))
+    floor = mujoco.mj_name2id(d.model, mujoco.mjtObj.mjOBJ_GEOM, 'floor')
+    sole = mujoco.mj_name2id(d.model, mujoco.mjtObj.mjOBJ_GEOM, 'l_sole_box')
+    assert d.model.geom_friction[floor][0] == 1.1 and d.model.geom_friction[sole][0] == 1.1
+    # MuJoCo's position servo: force = kp (ctrl - q) - kv qdot, i.e. gain kp, bias (-kp, -kv)
+    assert set(d.model.actuator_gainprm[:, 0]) == {5000.0}
+    assert set(d.model.actuator_biasprm[:, 2]) == {-45.0}
+    assert d.stabilizer is not None and d.stabilizer.params.dcm_gain_per_s == 3.0
+    assert d.stabilizer.params == stabilizer_params(values)
+    assert d.blend is not None and d.blend.duration_s == 0.08
+
+
+def test_the_mujoco_driver_runs_bare_when_the_stabiliser_and_the_blend_are_off():
+    kwargs = driver_kwargs(_mujoco_values(**{'stabilizer.enabled': False, 'entry_blend_s': 0.0}))
+    assert kwargs['stabilizer'] is None and kwargs['entry_blend_s'] == 0.0
+
+
+def test_every_stabiliser_gain_is_a_bridge_parameter_with_its_range():
+    from footstep_planner.bridge.drivers.stabilizer.params import param_specs
+    declared = {s.name: s for s in BRIDGE_PARAMS}
+    for spec in param_specs():
+        assert declared[spec.name] == spec
+    for name in ('stabilizer.enabled', 'entry_blend_s', 'mujoco.friction'):
+        assert name in declared
+
+
+def test_a_stabiliser_stiffness_other_than_the_servos_is_refused():
+    with pytest.raises(ConfigurationError, match='servo_kp_nm_per_rad'):
+        driver_kwargs(_mujoco_values(**{'stabilizer.servo_kp_nm_per_rad': 5000.0}))
+
+
+@pytest.mark.parametrize('override, match', [
+    ({'mujoco': {'friction': 0.5}}, 'mujoco.friction'),
+    ({'mujoco': {'frction': 1.0}}, 'mujoco.frction'),
+    ({'stabilizer': {'dcm_gain_per_s': -1.0}}, 'stabilizer.dcm_gain_per_s'),
+    ({'ground_truth_rate_hz': 50.0}, 'ground_truth_rate_hz')])
+def test_bad_mujoco_values_are_refused_by_name(tmp_path, override, match):
+    test_bad_values_are_refused_by_name(tmp_path, override, match)

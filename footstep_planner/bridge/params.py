@@ -6,15 +6,47 @@ Parameters of the hardware bridge (node ``hrp3l_bridge``), declared once as Para
 The node declares ROS parameters (with descriptors and ranges) from these specs, and
 ``config/bridge.yaml`` sets them. Units are in the names. Only the ``push.*`` parameters and
 the watchdog timeout may change while the node runs; the rest shape the driver and the
-buffers at start-up.
+buffers at start-up. ``mock.*`` go to the mock driver; ``mujoco.*``, ``stabilizer.*`` (the
+gains of ``bridge/drivers/stabilizer/params.py``) and ``entry_blend_s`` to the MuJoCo one
+(doc/design/stabiliser.md, "What the bridge needs").
 """
 from __future__ import annotations
 
 from footstep_planner.bridge.drivers.base import PUSH_PROFILES
+from footstep_planner.bridge.drivers.stabilizer.params import param_specs, StabilizerParams
 from footstep_planner.config import load_param_file, ParamSpec, resolve
+from footstep_planner.exceptions import ConfigurationError
 
 NODE_NAME = 'hrp3l_bridge'
-STRICT_PREFIXES = ('push.', 'mock.')
+STRICT_PREFIXES = ('push.', 'mock.', 'mujoco.', 'stabilizer.')
+#: the stabiliser's gains, declared as ``stabilizer.<field>``
+STABILIZER_PARAMS = param_specs('stabilizer.')
+
+MUJOCO_PARAMS = (
+    ParamSpec('mujoco.timestep_s', 0.001, "MuJoCo's physics step; a longer control period is "
+              'cut into such steps (s).', min=0.0001, max=0.005),
+    ParamSpec('mujoco.friction', 0.8, 'sliding friction coefficient of the soles on the '
+              'floor, at least the 0.8 the design assumes.', min=0.8, max=3.0),
+    ParamSpec('mujoco.servo_kp_nm_per_rad', 6000.0, 'position servo stiffness of every '
+              'joint (N m/rad).', min=1.0, max=1.0e6),
+    ParamSpec('mujoco.servo_kv_nms_per_rad', 60.0, 'position servo damping of every joint '
+              '(N m s/rad).', min=0.0, max=1.0e5),
+    ParamSpec('mujoco.armature_kgm2', 0.1, 'reflected rotor inertia added to every joint '
+              '(kg m^2).', min=0.0, max=10.0),
+    ParamSpec('mujoco.push_height_m', 0.803, 'height above the floor, standing, where '
+              'pushes act on the waist (m).', min=0.05, max=2.0),
+    ParamSpec('mujoco.contact_threshold_n', 30.0, "the estimator's contact threshold on a "
+              "force sensor's normal force (N).", min=1.0, max=1000.0),
+    ParamSpec('mujoco.fall_height_m', 0.35, 'the robot has fallen when its waist is lower '
+              'than this (m).', min=0.01, max=1.0),
+    ParamSpec('stabilizer.enabled', True, "run the driver's stabiliser between the commands "
+              'and the servos (MuJoCo driver).'),
+    ParamSpec('entry_blend_s', 0.05, 'how long a jump into a new trajectory takes to fade '
+              'out in the driver, 0 for off (s).', min=0.0, max=1.0),
+    ParamSpec('ground_truth_rate_hz', 250.0, 'rate of sim/ground_truth when the driver has '
+              "the simulator's truth, at most one a control tick (Hz).", min=100.0,
+              max=2000.0),
+)
 
 BRIDGE_PARAMS = (
     ParamSpec('driver', 'mock', "motor driver: 'mock' (simulated robot), 'mujoco' (rigid-body "
@@ -52,7 +84,7 @@ BRIDGE_PARAMS = (
               'contact (m)', min=0.0001, max=0.05),
     ParamSpec('mock.fall_distance_m', 0.3, 'the mock has fallen when its COM is this far '
               'outside the support polygon (m)', min=0.01, max=2.0),
-)
+) + MUJOCO_PARAMS + STABILIZER_PARAMS
 
 RUNTIME_MUTABLE = ('watchdog_timeout_s', 'push.duration_s', 'push.profile', 'push.max_force_n')
 
@@ -65,7 +97,16 @@ def load_bridge_params(path=None) -> dict:
 
 
 def driver_kwargs(values: dict) -> dict:
-    """Return constructor arguments of the selected driver from resolved parameters."""
+    """
+    Return constructor arguments of the selected driver from resolved parameters.
+
+    Raises:
+        ConfigurationError: ``stabilizer.servo_kp_nm_per_rad`` is not the MuJoCo servos'
+            stiffness ``mujoco.servo_kp_nm_per_rad`` (the sag feed-forward would be wrong).
+
+    """
+    if values['driver'] == 'mujoco':
+        return _mujoco_kwargs(values)
     if values['driver'] != 'mock':
         return {}
     return {'servo_time_constant_s': values['mock.servo_time_constant_s'],
@@ -75,3 +116,27 @@ def driver_kwargs(values: dict) -> dict:
             'contact_height_m': values['mock.contact_height_m'],
             'fall_distance_m': values['mock.fall_distance_m'],
             'max_substep_s': min(0.001, 1.0 / values['rate_hz'])}
+
+
+def stabilizer_params(values: dict) -> StabilizerParams:
+    """Return the ``StabilizerParams`` of the resolved ``stabilizer.*`` parameters."""
+    n = len('stabilizer.')
+    return StabilizerParams(**{s.name[n:]: values[s.name] for s in STABILIZER_PARAMS})
+
+
+def _mujoco_kwargs(values: dict) -> dict:
+    """Return the ``MujocoDriver`` arguments: physics, servos, stabiliser, entry blend."""
+    kp = values['mujoco.servo_kp_nm_per_rad']
+    stabilizer = stabilizer_params(values) if values['stabilizer.enabled'] else None
+    if stabilizer is not None and stabilizer.servo_kp_nm_per_rad != kp:
+        raise ConfigurationError(
+            f'stabilizer.servo_kp_nm_per_rad ({stabilizer.servo_kp_nm_per_rad}) must equal '
+            f'mujoco.servo_kp_nm_per_rad ({kp}): the sag feed-forward divides by it')
+    return {'timestep_s': values['mujoco.timestep_s'], 'friction': values['mujoco.friction'],
+            'servo_kp_nm_per_rad': kp,
+            'servo_kv_nms_per_rad': values['mujoco.servo_kv_nms_per_rad'],
+            'armature_kgm2': values['mujoco.armature_kgm2'],
+            'push_height_m': values['mujoco.push_height_m'],
+            'contact_threshold_n': values['mujoco.contact_threshold_n'],
+            'fall_height_m': values['mujoco.fall_height_m'],
+            'stabilizer': stabilizer, 'entry_blend_s': values['entry_blend_s']}
