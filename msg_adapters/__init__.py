@@ -5,12 +5,15 @@ msg_adapters: the only code that knows ROS message types.
 
 Converts measurements (Odometry, PointStamped, WrenchStamped, JointState, Imu) into
 ``footstep_planner.types`` and back, plans into JointTrajectory / Path / MarkerArray, and
-node health into DiagnosticArray. Everything raises :class:`AdapterError` (an
+node health into DiagnosticArray, and a simulator's ground truth of the waist into
+Odometry (``sim/ground_truth``, for judging only). Everything raises :class:`AdapterError` (an
 ``InputError``) on non-finite or inconsistent data. No ``rclpy.init`` is needed.
 """
 from msg_adapters.diagnostics import (diagnostics_from_msg, diagnostics_to_msg, ERROR,
                                       format_value, OK, STALE, WARN, worst_level)
 from msg_adapters.errors import AdapterError
+from msg_adapters.ground_truth import (BaseTruth, fill_ground_truth_odometry,
+                                       ground_truth_to_odometry, odometry_to_base_truth)
 from msg_adapters.inputs import (com_state_to_odometry, decision_to_time_reference,
                                  echo_to_time_reference, imu_sample_to_msg, imu_to_sample,
                                  joint_state_sample_to_msg, joint_state_to_sample,
@@ -38,4 +41,6 @@ __all__ = [
     'path_to_arrays', 'plan_path_pieces', 'plan_to_com_path', 'plan_to_zmp_path',
     'RobotStateMessages', 'time_to_s', 's_to_time', 'duration_to_s', 's_to_duration',
     'TrajectoryArrays', 'TrajectoryBuilder', 'joint_plan_to_trajectory', 'trajectory_to_arrays',
+    'BaseTruth', 'fill_ground_truth_odometry', 'ground_truth_to_odometry',
+    'odometry_to_base_truth',
 ]
