@@ -19,13 +19,18 @@ be empty or ``frame_id``). Publishes with sensor-data QoS: ``joint_states``,
 ``diagnostics_period_s``; ``command_echo`` (sensor_msgs/TimeReference, RELIABLE depth 10:
 ``header.stamp`` = when an accepted trajectory (``source`` ``joint_trajectory``) or a probe
 (``source`` ``output_probe``) was received, ``time_ref`` = its header stamp), so the planner
-knows which command the robot followed when, and how late its messages arrive. Services:
+knows which command the robot followed when, and how late its messages arrive. Only when
+the driver is a simulation with the simulator's truth (``ground_truth()``: MuJoCo):
+``sim/ground_truth`` (nav_msgs/Odometry, RELIABLE depth 50, every
+``1/ground_truth_rate_hz`` s on the control tick: ``base_link``'s true pose in ``frame_id``
+and twist in ``base_link``), for judging runs only. Services:
 ``~/enable`` (std_srvs/SetBool: true arms, false disarms) and ``~/emergency_stop``
 (std_srvs/Trigger: freeze, latched until disarm + arm).
 """
 from __future__ import annotations
 
 import gc
+import math
 import sys
 import time
 
@@ -80,6 +85,7 @@ class Hrp3lBridgeNode(Node):
         self._pub_echo = self.create_publisher(
             TimeReference, 'command_echo',
             QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self._init_ground_truth(driver, values)
         self.create_service(SetBool, '~/enable', self._on_enable)
         self.create_service(Trigger, '~/emergency_stop', self._on_estop)
 
@@ -93,6 +99,17 @@ class Hrp3lBridgeNode(Node):
         gc.freeze()  # start-up objects are never scanned again: shorter collector pauses
         self.get_logger().info(f"bridge ready: driver '{values['driver']}', "
                                f"{values['rate_hz']:.0f} Hz, servos off until ~/enable")
+
+    def _init_ground_truth(self, driver, values: dict) -> None:
+        """Create the ``sim/ground_truth`` publisher if the driver has the simulator's truth."""
+        truth = getattr(driver, 'ground_truth', None)
+        self._truth = truth if callable(truth) else None
+        self._truth_period_s = 1.0 / values['ground_truth_rate_hz']
+        self._truth_due_s = -math.inf
+        self._truth_msg = Odometry()
+        self._pub_truth = None if self._truth is None else self.create_publisher(
+            Odometry, 'sim/ground_truth',
+            QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
 
     def _now_s(self) -> float:
         return self._clock.now().nanoseconds * 1e-9
@@ -162,6 +179,8 @@ class Hrp3lBridgeNode(Node):
         self._tick_count += 1
         if self._tick_count % self._divider == 0:
             self._publish_state(now)
+        if self._truth is not None and now >= self._truth_due_s:
+            self._publish_truth(now)
         core.stats.record(t0, time.perf_counter() - t0)
 
     def _publish_state(self, now: float) -> None:
@@ -178,6 +197,20 @@ class Hrp3lBridgeNode(Node):
                 self._pub_zmp.publish(msgs.zmp(zmp))
         except ma.AdapterError as exc:  # a diverged simulation: report, never crash
             core.driver_error = f'state not published: {exc}'
+
+    def _publish_truth(self, now: float) -> None:
+        """Publish the simulator's truth, stamped ``now`` (s); the next one a period later."""
+        # due times on a grid (a late tick does not shift the rate); after a stall of more
+        # than a period the grid starts again from now (no burst of catch-up messages)
+        due = self._truth_due_s + self._truth_period_s
+        self._truth_due_s = due if due > now else now + self._truth_period_s
+        try:
+            msg = ma.fill_ground_truth_odometry(self._truth_msg, self._truth(), now,
+                                                self.frame_id)
+        except ma.AdapterError as exc:  # a diverged simulation: report, never crash
+            self.core.driver_error = f'ground truth not published: {exc}'
+            return
+        self._pub_truth.publish(msg)
 
     def _on_diagnostics(self) -> None:
         now = self._now_s()
