@@ -104,8 +104,9 @@ class Hrp3lBridgeNode(Node):
         """Create the ``sim/ground_truth`` publisher if the driver has the simulator's truth."""
         truth = getattr(driver, 'ground_truth', None)
         self._truth = truth if callable(truth) else None
-        self._truth_period_s = 1.0 / values['ground_truth_rate_hz']
-        self._truth_due_s = -math.inf
+        self._truth_rate_hz = values['ground_truth_rate_hz']
+        self._truth_credit = 1.0    # messages owed (the first tick publishes)
+        self._truth_last_s = math.nan
         self._truth_msg = Odometry()
         self._pub_truth = None if self._truth is None else self.create_publisher(
             Odometry, 'sim/ground_truth',
@@ -179,8 +180,8 @@ class Hrp3lBridgeNode(Node):
         self._tick_count += 1
         if self._tick_count % self._divider == 0:
             self._publish_state(now)
-        if self._truth is not None and now >= self._truth_due_s:
-            self._publish_truth(now)
+        if self._truth is not None and self._pub_truth is not None:
+            self._publish_truth(self._truth, self._pub_truth, now)
         core.stats.record(t0, time.perf_counter() - t0)
 
     def _publish_state(self, now: float) -> None:
@@ -198,19 +199,28 @@ class Hrp3lBridgeNode(Node):
         except ma.AdapterError as exc:  # a diverged simulation: report, never crash
             core.driver_error = f'state not published: {exc}'
 
-    def _publish_truth(self, now: float) -> None:
-        """Publish the simulator's truth, stamped ``now`` (s); the next one a period later."""
-        # due times on a grid (a late tick does not shift the rate); after a stall of more
-        # than a period the grid starts again from now (no burst of catch-up messages)
-        due = self._truth_due_s + self._truth_period_s
-        self._truth_due_s = due if due > now else now + self._truth_period_s
+    def _publish_truth(self, truth, publisher, now: float) -> None:
+        """
+        Publish the simulator's truth stamped ``now`` (s) when one is owed at its rate.
+
+        Each tick owes ``elapsed * ground_truth_rate_hz`` messages (capped at 2: a stall
+        gives no burst); one is sent when a whole one is owed. The rate is then the
+        parameter's, or every tick's when the ticks come slower (a fixed grid of due times
+        would skip every other tick that comes just before its due time).
+        """
+        elapsed = now - self._truth_last_s
+        self._truth_last_s = now
+        if elapsed == elapsed and elapsed > 0.0:   # not the first tick (NaN), no clock step
+            self._truth_credit = min(self._truth_credit + elapsed * self._truth_rate_hz, 2.0)
+        if self._truth_credit < 1.0:
+            return
+        self._truth_credit -= 1.0
         try:
-            msg = ma.fill_ground_truth_odometry(self._truth_msg, self._truth(), now,
-                                                self.frame_id)
+            msg = ma.fill_ground_truth_odometry(self._truth_msg, truth(), now, self.frame_id)
         except ma.AdapterError as exc:  # a diverged simulation: report, never crash
             self.core.driver_error = f'ground truth not published: {exc}'
             return
-        self._pub_truth.publish(msg)
+        publisher.publish(msg)
 
     def _on_diagnostics(self) -> None:
         now = self._now_s()
