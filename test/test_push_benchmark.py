@@ -4,7 +4,8 @@
 import math
 
 from footstep_planner.optimizer.planner import FootPlacementPlanner
-from footstep_planner.sim.push_benchmark import capture_bound, largest_recovered, paper_case
+from footstep_planner.sim.push_benchmark import (capture_bound, largest_recovered, paper_case,
+                                                 PAPER_PEAK_N)
 import pytest
 
 PLANNER = FootPlacementPlanner()
@@ -43,3 +44,30 @@ def test_bisection_brackets_the_largest_recovered_push():
     best = largest_recovered(PLANNER, 0.0, 0.1, 0.8 * bound, bisections=2)
     # the paper's push is recovered, twice the bound is not (test_closed_loop)
     assert 38.0 <= best < 2.0 * bound
+
+
+def test_pushes_on_the_mujoco_robot_report_the_truth_judges_verdict(capsys):
+    """One short case in process: the verdict is the truth judge's, and the exit code says it."""
+    import json
+
+    from footstep_planner import cli
+    code = cli.main(['pushes', '--driver', 'mujoco', '--directions', '0', '--settle-s', '1.0',
+                     '--json'])
+    out = json.loads(capsys.readouterr().out)
+    assert out['driver'] == 'mujoco' and out['force_n'] == PAPER_PEAK_N
+    (case,) = out['cases']
+    verdict = case['judge']
+    assert verdict['judge'] == 'ground_truth' and case['recovered'] == verdict['recovered']
+    assert code == (0 if case['recovered'] else 1)
+    assert set(verdict['criteria']) == {'upright', 'only_soles', 'at_rest'}
+    # 1 s after the push is too short for "at rest 5 s after it": never recovered, and why
+    assert not case['recovered'] and verdict['reasons']
+    assert verdict['figures']['rate_hz'] == pytest.approx(250.0)
+    assert case['replans'] >= 1     # the planner saw the push and replanned
+    assert 'frames' not in case
+
+
+def test_pushes_on_the_mujoco_robot_refuse_bad_input(capsys):
+    from footstep_planner import cli
+    assert cli.main(['pushes', '--driver', 'mujoco', '--settle-s', '-1']) == 2
+    assert '--settle-s' in capsys.readouterr().err

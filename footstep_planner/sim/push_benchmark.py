@@ -20,6 +20,11 @@ disc bound (l_max = step_length_max_m every step, from the centre) is printed to
 
 It also runs the paper's case: 53 kg, 597 N peak half-sine (``--duration``, default 0.1 s)
 at the COM from standing, forward, with both discretizations.
+
+``--driver mujoco`` runs instead the paper's push (``--force-n``) on the MuJoCo robot in
+process, one case per ``--directions`` (default forward and backward), judged from the
+simulator's truth (``footstep_planner.sim.mujoco_pushes``); ``--frames DIR`` adds a strip of
+key frames per case, rendered offscreen.
 """
 from __future__ import annotations
 
@@ -47,6 +52,22 @@ def add_arguments(parser) -> None:
     parser.add_argument('--bisections', type=int, default=7, help='bisection steps')
     parser.add_argument('--discretization', choices=DISCRETIZATIONS, default=None,
                         help='override the config for the search (the paper case runs both)')
+    parser.add_argument('--driver', choices=('lipm', 'mujoco'), default='lipm',
+                        help="'lipm': the bisection on the closed-loop LIPM (default); "
+                             "'mujoco': the paper's push per direction on the MuJoCo robot")
+    parser.add_argument('--force-n', type=float, default=PAPER_PEAK_N,
+                        help='--driver mujoco: peak push force (N)')
+    parser.add_argument('--push-at-s', type=float, default=0.5,
+                        help='--driver mujoco: standing time before the push (s)')
+    parser.add_argument('--settle-s', type=float, default=5.5,
+                        help='--driver mujoco: time simulated after the push (s; the judge '
+                             'wants the COM at rest 5 s after it)')
+    parser.add_argument('--bridge-params', default=None,
+                        help='--driver mujoco: bridge parameter file (default: the packaged '
+                             'config/bridge.yaml; driver is set to mujoco)')
+    parser.add_argument('--frames', default=None, metavar='DIR',
+                        help='--driver mujoco: write a PNG strip of key frames per case '
+                             '(offscreen rendering: MUJOCO_GL=egl or osmesa)')
 
 
 def _times(params) -> list:
@@ -148,7 +169,39 @@ def run_benchmark(params=None, duration_s: float = 0.1, directions=None,
                     bool(targets) and all(r['ratio'] >= TARGET_RATIO for r in targets)}}
 
 
+def _run_mujoco(args) -> int:
+    """``--driver mujoco``: 0 when every case recovered, 1 when not, 2 for bad input."""
+    from footstep_planner.exceptions import ConfigurationError
+    from footstep_planner.sim.mujoco_pushes import run_mujoco_pushes
+    bad = [n for n in ('force_n', 'push_at_s', 'settle_s', 'duration')
+           if not (math.isfinite(getattr(args, n)) and getattr(args, n) > 0.0)]
+    if bad:
+        print('footstep-planner pushes: error: ' + ', '.join(f'--{n.replace("_", "-")}'
+              for n in bad) + ' must be finite and > 0', file=sys.stderr)
+        return 2
+    try:
+        result = run_mujoco_pushes(args)
+    except ConfigurationError as exc:
+        print(f'footstep-planner pushes: error: {exc}', file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        for case in result['cases']:
+            j = case['judge']
+            print(f"{case['direction_deg']:5.0f} deg, {case['force_n']:.0f} N: "
+                  f"{'recovered' if case['recovered'] else 'NOT recovered'} "
+                  f"({case['replans']} replans, {case['wall_s']:.1f} s wall)")
+            for reason in j['reasons']:
+                print(f'    {reason}')
+            if 'frames' in case:
+                print(f"    frames: {case['frames'].get('path') or case['frames']['message']}")
+    return 0 if all(c['recovered'] for c in result['cases']) else 1
+
+
 def run(args) -> int:
+    if args.driver == 'mujoco':
+        return _run_mujoco(args)
     params = None
     if args.params:
         from footstep_planner.config import load_param_file
