@@ -10,8 +10,11 @@ recover, stops everything (SIGINT; each node's exit code is in the summary), the
 (Fig. 3 and 4 of the paper, plus a top view) and prints a summary from the bag.
 ``--push`` (repeatable) pushes several times in one run (``demo_pushes``), ``--repeat N``
 runs the whole demo N times (``demo_repeat``), ``--soak-s`` runs one long live soak
-(``demo_soak``). ``ros2 launch footstep_planner footstep_planner.launch.py`` starts the
-same pair on a full ROS 2 install.
+(``demo_soak``). ``--driver mujoco`` runs the bridge on the MuJoCo robot instead of the
+mock, records the simulator's truth (``/sim/ground_truth``) and judges the recovery from it
+(``footstep_planner.sim.truth_judge``); ``--frames`` adds a strip of key frames rendered
+offscreen from that truth. ``ros2 launch footstep_planner footstep_planner.launch.py``
+starts the same pair on a full ROS 2 install.
 """
 from __future__ import annotations
 
@@ -21,7 +24,7 @@ import math
 from pathlib import Path
 import sys
 
-from footstep_planner.demo.session import default_domain, print_summary, run_once
+from footstep_planner.demo.session import default_domain, DRIVERS, print_summary, run_once
 
 
 def _run_count(text: str) -> int:
@@ -58,8 +61,17 @@ def add_arguments(parser) -> None:
                              'force (N) at a time after the recording starts (s), direction '
                              '(deg, default --direction-deg), duration (s, default '
                              '--duration-s); e.g. --push 597@0.5 --push 400@3:90:0.2')
-    parser.add_argument('--recover-s', type=float, default=4.0,
-                        help='how long to record after the (last) push (s)')
+    parser.add_argument('--recover-s', type=float, default=None,
+                        help='how long to record after the (last) push (s; default 4 s, '
+                             '5.5 s with --driver mujoco: its judge wants the COM at rest 5 s '
+                             'after the push)')
+    parser.add_argument('--driver', choices=DRIVERS, default='mock',
+                        help="the bridge's motor driver: 'mock' (the simulated pendulum "
+                             "robot, judged from its own report) or 'mujoco' (rigid-body "
+                             "simulation, judged from the simulator's truth)")
+    parser.add_argument('--frames', action='store_true',
+                        help='--driver mujoco: write OUT/frames.png, key frames of the '
+                             'recorded truth rendered offscreen (MUJOCO_GL=egl or osmesa)')
     parser.add_argument('--repeat', type=_run_count, default=1, metavar='N',
                         help='run the demo N times (OUT/run-01, ...; a ROS domain each) and '
                              'report the recovery rate')
@@ -73,6 +85,13 @@ def usage_conflict(args):
     """Why these options cannot go together, or None."""
     if args.soak_s is not None and (args.repeat > 1 or args.push):
         return '--soak-s has its own pushes and runs once: no --repeat or --push with it'
+    if args.soak_s is not None and args.driver != 'mock':
+        return '--soak-s runs on the mock robot only'
+    if args.frames and args.driver != 'mujoco':
+        return "--frames draws the simulator's truth: it needs --driver mujoco"
+    if args.recover_s is not None and not (math.isfinite(args.recover_s)
+                                           and args.recover_s > 0.0):
+        return f'--recover-s must be a duration > 0 s, got {args.recover_s}'
     return None
 
 
@@ -81,6 +100,11 @@ def run(args) -> int:
     if conflict is not None:
         print(f'footstep-planner demo: error: {conflict}', file=sys.stderr)
         return 2
+    if args.recover_s is None:
+        args.recover_s = 5.5 if args.driver == 'mujoco' else 4.0
+    if args.frames:
+        from footstep_planner.sim.truth_frames import prefer_offscreen
+        prefer_offscreen()  # before anything in this process imports mujoco
     if args.soak_s is not None:
         from footstep_planner.demo.soak import run_soak
         return run_soak(args)

@@ -154,7 +154,7 @@ class Operator:
 
 def bring_up(op: Operator, procs, progress) -> bool:
     """Wait for the bridge's COM states, arm it, wait for a healthy planner report."""
-    progress('waiting for the mock robot and the planner (planner warm-up compiles)')
+    progress('waiting for the robot (bridge) and the planner (planner warm-up compiles)')
     if not op.wait(lambda: op.com_count > 10, 60.0, procs):
         progress('no com_state from the bridge within 60 s')
         return False

@@ -19,7 +19,8 @@ import msg_adapters as ma
 import numpy as np
 
 TOPICS = ('/com_state', '/zmp', '/external_force', '/planned_com', '/planned_zmp',
-          '/planned_footsteps', '/joint_trajectory', '/diagnostics', '/joint_states')
+          '/planned_footsteps', '/joint_trajectory', '/diagnostics', '/joint_states',
+          '/sim/ground_truth')
 
 
 @dataclass
@@ -44,6 +45,12 @@ class Recording:
     driver_reports: list = field(default_factory=list)       # [(t s, values)], each of them
     initial_soles_xy: tuple = ()   # (left, right) before anything moved, from FK
     decode_errors: int = 0
+    # the simulator's truth (sim/ground_truth, MuJoCo only) and every encoder sample, both
+    # by their header stamps (s since t_zero_s), to pair them for the truth judge
+    truth: list = field(default_factory=list)           # msg_adapters.BaseTruth
+    joints_t: list = field(default_factory=list)
+    joints: list = field(default_factory=list)          # (12,) rad each
+    joint_velocities: list = field(default_factory=list)  # (12,) rad/s each
 
 
 def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
@@ -79,8 +86,13 @@ def read_recording(bag_path, t_zero_s: float | None = None) -> Recording:
                 com.append(s.position)
                 vel.append(s.velocity)
             elif topic == '/joint_states':
-                if first_joints is None:
-                    first_joints = ma.joint_state_to_sample(msg)
+                joints = ma.joint_state_to_sample(msg)
+                first_joints = joints if first_joints is None else first_joints
+                rec.joints_t.append(joints.stamp_s - rec.t_zero_s)
+                rec.joints.append(joints.positions)
+                rec.joint_velocities.append(joints.velocities)
+            elif topic == '/sim/ground_truth':
+                rec.truth.append(ma.odometry_to_base_truth(msg))
             elif topic == '/zmp':
                 zmp_t.append(t)
                 zmp.append(ma.point_to_zmp(msg).position)
@@ -220,11 +232,14 @@ def push_verdicts(rec: Recording, push_times_s) -> list:
     return out
 
 
-def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=None) -> list:
+def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=None,
+                  true_com=None) -> list:
     """
     Write push_force.png, com_zmp.png and top_view.png into ``out_dir``; return their paths.
 
-    ``final_soles`` is :func:`final_soles_xy` of ``rec`` if the caller has it already.
+    ``final_soles`` is :func:`final_soles_xy` of ``rec`` if the caller has it already;
+    ``true_com`` the simulator's COM ``(times (n,) s, xyz (n, 3) m)`` to draw beside the
+    estimate and the plan, if there is one.
     """
     import matplotlib
     matplotlib.use('Agg')
@@ -234,9 +249,9 @@ def plot_recovery(rec: Recording, out_dir, initial_soles_xy=None, final_soles=No
     final = final_soles_xy(rec) if final_soles is None else final_soles
     paths = [out_dir / 'push_force.png', out_dir / 'com_zmp.png', out_dir / 'top_view.png']
     _save(plt, _plot_force(plt, rec), paths[0])
-    _save(plt, _plot_com_zmp(plt, rec), paths[1])
-    _save(plt, _plot_top_view(plt, rec, initial_soles_xy or rec.initial_soles_xy or (), final),
-          paths[2])
+    _save(plt, _plot_com_zmp(plt, rec, true_com), paths[1])
+    _save(plt, _plot_top_view(plt, rec, initial_soles_xy or rec.initial_soles_xy or (), final,
+                              true_com), paths[2])
     return [str(p) for p in paths]
 
 
@@ -256,12 +271,14 @@ def _plot_force(plt, rec: Recording):
     return fig
 
 
-def _plot_com_zmp(plt, rec: Recording):
+def _plot_com_zmp(plt, rec: Recording, true_com=None):
     """Plot planned and measured COM and ZMP in x and y over time (the paper's Fig. 4)."""
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for i, (ax, axis) in enumerate(zip(axes, 'xy')):
         if rec.com_t.size:
             ax.plot(rec.com_t, rec.com[:, i], 'b-', label='COM measured')
+        if true_com is not None and len(true_com[0]):
+            ax.plot(true_com[0], true_com[1][:, i], 'k-', lw=1.2, label='COM true (simulator)')
         if rec.zmp_t.size:
             ax.plot(rec.zmp_t, rec.zmp[:, i], 'r-', lw=0.8, label='ZMP measured')
         for j, (t, xyz) in enumerate(rec.planned_com):
@@ -278,7 +295,7 @@ def _plot_com_zmp(plt, rec: Recording):
     return fig
 
 
-def _plot_top_view(plt, rec: Recording, initial_soles_xy, final_soles):
+def _plot_top_view(plt, rec: Recording, initial_soles_xy, final_soles, true_com=None):
     """Plot the soles before and after, the steps decided at the trigger, COM and ZMP (m)."""
     from footstep_planner.lipm.simulator import sole_corners
     fig, ax = plt.subplots(figsize=(6, 6))
@@ -298,6 +315,8 @@ def _plot_top_view(plt, rec: Recording, initial_soles_xy, final_soles):
         ax.plot(rec.com[:, 0], rec.com[:, 1], 'b-', label='COM')
     if rec.zmp_t.size:
         ax.plot(rec.zmp[:, 0], rec.zmp[:, 1], 'r-', lw=0.4, alpha=0.6, label='ZMP')
+    if true_com is not None and len(true_com[0]):
+        ax.plot(true_com[1][:, 0], true_com[1][:, 1], 'k-', lw=1.0, label='COM true (simulator)')
     ax.set(xlabel='x [m]', ylabel='y [m]', title='Top view: soles, steps, COM and ZMP')
     ax.set_aspect('equal')
     ax.grid(True)

@@ -3,10 +3,11 @@
 """
 One demo run: both nodes up, the operator's experiment, the summary from the bag.
 
-The bridge (mock HRP3L-JSK) and the planner run as separate processes on a private ROS
-domain; the operator (``operator``) records every topic, arms, pushes and waits; each
-node's exit code on SIGINT goes into the summary (``summary``). ``repeat`` and ``soak``
-build on these pieces; ``main`` is the command line.
+The bridge (the mock HRP3L-JSK, or with ``--driver mujoco`` the MuJoCo one, which also
+publishes the simulator's truth on ``/sim/ground_truth``) and the planner run as separate
+processes on a private ROS domain; the operator (``operator``) records every topic, arms,
+pushes and waits; each node's exit code on SIGINT goes into the summary (``summary``).
+``repeat`` and ``soak`` build on these pieces; ``main`` is the command line.
 """
 from __future__ import annotations
 
@@ -24,6 +25,14 @@ RECORDED_TOPICS = ('/com_state', '/zmp', '/lfsensor', '/rfsensor', '/joint_state
                    '/external_force', '/joint_trajectory', '/planned_com', '/planned_zmp',
                    '/planned_footsteps', '/planned_footstep_markers', '/diagnostics',
                    '/command_echo', '/planner_decision', '/output_probe')
+#: recorded too when the bridge's driver is a simulation with a truth (for the judge only)
+GROUND_TRUTH_TOPIC = '/sim/ground_truth'
+DRIVERS = ('mock', 'mujoco')
+
+
+def recorded_topics(driver: str) -> tuple:
+    """Return the topics a run with the bridge's ``driver`` records (the truth for MuJoCo)."""
+    return RECORDED_TOPICS + ((GROUND_TRUTH_TOPIC,) if driver == 'mujoco' else ())
 
 
 def progress(msg: str) -> None:
@@ -74,12 +83,13 @@ def _stop_nodes(procs: dict, out: Path) -> dict:
     return codes
 
 
-def with_nodes(out: Path, env: dict, duration_s: float, body) -> tuple:
+def with_nodes(out: Path, env: dict, duration_s: float, body, driver: str = 'mock') -> tuple:
     """
-    Start the bridge (mock) and the planner, call ``body(procs)``, stop both.
+    Start the bridge and the planner, call ``body(procs)``, stop both.
 
     Args:
         duration_s: the bridge's ``push.duration_s`` (s).
+        driver: the bridge's ``driver`` parameter (``DRIVERS``), given on its command line.
 
     Returns:
         (what ``body`` returned, or None if it raised RuntimeError such as a node exiting
@@ -88,10 +98,12 @@ def with_nodes(out: Path, env: dict, duration_s: float, body) -> tuple:
     """
     procs, result = {}, None
     try:
-        progress(f'starting bridge (mock) and planner on ROS domain {env["ROS_DOMAIN_ID"]}')
+        progress(f'starting bridge ({driver}) and planner on ROS domain '
+                 f'{env["ROS_DOMAIN_ID"]}')
         procs['bridge'] = start_node('footstep_planner.nodes.bridge_node',
                                      share_path('config', 'bridge.yaml'), out / 'bridge.log',
-                                     env, ('-p', f'push.duration_s:={duration_s}'))
+                                     env, ('-p', f'push.duration_s:={duration_s}',
+                                           '-p', f'driver:={driver}'))
         procs['planner'] = start_node('footstep_planner.nodes.planner_node',
                                       share_path('config', 'planner.yaml'),
                                       out / 'planner.log', env)
@@ -120,8 +132,10 @@ def run_once(args, out: Path, pushes: list, domain: int) -> dict:
     if kept is not None:
         progress(f'kept the previous recording as {kept}')
     env = ros_env(domain)
+    driver = getattr(args, 'driver', 'mock')
     timing, codes = with_nodes(out, env, pushes[0].duration_s, lambda procs: run_experiment(
-        args, procs, bag, RECORDED_TOPICS, env, progress, out, pushes, pushes[0].duration_s))
+        args, procs, bag, recorded_topics(driver), env, progress, out, pushes,
+        pushes[0].duration_s), driver)
     if timing is None:
         return {'recovered': False, 'error': f'the run did not finish; see the logs in {out}',
                 'exit_codes': codes, 'ros_domain': domain}
@@ -155,6 +169,12 @@ def _print_result(s: dict) -> None:
           f"overruns {s['overruns']}")
     print(f"bag: {s['bag']}")
     print('plots: ' + ', '.join(s['plots']))
+    judge = s.get('judge', {})
+    print(f"judge: {judge.get('judge', '?')}")
+    for reason in judge.get('reasons', []):
+        print(f'  {reason}')
+    if 'frames' in s:
+        print(f"frames: {s['frames'].get('path') or s['frames'].get('message')}")
     if not math.isnan(s.get('final_com_error_m', math.nan)):
         print(f"final COM distance from support centre: {s['final_com_error_m'] * 100:.1f} cm")
 
