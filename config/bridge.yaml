@@ -13,7 +13,7 @@ hrp3l_bridge:
     diagnostics_period_s: 1.0
     stats_window_ticks: 2000
     entry_blend_s: 0.05         # mujoco/real drivers: a jump into a new trajectory fades out over this
-    ground_truth_rate_hz: 250.0 # sim/ground_truth (nav_msgs/Odometry of base_link) when the driver has one
+    ground_truth_rate_hz: 500.0 # sim/ground_truth (nav_msgs/Odometry of base_link) when the driver has one
     push:                       # external_force (geometry_msgs/WrenchStamped): force = peak (N)
       duration_s: 0.1           # the message has no duration field: it is this parameter
       profile: half_sine        # half_sine | constant

@@ -62,7 +62,7 @@ def test_pushes_on_the_mujoco_robot_report_the_truth_judges_verdict(capsys):
     assert set(verdict['criteria']) == {'upright', 'only_soles', 'at_rest'}
     # 1 s after the push is too short for "at rest 5 s after it": never recovered, and why
     assert not case['recovered'] and verdict['reasons']
-    assert verdict['figures']['rate_hz'] == pytest.approx(250.0)
+    assert verdict['figures']['rate_hz'] == pytest.approx(500.0)
     assert case['replans'] >= 1     # the planner saw the push and replanned
     assert 'frames' not in case
 

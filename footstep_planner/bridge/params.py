@@ -43,7 +43,7 @@ MUJOCO_PARAMS = (
               'and the servos (MuJoCo driver).'),
     ParamSpec('entry_blend_s', 0.05, 'how long a jump into a new trajectory takes to fade '
               'out in the driver, 0 for off (s).', min=0.0, max=1.0),
-    ParamSpec('ground_truth_rate_hz', 250.0, 'rate of sim/ground_truth when the driver has '
+    ParamSpec('ground_truth_rate_hz', 500.0, 'rate of sim/ground_truth when the driver has '
               "the simulator's truth, at most one a control tick (Hz).", min=100.0,
               max=2000.0),
 )
