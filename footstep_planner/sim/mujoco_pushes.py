@@ -68,6 +68,7 @@ def run_case(runtime, params_path, direction_deg: float, force_n: float, push_at
     from footstep_planner.sim.robot_loop import SimulatedRobotLoop
     runtime.reset()
     replans0 = runtime.replans
+    reasons0 = dict(getattr(runtime, 'replan_reasons', {}))  # counted since construction
     loop = SimulatedRobotLoop(runtime, params_path)
     period_s = 1.0 / loop.core.params['ground_truth_rate_hz']
     a = math.radians(direction_deg)
@@ -95,7 +96,9 @@ def run_case(runtime, params_path, direction_deg: float, force_n: float, push_at
             'recovered': verdict['recovered'], 'judge': verdict,
             'stopped_at_s': series.t[-1] if len(series) else None,
             'driver_fallen_at_s': fell_s, 'replans': runtime.replans - replans0,
-            'replan_reasons': dict(getattr(runtime, 'replan_reasons', {})),
+            'replan_reasons': {k: n - reasons0.get(k, 0) for k, n in
+                               getattr(runtime, 'replan_reasons', {}).items()
+                               if n > reasons0.get(k, 0)},
             'wall_s': wall_s, 'real_time_factor': (series.t[-1] / wall_s) if wall_s else None}
     return case, series
 

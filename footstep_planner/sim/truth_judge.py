@@ -219,13 +219,15 @@ def judge(curves: dict, last_push_s: float) -> dict:
            'rate_hz': float((t.size - 1) / (t[-1] - t[0])) if t[-1] > t[0] else math.nan,
            'min_base_height_m': float(base_z.min()), 'max_tilt_deg': float(tilt.max()),
            'fell_at_s': None if up.all() else float(t[int(np.argmin(up))]),
+           'fell_after_push_s': None if up.all() else float(t[int(np.argmin(up))] - last_push_s),
            'lowest_non_sole_z_m': float(low[k_low]),
            'lowest_non_sole_link': curves['lowest_link'][k_low],
            'lowest_non_sole_at_s': float(t[k_low])}
     criteria = {'upright': bool(up.all()), 'only_soles': bool(np.all(low > 0.0))}
     reasons = []
     if not criteria['upright']:
-        reasons.append(f"fell at {fig['fell_at_s']:.3f} s: waist down to "
+        reasons.append(f"fell at {fig['fell_at_s']:.3f} s ({fig['fell_after_push_s']:.3f} s "
+                       f'after the push): waist down to '
                        f"{fig['min_base_height_m']:.3f} m (> {MIN_BASE_HEIGHT_M} m needed), "
                        f"tilt up to {fig['max_tilt_deg']:.1f} deg (< {MAX_TILT_DEG} needed)")
     if not criteria['only_soles']:
