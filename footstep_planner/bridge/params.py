@@ -24,27 +24,27 @@ STABILIZER_PARAMS = param_specs('stabilizer.')
 
 MUJOCO_PARAMS = (
     ParamSpec('mujoco.timestep_s', 0.001, "MuJoCo's physics step; a longer control period is "
-              'cut into such steps (s).', min=0.0001, max=0.005),
+              'cut into such steps (s)', min=0.0001, max=0.005),
     ParamSpec('mujoco.friction', 0.8, 'sliding friction coefficient of the soles on the '
-              'floor, at least the 0.8 the design assumes.', min=0.8, max=3.0),
+              'floor, at least the 0.8 the design assumes', min=0.8, max=3.0),
     ParamSpec('mujoco.servo_kp_nm_per_rad', 6000.0, 'position servo stiffness of every '
-              'joint (N m/rad).', min=1.0, max=1.0e6),
+              'joint (N m/rad)', min=1.0, max=1.0e6),
     ParamSpec('mujoco.servo_kv_nms_per_rad', 60.0, 'position servo damping of every joint '
-              '(N m s/rad).', min=0.0, max=1.0e5),
+              '(N m s/rad)', min=0.0, max=1.0e5),
     ParamSpec('mujoco.armature_kgm2', 0.1, 'reflected rotor inertia added to every joint '
-              '(kg m^2).', min=0.0, max=10.0),
+              '(kg m^2)', min=0.0, max=10.0),
     ParamSpec('mujoco.push_height_m', 0.803, 'height above the floor, standing, where '
-              'pushes act on the waist (m).', min=0.05, max=2.0),
+              'pushes act on the waist (m)', min=0.05, max=2.0),
     ParamSpec('mujoco.contact_threshold_n', 30.0, "the estimator's contact threshold on a "
-              "force sensor's normal force (N).", min=1.0, max=1000.0),
+              "force sensor's normal force (N)", min=1.0, max=1000.0),
     ParamSpec('mujoco.fall_height_m', 0.35, 'the robot has fallen when its waist is lower '
-              'than this (m).', min=0.01, max=1.0),
+              'than this (m)', min=0.01, max=1.0),
     ParamSpec('stabilizer.enabled', True, "run the driver's stabiliser between the commands "
-              'and the servos (MuJoCo driver).'),
+              'and the servos (MuJoCo driver)'),
     ParamSpec('entry_blend_s', 0.05, 'how long a jump into a new trajectory takes to fade '
-              'out in the driver, 0 for off (s).', min=0.0, max=1.0),
+              'out in the driver, 0 for off (s)', min=0.0, max=1.0),
     ParamSpec('ground_truth_rate_hz', 500.0, 'rate of sim/ground_truth when the driver has '
-              "the simulator's truth, at most one a control tick (Hz).", min=100.0,
+              "the simulator's truth, at most one a control tick (Hz)", min=100.0,
               max=2000.0),
 )
 
