@@ -53,6 +53,10 @@ from std_srvs.srv import SetBool, Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 
+#: the most sim/ground_truth messages owed after a stall (see ``_publish_truth``)
+TRUTH_DEBT_MAX = 50.0
+
+
 class Hrp3lBridgeNode(Node):
     """Driver <-> ROS at ``rate_hz``, under the bridge's safety state machine."""
 
@@ -203,15 +207,18 @@ class Hrp3lBridgeNode(Node):
         """
         Publish the simulator's truth stamped ``now`` (s) when one is owed at its rate.
 
-        Each tick owes ``elapsed * ground_truth_rate_hz`` messages (capped at 2: a stall
-        gives no burst); one is sent when a whole one is owed. The rate is then the
-        parameter's, or every tick's when the ticks come slower (a fixed grid of due times
-        would skip every other tick that comes just before its due time).
+        Each tick owes ``elapsed * ground_truth_rate_hz`` more messages; one is sent when
+        a whole one is owed, never more than one a tick (the truth changes only at ticks).
+        The rate is then the parameter's, or every tick's when the ticks come slower. A
+        debt of up to ``TRUTH_DEBT_MAX`` is kept: a loaded machine's bridge ticks in bursts
+        between stalls of 10-50 ms, and the burst's ticks then carry the stall's share (a
+        fixed grid of due times would skip every other tick near the period).
         """
         elapsed = now - self._truth_last_s
         self._truth_last_s = now
         if elapsed == elapsed and elapsed > 0.0:   # not the first tick (NaN), no clock step
-            self._truth_credit = min(self._truth_credit + elapsed * self._truth_rate_hz, 2.0)
+            self._truth_credit = min(self._truth_credit + elapsed * self._truth_rate_hz,
+                                     TRUTH_DEBT_MAX)
         if self._truth_credit < 1.0:
             return
         self._truth_credit -= 1.0

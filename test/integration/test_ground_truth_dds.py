@@ -30,7 +30,8 @@ def test_the_mujoco_bridge_publishes_the_truth_at_100_hz_or_more(tmp_path):
     from nav_msgs.msg import Odometry
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import JointState
     proc = start_node('footstep_planner.nodes.bridge_node', REPO / 'config' / 'bridge.yaml',
                       tmp_path / 'bridge.log', dict(os.environ), ('-p', 'driver:=mujoco'))
     context = rclpy.Context()
@@ -41,6 +42,10 @@ def test_the_mujoco_bridge_publishes_the_truth_at_100_hz_or_more(tmp_path):
         node.create_subscription(Odometry, '/sim/ground_truth',
                                  lambda m: truths.append(ma.odometry_to_base_truth(m, 'odom')),
                                  QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        ticks = []   # joint_states stamps: one a bridge tick (best effort: a few may be lost)
+        node.create_subscription(JointState, '/joint_states',
+                                 lambda m: ticks.append(ma.time_to_s(m.header.stamp)),
+                                 qos_profile_sensor_data)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         assert _spin_until(executor, lambda: len(truths) >= 400 or proc.poll() is not None,
@@ -53,7 +58,11 @@ def test_the_mujoco_bridge_publishes_the_truth_at_100_hz_or_more(tmp_path):
     assert stamps == sorted(stamps) and len(set(stamps)) == len(stamps)
     window = stamps[50:]   # after discovery: the first ones may be from before it matched
     rate_hz = (len(window) - 1) / (window[-1] - window[0])
-    assert rate_hz >= 100.0, (rate_hz, len(window))
+    seen = [t for t in ticks if window[0] <= t <= window[-1]]
+    tick_hz = (len(seen) - 1) / (window[-1] - window[0])
+    print(f'sim/ground_truth: {rate_hz:.1f} Hz over {len(window)} stamps; '
+          f'joint_states {tick_hz:.1f} Hz')
+    assert rate_hz >= 100.0, f'{rate_hz:.1f} Hz; the bridge ticked {tick_hz:.1f} times a second'
     # the standing robot, disarmed (braked): waist upright at its standing height
     last = truths[-1]
     assert 0.55 < last.position[2] < 0.7 and abs(last.orientation_xyzw[3]) > 0.999
