@@ -52,7 +52,6 @@ from sensor_msgs.msg import Imu, JointState, TimeReference
 from std_srvs.srv import SetBool, Trigger
 from trajectory_msgs.msg import JointTrajectory
 
-
 #: the most sim/ground_truth messages owed after a stall (see ``_publish_truth``)
 TRUTH_DEBT_MAX = 50.0
 
