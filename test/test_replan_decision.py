@@ -100,7 +100,22 @@ def test_an_infeasible_first_window_with_nothing_running_is_retried_with_a_slowe
     assert len(traj) == 1 and runtime.planner.last_plan is res.plan
 
 
-def test_a_failed_retry_keeps_the_first_plan_and_sends_nothing(runtime, monkeypatch):
+def _past_the_joint_limits(window):
+    """Return ``window`` infeasible and with velocities 100 times past the joint limits."""
+    return dataclasses.replace(_make_infeasible(window), velocities=window.velocities * 100.0
+                               + np.sign(window.velocities + 1e-12) * 100.0)
+
+
+def _trajectories(res) -> list:
+    return [m for topic, m in res.outputs if topic == 'joint_trajectory']
+
+
+def _decision(res):
+    return next(ma.time_reference_to_decision(m) for t, m in res.outputs
+                if t == 'planner_decision')
+
+
+def test_a_failed_retry_sends_the_first_plans_window_as_the_least_bad(runtime, monkeypatch):
     calls, real = [], runtime.whole_body.first_window
 
     def first_window(plan, n_frames=None):
@@ -109,11 +124,28 @@ def test_a_failed_retry_keeps_the_first_plan_and_sends_nothing(runtime, monkeypa
     monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
     standing_inputs(runtime, 62.0)
     runtime.tick(62.0)
+    sent_before = runtime.least_bad_sent
     res = push(runtime, 62.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
-    assert res.replanned and not [m for topic, m in res.outputs if topic == 'joint_trajectory']
+    assert res.replanned and len(_trajectories(res)) == 1
     assert 2 <= len(calls) <= 1 + RETRY_TRIES and res.plan is calls[0]
     assert runtime.plan is res.plan and runtime.planner.last_plan is res.plan
+    assert runtime._commanding() and runtime.least_bad_sent == sent_before + 1
+    assert any('sent as the least bad' in e for e in res.events), res.events
+    assert _decision(res).what.endswith('adopted the least-bad window')
+
+
+def test_a_least_bad_window_past_the_joint_limits_is_not_sent(runtime, monkeypatch):
+    real = runtime.whole_body.first_window
+
+    def first_window(plan, n_frames=None):
+        return _past_the_joint_limits(real(plan, n_frames))
+    monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
+    standing_inputs(runtime, 63.0)
+    runtime.tick(63.0)
+    res = push(runtime, 63.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    assert res.replanned and not _trajectories(res) and not runtime._commanding()
     assert any('nothing sent' in e for e in res.events), res.events
+    assert _decision(res).what.endswith(': adopted')
 
 
 def _limits_from(runtime, monkeypatch, limit_s):
@@ -156,7 +188,30 @@ def test_a_retry_takes_the_slowest_first_step_within_the_limits_never_one_past(
     assert [m for topic, m in res.outputs if topic == 'joint_trajectory']
 
 
-def test_a_retry_with_every_slower_step_past_the_limits_sends_nothing(runtime, monkeypatch):
+def test_a_retry_past_the_step_limits_is_whole_body_checked_least_cost_first(
+        runtime, monkeypatch):
+    calls, real = [], runtime.whole_body.first_window
+
+    def first_window(plan, n_frames=None):   # only plans past the step limits pass
+        calls.append(plan)
+        window = real(plan, n_frames)
+        if plan.feasible:
+            return _make_infeasible(window)
+        return dataclasses.replace(window, feasible=True, reason='')
+    monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
+    asked = _limits_from(runtime, monkeypatch, 0.0)
+    standing_inputs(runtime, 69.0)
+    runtime.tick(69.0)
+    res = push(runtime, 69.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))
+    past = [plan for t, plan in asked if t is not None]
+    assert len(past) == RETRY_TRIES and len(calls) == 2
+    assert calls[1] is min(past, key=lambda plan: plan.cost) is res.plan
+    assert not res.plan.feasible and runtime.planner.last_plan is res.plan
+    assert len(_trajectories(res)) == 1 and runtime._commanding()
+    assert any('past them' in e and e.endswith('sent') for e in res.events), res.events
+
+
+def test_a_retry_with_every_window_infeasible_sends_the_least_bad(runtime, monkeypatch):
     calls, real = [], runtime.whole_body.first_window
 
     def first_window(plan, n_frames=None):
@@ -167,11 +222,53 @@ def test_a_retry_with_every_slower_step_past_the_limits_sends_nothing(runtime, m
     standing_inputs(runtime, 68.0)
     runtime.tick(68.0)
     res = push(runtime, 68.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))
-    assert len(asked) == 1 + RETRY_TRIES and len(calls) == 1 and res.plan is calls[0]
-    assert not [m for topic, m in res.outputs if topic == 'joint_trajectory']
-    assert runtime.planner.last_plan is res.plan
+    assert len(asked) == 1 + RETRY_TRIES and len(calls) == 1 + RETRY_TRIES
+    assert res.plan is calls[0] and runtime.planner.last_plan is res.plan
+    assert len(_trajectories(res)) == 1
     retry = next(e for e in res.events if 'retried' in e)
     assert retry.count('past the step limits') == RETRY_TRIES, retry
+
+
+def _running_plan(runtime, t_s):
+    """Stand, push at ``t_s`` (s): return the tick whose feasible plan now runs."""
+    standing_inputs(runtime, t_s)
+    runtime.tick(t_s)
+    res = push(runtime, t_s + 0.001)
+    assert res.replanned and _trajectories(res) and runtime._commanding()
+    return res
+
+
+@pytest.mark.parametrize('new_window', ['infeasible', 'past the joint limits'])
+def test_an_infeasible_replan_never_throws_away_the_running_plan(runtime, monkeypatch,
+                                                                 new_window):
+    first = _running_plan(runtime, 70.0)
+    running, kept = runtime.plan, runtime.kept_running
+    spoil = _make_infeasible if new_window == 'infeasible' else _past_the_joint_limits
+    real = runtime.whole_body.first_window
+    monkeypatch.setattr(runtime.whole_body, 'first_window',
+                        lambda plan, n_frames=None: spoil(real(plan, n_frames)))
+    assert first.plan is running
+    res = push(runtime, 70.05, com=(0.25, 0.0), vel=(1.2, 0.0))   # far off the plan
+    assert res.replanned and res.plan is not running
+    assert runtime.plan is running and runtime._commanding() and not _trajectories(res)
+    assert runtime.kept_running == kept + 1
+    assert runtime.planner.last_plan is running   # the trigger still follows it
+    assert any(e.startswith('kept the running plan') for e in res.events), res.events
+    assert _decision(res).what.endswith('kept the running plan')
+
+
+def test_a_running_least_bad_plan_is_kept_against_a_new_infeasible_one(runtime, monkeypatch):
+    real = runtime.whole_body.first_window
+    monkeypatch.setattr(runtime.whole_body, 'first_window',
+                        lambda plan, n_frames=None: _make_infeasible(real(plan, n_frames)))
+    standing_inputs(runtime, 72.0)
+    runtime.tick(72.0)
+    res = push(runtime, 72.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    assert _trajectories(res) and runtime._least_bad
+    running, sent = runtime.plan, runtime.least_bad_sent
+    res = push(runtime, 72.05, com=(-0.25, 0.0), vel=(-1.2, 0.0))
+    assert res.replanned and runtime.plan is running and not _trajectories(res)
+    assert runtime.least_bad_sent == sent
 
 
 @pytest.mark.parametrize('why', ['switched off', 'a least-bad step plan'])

@@ -34,9 +34,9 @@ RUNTIME_PARAMS = (
               'margin added to the output delay when dating a new plan (s)',
               min=0.0, max=0.5),
     ParamSpec('node.retry_first_step_time_min_s', 0.25,
-              "with a new plan's first window infeasible and nothing feasible running, plan "
-              "again with the first landing no earlier than this, down to the first plan's "
-              'own, within the step limits (s; 0: no retry)',
+              "with a new plan's first window infeasible and nothing running, plan again "
+              "with the first landing no earlier than this, down to the first plan's own, "
+              'and send the first feasible window (s; 0: no retry)',
               min=0.0, max=2.0),
     ParamSpec('node.echo_wait_s', 0.1,
               'after a new plan acts, wait this long for its echo before judging (s)',

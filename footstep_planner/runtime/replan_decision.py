@@ -7,14 +7,18 @@ A mixin of :class:`~footstep_planner.runtime.planner_runtime.PlannerRuntime`. On
 the measured state is predicted to the time the new command will act (now + this tick +
 the measured output delay + a margin), under the command the robot follows
 (``lipm.prediction``: the LIPM of eq. 1 run over the commanded ZMP), and planned from
-there. The plan is adopted when its first whole-body window is feasible or nothing feasible
-runs; otherwise the running plan stays. With nothing feasible running, an infeasible first
-window of a step plan within its limits is tried again with slower first steps
-(``node.retry_first_step_time_min_s`` down to the failed plan's own), and only a plan within
-the step limits is taken: the point-mass plan does not see the legs' dynamics, which a fast
-long first step makes the multi-link ZMP follow. Each decision goes
-out as a ``planner_decision`` (the sample planned from and the act time), so a replay of
-the recording dates its plans as the live node did.
+there. An infeasible first window never replaces a running trajectory: the running plan
+stays. With nothing running, the first window to send is chosen by a stated order: the
+plan's own if feasible; else the first feasible window of a plan with a slower first step
+within the step limits (``node.retry_first_step_time_min_s`` down to the failed plan's
+own: the point-mass plan does not see the legs' dynamics, which a fast long first step
+makes the multi-link ZMP follow); else the feasible window of the least costly of those
+plans past the step limits (the whole body is the robot's own check, the step limits the
+point mass's); else the plan's own infeasible window, the least bad, if the bridge would
+take it (within the joint limits, legs reached), since standing still the robot falls;
+else nothing. Each decision goes out as a ``planner_decision`` (the sample planned from,
+the act time and what was decided), so a replay of the recording dates its plans as the
+live node did.
 """
 from __future__ import annotations
 
@@ -30,6 +34,9 @@ from footstep_planner.whole_body.generator import WholeBodyGenerator
 from footstep_planner.whole_body.job import WholeBodyJob
 import msg_adapters as ma
 import numpy as np
+
+#: in a whole-body reason: a leg did not reach its target (``whole_body.generator``)
+UNREACHABLE = ' leg unreachable '
 
 #: earliest first landings a retry tries, from node.retry_first_step_time_min_s down to the
 #: failed plan's own: each costs a replan (and a first window when within the step limits)
@@ -71,6 +78,11 @@ class ReplanDecision:
     replans: int
     replan_latency_s: float
     kept_running: int
+    #: first windows sent although infeasible (the least bad; see ``_replan``), and whether
+    #: the running plan was sent as the least bad there was (``_adopt``): class defaults,
+    #: each runtime counts its own
+    least_bad_sent = 0
+    _least_bad = False
     replan_reasons: dict[str, int]
     recorded_act_times: dict[int, float]
     _builder: ma.TrajectoryBuilder
@@ -123,7 +135,8 @@ class ReplanDecision:
         """
         Plan from ``state`` predicted to the act time; adopt the plan or keep the running one.
 
-        The plan is adopted if its first window is feasible or nothing feasible runs.
+        The plan is adopted if its first window is feasible or nothing runs (the order of
+        the module doc); the decision's text says which, and whether the least bad went out.
         """
         reason = self.planner.trigger.last_reason
         self.replan_reasons[reason] = self.replan_reasons.get(reason, 0) + 1
@@ -144,26 +157,44 @@ class ReplanDecision:
         # retry only with samples taken once this plan would have acted
         self._judge_from_s = t_exec
         keep = not window.feasible and self._commanding()
+        least_bad = not window.feasible and not keep and self._within_joint_limits(window)
+        what = 'kept the running plan' if keep else \
+            'adopted the least-bad window' if least_bad else 'adopted'
         res.outputs.append(('planner_decision', ma.decision_to_time_reference(DecisionRecord(
-            state.time_s, t_exec, f"{reason}: {'kept the running plan' if keep else 'adopted'}"))))
-        if keep:
+            state.time_s, t_exec, f'{reason}: {what}'))))
+        if keep:   # the running trajectory, feasible or the least bad, beats an infeasible one
             self.planner.trigger.restore(before)
+            self.planner.last_plan = self.plan
             self.kept_running += 1
             res.events.append(f'kept the running plan: first window infeasible: '
                               f'{window.reason}')
             self.replan_latency_s = time.perf_counter() - t_start
             return
-        if not window.feasible:   # nothing runs: adopted, but nothing to send
+        if not window.feasible and not least_bad:   # nothing runs: adopted, nothing sent
             res.events.append(f'first window infeasible, nothing sent: {window.reason}')
         else:
-            res.outputs.append(('joint_trajectory', self._builder.build(
-                window, 0, window.n_frames, stamp_s=plan.t0_s)))
-            self.output_delay.sent(plan.t0_s, now_r)
-            self._follow(window)
-            if self._echoes_seen:  # judge the new command's samples once it is followed
-                self._judge_from_s, self._awaiting = math.inf, (plan.t0_s, t_exec)
+            self._send_first_window(plan, window, least_bad, now_r, t_exec, res)
         self.replan_latency_s = time.perf_counter() - t_start
-        self._adopt(plan, window, now_r, res)
+        self._adopt(plan, window, now_r, res, window.feasible or least_bad,
+                    least_bad or not plan.feasible)
+
+    def _send_first_window(self, plan, window, least_bad, now_r, t_exec, res) -> None:
+        """
+        Send ``window``, the first of ``plan``, and follow it (``now_r``, ``t_exec``: s).
+
+        ``least_bad``: it is infeasible, and sent because nothing feasible runs and it is
+        within the joint limits (``_within_joint_limits``): standing still, the robot falls.
+        """
+        if least_bad:
+            self.least_bad_sent += 1
+            res.events.append(f'first window infeasible ({window.reason}): sent as the least '
+                              'bad, nothing feasible runs and it is within the joint limits')
+        res.outputs.append(('joint_trajectory', self._builder.build(
+            window, 0, window.n_frames, stamp_s=plan.t0_s)))
+        self.output_delay.sent(plan.t0_s, now_r)
+        self._follow(window)
+        if self._echoes_seen:  # judge the new command's samples once it is followed
+            self._judge_from_s, self._awaiting = math.inf, (plan.t0_s, t_exec)
 
     def _retry_slower(self, predicted: PlannerState, plan: RecoveryPlan, window,
                       res) -> tuple:
@@ -171,20 +202,22 @@ class ReplanDecision:
         Plan once more from ``predicted`` with a slower first step: ``(plan, window)`` to use.
 
         Called when the first window of ``plan`` (a step plan within its limits) is
-        infeasible and nothing feasible runs. The earliest first landing tried goes from
+        infeasible and nothing runs. The earliest first landing tried goes from
         ``node.retry_first_step_time_min_s`` down to ``plan``'s own (``RETRY_TRIES``); the
-        first plan within the step limits whose first window is feasible is taken: a plan
-        past the limits is never sent. Without one, ``plan`` and ``window`` stay and the
-        planner follows ``plan`` again. (A least-bad ``plan``'s push is beyond the steps'
-        reach: a slower step reaches less, so it is not retried.)
+        first plan within the step limits whose first window is feasible is taken. Without
+        one, the plans past the step limits are checked by the whole body, least cost
+        first, and the first with a feasible window is taken. Without either, ``plan`` and
+        ``window`` stay and the planner follows ``plan`` again. (A least-bad ``plan``'s push
+        is beyond the steps' reach: a slower step reaches less, so it is not retried.)
         """
         retry_s = self.params['node.retry_first_step_time_min_s']
         first_s = plan.footsteps[0].t_land_s - plan.t0_s
-        tried = []
+        tried, past = [], []
         for t_min_s in _retry_minima(retry_s, first_s):
             slower = self.planner.replan(predicted, first_step_time_min_s=t_min_s)
             if not slower.feasible:
                 tried.append(f'>= {t_min_s:.3f} s past the step limits')
+                past.append((slower.cost, t_min_s, slower))
                 continue
             slower_window = self.whole_body.first_window(slower)
             if slower_window.feasible:
@@ -192,20 +225,67 @@ class ReplanDecision:
                                   f'the first landing >= {t_min_s:.3f} s: feasible')
                 return slower, slower_window
             tried.append(f'>= {t_min_s:.3f} s: {slower_window.reason}')
+        taken = self._past_the_limits(past, window, res)
+        if taken is not None:
+            return taken
         res.events.append(f'first window infeasible ({window.reason}); retried with the '
                           f"first landing {'; '.join(tried)}")
         self.planner.last_plan = plan
         self.planner.trigger.plan_started(plan)
         return plan, window
 
+    def _past_the_limits(self, past: list, window, res) -> tuple | None:
+        """
+        Return ``(plan, window)`` of the least costly plan ``past`` with a feasible window.
+
+        ``past``: ``[(cost, earliest first landing s, plan)]`` of retries past the step
+        limits; None if none of their first windows is feasible. The planner then follows
+        the plan taken. ``window``: the failed first window, for the event.
+        """
+        for cost, t_min_s, slower in sorted(past, key=lambda c: c[0]):
+            slower_window = self.whole_body.first_window(slower)
+            if slower_window.feasible:
+                res.events.append(f'first window infeasible ({window.reason}); retried: '
+                                  f'no plan within the step limits has a feasible window; '
+                                  f'the first landing >= {t_min_s:.3f} s is past them (cost '
+                                  f'{cost:.1f}) with a feasible whole body: sent')
+                self.planner.last_plan = slower
+                self.planner.trigger.plan_started(slower)
+                return slower, slower_window
+        return None
+
+    def _within_joint_limits(self, joint_plan) -> bool:
+        """
+        Return True if the bridge would take ``joint_plan`` (a window or the full horizon).
+
+        Every frame within the URDF position (rad) and velocity (rad/s) limits, which the
+        bridge refuses a trajectory past, and both legs at their targets: an unreachable
+        frame's posture is the IK's last guess, not the motion planned.
+        """
+        q, v = joint_plan.positions, joint_plan.velocities
+        if UNREACHABLE in joint_plan.reason or q.size == 0:
+            return False
+        if not (np.isfinite(q).all() and np.isfinite(v).all()):
+            return False
+        wb = self.whole_body
+        return bool((q >= wb.lower).all() and (q <= wb.upper).all()
+                    and (np.abs(v) <= wb.velocity_limit).all())
+
     def _commanding(self) -> bool:
         """Return True while the robot follows a feasible trajectory of the running plan."""
         return self.plan is not None and self._sent_plan is self.plan
 
-    def _adopt(self, plan, window, now_r, res) -> None:
-        """Make ``plan`` the running plan: its whole-body job, streaming, and pictures."""
+    def _adopt(self, plan, window, now_r, res, sent: bool, fallback: bool) -> None:
+        """
+        Make ``plan`` the running plan: its whole-body job, streaming, and pictures.
+
+        ``sent``: its first ``window`` went out; ``fallback``: it is the least bad there was
+        (that window infeasible, or the plan past its step limits), so its full horizon is
+        streamed even if infeasible, as long as the bridge takes it (``window_streaming``).
+        """
         self.plan, self.joint_plan = plan, None
-        self._sent_plan = plan if window.feasible else None
+        self._sent_plan = plan if sent else None
+        self._least_bad = sent and fallback
         self._job = self.whole_body.job(plan)
         # the next window must be at the bridge before the first one runs out
         self._next_window_s = plan.t0_s + max(

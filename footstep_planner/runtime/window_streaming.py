@@ -14,9 +14,10 @@ whole body: the tick overruns, the robot keeps moving).
 from __future__ import annotations
 
 import math
-from typing import Callable, cast
+from typing import Callable, cast, TYPE_CHECKING
 
 from footstep_planner.optimizer.planner import FootPlacementPlanner
+from footstep_planner.timing.latency import OutputDelay
 from footstep_planner.types import JointPlan, RecoveryPlan
 from footstep_planner.whole_body.job import WholeBodyJob
 import msg_adapters as ma
@@ -31,6 +32,9 @@ class WindowStreaming:
     plan: RecoveryPlan | None
     joint_plan: JointPlan | None
     late_whole_body: int
+    output_delay: OutputDelay
+    least_bad_sent: int
+    _least_bad: bool
     _builder: ma.TrajectoryBuilder
     _job: WholeBodyJob | None
     _next_window_s: float
@@ -91,14 +95,22 @@ class WindowStreaming:
 
     def _finish_job(self, res) -> bool:
         """
-        Take the finished full-horizon job's result: True if it is feasible.
+        Take the finished full-horizon job's result: True if it is to be streamed.
 
-        A feasible result becomes ``joint_plan``; else an event says why.
+        A feasible result becomes ``joint_plan``; so does an infeasible one of a plan sent as
+        the least bad there was (``ReplanDecision._adopt``), when the bridge would take it
+        (``_within_joint_limits``): else the bridge holds mid-step at its first window's end.
+        Otherwise an event says why nothing is streamed.
         """
         job = self._job
         assert job is not None  # called only while a job runs
         full, self._job = cast(JointPlan, job.result), None  # job.py types it None
         if full.feasible:
+            self.joint_plan = full
+            return True
+        if self._least_bad and self._within_joint_limits(full):
+            res.events.append(f'whole body infeasible ({full.reason}): streamed as the least '
+                              'bad, after its first window')
             self.joint_plan = full
             return True
         res.events.append(f'whole body infeasible: {full.reason}')
@@ -113,3 +125,6 @@ class WindowStreaming:
         if getattr(sent, 'com_multilink', None) is not None and len(sent.com_multilink):
             self.planner.trigger.follow_command(sent.t0_s, sent.dt_s, sent.com_multilink,
                                                 sent.com_vel_multilink)
+
+    if TYPE_CHECKING:  # ReplanDecision's (PlannerRuntime has both mixins)
+        def _within_joint_limits(self, joint_plan) -> bool: ...
