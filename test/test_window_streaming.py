@@ -32,11 +32,15 @@ def test_after_a_replan_paths_follow_on_later_ticks_and_windows_stream(runtime):
             'planned_footstep_markers'} <= seen
     assert runtime.joint_plan is not None, 'the full 5 s whole body never finished'
     assert len(windows) >= 3
-    # every window starts at or before the tick that sent it, or at the plan's first frame
-    # while the plan has not begun to act (the whole body may finish before it does)
-    t0_s = runtime.plan.t0_s
+    # every window starts where the bridge will be when it arrives (the tick that sent it
+    # plus the output delay), at most a frame before, or at the plan's first frame while
+    # the plan has not begun to act (the whole body may finish before it does)
+    t0_s, dt_s = runtime.plan.t0_s, runtime.plan.dt_s
+    delay_s = runtime.output_delay.estimate_s
+    assert delay_s > 0.0
     for t, start, end in windows:
-        assert start <= max(t, t0_s) + 1e-9 < end
+        due_s = max(t + delay_s, t0_s)
+        assert due_s - dt_s < start <= due_s + 1e-9 < end
 
 
 @pytest.mark.parametrize('ahead_s, budget_s', [(0.045, 0.0003), (0.01, 0.005)])

@@ -69,8 +69,25 @@ class WindowStreaming:
         if now_r >= self._next_window_s and self.plan is not None:
             self._stream_window(now_r, res)
 
+    def _arrival_s(self, now_r: float) -> float:
+        """
+        Return when a message published in this tick reaches the bridge (s, robot clock).
+
+        The measured output delay after ``now_r`` (now, s, robot clock), without the rest of
+        this tick: a window starting a little early has its first moments skipped by the
+        bridge, one starting late would be joined from the current command instead.
+        """
+        return now_r + self.output_delay.estimate_s
+
     def _stream_window(self, now_r, res) -> None:
-        """Send the window of the full trajectory that starts at ``now_r`` (s, robot clock)."""
+        """
+        Send the window of the full trajectory from where the bridge will be when it arrives.
+
+        It starts at the frame due when it reaches the bridge (``_arrival_s``), not at
+        ``now_r`` (s, robot clock): the bridge skips what is past (JTC semantics), so a
+        window from now would lose one output delay of its two periods. The next goes out a
+        period later and arrives a period before this one runs out.
+        """
         self._next_window_s = now_r + self.params['node.window_period_s']
         if self.joint_plan is None and self._job is not None:
             # deadline: the first window runs out before the next period; finishing the
@@ -82,9 +99,9 @@ class WindowStreaming:
         source = self.joint_plan
         if source is None:
             return  # nothing feasible to send: the bridge holds the last point
-        # (a plan stamped up to node.input_timeout_s ahead of our clock starts in the future:
-        # its window then starts at its first frame)
-        first = max(0, int((now_r - source.t0_s) / source.dt_s))
+        # (a plan stamped ahead of its arrival starts in the future: its window then starts
+        # at its first frame)
+        first = max(0, int((self._arrival_s(now_r) - source.t0_s) / source.dt_s + 1e-9))
         if first >= source.n_frames - 1:
             self._next_window_s = math.inf  # the end was sent; the bridge holds it
             return
