@@ -14,9 +14,10 @@ whole body: the tick overruns, the robot keeps moving).
 from __future__ import annotations
 
 import math
-from typing import Callable, cast
+from typing import Callable, cast, TYPE_CHECKING
 
 from footstep_planner.optimizer.planner import FootPlacementPlanner
+from footstep_planner.timing.latency import OutputDelay
 from footstep_planner.types import JointPlan, RecoveryPlan
 from footstep_planner.whole_body.job import WholeBodyJob
 import msg_adapters as ma
@@ -31,6 +32,9 @@ class WindowStreaming:
     plan: RecoveryPlan | None
     joint_plan: JointPlan | None
     late_whole_body: int
+    output_delay: OutputDelay
+    least_bad_sent: int
+    _least_bad: bool
     _builder: ma.TrajectoryBuilder
     _job: WholeBodyJob | None
     _next_window_s: float
@@ -65,8 +69,25 @@ class WindowStreaming:
         if now_r >= self._next_window_s and self.plan is not None:
             self._stream_window(now_r, res)
 
+    def _arrival_s(self, now_r: float) -> float:
+        """
+        Return when a message published in this tick reaches the bridge (s, robot clock).
+
+        The measured output delay after ``now_r`` (now, s, robot clock), without the rest of
+        this tick: a window starting a little early has its first moments skipped by the
+        bridge, one starting late would be joined from the current command instead.
+        """
+        return now_r + self.output_delay.estimate_s
+
     def _stream_window(self, now_r, res) -> None:
-        """Send the window of the full trajectory that starts at ``now_r`` (s, robot clock)."""
+        """
+        Send the window of the full trajectory from where the bridge will be when it arrives.
+
+        It starts at the frame due when it reaches the bridge (``_arrival_s``), not at
+        ``now_r`` (s, robot clock): the bridge skips what is past (JTC semantics), so a
+        window from now would lose one output delay of its two periods. The next goes out a
+        period later and arrives a period before this one runs out.
+        """
         self._next_window_s = now_r + self.params['node.window_period_s']
         if self.joint_plan is None and self._job is not None:
             # deadline: the first window runs out before the next period; finishing the
@@ -78,9 +99,9 @@ class WindowStreaming:
         source = self.joint_plan
         if source is None:
             return  # nothing feasible to send: the bridge holds the last point
-        # (a plan stamped up to node.input_timeout_s ahead of our clock starts in the future:
-        # its window then starts at its first frame)
-        first = max(0, int((now_r - source.t0_s) / source.dt_s))
+        # (a plan stamped ahead of its arrival starts in the future: its window then starts
+        # at its first frame)
+        first = max(0, int((self._arrival_s(now_r) - source.t0_s) / source.dt_s + 1e-9))
         if first >= source.n_frames - 1:
             self._next_window_s = math.inf  # the end was sent; the bridge holds it
             return
@@ -91,14 +112,22 @@ class WindowStreaming:
 
     def _finish_job(self, res) -> bool:
         """
-        Take the finished full-horizon job's result: True if it is feasible.
+        Take the finished full-horizon job's result: True if it is to be streamed.
 
-        A feasible result becomes ``joint_plan``; else an event says why.
+        A feasible result becomes ``joint_plan``; so does an infeasible one of a plan sent as
+        the least bad there was (``ReplanDecision._adopt``), when the bridge would take it
+        (``_within_joint_limits``): else the bridge holds mid-step at its first window's end.
+        Otherwise an event says why nothing is streamed.
         """
         job = self._job
         assert job is not None  # called only while a job runs
         full, self._job = cast(JointPlan, job.result), None  # job.py types it None
         if full.feasible:
+            self.joint_plan = full
+            return True
+        if self._least_bad and self._within_joint_limits(full):
+            res.events.append(f'whole body infeasible ({full.reason}): streamed as the least '
+                              'bad, after its first window')
             self.joint_plan = full
             return True
         res.events.append(f'whole body infeasible: {full.reason}')
@@ -113,3 +142,6 @@ class WindowStreaming:
         if getattr(sent, 'com_multilink', None) is not None and len(sent.com_multilink):
             self.planner.trigger.follow_command(sent.t0_s, sent.dt_s, sent.com_multilink,
                                                 sent.com_vel_multilink)
+
+    if TYPE_CHECKING:  # ReplanDecision's (PlannerRuntime has both mixins)
+        def _within_joint_limits(self, joint_plan) -> bool: ...
