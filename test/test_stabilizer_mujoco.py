@@ -107,3 +107,24 @@ def test_disabled_the_stabilised_robot_ignores_commands(pin_model):
     for _ in range(50):
         d.step(runs.DT_S)
     np.testing.assert_allclose(d.target, before)
+
+
+def _airborne_after_push_ms(pin_model, **gains) -> int:
+    """Push the stabilised robot (597 N forward) with the posture held; ms both feet up."""
+    d = runs.make_driver(True, pin_model, **gains)
+    q = hrp.standing_leg_angles()
+    airborne = 0
+    for k in range(800):
+        if k == int(round(runs.PUSH_AT_S / runs.DT_S)):
+            d.apply_push([597.0, 0.0, 0.0], 0.1)
+        d.write_positions(q)
+        d.step(runs.DT_S)
+        airborne += not contact_wrenches(d.model, d.data)
+    return airborne
+
+
+def test_a_rate_limited_waist_shift_keeps_the_pushed_robot_on_the_floor(pin_model):
+    # the waist pulled back at the admittance's own rate over feet rolled onto their toes
+    # throws the robot off the floor; at the default 0.3 m/s it stays down
+    assert _airborne_after_push_ms(pin_model, waist_rate_limit_mps=10.0) >= 10
+    assert _airborne_after_push_ms(pin_model) == 0

@@ -39,6 +39,8 @@ _TABLE = (
     ('waist_return_s', 20.0, 'time constant pulling the waist shift back to zero (s).',
      0.01, 1.0e4),
     ('waist_limit_m', 0.04, 'largest horizontal waist shift (m).', 0.0, 0.2),
+    ('waist_rate_limit_mps', 0.3, 'largest speed of the waist shift (m/s): a waist pulled '
+     'back fast over feet rolled onto their toes throws the robot off the floor.', 0.0, 10.0),
     ('attitude_gain_per_s', 1.0, 'waist rotation rate per radian of trunk tilt error (1/s).',
      0.0, 50.0),
     ('attitude_return_s', 10.0, 'time constant pulling the waist rotation back to zero (s).',
@@ -70,6 +72,7 @@ class StabilizerParams(NamedTuple):
     com_admittance_per_s: float = 5.0
     waist_return_s: float = 20.0
     waist_limit_m: float = 0.04
+    waist_rate_limit_mps: float = 0.3
     attitude_gain_per_s: float = 1.0
     attitude_return_s: float = 10.0
     attitude_limit_rad: float = 0.1

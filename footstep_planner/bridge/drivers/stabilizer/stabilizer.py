@@ -145,6 +145,9 @@ class Stabilizer:
         # the part of the DCM feedback the soles cannot take moves the waist instead
         waist_rate = p.com_gain_per_s * (com_ref - com) \
             - p.com_admittance_per_s * (wanted - self.zmp_measured)
+        speed = float(np.hypot(*waist_rate))
+        if speed > p.waist_rate_limit_mps:
+            waist_rate *= p.waist_rate_limit_mps / speed
         leaky_step(self.waist_shift_m, waist_rate, p.waist_return_s, p.waist_limit_m, dt_s)
 
     def _reference_in_world(self, frames, weights) -> tuple:
