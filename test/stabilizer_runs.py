@@ -12,14 +12,18 @@ prints the figures of doc/design/stabiliser.md.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from footstep_planner.bridge.drivers.mujoco.driver import MujocoDriver
+from footstep_planner.bridge.drivers.mujoco.sensors import contact_wrenches
 from footstep_planner.bridge.drivers.stabilizer import StabilizerParams
 import hrp3l_description as hrp
 import mujoco
 import numpy as np
 
 DT_S = 0.001
+#: the planner parameters of the MuJoCo runs, laid over the packaged planner.yaml
+MUJOCO_PLANNER_PARAMS = Path(__file__).resolve().parents[1] / 'config' / 'planner_mujoco.yaml'
 PUSH_AT_S = 0.5
 BLEND_S = 0.05
 
@@ -44,11 +48,15 @@ def upright(truth) -> bool:
     return bool(truth.base_position[2] > 0.45 and tilt_deg(truth) < 20.0)
 
 
-def make_driver(stabilized: bool, model, **gains):
-    """Return an enabled MujocoDriver, with the stabiliser and the entry blend or bare."""
+def make_driver(stabilized: bool, model, driver_kwargs=None, **gains):
+    """
+    Return an enabled MujocoDriver, with the stabiliser and the entry blend or bare.
+
+    ``driver_kwargs``: more of the driver's arguments (friction, servo gains, ...).
+    """
     st = StabilizerParams(**gains) if stabilized else None
-    driver = MujocoDriver(model=model, stabilizer=st,
-                          entry_blend_s=BLEND_S if stabilized else 0.0)
+    kwargs = {'entry_blend_s': BLEND_S if stabilized else 0.0, **(driver_kwargs or {})}
+    driver = MujocoDriver(model=model, stabilizer=st, **kwargs)
     driver.enable()
     return driver
 
@@ -137,12 +145,18 @@ def edge_distance_m(point, driver, supporting) -> float:
 
 
 def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
-             seconds: float = 5.0) -> dict:
+             seconds: float = 5.0, driver_kwargs=None, shadows=None, **gains) -> dict:
     """
     Push the waist with the planner's recovery running; return the figures judged.
 
     The chain is ``SimulatedRobotLoop``'s (PlannerRuntime, JointTrajectory messages,
     BridgeCore, sensor messages back), its mock driver replaced by the MuJoCo one.
+    ``driver_kwargs`` go to the driver, ``gains`` to the stabiliser. Besides the verdict's
+    figures: the estimate's largest COM error (m) and its error at the end, the true soles'
+    slip (m, summed while MuJoCo's contacts carry them), the estimator's slip and flight
+    updates. ``shadows``: ``{name: KinematicEstimator}`` fed the driver's readings beside its
+    own estimator; ``shadow_error_max_m`` gives each one's largest COM error (m) while the
+    waist tilts less than 10 deg.
     """
     from footstep_planner.bridge.core import BridgeCore
     from footstep_planner.bridge.params import load_bridge_params
@@ -151,13 +165,16 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
     replans0 = runtime.replans
     loop = SimulatedRobotLoop(runtime)
     values = dict(load_bridge_params(), driver='mujoco')
-    loop.driver = d = make_driver(stabilized, model)
+    loop.driver = d = make_driver(stabilized, model, driver_kwargs, **gains)
     d.disable()
     loop.core = BridgeCore(d, values, hrp.joint_limits(model))
     t = 100.0
     loop.arm(t)
     log = {'near_edge': 0, 'ticks': 0, 'airborne_ms': 0, 'est_error_max_m': 0.0,
-           'landings': [], 'first_plan': None}
+           'est_vel_error_max_mps': 0.0, 'slip_m': 0.0, 'landings': [], 'first_plan': None,
+           'last_soles': soles_xy(d), 'shadow_error_max_m': dict.fromkeys(shadows or {}, 0.0)}
+    for shadow in (shadows or {}).values():
+        shadow.update(*d._readings)
     fell_at = None
     contact = list(d.estimator.in_contact)
     for k in range(int(round(seconds / DT_S))):
@@ -172,9 +189,11 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
             fell_at = k * DT_S
             break
         _record(log, d, truth, contact, runtime.plan, t)
+        _shadow(log['shadow_error_max_m'], shadows or {}, d, truth)
     truth = d.ground_truth()
     soles = soles_xy(d)
     first = log.pop('first_plan')
+    log.pop('last_soles')
     planned = None if first is None else np.array([first.left_sole[-1][:2],
                                                    first.right_sole[-1][:2]])
     ticks = max(log.pop('ticks'), 1)
@@ -184,7 +203,11 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
             'com_speed_mps': float(np.linalg.norm(truth.com_velocity[:2])),
             'near_edge_share': log.pop('near_edge') / ticks,
             'replans': runtime.replans - replans0, 'reasons': dict(runtime.replan_reasons),
-            'blends': d.blend.blends if d.blend is not None else 0, **log}
+            'blends': d.blend.blends if d.blend is not None else 0,
+            'est_error_end_m': float(np.linalg.norm(d.read_estimate()[0].position[:2]
+                                                    - truth.com[:2])),
+            'slip_updates': d.estimator.slip_updates,
+            'flight_updates': d.estimator.flight_updates, **log}
 
 
 def _record(log: dict, d, truth, contact: list, plan, t_s: float) -> None:
@@ -195,8 +218,17 @@ def _record(log: dict, d, truth, contact: list, plan, t_s: float) -> None:
         log['near_edge'] += edge_distance_m(truth.zmp, d, supporting) < 0.01
     if not np.all(np.isfinite(truth.zmp)):
         log['airborne_ms'] += 1
-    error = float(np.linalg.norm(d.read_estimate()[0].position[:2] - truth.com[:2]))
+    estimate = d.read_estimate()[0]
+    error = float(np.linalg.norm(estimate.position[:2] - truth.com[:2]))
     log['est_error_max_m'] = max(log['est_error_max_m'], error)
+    error = float(np.linalg.norm(estimate.velocity[:2] - truth.com_velocity[:2]))
+    log['est_vel_error_max_mps'] = max(log['est_vel_error_max_mps'], error)
+    soles = soles_xy(d)
+    carried = contact_wrenches(d.model, d.data)
+    for i, side in enumerate(('left', 'right')):
+        if side in carried and carried[side][0][2] > 30.0:
+            log['slip_m'] += float(np.linalg.norm(soles[i] - log['last_soles'][i]))
+    log['last_soles'] = soles
     for i, side in enumerate(('left', 'right')):
         if supporting[i] and not contact[i] and plan is not None:
             k = min(max(int((t_s - plan.t0_s) / plan.dt_s), 0), plan.n_samples - 1)
@@ -207,16 +239,30 @@ def _record(log: dict, d, truth, contact: list, plan, t_s: float) -> None:
         contact[i] = supporting[i]
 
 
+def _shadow(errors: dict, shadows: dict, d, truth) -> None:
+    """Feed the shadow estimators this period's readings; keep their largest COM error (m)."""
+    for name, estimator in shadows.items():
+        com, _ = estimator.update(*d._readings)
+        if tilt_deg(truth) < 10.0:
+            error = float(np.linalg.norm(com.position[:2] - truth.com[:2]))
+            errors[name] = max(errors[name], error)
+
+
 def recovered(run: dict) -> bool:
     """Return the brief's verdict: upright, at rest within 3 cm of the support centre."""
     return bool(run['fell_at_s'] is None and run['upright'] and run['com_from_centre_m'] < 0.03
                 and run['com_speed_mps'] < 0.05)
 
 
-def _print_recoveries(pin_model) -> None:
+def planner_params(**overrides) -> dict:
+    """Return the packaged planner parameters, config/planner_mujoco.yaml's and ``overrides``."""
     from footstep_planner.config import load_param_file
+    return {**load_param_file(), **load_param_file(MUJOCO_PLANNER_PARAMS), **overrides}
+
+
+def _print_recoveries(pin_model) -> None:
     from footstep_planner.runtime.planner_runtime import PlannerRuntime
-    rt = PlannerRuntime(load_param_file())
+    rt = PlannerRuntime(planner_params())
     rt.warm_up()
     for direction in ((1.0, 0.0), (-1.0, 0.0)):
         for on in (True, False):

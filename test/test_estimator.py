@@ -151,3 +151,42 @@ def test_the_com_estimate_follows_the_true_com_swaying(model):
     assert np.linalg.norm(e['com'], axis=1).max() < 2e-3       # m
     assert np.linalg.norm(e['vel'], axis=1).max() < 1e-2       # m/s
     assert np.linalg.norm(e['zmp'], axis=1).max() < 3e-3       # m
+
+
+def test_in_flight_the_com_follows_the_ballistic_parabola(model):
+    est = KinematicEstimator(model=model)
+    joints = hrp.standing_leg_angles()
+    half = 0.5 * hrp.TOTAL_MASS_KG * 9.80665
+    standing = (_wrench('lfsensor', (0, 0, half)), _wrench('rfsensor', (0, 0, half)))
+    c0, _ = est.update(_joints(joints, np.zeros(12), 0.0), standing, _imu())
+    est.com_velocity = np.array([0.5, -0.1, 0.2])   # as if thrown (m/s)
+    nothing = (_wrench('lfsensor'), _wrench('rfsensor'))
+    for k in range(1, 51):
+        c, _ = est.update(_joints(joints, np.zeros(12), k * DT), nothing, _imu())
+    assert est.flight and est.flight_updates == 50 and est.anchored == [False, False]
+    t = 50 * DT
+    np.testing.assert_allclose(c.velocity, [0.5, -0.1, 0.2 - 9.80665 * t], atol=1e-12)
+    np.testing.assert_allclose(c.position[:2], c0.position[:2] + t * np.array([0.5, -0.1]),
+                               atol=1e-12)
+
+
+def test_a_foot_at_its_friction_edge_is_re_placed_not_trusted(model):
+    est = KinematicEstimator(model=model, slip_ratio=0.7)
+    q, v, _, _, base = _single_support_state(model, np.random.default_rng(5))
+    imu = _imu(base.rotation)
+    # the left foot holds the waist; the right one touches down pushed sideways (ratio 0.8)
+    lifted = (_wrench('lfsensor', (0, 0, 520.0)), _wrench('rfsensor'))
+    est.update(_joints(q[7:], np.zeros(12)), lifted, imu)
+    sliding = (_wrench('lfsensor', (0, 0, 400.0)), _wrench('rfsensor', (80.0, 0, 100.0)))
+    for _ in range(3):
+        est.update(_joints(q[7:], np.zeros(12)), sliding, imu)
+    assert est.anchored == [True, False] and est.slip_updates == 3
+    # moved under the kinematics (as if it slid), it follows them
+    data = model.createData()
+    q2 = q.copy()
+    q2[7 + 6] += 0.05                               # right hip yaw: the right sole turns
+    pin.framesForwardKinematics(model, data, q2)
+    right = data.oMf[model.getFrameId('r_sole')]
+    est.update(_joints(q2[7:], np.zeros(12)), sliding, imu)
+    np.testing.assert_allclose(est.sole_position[1][:2], right.translation[:2], atol=1e-9)
+    np.testing.assert_allclose(est.base_position, base.translation, atol=1e-9)

@@ -7,8 +7,10 @@ For any driver that reads joint encoders, ankle force/torque sensors and a waist
 MuJoCo robot, later the real one). Each update runs these steps:
 
 1. contact: a foot is in contact when its sensor's normal force exceeds a threshold;
-2. attitude: roll and pitch of the waist from the IMU orientation, the heading from the
-   stance sole's known heading through the leg kinematics (an IMU's yaw drifts);
+2. attitude: roll and pitch of the waist from the IMU orientation; the heading from the
+   stance soles' known heading through the leg kinematics at the first update, then turned
+   with the IMU's yaw (a sole may turn as it slides; a gyro's drift over a push recovery's
+   seconds is far smaller);
 3. position: the stance sole is flat on the floor at a known place (where it landed), so
    the waist sits where the leg kinematics from that sole put it (both soles: the mean);
 4. velocity: the stance sole does not move, so the waist's linear velocity is what cancels
@@ -17,6 +19,19 @@ MuJoCo robot, later the real one). Each update runs these steps:
    (Pinocchio), and the ZMP from the ankle wrenches (the point where their horizontal
    moment vanishes, the paper's measured ZMP);
 6. a sole that touches down is placed flat on the floor where the estimate puts it.
+
+Slip and flight (the leg-kinematics-plus-IMU idea of Bloesch et al. 2013, "State estimation
+for legged robots", reduced to its switch: a foot whose contact cannot be trusted gets an
+unbounded position noise, so the kinematics re-place it instead of it holding the waist):
+
+- a loaded foot whose sensor reads a tangential force beyond ``slip_ratio`` times its normal
+  force is at its friction cone's edge: it may slide, so it is not an anchor; while it stays
+  in contact its sole is re-placed every update where the kinematics put it;
+- with no anchored foot (all sliding, or none in contact: *flight*, ``flight``), the COM
+  moves by its momentum: from the last estimate, accelerated by the ground's forces that
+  the ankle sensors read, over the mass, and gravity (in flight the ballistic parabola);
+  the waist follows through the kinematics, the heading turned by the IMU's yaw;
+- a sole landing after a flight is placed where that estimate puts it.
 
 World frame: REP-103, floor at z = 0. SI units throughout (m, m/s, rad, N).
 """
@@ -29,6 +44,8 @@ import hrp3l_description as hrp
 import numpy as np
 
 SIDES = ('left', 'right')
+#: standard gravity (m/s^2), what the accelerometer's specific force reads at rest
+GRAVITY_MPS2 = 9.80665
 
 
 def _yaw(rot) -> float:
@@ -66,17 +83,24 @@ class KinematicEstimator:
     Args:
         contact_threshold_n: a sole whose sensor reads more normal force (N) is in contact.
         model: a Pinocchio model of ``hrp3l_description.load_model()`` (loaded if None).
+        slip_ratio: a loaded foot whose tangential over normal force (-) exceeds this may
+            slide and does not hold the waist; ``inf`` trusts every loaded foot (the
+            estimator before slip handling).
 
     Raises:
-        ValueError: a contact threshold that is not finite and > 0 N.
+        ValueError: a contact threshold that is not finite and > 0 N, a slip ratio <= 0.
 
     """
 
-    def __init__(self, contact_threshold_n: float = 30.0, model=None):
+    def __init__(self, contact_threshold_n: float = 30.0, model=None,
+                 slip_ratio: float = 0.7):
         import pinocchio as pin
         if not (math.isfinite(contact_threshold_n) and contact_threshold_n > 0.0):
             raise ValueError(f'contact_threshold_n must be finite and > 0 N, got '
                              f'{contact_threshold_n!r}')
+        if not slip_ratio > 0.0:
+            raise ValueError(f'slip_ratio must be > 0, got {slip_ratio!r}')
+        self.slip_ratio = float(slip_ratio)
         self._pin = pin
         self.model = model if model is not None else hrp.load_model()
         self.data = self.model.createData()
@@ -93,12 +117,21 @@ class KinematicEstimator:
         self._sole_z_in_sensor_m = float((r_sensor.T @ (self._rel_sole[0][0] - p_sensor))[2])
         # standing: the waist of standing_configuration() is upright at the origin's x, y
         self.base_rotation = np.eye(3)
-        self.base_position = self._q[:3].copy()
+        sole_z_m = 0.5 * (self._rel_sole[0][0][2] + self._rel_sole[1][0][2])
+        self.base_position = np.array([0.0, 0.0, -sole_z_m])
         self.sole_position = [self.base_position + p for p, _ in self._rel_sole]
         self.sole_yaw = [_yaw(r) for _, r in self._rel_sole]
         for p in self.sole_position:
             p[2] = 0.0
         self.in_contact = [True, True]
+        self.anchored = [True, True]      # in contact and trusted not to slide
+        self.flight = False               # no foot on the floor
+        self.slip_updates = 0             # updates with a loaded foot that may slide
+        self.flight_updates = 0           # updates with no foot on the floor
+        self.base_velocity = np.zeros(3)  # the waist origin's (m/s, world)
+        self._stamp_s = math.nan
+        self._yaw_offset = math.nan       # the waist's heading less the IMU's (rad)
+        self._mass_kg = float(self._pin.computeTotalMass(self.model))
         self.com = self.base_position + self._com_rel
         self.com_velocity = np.zeros(3)
         self.zmp = self.com[:2].copy()
@@ -137,27 +170,78 @@ class KinematicEstimator:
 
         """
         contact = [float(w.force[2]) > self.contact_threshold_n for w in wrenches]
+        sliding = [contact[i] and self._at_friction_edge(wrenches[i]) for i in range(2)]
+        dt_s = joints.stamp_s - self._stamp_s if math.isfinite(self._stamp_s) else 0.0
+        self._stamp_s = joints.stamp_s
         gyro_base = self._imu_in_base @ np.asarray(imu.angular_velocity, dtype=np.float64)
         self._relative(joints.positions, joints.velocities, gyro_base)
-        stance = [i for i in range(2) if contact[i] and self.in_contact[i]]
-        if stance:
-            self._place_base(imu.orientation_xyzw, stance)
-        self._com_from_base(wrenches, stance)
+        anchors = [i for i in range(2) if contact[i] and self.in_contact[i] and not sliding[i]]
+        self.anchored = [i in anchors for i in range(2)]
+        self.flight = not any(contact)
+        self.slip_updates += any(sliding)
+        self.flight_updates += self.flight
+        if anchors:
+            self._place_base(imu.orientation_xyzw, anchors)
+        else:
+            self._dead_reckon(imu, wrenches, contact, max(dt_s, 0.0))
+        if anchors:
+            self._com_from_base(wrenches, anchors)
         self._zmp_from_wrenches(wrenches, contact)
-        self._touchdowns(contact)
+        self._touchdowns(contact, anchors)
         stamp = joints.stamp_s
         return (ComState(stamp, self.com.copy(), self.com_velocity.copy()),
                 ZmpSample(stamp, np.array([self.zmp[0], self.zmp[1], 0.0])))
 
+    def _at_friction_edge(self, wrench) -> bool:
+        """Return whether a foot's tangential force exceeds ``slip_ratio`` of its normal one."""
+        f = wrench.force
+        return math.hypot(float(f[0]), float(f[1])) > self.slip_ratio * float(f[2])
+
+    def _tilt_and_imu_yaw(self, imu_quat_xyzw) -> tuple:
+        """Return the waist's tilt (heading removed) and the IMU's own heading (rad)."""
+        rot_imu = _quat_xyzw_to_matrix(imu_quat_xyzw) @ self._imu_in_base.T
+        yaw = _yaw(rot_imu)
+        return _rot_z(-yaw) @ rot_imu, yaw
+
+    def _dead_reckon(self, imu, wrenches, contact: list, dt_s: float) -> None:
+        """
+        Move the COM by its momentum when no foot holds the waist (sliding or flight).
+
+        Newton on the whole robot: the COM accelerates by the ground's forces on the feet
+        that touch (their sensors, rotated to the world) over the mass, plus gravity; in
+        flight that is the ballistic parabola. The waist follows the COM through the
+        kinematics, its attitude from the IMU, the heading turned by the IMU's yaw. (The
+        accelerometer is not integrated: in MuJoCo's implicit integration of the servo
+        damping its reading departs from the motion by up to 0.5 m/s^2 while the legs
+        move; doc/design/mujoco_recovery.md.)
+        """
+        tilt, imu_yaw = self._tilt_and_imu_yaw(imu.orientation_xyzw)
+        force = np.zeros(3)
+        for i in range(2):
+            if contact[i]:
+                force += self.base_rotation @ self._rel_sensor[i][1] @ np.asarray(
+                    wrenches[i].force, dtype=np.float64)
+        accel = force / self._mass_kg
+        accel[2] -= GRAVITY_MPS2
+        self.com_velocity = self.com_velocity + accel * dt_s
+        self.com = self.com + self.com_velocity * dt_s
+        if not math.isfinite(self._yaw_offset):
+            self._yaw_offset = _yaw(self.base_rotation) - imu_yaw
+        self.base_rotation = _rot_z(imu_yaw + self._yaw_offset) @ tilt
+        self.base_position = self.com - self.base_rotation @ self._com_rel
+        self.base_velocity = self.com_velocity - self.base_rotation @ self._vcom_rel
+
     def _place_base(self, imu_quat_xyzw, stance: list) -> None:
         """Place the waist: attitude from the IMU and the stance soles, then position (2-3)."""
-        rot_imu = _quat_xyzw_to_matrix(imu_quat_xyzw) @ self._imu_in_base.T
-        tilt = _rot_z(-_yaw(rot_imu)) @ rot_imu
-        # heading: a turn about the vertical adds to every heading, so the waist's is what
-        # turns the tilted waist's view of the stance sole onto the sole's known heading
-        yaws = [self.sole_yaw[i] - _yaw(tilt @ self._rel_sole[i][1]) for i in stance]
-        yaw = math.atan2(sum(math.sin(a) for a in yaws), sum(math.cos(a) for a in yaws))
-        self.base_rotation = _rot_z(yaw) @ tilt
+        tilt, imu_yaw = self._tilt_and_imu_yaw(imu_quat_xyzw)
+        if not math.isfinite(self._yaw_offset):
+            # heading, once: a turn about the vertical adds to every heading, so the waist's
+            # is what turns the tilted waist's view of the stance sole onto the sole's known
+            # heading; then the IMU's heading change (a sole may turn as it slides)
+            yaws = [self.sole_yaw[i] - _yaw(tilt @ self._rel_sole[i][1]) for i in stance]
+            yaw = math.atan2(sum(math.sin(a) for a in yaws), sum(math.cos(a) for a in yaws))
+            self._yaw_offset = yaw - imu_yaw
+        self.base_rotation = _rot_z(imu_yaw + self._yaw_offset) @ tilt
         positions = [self.sole_position[i] - self.base_rotation @ self._rel_sole[i][0]
                      for i in stance]
         self.base_position = sum(positions) / len(positions)
@@ -166,8 +250,6 @@ class KinematicEstimator:
         """Set the COM state from the waist and its velocity from the stance soles (4-5)."""
         rot = self.base_rotation
         self.com = self.base_position + rot @ self._com_rel
-        if not stance:
-            return  # no sole on the floor: no velocity reference, keep the last one
         pin = self._pin
         frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         # with the waist's linear velocity zero, the point of a stance sole under its centre
@@ -182,7 +264,8 @@ class KinematicEstimator:
             weight_n = float(wrenches[i].force[2])
             drift += weight_n * (vel.linear + _cross(vel.angular, lever))
             total_n += weight_n
-        self.com_velocity = rot @ (self._vcom_rel - drift / total_n)
+        self.base_velocity = -rot @ (drift / total_n)
+        self.com_velocity = rot @ self._vcom_rel + self.base_velocity
 
     def _cop_rel(self, i: int, wrench) -> np.ndarray:
         """Return foot ``i``'s centre of pressure on its sole plane (m, waist frame)."""
@@ -210,14 +293,18 @@ class KinematicEstimator:
         else:
             self.zmp = self.com[:2].copy()  # nothing on the floor: the ZMP is undefined
 
-    def _touchdowns(self, contact: list) -> None:
-        """Place a sole that lands flat on the floor where the estimate puts it (step 6)."""
+    def _touchdowns(self, contact: list, anchors: list) -> None:
+        """
+        Place the soles that do not hold the waist where the estimate puts them (step 6).
+
+        A sole that lands (after a step or a flight) and one that may slide while in
+        contact are re-placed flat on the floor where the kinematics from the estimated
+        waist put them; an anchored sole stays where it is.
+        """
         for i in range(2):
-            if contact[i] and not self.in_contact[i] and any(self.in_contact):
+            if contact[i] and i not in anchors:
                 p_rel, r_rel = self._rel_sole[i]
                 self.sole_position[i] = self.base_position + self.base_rotation @ p_rel
                 self.sole_position[i][2] = 0.0
                 self.sole_yaw[i] = _yaw(self.base_rotation @ r_rel)
             self.in_contact[i] = contact[i]
-        if not any(contact):
-            self.in_contact = [False, False]

@@ -89,6 +89,8 @@ class MujocoDriver(MotorDriver):
         model: a Pinocchio model of ``hrp3l_description.load_model()`` for the estimator.
         stabilizer: the stabiliser's gains (``StabilizerParams``), or None to run without.
         entry_blend_s: how long a jump into a new trajectory takes to fade out (s); 0 off.
+        slip_ratio: the estimator's friction ratio (tangential / normal force, -) beyond
+            which a loaded foot may slide and does not hold the waist (``inf``: never).
 
     Raises:
         DriverError: a parameter out of range.
@@ -100,7 +102,8 @@ class MujocoDriver(MotorDriver):
                  armature_kgm2: float = 0.1, sole_length_m: float = hrp.FOOT_LENGTH_M,
                  sole_width_m: float = hrp.FOOT_WIDTH_M, push_height_m: float = PUSH_HEIGHT_M,
                  contact_threshold_n: float = 30.0, fall_height_m: float = 0.35, model=None,
-                 stabilizer: StabilizerParams | None = None, entry_blend_s: float = 0.0):
+                 stabilizer: StabilizerParams | None = None, entry_blend_s: float = 0.0,
+                 slip_ratio: float = 0.7):
         _check_positive(timestep_s=timestep_s, friction=friction, sole_width_m=sole_width_m,
                         servo_kp_nm_per_rad=servo_kp_nm_per_rad, sole_length_m=sole_length_m,
                         push_height_m=push_height_m, contact_threshold_n=contact_threshold_n,
@@ -125,7 +128,11 @@ class MujocoDriver(MotorDriver):
         self._act = mjmodel.actuator_ids(self.model)
         self._base = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, hrp.BASE_LINK)
         self.sensors = SensorReader(self.model)
-        self.estimator = KinematicEstimator(contact_threshold_n, model=model)
+        try:
+            self.estimator = KinematicEstimator(contact_threshold_n, model=model,
+                                                slip_ratio=slip_ratio)
+        except ValueError as exc:
+            raise DriverError(f'MujocoDriver: {exc}') from exc
         lower, upper, velocity = hrp.joint_limits(self.estimator.model)
         self.lower, self.upper, self.velocity_limit_radps = lower, upper, velocity
         try:
