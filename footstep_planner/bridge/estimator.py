@@ -182,10 +182,9 @@ class KinematicEstimator:
         self.flight_updates += self.flight
         if anchors:
             self._place_base(imu.orientation_xyzw, anchors)
+            self._com_from_base(wrenches, anchors)
         else:
             self._dead_reckon(imu, wrenches, contact, max(dt_s, 0.0))
-        if anchors:
-            self._com_from_base(wrenches, anchors)
         self._zmp_from_wrenches(wrenches, contact)
         self._touchdowns(contact, anchors)
         stamp = joints.stamp_s
