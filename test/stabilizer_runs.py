@@ -158,18 +158,10 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
     own estimator; ``shadow_error_max_m`` gives each one's largest COM error (m) while the
     waist tilts less than 10 deg.
     """
-    from footstep_planner.bridge.core import BridgeCore
-    from footstep_planner.bridge.params import load_bridge_params
-    from footstep_planner.sim.robot_loop import SimulatedRobotLoop
     runtime.reset()
     replans0 = runtime.replans
-    loop = SimulatedRobotLoop(runtime)
-    values = dict(load_bridge_params(), driver='mujoco')
-    loop.driver = d = make_driver(stabilized, model, driver_kwargs, **gains)
-    d.disable()
-    loop.core = BridgeCore(d, values, hrp.joint_limits(model))
     t = 100.0
-    loop.arm(t)
+    loop, d = _chain(runtime, model, stabilized, driver_kwargs, gains, t)
     log = {'near_edge': 0, 'ticks': 0, 'airborne_ms': 0, 'est_error_max_m': 0.0,
            'est_vel_error_max_mps': 0.0, 'slip_m': 0.0, 'landings': [], 'first_plan': None,
            'last_soles': soles_xy(d), 'shadow_error_max_m': dict.fromkeys(shadows or {}, 0.0)}
@@ -208,6 +200,20 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
                                                     - truth.com[:2])),
             'slip_updates': d.estimator.slip_updates,
             'flight_updates': d.estimator.flight_updates, **log}
+
+
+def _chain(runtime, model, stabilized: bool, driver_kwargs, gains: dict, t_s: float):
+    """Return ``(SimulatedRobotLoop, MujocoDriver)``: the chain armed at ``t_s`` (s)."""
+    from footstep_planner.bridge.core import BridgeCore
+    from footstep_planner.bridge.params import load_bridge_params
+    from footstep_planner.sim.robot_loop import SimulatedRobotLoop
+    loop = SimulatedRobotLoop(runtime)
+    values = dict(load_bridge_params(), driver='mujoco')
+    loop.driver = d = make_driver(stabilized, model, driver_kwargs, **gains)
+    d.disable()
+    loop.core = BridgeCore(d, values, hrp.joint_limits(model))
+    loop.arm(t_s)
+    return loop, d
 
 
 def _record(log: dict, d, truth, contact: list, plan, t_s: float) -> None:
