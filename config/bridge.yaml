@@ -33,6 +33,7 @@ hrp3l_bridge:
       armature_kgm2: 0.1
       push_height_m: 0.803      # pushes act on the waist this high above the floor (standing)
       contact_threshold_n: 30.0 # the estimator's contact threshold
+      slip_ratio: 0.7           # tangential / normal force beyond which a loaded sole may slide
       fall_height_m: 0.35       # waist lower than this: fallen
     stabilizer:                 # the driver's stabiliser (driver: mujoco); doc/design/stabiliser.md
       enabled: true
@@ -49,6 +50,7 @@ hrp3l_bridge:
       com_admittance_per_s: 5.0
       waist_return_s: 20.0
       waist_limit_m: 0.04
+      waist_rate_limit_mps: 0.3
       attitude_gain_per_s: 1.0
       attitude_return_s: 10.0
       attitude_limit_rad: 0.1

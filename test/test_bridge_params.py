@@ -55,7 +55,8 @@ def test_driver_kwargs_build_the_mujoco_driver_with_its_parameters():
     values = _mujoco_values(**{'mujoco.friction': 1.1, 'mujoco.servo_kp_nm_per_rad': 5000.0,
                                'stabilizer.servo_kp_nm_per_rad': 5000.0,
                                'mujoco.servo_kv_nms_per_rad': 45.0,
-                               'stabilizer.dcm_gain_per_s': 3.0, 'entry_blend_s': 0.08})
+                               'stabilizer.dcm_gain_per_s': 3.0, 'entry_blend_s': 0.08,
+                               'mujoco.slip_ratio': 0.9})
     d = MujocoDriver(**driver_kwargs(values))
     floor = mujoco.mj_name2id(d.model, mujoco.mjtObj.mjOBJ_GEOM, 'floor')
     sole = mujoco.mj_name2id(d.model, mujoco.mjtObj.mjOBJ_GEOM, 'l_sole_box')
@@ -66,6 +67,7 @@ def test_driver_kwargs_build_the_mujoco_driver_with_its_parameters():
     assert d.stabilizer is not None and d.stabilizer.params.dcm_gain_per_s == 3.0
     assert d.stabilizer.params == stabilizer_params(values)
     assert d.blend is not None and d.blend.duration_s == 0.08
+    assert d.estimator.slip_ratio == 0.9
 
 
 def test_the_mujoco_driver_runs_bare_when_the_stabiliser_and_the_blend_are_off():

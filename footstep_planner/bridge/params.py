@@ -37,6 +37,9 @@ MUJOCO_PARAMS = (
               'pushes act on the waist (m)', min=0.05, max=2.0),
     ParamSpec('mujoco.contact_threshold_n', 30.0, "the estimator's contact threshold on a "
               "force sensor's normal force (N)", min=1.0, max=1000.0),
+    ParamSpec('mujoco.slip_ratio', 0.7, "the estimator's friction ratio (tangential over "
+              'normal force) beyond which a loaded sole may be sliding (-)', min=0.05,
+              max=3.0),
     ParamSpec('mujoco.fall_height_m', 0.35, 'the robot has fallen when its waist is lower '
               'than this (m)', min=0.01, max=1.0),
     ParamSpec('stabilizer.enabled', True, "run the driver's stabiliser between the commands "
@@ -139,4 +142,5 @@ def _mujoco_kwargs(values: dict) -> dict:
             'push_height_m': values['mujoco.push_height_m'],
             'contact_threshold_n': values['mujoco.contact_threshold_n'],
             'fall_height_m': values['mujoco.fall_height_m'],
+            'slip_ratio': values['mujoco.slip_ratio'],
             'stabilizer': stabilizer, 'entry_blend_s': values['entry_blend_s']}
