@@ -220,6 +220,10 @@ class Correction:
     def done(self) -> bool:
         return bool(self.loop.stop[0] != CONTINUE)
 
+    def restart(self) -> None:
+        """Start the correction again from its inputs, which the caller has rewritten."""
+        restart(self.loop)
+
     def step(self, chunk_frames: int) -> bool:
         """Do one piece (at most ``chunk_frames`` frames evaluated); True when stopped."""
         return bool(_advance_from_python(*self._args, int(chunk_frames)))

@@ -28,7 +28,6 @@ import math
 from footstep_planner.config import resolve
 from footstep_planner.exceptions import InputError
 from footstep_planner.lipm.singular_lq import SingularLQ
-from footstep_planner.optimizer.plan_builder import last_zmp_change
 from footstep_planner.types import RecoveryPlan
 from footstep_planner.whole_body import zmp_correction as zc
 from footstep_planner.whole_body.correction_loop import Correction
@@ -40,6 +39,7 @@ from footstep_planner.whole_body.multilink_zmp import GRAVITY_MPS2
 from footstep_planner.whole_body.params import STRICT_PREFIXES, WHOLE_BODY_PARAMS
 from footstep_planner.whole_body.plans import check_plan, standing_plan, WholeBodyPlan
 from footstep_planner.whole_body.posture import BodyModel, BodyTrajectory, leg_parameters
+from footstep_planner.whole_body.window import fill_reference, fill_soles, WindowBuffers
 import hrp3l_description as hrp
 import numpy as np
 
@@ -50,38 +50,6 @@ __all__ = ['standing_plan', 'STRICT_PREFIXES', 'WHOLE_BODY_PARAMS', 'WholeBodyGe
 def _time_s(plan: RecoveryPlan, k: int) -> float:
     """Return the time (s) of frame ``k`` of ``plan``."""
     return plan.t0_s + k * plan.dt_s
-
-
-def _fill_reference(plan: RecoveryPlan, work) -> np.ndarray:
-    """
-    Write the plan's ZMP and the eq. 30 shift's ``shape`` into ``work``.
-
-    Two samples are held after the plan. Returns a copy of the ZMP: what the correction
-    aims at.
-    """
-    n = plan.n_samples
-    work.pref[:, :n] = plan.zmp_ref.T
-    work.pref[:, n:] = work.pref[:, n - 1:n]
-    # the eq. 30 residual goes to the stepping phase, not to where the robot comes to
-    # rest (design note, "zmp_correction")
-    work.shape[:] = 1.0
-    settled = last_zmp_change(plan.zmp_ref)
-    if settled:
-        work.shape[settled:] = 0.0
-    return work.pref.copy()
-
-
-def _soles(plan: RecoveryPlan, ext: int, fill: int) -> tuple:
-    """Return both soles' positions (ext, 3) m, frames < ``fill`` set (the last held)."""
-    n = plan.n_samples
-    soles = []
-    for sole in (plan.left_sole, plan.right_sole):
-        p = np.empty((ext, 3))
-        m = min(fill, n)
-        p[:m] = sole[:m]
-        p[m:fill] = sole[n - 1] if m == n else sole[m - 1]
-        soles.append(p)
-    return tuple(soles)
 
 
 class WholeBodyGenerator:
@@ -111,7 +79,7 @@ class WholeBodyGenerator:
         self.lower, self.upper, self.velocity_limit = hrp.joint_limits(self.model)
         self._lq_cache: dict = {}
         self._eye = np.zeros((0, 3, 3))
-        self._window_work: dict = {}
+        self._window_work: dict[int, WindowBuffers] = {}
         self._checked_plan: RecoveryPlan | None = None
         self.standing_offset = self._standing_offset()
         scratch = self.kin.scratch()
@@ -177,11 +145,20 @@ class WholeBodyGenerator:
         self._checked_plan = None
 
     # ------------------------------------------------------- the correction
-    def settings(self, plan: RecoveryPlan, m: int) -> zc.CorrectionSettings:
-        """Return the correction's settings for the first ``m`` frames of ``plan``."""
+    def settings(self, plan: RecoveryPlan, m: int,
+                 window: bool = False) -> zc.CorrectionSettings:
+        """
+        Return the correction's settings for the first ``m`` frames of ``plan``.
+
+        ``window``: the first window's, whose iterations ``whole_body.window_max_iterations``
+        caps too.
+        """
         p = self.params
+        cap = int(p['whole_body.max_iterations'])
+        if window:
+            cap = min(cap, int(p['whole_body.window_max_iterations']))
         return zc.CorrectionSettings(
-            m_frames=int(m), max_iterations=int(p['whole_body.max_iterations']),
+            m_frames=int(m), max_iterations=cap,
             com_alignment_passes=int(p['whole_body.com_alignment_passes']),
             tolerance_m=float(p['whole_body.zmp_tolerance_m']),
             gain=float(p['whole_body.ilc_gain']), stall_ratio=float(p['whole_body.stall_ratio']),
@@ -204,12 +181,12 @@ class WholeBodyGenerator:
         """
         ext = plan.n_samples + 2
         work = work if work is not None else zc.allocate_work(ext)
-        pplan = _fill_reference(plan, work)
+        pplan = fill_reference(plan, work, np.empty_like(work.pref))
         work.offset[:, :] = self.standing_offset[:, None]
         fill = min(ext, m + 2)   # the frames the kernels pose
-        left, right = _soles(plan, ext, fill)
+        left, right = fill_soles(plan, fill, (np.empty((ext, 3)), np.empty((ext, 3))))
         eye = self.eye(ext)
-        lead = self._waist_lead(plan, ext, fill)
+        lead = self.waist_lead(plan, ext, fill)
         trajectory = BodyTrajectory(np.full(ext, self.params['whole_body.body_height_m']), eye,
                                     left, eye, right, eye, 1.0 + lead)
         inputs = zc.CorrectionInputs(np.ascontiguousarray(plan.com[0], dtype=np.float64),
@@ -220,7 +197,7 @@ class WholeBodyGenerator:
         return Correction(settings or self.settings(plan, m), lipm, self.body, inputs, work,
                           loop)
 
-    def _waist_lead(self, plan: RecoveryPlan, ext: int, fill: int) -> np.ndarray:
+    def waist_lead(self, plan: RecoveryPlan, ext: int, fill: int) -> np.ndarray:
         """
         Return how much the waist leads the COM, ``scale_k - 1`` (ext,; frames < ``fill`` set).
 
@@ -253,12 +230,10 @@ class WholeBodyGenerator:
         self._checked_plan = plan
         m = self._frames(plan, self.params['whole_body.window_s'], n_frames)
         ext = plan.n_samples + 2
-        if ext not in self._window_work:  # the work arrays are reused in every trigger tick
-            self._window_work[ext] = (zc.allocate_work(ext), None)
-        work, loop = self._window_work[ext]
-        correction = self.correction(plan, m, work, loop=loop)
-        self._window_work[ext] = (work, correction.loop)
-        return self.solve(plan, correction)
+        buffers = self._window_work.get(ext)
+        if buffers is None:  # the inputs are rewritten in every trigger tick (window.py)
+            buffers = self._window_work[ext] = WindowBuffers(ext)
+        return self.solve(plan, buffers.correction(self, plan, m))
 
     def full(self, plan: RecoveryPlan) -> WholeBodyPlan:
         """

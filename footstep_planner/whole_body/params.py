@@ -14,6 +14,9 @@ WHOLE_BODY_PARAMS = (
               'a trajectory whose corrected multi-link ZMP stays further than this from the '
               'plan is infeasible (m)', min=0.001, max=1.0),
     ParamSpec('whole_body.max_iterations', 5, 'cap on ZMP-correction iterations', min=0, max=50),
+    ParamSpec('whole_body.window_max_iterations', 50,
+              "cap on the first window's ZMP-correction iterations, within max_iterations",
+              min=0, max=50),
     ParamSpec('whole_body.stall_ratio', 0.9,
               'stop the correction when an iteration leaves more than this share of the '
               'error (1 = never stop early)', min=0.1, max=1.0),

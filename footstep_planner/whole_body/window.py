@@ -1,0 +1,129 @@
+# Copyright 2026 footstep_planner developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The first window's correction, set up in the trigger tick from buffers kept between ticks.
+
+``WholeBodyGenerator.correction`` allocates every input of a correction afresh (the soles,
+the waist height and lead, the plan's ZMP, the start state), which suits the full-horizon
+job, set up once per plan outside the trigger tick. The first window is set up in every
+trigger tick and in every slower-first-step retry, for plans of one length: here the same
+inputs are written into arrays kept from the last window, and the ``Correction`` (with its
+plain-tuple arguments for numba's dispatcher) is kept too while its settings are unchanged.
+Only what the window's frames read is written: the soles and the waist lead of its
+``M + 2`` posed frames, the whole ZMP reference (eq. 30 sees all of it). The values the
+kernels read are those ``correction`` gives, so the window is the same to the bit
+(``test_whole_body_window``). Measured figures: doc/design/tick_budget.md.
+"""
+from __future__ import annotations
+
+from footstep_planner.optimizer.plan_builder import last_zmp_change
+from footstep_planner.types import RecoveryPlan
+from footstep_planner.whole_body import zmp_correction as zc
+from footstep_planner.whole_body.correction_loop import Correction
+from footstep_planner.whole_body.posture import BodyTrajectory
+import numpy as np
+
+
+def fill_reference(plan: RecoveryPlan, work: zc.CorrectionWork, out: np.ndarray) -> np.ndarray:
+    """
+    Write the plan's ZMP (m) and the eq. 30 shift's ``shape`` into ``work``.
+
+    Two samples are held after the plan. Returns ``out`` (2, N) holding a copy of the ZMP:
+    what the correction aims at.
+    """
+    n = plan.n_samples
+    work.pref[:, :n] = plan.zmp_ref.T
+    work.pref[:, n:] = work.pref[:, n - 1:n]
+    # the eq. 30 residual goes to the stepping phase, not to where the robot comes to
+    # rest (design note, "zmp_correction")
+    work.shape[:] = 1.0
+    settled = last_zmp_change(plan.zmp_ref)
+    if settled:
+        work.shape[settled:] = 0.0
+    np.copyto(out, work.pref)
+    return out
+
+
+def fill_soles(plan: RecoveryPlan, fill: int, out: tuple) -> tuple:
+    """
+    Write both soles' positions (m) of frames < ``fill`` into ``out`` (two (N, 3)).
+
+    Past the plan's end its last sample is held; later frames are left as they are (no
+    kernel reads them). Returns ``out``.
+    """
+    n = plan.n_samples
+    m = min(fill, n)
+    for sole, p in zip((plan.left_sole, plan.right_sole), out):
+        p[:m] = sole[:m]
+        p[m:fill] = sole[n - 1] if m == n else sole[m - 1]
+    return out
+
+
+class WindowBuffers:
+    """
+    The first window's correction inputs for plans of ``ext - 2`` samples, reused.
+
+    Args:
+        ext: samples of the work arrays: the plan's plus the two held after it.
+
+    """
+
+    def __init__(self, ext: int):
+        self.ext = int(ext)
+        self.work = zc.allocate_work(self.ext)
+        self.pplan = np.empty((2, self.ext))        # the plan's ZMP, what is aimed at (m)
+        self.left = np.empty((self.ext, 3))         # left sole (m), frames < fill set
+        self.right = np.empty((self.ext, 3))        # right sole (m), frames < fill set
+        self.waist_z = np.empty(self.ext)           # waist height (m), levelled in place
+        self.x0 = np.empty(2)                       # COM at the first frame (m)
+        self.xdot0 = np.empty(2)                    # its velocity (m/s)
+        self._lead_key: tuple | None = None
+        self.lead = np.zeros(self.ext)              # waist lead scale - 1, per frame
+        self.scale = np.ones(self.ext)              # 1 + lead
+        self._correction: Correction | None = None
+
+    def correction(self, gen, plan: RecoveryPlan, m: int) -> Correction:
+        """
+        Return the correction of ``plan``'s first ``m`` frames, its inputs written here.
+
+        Args:
+            gen: the WholeBodyGenerator whose parameters, body and helpers apply.
+            plan: a checked RecoveryPlan of ``ext - 2`` samples.
+            m: frames to correct (<= plan.n_samples).
+
+        Returns:
+            A Correction ready to run, the same inputs ``gen.correction(plan, m)`` gives.
+
+        """
+        work = self.work
+        fill_reference(plan, work, self.pplan)
+        work.offset[:, :] = gen.standing_offset[:, None]
+        fill = min(self.ext, m + 2)   # the frames the kernels pose
+        fill_soles(plan, fill, (self.left, self.right))
+        self._waist_lead(gen, plan, fill)
+        self.waist_z.fill(gen.params['whole_body.body_height_m'])
+        self.x0[:] = plan.com[0]
+        self.xdot0[:] = plan.com_vel[0]
+        settings = gen.settings(plan, m, window=True)
+        lipm = gen.lq(plan.dt_s, plan.com_height_m).constants
+        kept = self._correction
+        if kept is not None and kept.settings == settings and kept.lipm == lipm and \
+                kept.body is gen.body:
+            kept.restart()
+            return kept
+        eye = gen.eye(self.ext)
+        trajectory = BodyTrajectory(self.waist_z, eye, self.left, eye, self.right, eye,
+                                    self.scale)
+        inputs = zc.CorrectionInputs(self.x0, self.xdot0, self.pplan, trajectory, self.lead)
+        loop = None if kept is None else kept.loop
+        self._correction = Correction(settings, lipm, gen.body, inputs, work, loop)
+        return self._correction
+
+    def _waist_lead(self, gen, plan: RecoveryPlan, fill: int) -> None:
+        """Write ``gen``'s waist lead of the first ``fill`` frames (``_waist_lead``), if new."""
+        key = (plan.dt_s, fill, gen.params['whole_body.velocity_alignment_s'],
+               gen.body.com_gain)
+        if key != self._lead_key:
+            self.lead[:] = gen.waist_lead(plan, self.ext, fill)
+            np.add(1.0, self.lead, out=self.scale)
+            self._lead_key = key
