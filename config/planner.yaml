@@ -51,6 +51,8 @@ footstep_planner:
     whole_body:
       zmp_tolerance_m: 0.005       # ZMP correction stops within this of the planned ZMP
       max_iterations: 5            # cap on ZMP-correction iterations (then: not converged)
+      window_max_iterations: 3     # the trigger tick's first window stops here when feasible; the next
+                                   # tick sends it again corrected to max_iterations (tick_budget.md)
       stall_ratio: 0.9             # stop when an iteration removes < 10 % of the error
       max_zmp_error_m: 0.08        # still further off after the correction: infeasible
       ilc_gain: 0.8                # share of the multi-link ZMP error fed back per iteration

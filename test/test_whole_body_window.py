@@ -68,3 +68,29 @@ def test_a_window_of_fewer_frames_and_a_shorter_plan(gen):
 
 def _fresh_n(gen, plan, m):
     return gen.solve(plan, gen.correction(plan, m))
+
+
+@pytest.mark.parametrize('cap', [0, 1, 2, 3, 4])
+def test_a_window_stopped_by_the_trigger_ticks_cap_is_refined_to_the_full_one(cap):
+    gen = WholeBodyGenerator({'whole_body.window_max_iterations': cap})
+    full = WholeBodyGenerator()
+    for plan in (wb_plans.step_plan(vx0=0.3), wb_plans.step_plan(vx0=-0.2),
+                 wb_plans.step_plan(vx0=0.1, vy0=0.25, first='left'), standing_plan()):
+        want = full.first_window(plan)
+        got = gen.first_window(plan)
+        refined = gen.refine_window(plan)
+        if refined is None:   # complete in the trigger tick: converged, or not feasible short
+            _assert_same(got, want)
+            continue
+        assert got.feasible and got.ilc_iterations == cap < want.ilc_iterations
+        _assert_same(refined, want)
+        assert gen.refine_window(plan) is None   # once
+
+
+def test_refine_window_only_finishes_the_last_window_of_that_plan():
+    gen = WholeBodyGenerator({'whole_body.window_max_iterations': 2})
+    first, second = wb_plans.step_plan(vx0=0.3), wb_plans.step_plan(vx0=-0.2)
+    gen.first_window(first)
+    gen.first_window(second)
+    assert gen.refine_window(first) is None
+    _assert_same(gen.refine_window(second), WholeBodyGenerator().first_window(second))

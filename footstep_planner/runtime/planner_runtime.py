@@ -17,6 +17,8 @@ robot's clock. Each ``tick(now_s)``:
    and returns the first window of the whole-body trajectory; a replan whose first window
    is infeasible leaves a feasible running plan in place, and with none running is tried
    again with slower first steps, adopted only within the step limits (``replan_decision``);
+   the window is corrected within ``whole_body.window_max_iterations`` (the trigger tick's
+   budget), and the next tick sends it again corrected to the full cap, before it acts;
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
    trajectory and streams it in overlapping windows, each sent early enough for the output
    delay (``window_streaming``);
@@ -106,6 +108,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self.plan = None
         self.joint_plan = None          # the full corrected trajectory, once computed
         self._job = None
+        self._refine_plan = None        # the plan whose first window the next tick finishes
         self._next_window_s = math.inf
         self._pending = []              # deferred visualisation messages, one per tick
         self._footsteps_due = None      # the last replan's footsteps, for the next tick
@@ -153,6 +156,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         plan = self.planner.replan(state)
         window = self.whole_body.first_window(plan)
         self._builder.build(window, 0, window.n_frames, stamp_s=plan.t0_s)
+        self.whole_body.refine_window(plan)
         job = self.whole_body.job(plan)
         while not job.step(0.01):
             pass
@@ -163,6 +167,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         """Forget the running plan (the robot stands again); inputs and counters stay."""
         self.planner.reset()
         self.plan = self.joint_plan = self._job = self._sent_plan = None
+        self._refine_plan = None
         self._judge_from_s, self._awaiting = -math.inf, None
         self._pending = []
         self._footsteps_due = None
@@ -217,7 +222,11 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
             self.inputs.com_backlog.clear()  # never judge samples from before an input gap
         if triggered:
             self._replan(state, now_r, res, t_start)
+            sent = res.plan is self.plan and self._sent_plan is self.plan
+            self._refine_plan = res.plan if sent else None
         else:
+            if self._refine_plan is not None:
+                self._refine_window(res)
             self._background(now_r, res, t_start)
             self._probe(now_r, res)
         if now_s >= self._next_diag_s:
@@ -226,6 +235,27 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         res.duration_s = time.perf_counter() - t_start
         self.stats.record(t_start, res.duration_s)
         return res
+
+    def _refine_window(self, res: TickResult) -> None:
+        """
+        Send the first window of the trigger tick's plan again, corrected to the full cap.
+
+        The trigger tick corrects its window within ``whole_body.window_max_iterations``
+        (its time budget); this tick, before that window acts (the act time leaves the
+        output delay and ``node.command_margin_s``), finishes the correction and sends the
+        window the full cap gives, under the same stamp, so the robot executes what an
+        uncapped trigger tick would have sent. A refinement that is not feasible is not
+        sent: the feasible window sent stays.
+        """
+        plan, self._refine_plan = self._refine_plan, None
+        if plan is not self.plan or self._sent_plan is not plan:
+            return
+        window = self.whole_body.refine_window(plan)
+        if window is None or not window.feasible:
+            return
+        res.outputs.append(('joint_trajectory', self._builder.build(
+            window, 0, window.n_frames, stamp_s=plan.t0_s)))
+        self._follow(window)
 
     def _probe(self, now_r: float, res: TickResult) -> None:
         """

@@ -22,7 +22,7 @@ from footstep_planner.whole_body.zmp_correction import (align_first_frame, apply
                                                         CorrectionSettings, CorrectionWork,
                                                         evaluate_frames, level_body, posed_frames,
                                                         regenerate_com, stop_code, STOP_DIVERGED,
-                                                        zmp_error, zmp_offset)
+                                                        STOP_ITERATION_CAP, zmp_error, zmp_offset)
 import numba
 import numpy as np
 
@@ -205,7 +205,8 @@ class Correction:
                  inputs: CorrectionInputs, work: CorrectionWork, loop: LoopState | None = None):
         self.settings, self.lipm, self.body = settings, lipm, body
         self.inputs, self.work = inputs, work
-        if loop is None or loop.history.shape[0] != settings.max_iterations + 1:
+        # a longer history is kept for a correction resumed under a higher cap (``resume``)
+        if loop is None or loop.history.shape[0] < settings.max_iterations + 1:
             loop = new_loop_state(settings.max_iterations, work.pref.shape[1])
         else:
             restart(loop)
@@ -220,9 +221,37 @@ class Correction:
     def done(self) -> bool:
         return bool(self.loop.stop[0] != CONTINUE)
 
-    def restart(self) -> None:
-        """Start the correction again from its inputs, which the caller has rewritten."""
+    def restart(self, settings: CorrectionSettings | None = None) -> None:
+        """
+        Start the correction again from its inputs, which the caller has rewritten.
+
+        ``settings``: new settings of the same frames (default: the same), e.g. another cap.
+        """
+        if settings is not None:
+            self._settings(settings)
         restart(self.loop)
+
+    def resume(self, settings: CorrectionSettings) -> bool:
+        """
+        Continue a correction stopped at its iteration cap under ``settings``' higher cap.
+
+        The loop takes up the check of the last evaluation again, so ``run()`` then ends
+        where a correction run under ``settings`` from the start ends, bit for bit. Returns
+        False (nothing changed) when it stopped for another reason, or the cap is not higher.
+        """
+        if self.stop != STOP_ITERATION_CAP or settings.max_iterations <= \
+                self.settings.max_iterations or \
+                self.loop.history.shape[0] < settings.max_iterations + 1:
+            return False
+        self._settings(settings)
+        self.loop.stop[0] = CONTINUE
+        return True
+
+    def _settings(self, settings: CorrectionSettings) -> None:
+        if settings.m_frames != self.settings.m_frames:
+            raise ValueError('a correction keeps its frames')
+        self.settings = settings
+        self._args = (tuple(settings),) + self._args[1:]
 
     def step(self, chunk_frames: int) -> bool:
         """Do one piece (at most ``chunk_frames`` frames evaluated); True when stopped."""

@@ -80,6 +80,7 @@ class WholeBodyGenerator:
         self._lq_cache: dict = {}
         self._eye = np.zeros((0, 3, 3))
         self._window_work: dict[int, WindowBuffers] = {}
+        self._last_window: WindowBuffers | None = None
         self._checked_plan: RecoveryPlan | None = None
         self.standing_offset = self._standing_offset()
         scratch = self.kin.scratch()
@@ -222,6 +223,9 @@ class WholeBodyGenerator:
         """
         Return the first ``n_frames`` (default ``window_s`` worth) corrected, in one call.
 
+        Under ``whole_body.window_max_iterations`` a feasible window may stop short of
+        ``max_iterations`` (the trigger tick's budget): ``refine_window`` finishes it.
+
         Raises
             InputError: for a malformed plan or ``n_frames``.
 
@@ -233,7 +237,19 @@ class WholeBodyGenerator:
         buffers = self._window_work.get(ext)
         if buffers is None:  # the inputs are rewritten in every trigger tick (window.py)
             buffers = self._window_work[ext] = WindowBuffers(ext)
-        return self.solve(plan, buffers.correction(self, plan, m))
+        self._last_window = buffers
+        return buffers.solve(self, plan, m)
+
+    def refine_window(self, plan: RecoveryPlan) -> WholeBodyPlan | None:
+        """
+        Return the last first window of ``plan`` corrected to ``max_iterations``.
+
+        For a window that ``whole_body.window_max_iterations`` stopped short of it (the
+        trigger tick's budget): the next tick finishes it, bit for bit the window of the
+        full cap. None when there is nothing to finish (``window.WindowBuffers.refined``).
+        """
+        buffers = self._last_window
+        return None if buffers is None else buffers.refined(self, plan)
 
     def full(self, plan: RecoveryPlan) -> WholeBodyPlan:
         """
@@ -276,6 +292,7 @@ class WholeBodyGenerator:
         self.params['whole_body.max_iterations'] = 2
         try:
             self.first_window(plan)
+            self.refine_window(plan)
             self.full(plan)
             job = self.job(plan)
             while not job.step(1.0):

@@ -19,7 +19,7 @@ from __future__ import annotations
 from footstep_planner.optimizer.plan_builder import last_zmp_change
 from footstep_planner.types import RecoveryPlan
 from footstep_planner.whole_body import zmp_correction as zc
-from footstep_planner.whole_body.correction_loop import Correction
+from footstep_planner.whole_body.correction_loop import Correction, new_loop_state
 from footstep_planner.whole_body.posture import BodyTrajectory
 import numpy as np
 
@@ -81,6 +81,8 @@ class WindowBuffers:
         self.lead = np.zeros(self.ext)              # waist lead scale - 1, per frame
         self.scale = np.ones(self.ext)              # 1 + lead
         self._correction: Correction | None = None
+        # (plan, full-cap settings) of a window returned short of the full cap
+        self._pending: tuple | None = None
 
     def correction(self, gen, plan: RecoveryPlan, m: int) -> Correction:
         """
@@ -107,17 +109,69 @@ class WindowBuffers:
         settings = gen.settings(plan, m, window=True)
         lipm = gen.lq(plan.dt_s, plan.com_height_m).constants
         kept = self._correction
-        if kept is not None and kept.settings == settings and kept.lipm == lipm and \
-                kept.body is gen.body:
-            kept.restart()
+        if kept is not None and kept.lipm == lipm and kept.body is gen.body and \
+                kept.settings._replace(max_iterations=settings.max_iterations) == settings:
+            kept.restart(settings)
             return kept
         eye = gen.eye(self.ext)
         trajectory = BodyTrajectory(self.waist_z, eye, self.left, eye, self.right, eye,
                                     self.scale)
         inputs = zc.CorrectionInputs(self.x0, self.xdot0, self.pplan, trajectory, self.lead)
-        loop = None if kept is None else kept.loop
+        # room for every iteration of the full cap: the window may be resumed (``solve``)
+        cap = max(settings.max_iterations, int(gen.params['whole_body.max_iterations']))
+        loop = new_loop_state(cap, self.ext)
         self._correction = Correction(settings, lipm, gen.body, inputs, work, loop)
         return self._correction
+
+    def solve(self, gen, plan: RecoveryPlan, m: int):
+        """
+        Return the first ``m`` frames of ``plan`` corrected, within the trigger tick's cap.
+
+        Under ``whole_body.window_max_iterations`` (below ``max_iterations``) a window
+        stopped by that cap is returned as it is when it is feasible (``refined`` then
+        finishes it), and finished at once when it is not, so that no decision taken on
+        it differs from the full correction's for want of iterations.
+
+        Args:
+            gen: the WholeBodyGenerator.
+            plan: a checked RecoveryPlan of ``ext - 2`` samples.
+            m: frames to correct.
+
+        Returns:
+            The WholeBodyPlan of the window (rad, rad/s, m).
+
+        """
+        self._pending = None
+        correction = self.correction(gen, plan, m)
+        correction.run()
+        full = gen.settings(plan, m)
+        if correction.stop == zc.STOP_ITERATION_CAP and \
+                correction.settings.max_iterations < full.max_iterations:
+            window = gen.joint_plan(plan, correction)
+            if window.feasible:
+                self._pending = (plan, full)
+                return window
+            correction.resume(full)
+            correction.run()
+        return gen.joint_plan(plan, correction)
+
+    def refined(self, gen, plan: RecoveryPlan):
+        """
+        Return ``plan``'s last window corrected to the full cap, if it stopped short of it.
+
+        None when the last window ``solve`` returned was not ``plan``'s, was complete
+        already, or was refined already. The result is what ``solve`` gives without the
+        trigger tick's cap, bit for bit (``test_whole_body_window``).
+        """
+        pending = self._pending
+        if pending is None or pending[0] is not plan:
+            return None
+        self._pending = None
+        correction = self._correction
+        assert correction is not None   # set by the solve that left pending
+        if correction.resume(pending[1]):
+            correction.run()
+        return gen.joint_plan(plan, correction)
 
     def _waist_lead(self, gen, plan: RecoveryPlan, fill: int) -> None:
         """Write ``gen``'s waist lead of the first ``fill`` frames (``_waist_lead``), if new."""
