@@ -11,3 +11,10 @@ def test_quick_tick_benchmark_reports_steady_and_trigger_ticks():
     assert out['tick_steady_us']['runs'] == 500 and out['tick_trigger_us']['runs'] == 30
     # a trigger tick does the replan and more (whole-body window, message)
     assert out['tick_trigger_ratio_vs_replan'] > 1.0
+    stages = out['tick_trigger_stages_median_us']
+    for name in ('prediction', 'replan', 'first_window', 'message', 'refine_next_tick'):
+        assert stages[name] > 0.0
+    assert stages['sum'] == sum(stages[k] for k in ('prediction', 'replan', 'first_window',
+                                                    'message'))
+    assert out['tick_steady_median_us'] == out['tick_steady_us']['median']
+    assert out['tick_trigger_without_retry_us']['runs'] == 30 - out['tick_trigger_retried']

@@ -5,12 +5,14 @@ Benchmark of the planner node's tick: the node's own ``PlannerRuntime`` and para
 
 Steady tick: inputs fresh, no trigger (target median <= 50 us). Trigger tick: a pushed
 state, prediction to the act time + replan + first whole-body window + JointTrajectory
-message (target p99 <= 500 us). Baselines in the same run: the replan alone, so the ratio
-shows what the tick adds, and the prediction alone (standing, and 50 ms under a running
-plan's command). The runtime reads ``config/planner.yaml`` as the node does, and the ticks
-run under the node's garbage-collector regime (``collector.TickCollector``). The trigger
-tick's other steps are timed alone beside it, on the same plans, in a pass of their own:
-the first whole-body window and its message.
+message (target p99 <= 500 us), also without the ticks that ran the slower-first-step
+retry (several replans and windows in one tick). Beside it in the same run, on the same
+sample: the prediction to the act time and the replan from the predicted state (the ratio
+shows what the tick adds), and the prediction 50 ms ahead under a running plan. The
+runtime reads ``config/planner.yaml`` as the node does, and the ticks run under the node's
+garbage-collector regime (``collector.TickCollector``). The first whole-body window, its
+message and its refinement in the next tick are timed alone, on the same plans, in a pass
+of their own; ``tick_trigger_stages_median_us`` puts the stages' medians beside the tick's.
 """
 from __future__ import annotations
 
@@ -67,18 +69,30 @@ def _run(quick: bool, collector: TickCollector) -> dict:
     runtime.warm_up()
     collector.start()
     steady, t_s = _steady_ticks(runtime, 500 if quick else 20000, collector)
-    trigger, replan_only, predict_standing, predict_command, plans = _trigger_ticks(
-        runtime, 30 if quick else 1000, t_s)
-    window_only, message_only = _window_and_message(runtime, plans)
+    trig = _trigger_ticks(runtime, 30 if quick else 1000, t_s)
+    window_only, refine_only, message_only = _window_and_message(runtime, trig['plans'])
+    trigger, retried = trig['trigger'], trig['retried']
+    stages = {'prediction': trig['predict_standing'], 'replan': trig['replan_only'],
+              'first_window': window_only, 'message': message_only}
+    medians = {name: float(np.median(v) * 1e6) for name, v in stages.items()}
+    medians['sum'] = float(sum(medians.values()))
+    medians['trigger_tick'] = float(np.median(trigger) * 1e6)
+    medians['refine_next_tick'] = float(np.median(refine_only) * 1e6)
     return {
         'tick_steady_us': summarize_us(steady),
+        'tick_steady_median_us': float(np.median(steady) * 1e6),
         'tick_trigger_us': summarize_us(trigger),
-        'tick_trigger_replan_only_us': summarize_us(replan_only),
-        'tick_trigger_ratio_vs_replan': float(np.median(trigger) / np.median(replan_only)),
+        'tick_trigger_without_retry_us': summarize_us(trigger[~retried]),
+        'tick_trigger_retried': int(retried.sum()),
+        'tick_trigger_stages_median_us': medians,
+        'tick_trigger_replan_only_us': summarize_us(trig['replan_only']),
+        'tick_trigger_ratio_vs_replan': float(np.median(trigger) /
+                                              np.median(trig['replan_only'])),
         'tick_trigger_first_window_only_us': summarize_us(window_only),
+        'tick_trigger_refine_only_us': summarize_us(refine_only),
         'tick_trigger_message_only_us': summarize_us(message_only),
-        'tick_prediction_standing_us': summarize_us(predict_standing),
-        'tick_prediction_50ms_command_us': summarize_us(predict_command),
+        'tick_prediction_standing_us': summarize_us(trig['predict_standing']),
+        'tick_prediction_50ms_command_us': summarize_us(trig['predict_command']),
         'tick_targets_met': bool(np.median(steady) <= 50e-6 and
                                  np.percentile(trigger, 99) <= 500e-6),
     }
@@ -98,26 +112,34 @@ def _steady_ticks(runtime: PlannerRuntime, n: int, collector: TickCollector) -> 
     return steady, t
 
 
-def _trigger_ticks(runtime: PlannerRuntime, n: int, t: float) -> tuple:
-    """
-    Return durations (s) of ``n`` trigger ticks and of their baselines, pushes at random.
+def _push(rng) -> tuple:
+    """Return a push: the COM just past the 0.03 m trigger (m), 0.2-0.7 m/s at random."""
+    speed = rng.uniform(0.2, 0.7)
+    ang = rng.uniform(0, 2 * np.pi)
+    return (0.035 * np.cos(ang), 0.035 * np.sin(ang)), (speed * np.cos(ang),
+                                                        speed * np.sin(ang))
 
-    Each push starts from standing at (0, 0), the COM just past the 0.03 m trigger with a
-    0.2-0.7 m/s velocity in a random direction; then the replan alone and the prediction
-    (to the act time standing, and 50 ms ahead under the running plan) are timed on the
-    same state. Durations: (trigger, replan only, prediction standing, prediction under
-    the command), and the plans made.
+
+def _trigger_ticks(runtime: PlannerRuntime, n: int, t: float) -> dict:
+    """
+    Time ``n`` trigger ticks and, beside each, its prediction and replan alone.
+
+    Each push starts from standing at (0, 0) (``_push``). After the tick, on the same
+    sample: the prediction 50 ms ahead under the running plan, then standing the
+    prediction to the act time as the tick makes it and the replan from the predicted
+    state. Returns ``{name: durations (s)}`` (``trigger``, ``replan_only``,
+    ``predict_standing``, ``predict_command``), ``retried`` (bool per tick: the
+    slower-first-step retry ran) and the ``plans`` made.
     """
     period = runtime.params['node.tick_period_s']
     rng = np.random.default_rng(7)
-    trigger, replan_only = np.empty(n), np.empty(n)
-    predict_standing, predict_command = np.empty(n), np.empty(n)
+    out = {name: np.empty(n) for name in ('trigger', 'replan_only', 'predict_standing',
+                                          'predict_command')}
+    retried = np.zeros(n, dtype=bool)
     plans = []
+    clock = time.perf_counter
     for i in range(n):
-        speed = rng.uniform(0.2, 0.7)
-        ang = rng.uniform(0, 2 * np.pi)
-        vel = (speed * np.cos(ang), speed * np.sin(ang))
-        com = (0.035 * np.cos(ang), 0.035 * np.sin(ang))  # just past the 0.03 m trigger
+        com, vel = _push(rng)
         runtime.reset()
         t += 1.0
         _standing_inputs(runtime, t)      # the trigger's origin: standing at (0, 0)
@@ -127,30 +149,41 @@ def _trigger_ticks(runtime: PlannerRuntime, n: int, t: float) -> tuple:
         res = runtime.tick(t)
         if not res.replanned:
             raise RuntimeError('the pushed state did not trigger a replan')
-        trigger[i] = res.duration_s
+        out['trigger'][i] = res.duration_s
+        retried[i] = any('retried' in event for event in res.events)
         plans.append(res.plan)
         state = runtime.planner_state(t)
-        t0 = time.perf_counter()
+        t0 = clock()
         runtime.predicted_state(state, state.time_s + 0.05)   # under the running plan
-        predict_command[i] = time.perf_counter() - t0
+        out['predict_command'][i] = clock() - t0
         runtime.planner.reset()
-        t0 = time.perf_counter()
-        runtime.predicted_state(state, runtime.act_time_s(t))  # standing: ZMP held
-        predict_standing[i] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        runtime.planner.replan(state)
-        replan_only[i] = time.perf_counter() - t0
-    return trigger, replan_only, predict_standing, predict_command, plans
+        t0 = clock()
+        predicted = runtime.predicted_state(state, runtime.act_time_s(t))  # standing
+        t1 = clock()
+        runtime.planner.replan(predicted)
+        out['replan_only'][i] = clock() - t1
+        out['predict_standing'][i] = t1 - t0
+    out['retried'], out['plans'] = retried, plans
+    return out
 
 
 def _window_and_message(runtime: PlannerRuntime, plans: list) -> tuple:
-    """Return durations (s) of the first whole-body window and of its message, per plan."""
-    window_only, message_only = np.empty(len(plans)), np.empty(len(plans))
+    """
+    Return durations (s) of the first window, its refinement and its message, per plan.
+
+    The refinement is what the tick after the trigger does first (``refine_window``).
+    """
+    n = len(plans)
+    window_only, refine_only, message_only = np.empty(n), np.empty(n), np.empty(n)
+    clock = time.perf_counter
     for i, plan in enumerate(plans):
-        t0 = time.perf_counter()
+        t0 = clock()
         window = runtime.whole_body.first_window(plan)
-        window_only[i] = time.perf_counter() - t0
-        t0 = time.perf_counter()
+        window_only[i] = clock() - t0
+        t0 = clock()
         runtime.trajectory_builder.build(window, 0, window.n_frames, stamp_s=plan.t0_s)
-        message_only[i] = time.perf_counter() - t0
-    return window_only, message_only
+        message_only[i] = clock() - t0
+        t0 = clock()
+        runtime.whole_body.refine_window(plan)
+        refine_only[i] = clock() - t0
+    return window_only, refine_only, message_only
