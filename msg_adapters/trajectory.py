@@ -77,6 +77,26 @@ def _window(plan: JointPlan, start: int, stop: int | None, stamp_s: float):
         raise AdapterError(f'JointPlan: non-finite positions or velocities in frames '
                            f'[{start}, {stop})')
     velocities[-1] = 0.0
+    sec, nsec = _times(plan, start, stop, stamp_s)
+    return (n_joints, stop - start, sec, nsec, doubles(positions), doubles(velocities))
+
+
+#: (start, stop, dt_s, stamp_s == 0, t0_s - stamp_s) -> (sec, nanosec) lists, the last few
+_TIMES: dict = {}
+
+
+def _times(plan: JointPlan, start: int, stop: int, stamp_s: float) -> tuple:
+    """
+    Return ``time_from_start`` of frames ``[start, stop)`` as (sec, nanosec) lists.
+
+    They depend only on the key of ``_TIMES``, so a window asked for again (every trigger
+    tick's first window, every streamed window of a period) reuses its lists: do not
+    change them. Raises AdapterError for a window starting before ``stamp_s``.
+    """
+    key = (start, stop, plan.dt_s, stamp_s == 0.0, plan.t0_s - stamp_s)
+    hit = _TIMES.get(key)
+    if hit is not None:
+        return hit
     frames = np.arange(start, stop)
     if stamp_s == 0.0:
         # "start on receipt": the window's first frame is "now"
@@ -88,8 +108,10 @@ def _window(plan: JointPlan, start: int, stop: int | None, stamp_s: float):
                                f'stamp_s={stamp_s}')
     tfs_ns = np.asarray(tfs_ns, dtype=np.int64)
     sec, nsec = np.divmod(tfs_ns, _NS_PER_S)
-    return (n_joints, stop - start, sec.tolist(), nsec.tolist(), doubles(positions),
-            doubles(velocities))
+    if len(_TIMES) >= 16:
+        _TIMES.clear()
+    hit = _TIMES[key] = (sec.tolist(), nsec.tolist())
+    return hit
 
 
 def _fill(msg: JointTrajectory, points: list, plan: JointPlan, window, stamp_s: float,
@@ -162,9 +184,11 @@ class TrajectoryBuilder:
         if max_points < 1 or n_buffers < 1:
             raise AdapterError('TrajectoryBuilder: max_points and n_buffers must be >= 1')
         self.max_points = int(max_points)
-        self._msgs = [JointTrajectory() for _ in range(n_buffers)]
-        self._points = [[JointTrajectoryPoint() for _ in range(self.max_points)]
-                        for _ in range(n_buffers)]
+        # the pooled messages skip rclpy's per-assignment type checks: _fill assigns only
+        # array('d') samples, ints and the joint names' list (figures: tick_budget.md)
+        self._msgs = [JointTrajectory(check_fields=False) for _ in range(n_buffers)]
+        self._points = [[JointTrajectoryPoint(check_fields=False)
+                         for _ in range(self.max_points)] for _ in range(n_buffers)]
         self._held: list[tuple] = [((), [], [])] * n_buffers   # per message, see _fill
         self._next = 0
 

@@ -210,3 +210,17 @@ def test_limits_check_agrees_with_a_brute_force_reference(pos):
     else:
         with pytest.raises(ma.AdapterError, match='outside'):
             ma.trajectory_to_arrays(msg, NAMES, lim)
+
+
+def test_pooled_messages_serialise_as_fresh_ones():
+    # the pool skips rclpy's per-assignment checks (check_fields=False): what crosses the
+    # wire must still read back as a fresh message (bytes differ only in CDR padding), and
+    # the cached point times must not change
+    from rclpy.serialization import deserialize_message, serialize_message
+    from trajectory_msgs.msg import JointTrajectory
+    plan = make_plan(t0=2.0)
+    builder = ma.TrajectoryBuilder(max_points=40, n_buffers=2)
+    for start, stop, stamp in ((0, 40, 2.0), (0, 40, 2.0), (5, 25, 2.0), (0, 40, 2.0)):
+        msg = builder.build(plan, start, stop, stamp_s=stamp)
+        wire = deserialize_message(serialize_message(msg), JointTrajectory)
+        assert wire == ma.joint_plan_to_trajectory(plan, start, stop, stamp_s=stamp)
