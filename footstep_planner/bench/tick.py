@@ -69,9 +69,9 @@ def _run(quick: bool, collector: TickCollector) -> dict:
     runtime.warm_up()
     collector.start()
     steady, t_s = _steady_ticks(runtime, 500 if quick else 20000, collector)
-    trig = _trigger_ticks(runtime, 30 if quick else 1000, t_s)
-    window_only, refine_only, message_only = _window_and_message(runtime, trig['plans'])
-    trigger, retried = trig['trigger'], trig['retried']
+    trig, retried, plans = _trigger_ticks(runtime, 30 if quick else 1000, t_s)
+    window_only, refine_only, message_only = _window_and_message(runtime, plans)
+    trigger = trig['trigger']
     stages = {'prediction': trig['predict_standing'], 'replan': trig['replan_only'],
               'first_window': window_only, 'message': message_only}
     medians = {name: float(np.median(v) * 1e6) for name, v in stages.items()}
@@ -82,7 +82,8 @@ def _run(quick: bool, collector: TickCollector) -> dict:
         'tick_steady_us': summarize_us(steady),
         'tick_steady_median_us': float(np.median(steady) * 1e6),
         'tick_trigger_us': summarize_us(trigger),
-        'tick_trigger_without_retry_us': summarize_us(trigger[~retried]),
+        'tick_trigger_without_retry_us': summarize_us(trigger[~retried] if (~retried).any()
+                                                      else trigger),
         'tick_trigger_retried': int(retried.sum()),
         'tick_trigger_stages_median_us': medians,
         'tick_trigger_replan_only_us': summarize_us(trig['replan_only']),
@@ -120,16 +121,16 @@ def _push(rng) -> tuple:
                                                         speed * np.sin(ang))
 
 
-def _trigger_ticks(runtime: PlannerRuntime, n: int, t: float) -> dict:
+def _trigger_ticks(runtime: PlannerRuntime, n: int, t: float) -> tuple:
     """
     Time ``n`` trigger ticks and, beside each, its prediction and replan alone.
 
     Each push starts from standing at (0, 0) (``_push``). After the tick, on the same
     sample: the prediction 50 ms ahead under the running plan, then standing the
     prediction to the act time as the tick makes it and the replan from the predicted
-    state. Returns ``{name: durations (s)}`` (``trigger``, ``replan_only``,
+    state. Returns ``({name: durations (s)}`` (``trigger``, ``replan_only``,
     ``predict_standing``, ``predict_command``), ``retried`` (bool per tick: the
-    slower-first-step retry ran) and the ``plans`` made.
+    slower-first-step retry ran), the plans made).
     """
     period = runtime.params['node.tick_period_s']
     rng = np.random.default_rng(7)
@@ -163,8 +164,7 @@ def _trigger_ticks(runtime: PlannerRuntime, n: int, t: float) -> dict:
         runtime.planner.replan(predicted)
         out['replan_only'][i] = clock() - t1
         out['predict_standing'][i] = t1 - t0
-    out['retried'], out['plans'] = retried, plans
-    return out
+    return out, retried, plans
 
 
 def _window_and_message(runtime: PlannerRuntime, plans: list) -> tuple:

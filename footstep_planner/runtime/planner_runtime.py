@@ -50,7 +50,7 @@ from footstep_planner.runtime.sole_estimator import SoleEstimator
 from footstep_planner.runtime.window_streaming import WindowStreaming
 from footstep_planner.timing.latency import DelayStats, OutputDelay
 from footstep_planner.timing.tick_stats import TickStats
-from footstep_planner.types import ECHO_PROBE, OutputProbe
+from footstep_planner.types import ECHO_PROBE, OutputProbe, RecoveryPlan
 from footstep_planner.whole_body.generator import WholeBodyGenerator
 import msg_adapters as ma
 
@@ -108,7 +108,8 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self.plan = None
         self.joint_plan = None          # the full corrected trajectory, once computed
         self._job = None
-        self._refine_plan = None        # the plan whose first window the next tick finishes
+        # the plan whose first window the next tick finishes (refine_window)
+        self._refine_plan: RecoveryPlan | None = None
         self._next_window_s = math.inf
         self._pending = []              # deferred visualisation messages, one per tick
         self._footsteps_due = None      # the last replan's footsteps, for the next tick
@@ -248,7 +249,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         sent: the feasible window sent stays.
         """
         plan, self._refine_plan = self._refine_plan, None
-        if plan is not self.plan or self._sent_plan is not plan:
+        if plan is None or plan is not self.plan or self._sent_plan is not plan:
             return
         window = self.whole_body.refine_window(plan)
         if window is None or not window.feasible:
