@@ -77,7 +77,9 @@ def test_full_trajectory_within_limits_and_on_the_soles(gen, name):
 
 def test_first_window(gen):
     plan = PLANS['forward']
-    window = gen.first_window(plan)
+    sent = gen.first_window(plan)   # within the trigger tick's cap (window_max_iterations)
+    window = gen.refine_window(plan) or sent   # what the next tick sends again
+    assert sent.feasible and sent.ilc_iterations <= window.ilc_iterations
     frames = int(round(gen.params['whole_body.window_s'] / plan.dt_s))
     assert window.n_frames == frames and window.converged and window.zmp_error_m <= 0.005
     assert gen.first_window(plan, n_frames=40).n_frames == 40
