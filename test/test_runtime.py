@@ -1,6 +1,7 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
 """PlannerRuntime: one tick without ROS, its input gate, its parameters, its rebuild."""
+import copy
 import math
 
 from footstep_planner.runtime.planner_runtime import all_param_specs, PlannerRuntime
@@ -89,3 +90,39 @@ def test_a_rebuilt_runtime_keeps_the_measured_output_delay():
     assert new.output_delay.estimate_s == pytest.approx(0.030)
     assert new.probes_sent == 2 and not probes(new.tick(80.16))
     assert probes(new.tick(80.2))
+
+
+def test_the_tick_after_a_trigger_sends_the_window_corrected_to_the_full_cap():
+    # the node's file caps the trigger tick's window (whole_body.window_max_iterations);
+    # what the robot gets before it acts must be the uncapped window, bit for bit
+    from footstep_planner.config import load_param_file
+    from footstep_planner.whole_body.generator import WholeBodyGenerator
+    from runtime_ticks import fresh, push, warmed_runtime
+    params = load_param_file()
+    assert params['whole_body.window_max_iterations'] < params['whole_body.max_iterations']
+    rt = warmed_runtime(params)
+    uncapped = WholeBodyGenerator(dict(params, **{'whole_body.window_max_iterations': 50}))
+    refined, t = 0, 80.0
+    for ang in np.linspace(0.0, 2 * np.pi, 8, endpoint=False):
+        fresh(rt)
+        t += 1.0
+        standing_inputs(rt, t)
+        rt.tick(t)
+        com = (0.035 * np.cos(ang), 0.035 * np.sin(ang))
+        vel = (0.5 * np.cos(ang), 0.5 * np.sin(ang))
+        first = push(rt, t + 1e-3, com, vel)
+        assert first.replanned
+        sent = [m for topic, m in first.outputs if topic == 'joint_trajectory']
+        if not sent:
+            continue
+        plan, sent = first.plan, copy.deepcopy(sent[0])   # the pool reuses its messages
+        want = uncapped.first_window(plan)
+        want = ma.joint_plan_to_trajectory(want, 0, want.n_frames, stamp_s=plan.t0_s)
+        again = [m for topic, m in push(rt, t + 2e-3, com, vel).outputs
+                 if topic == 'joint_trajectory']
+        if again:
+            refined += 1
+            assert again == [want]
+        else:   # complete in the trigger tick
+            assert sent == want
+    assert refined > 0
