@@ -21,7 +21,11 @@ def test_a_standing_robot_reports_ok_with_its_figures(runtime):
     from planner_samples import standing_inputs
     standing_inputs(runtime, 12.0)
     name, level, message, values = diagnostic(runtime.tick(12.0))  # the result is reused
-    assert name == 'footstep_planner: tick' and level == ma.OK and message == 'ok'
+    # a tick that really overran (a loaded machine) is reported as such, and only then
+    overran = runtime.diagnostics(12.0)['overruns'] > 0
+    assert name == 'footstep_planner: tick'
+    assert (level, message) == (ma.OK, 'ok') or (overran and level == ma.WARN
+                                                 and 'tick overruns' in message), message
     assert {'tick_p99_us', 'period_p99_us', 'sample_age_p99_ms', 'output_delay_estimate_ms',
             'input_age_com_state_s'} <= set(values)
     d = runtime.diagnostics(12.0)

@@ -73,13 +73,21 @@ def test_with_a_50ms_output_delay_the_bridge_never_holds_and_windows_join():
     assert len(watch.windows) >= 10 and abs(watch.windows[-1][2] - end_s) < 1e-6
     # holding only once the last point of the whole trajectory is reached
     assert holds and min(holds) >= end_s - 1e-6, (min(holds), end_s)
-    # the streamed windows (after the first) start where the bridge is when they arrive:
+    # the first window (capped in the trigger tick) and its refinement (the next tick, the
+    # same stamp) both arrive before the plan acts
+    act_s = watch.windows[0][1]
+    firsts = [w for w in watch.windows if abs(w[1] - act_s) < 1e-9]
+    assert len(firsts) == 2, firsts
+    assert all(received_s < first_s for received_s, first_s, _ in firsts), firsts
+    # the streamed windows (after those) start where the bridge is when they arrive:
     # at most one frame before, never after (JTC skips the past; a later start would move
     # from the current command instead)
-    for received_s, first_s, _ in watch.windows[1:]:
+    for received_s, first_s, _ in watch.windows[len(firsts):]:
         assert 0.0 <= received_s - first_s < source.dt_s + 1e-9, (received_s, first_s)
     # each streamed window takes over from the streamed one before with the same command
-    streamed = watch.joins[1:]   # the first join: first window -> full horizon, apart
+    # (the joins before: the refinement over the capped window, the full horizon's first
+    # window over the refined one, computed apart)
+    streamed = watch.joins[len(firsts):]
     assert len(streamed) >= 8
     for received_s, (q_old, v_old), (q_new, v_new) in streamed:
         np.testing.assert_allclose(q_new, q_old, rtol=0.0, atol=1e-9, err_msg=received_s)

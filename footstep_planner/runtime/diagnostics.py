@@ -40,6 +40,7 @@ class RuntimeDiagnostics:
     replan_latency_s: float
     stale_samples: int
     kept_running: int
+    least_bad_sent: int
     echo_missing: int
     replan_reasons: dict[str, int]
     _echoes_seen: bool
@@ -79,6 +80,7 @@ class RuntimeDiagnostics:
                 'output_delay_estimate_s': self.output_delay.estimate_s,
                 'output_delay': self.output_delay.summary_ms(), 'probes_sent': self.probes_sent,
                 'stale_samples': self.stale_samples, 'kept_running': self.kept_running,
+                'least_bad_sent': self.least_bad_sent,
                 'echo_missing': self.echo_missing, 'echoes_seen': self._echoes_seen,
                 'replan_reasons': dict(self.replan_reasons),
                 'input_problem': self._input_problem,
@@ -112,6 +114,7 @@ class RuntimeDiagnostics:
                            for q in ('p50', 'p99', 'max')})
         values.update({'stale_samples': str(d['stale_samples']),
                        'kept_running': str(d['kept_running']),
+                       'least_bad_sent': str(d['least_bad_sent']),
                        'echo_missing': str(d['echo_missing']),
                        'output_delay_estimate_ms': f"{d['output_delay_estimate_s'] * 1e3:.2f}"})
         od = d['output_delay']

@@ -15,8 +15,8 @@ robot's clock. Each ``tick(now_s)``:
    ZMP and forces of its stamp (``input_judging``);
 3. on a trigger predicts the state at the time the new command will act, plans from there
    and returns the first window of the whole-body trajectory; a replan whose first window
-   is infeasible leaves a feasible running plan in place, and with none running is tried
-   again with slower first steps, adopted only within the step limits (``replan_decision``);
+   is infeasible leaves a feasible running plan in place, and with none running the window
+   to send is chosen by a stated order, slower first steps first (``replan_decision``);
    the window is corrected within ``whole_body.window_max_iterations`` (the trigger tick's
    budget), and the next tick sends it again corrected to the full cap, before it acts;
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
@@ -132,6 +132,8 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self.probes_sent = 0
         self.stale_samples = 0          # COM samples refused for planning: too old
         self.kept_running = 0           # infeasible replans that left the running plan
+        self.least_bad_sent = 0         # infeasible windows sent: nothing feasible ran
+        self._least_bad = False         # the running plan streams a least-bad trajectory
         self.echo_missing = 0           # new plans whose echo did not come in time
         self.replan_reasons = {}        # trigger reason -> count
         self._echoes_seen = False
@@ -169,6 +171,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self.planner.reset()
         self.plan = self.joint_plan = self._job = self._sent_plan = None
         self._refine_plan = None
+        self._least_bad = False
         self._judge_from_s, self._awaiting = -math.inf, None
         self._pending = []
         self._footsteps_due = None

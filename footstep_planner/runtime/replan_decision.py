@@ -81,8 +81,8 @@ class ReplanDecision:
     #: first windows sent although infeasible (the least bad; see ``_replan``), and whether
     #: the running plan was sent as the least bad there was (``_adopt``): class defaults,
     #: each runtime counts its own
-    least_bad_sent = 0
-    _least_bad = False
+    least_bad_sent: int
+    _least_bad: bool
     replan_reasons: dict[str, int]
     recorded_act_times: dict[int, float]
     _builder: ma.TrajectoryBuilder
