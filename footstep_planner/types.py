@@ -14,6 +14,7 @@ x forward, y left, z up (REP-103). Soles: ``l_sole`` / ``r_sole`` (REP-120).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 
@@ -46,6 +47,8 @@ class RecoveryPlan:
     ``left_sole`` / ``right_sole`` (N, 3) sole positions (m) including swing height;
     ``left_contact`` / ``right_contact`` (N,) bool. ``cost`` is the peak COM-to-foot
     relative acceleration (m/s^2) plus penalties; ``evaluations`` counts cost evaluations.
+    ``lift_off_s`` (s): when the foot already in the air at ``t0_s`` left the floor, NaN
+    when none was (or it is not known).
     """
 
     t0_s: float
@@ -64,6 +67,7 @@ class RecoveryPlan:
     feasible: bool
     reason: str = ''
     params: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    lift_off_s: float = math.nan
 
     @property
     def n_samples(self) -> int:

@@ -34,7 +34,8 @@ import math
 from footstep_planner.optimizer import problem as pb
 from footstep_planner.optimizer.steps import (landing_samples, second_step, step_positions,
                                               third_step, zmp_reference)
-from footstep_planner.optimizer.swing import sole_trajectories
+from footstep_planner.optimizer.swing import (accel_coefficients, airborne_swing, poly4,
+                                              sole_trajectories)
 import numba
 import numpy as np
 
@@ -209,6 +210,64 @@ def _double_support_start(prob, xil, hip_a, w2):
 
 
 @numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
+def _air_phase(prob, k0, k_end, q, xi_end, e, hip_fy, swing, w2, peaks):
+    """
+    Sample k0 .. k_end-1 with constant ZMP ``q`` (m) while foot A is still in the air.
+
+    The stance foot B (its hip offset ``hip_fy``) carries the reach; A accelerates as the
+    polynomials ``swing = (1 / k1, ax, ay, az)`` (m/s^2 in tau = k / k1, ``swing.
+    airborne_swing``). ``e``, ``xi_end`` and ``peaks`` as in ``_segment`` (eq. 28 per
+    segment). Returns the eta error at k_end and the updated peaks.
+    """
+    n = int(prob[pb.N_SAMPLES])
+    m = k_end - k0
+    _, o_mu, o_rev_n, _ = pb.table_offsets(n)
+    o_rev = o_rev_n + n - m                    # rho^(m - j) at o_rev + j
+    half_w2 = 0.5 * w2
+    kx, ky = half_w2 * (xi_end[0] - q[0]), half_w2 * (xi_end[1] - q[1])
+    fx_e, fy_e = half_w2 * e[0], half_w2 * e[1]
+    rx = q[0] - prob[pb.BX]
+    ry = q[1] + hip_fy - prob[pb.BY]
+    inv_k1, cx, cy, cz = swing
+    acc2, reach2 = peaks
+    for j in range(m):
+        r = prob[o_rev + j]
+        g = prob[o_mu + j]
+        acx = kx * r + fx_e * g           # COM acceleration of the LIPM (m/s^2)
+        acy = ky * r + fy_e * g
+        tau = (k0 + j) * inv_k1
+        bx = acx - poly4(cx, tau)         # the airborne foot relative to the COM
+        by = acy - poly4(cy, tau)
+        bz = poly4(cz, tau)
+        acc2 = max(acc2, acx * acx + acy * acy, bx * bx + by * by + bz * bz)
+        hx = rx + acx / w2                # stance hip over the stance ankle (m)
+        hy = ry + acy / w2
+        reach2 = max(reach2, hx * hx + hy * hy)
+    g = prob[o_mu + m]
+    return (e[0] * g, e[1] * g), (acc2, reach2)
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
+def _airborne_first_step(prob, p1, k1, xil, xi1, hip_a, w2):
+    """
+    Sample 0 .. k1-1 when foot A is in the air at the replan: it lands on P1 at ``k1``.
+
+    ZMP at p0 for samples 0, 1 and on the stance foot B from LIFT_SAMPLE (the reference
+    is unchanged); only B is on the floor. Returns eta - B at k1 and the peaks.
+    """
+    dur = k1 * prob[pb.DT]
+    cx, cy, cz = airborne_swing(prob, p1[0], p1[1], k1)
+    swing = (1.0 / k1, accel_coefficients(cx, dur), accel_coefficients(cy, dur),
+             accel_coefficients(cz, dur))
+    p0 = (prob[pb.P0X], prob[pb.P0Y])
+    b = (prob[pb.BX], prob[pb.BY])
+    e = (prob[pb.ETA0X] - p0[0], prob[pb.ETA0Y] - p0[1])
+    e, peaks = _air_phase(prob, 0, pb.LIFT_SAMPLE, p0, xil, e, -hip_a, swing, w2, (0.0, 0.0))
+    e = (e[0] + (p0[0] - b[0]), e[1] + (p0[1] - b[1]))
+    return _air_phase(prob, pb.LIFT_SAMPLE, k1, b, xi1, e, -hip_a, swing, w2, peaks)
+
+
+@numba.njit(cache=True, nogil=True, fastmath=FAST, inline='always')
 def _after_third_landing(prob, e, c, p2, p3, k3, hip_a, w2, peaks):
     """
     Return the peaks including the third landing and the horizon's last sample.
@@ -277,12 +336,15 @@ def evaluate_parts(z, prob):
     w2 = prob[pb.OMEGA] * prob[pb.OMEGA]
     r_sw = prob[pb.RHO_POW + nsw]
     xil, xi1, xi2 = _xi_at_landings(prob, p1, p2, c, k1)
-    e, peaks = _double_support_start(prob, xil, hip_a, w2)
     # A swings to P1 over B, B to P2 over P1, A from P1 to P3 over P2; at each change of
     # support the convergent component's error moves to the new ZMP
-    e = (e[0] + (prob[pb.P0X] - b[0]), e[1] + (prob[pb.P0Y] - b[1]))
-    e, peaks = _step_phase(prob, k_lift, k1, b, xi1, e, prob[pb.RHO_POW + k1 - k_lift],
-                           -hip_a, a, p1, w2, peaks)
+    if prob[pb.AIR] != 0.0:
+        e, peaks = _airborne_first_step(prob, p1, k1, xil, xi1, hip_a, w2)
+    else:
+        e, peaks = _double_support_start(prob, xil, hip_a, w2)
+        e = (e[0] + (prob[pb.P0X] - b[0]), e[1] + (prob[pb.P0Y] - b[1]))
+        e, peaks = _step_phase(prob, k_lift, k1, b, xi1, e, prob[pb.RHO_POW + k1 - k_lift],
+                               -hip_a, a, p1, w2, peaks)
     e = (e[0] + (b[0] - p1[0]), e[1] + (b[1] - p1[1]))
     e, peaks = _step_phase(prob, k1, k2, p1, xi2, e, r_sw, hip_a, b, p2, w2, peaks)
     e = (e[0] + (p1[0] - p2[0]), e[1] + (p1[1] - p2[1]))

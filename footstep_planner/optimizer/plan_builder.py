@@ -20,7 +20,7 @@ from __future__ import annotations
 from footstep_planner.lipm.singular_lq import com_kernel
 from footstep_planner.optimizer import problem as pb
 from footstep_planner.optimizer.steps import step_positions
-from footstep_planner.optimizer.swing import fill_swing
+from footstep_planner.optimizer.swing import fill_first_swing, fill_swing
 from footstep_planner.types import Footstep, RecoveryPlan
 import numba
 import numpy as np
@@ -95,8 +95,7 @@ def step_plan_arrays(prob, x1, y1, x2, y2, x3, y3, k1, k2, k3, n_out, origin_x, 
     a_pos, b_pos, acc = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
     a_contact = np.empty(n, dtype=np.bool_)
     b_contact = np.empty(n, dtype=np.bool_)
-    fill_swing(a_pos, acc, a_contact, prob[pb.AX], prob[pb.AY], x1, y1, pb.LIFT_SAMPLE, k1,
-               dt, h, 0, k2)
+    fill_first_swing(prob, a_pos, acc, a_contact, x1, y1, k1, k2)
     fill_swing(a_pos, acc, a_contact, x1, y1, x3, y3, k2, k3, dt, h, k2, n)
     fill_swing(b_pos, acc, b_contact, prob[pb.BX], prob[pb.BY], x2, y2, k1, k2, dt, h, 0, n)
     for k in range(n):

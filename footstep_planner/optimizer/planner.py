@@ -37,6 +37,10 @@ __all__ = ['FootPlacementPlanner', 'PlannerState', 'PLANNER_PARAMS']
 
 MAX_ABS_VELOCITY_MPS = 100.0   # beyond this a "measurement" is a fault, not a push
 MAX_SPAN_M = 100.0             # largest plausible distance between COM, ZMP and soles
+MAX_FOOT_SPEED_MPS = 20.0      # beyond this an airborne foot's velocity is a fault
+SWING_HEIGHT_RANGE_M = (-0.02, 1.0)  # plausible heights of an airborne sole
+MAX_SWING_TIME_S = 10.0        # longest plausible time a foot has been in the air
+SOLE_MATCH_M = 1e-6            # the airborne sole and swing_pos name one point
 
 
 @dataclass(frozen=True)
@@ -45,7 +49,11 @@ class PlannerState:
     Measured state of the robot, in the world frame.
 
     ZMP, COM (m), COM velocity (m/s), soles (m), ``time_s`` (s) on the clock the plan will
-    use, and which feet are on the floor.
+    use, and which feet are on the floor. With one foot in the air, ``swing_pos`` (x, y, z)
+    m and ``swing_vel`` (m/s) are where that foot is and how it moves (its sole's (x, y)
+    is the same point), and ``lift_off_s`` (s) when it left the floor: a replan then moves
+    its landing instead of putting it back on the floor. None: not known (the foot lifts
+    again from its sole with zero velocity, as before a swing).
     """
 
     zmp: tuple
@@ -56,6 +64,9 @@ class PlannerState:
     time_s: float
     left_contact: bool = True
     right_contact: bool = True
+    swing_pos: tuple | None = None
+    swing_vel: tuple | None = None
+    lift_off_s: float | None = None
 
     def validated(self) -> 'PlannerState':
         """
@@ -66,7 +77,7 @@ class PlannerState:
         """
         if getattr(self, '_checked', False):
             return self
-        vals = {}
+        vals: dict = {}
         for name in ('zmp', 'com', 'com_vel', 'left_sole', 'right_sole'):
             raw = getattr(self, name)
             # the runtime's per-tick state: plain float pairs, checked without numpy (design
@@ -102,10 +113,60 @@ class PlannerState:
             if math.hypot(vals[name][0] - ref[0], vals[name][1] - ref[1]) > MAX_SPAN_M:
                 raise InputError(f'PlannerState.{name} is more than {MAX_SPAN_M} m from '
                                  'the COM: not a plausible measurement')
-        out = PlannerState(time_s=t, left_contact=bool(self.left_contact),
-                           right_contact=bool(self.right_contact), **vals)
+        left_c, right_c = bool(self.left_contact), bool(self.right_contact)
+        airborne = (None if left_c == right_c else
+                    vals['left_sole'] if right_c else vals['right_sole'])
+        swing = self._validated_swing(airborne, t)
+        out = PlannerState(time_s=t, left_contact=left_c, right_contact=right_c, **vals,
+                           **swing)
         object.__setattr__(out, '_checked', True)
         return out
+
+    def _validated_swing(self, airborne_sole, time_s: float) -> dict:
+        """
+        Return the checked swing fields (plain floats); InputError naming a bad one.
+
+        ``airborne_sole``: (x, y) m of the one foot in the air, None when none or both are.
+        """
+        out: dict = {'swing_pos': None, 'swing_vel': None, 'lift_off_s': None}
+        if self.lift_off_s is not None:
+            lift = _finite_floats('lift_off_s', self.lift_off_s, 1)[0]
+            if not time_s - MAX_SWING_TIME_S <= lift <= time_s:
+                raise InputError(f'PlannerState.lift_off_s {lift} is not within '
+                                 f'{MAX_SWING_TIME_S} s before time_s {time_s}')
+            out['lift_off_s'] = lift
+        if self.swing_pos is None:
+            if self.swing_vel is not None:
+                raise InputError('PlannerState.swing_vel is given without swing_pos')
+            return out
+        if airborne_sole is None:
+            raise InputError('PlannerState.swing_pos is given but not exactly one foot is '
+                             'in the air')
+        pos = _finite_floats('swing_pos', self.swing_pos, 3)
+        if math.hypot(pos[0] - airborne_sole[0], pos[1] - airborne_sole[1]) > SOLE_MATCH_M:
+            raise InputError(f'PlannerState.swing_pos {pos} is not above the airborne '
+                             f'sole {airborne_sole}')
+        if not SWING_HEIGHT_RANGE_M[0] <= pos[2] <= SWING_HEIGHT_RANGE_M[1]:
+            raise InputError(f'PlannerState.swing_pos height {pos[2]} m is outside '
+                             f'{SWING_HEIGHT_RANGE_M} m: not a plausible measurement')
+        vel = (0.0, 0.0, 0.0) if self.swing_vel is None else \
+            _finite_floats('swing_vel', self.swing_vel, 3)
+        if math.sqrt(sum(v * v for v in vel)) > MAX_FOOT_SPEED_MPS:
+            raise InputError(f'PlannerState.swing_vel {vel} exceeds {MAX_FOOT_SPEED_MPS} '
+                             'm/s: not a plausible measurement')
+        out['swing_pos'], out['swing_vel'] = pos, vel
+        return out
+
+
+def _finite_floats(name: str, raw, size: int) -> tuple:
+    """Return ``raw`` as ``size`` plain floats; InputError naming PlannerState.``name``."""
+    try:
+        arr = np.asarray(raw, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise InputError(f'PlannerState.{name} must be {size} numbers, got {raw!r}') from None
+    if arr.size != size or not np.all(np.isfinite(arr)):
+        raise InputError(f'PlannerState.{name} must be {size} finite numbers, got {raw!r}')
+    return tuple(float(v) for v in arr)
 
 
 class FootPlacementPlanner:
@@ -184,10 +245,16 @@ class FootPlacementPlanner:
         t_min = p['planner.first_step_time_min_swinging_s' if swinging
                   else 'planner.first_step_time_min_s']
         t_max = p['planner.first_step_time_max_s']
-        if first_step_time_min_s is not None:
-            t_min = min(max(t_min, float(first_step_time_min_s)), 0.9 * t_max)
+        later = [] if first_step_time_min_s is None else [float(first_step_time_min_s)]
+        if s.swing_pos is not None and s.lift_off_s is not None:
+            # the swing lasts at least swing_time_min_s from its lift-off
+            later.append(s.lift_off_s + p['planner.swing_time_min_s'] - s.time_s)
+        if later:
+            t_min = min(max(t_min, *later), 0.9 * t_max)
+        swing = (None if s.swing_pos is None or s.swing_vel is None
+                 else (s.swing_pos[2],) + s.swing_vel)
         pb.set_state(self.problem, local(s.zmp), local(xi), local(eta), local(sole_a),
-                     (0.0, 0.0), side == 'left', t_min, t_max)
+                     (0.0, 0.0), side == 'left', t_min, t_max, swing)
         lo, hi = search_box(self.problem, p['planner.search_margin_fraction'])
         return s, side, origin, lo, hi
 
@@ -263,6 +330,8 @@ class FootPlacementPlanner:
             com0 = (s.com[0] - origin[0], s.com[1] - origin[1])
             plan = build_step_plan(self.problem, z, self.lq, s.time_s, self.n_out, side,
                                    origin, f, count, feasible, reason, com0, s.com_vel)
+            if s.swing_pos is not None:
+                plan.lift_off_s = s.time_s if s.lift_off_s is None else s.lift_off_s
         self.last_plan = plan
         self.trigger.plan_started(plan)
         return plan

@@ -35,7 +35,11 @@ PEN_OFF, PEN_GAIN = 22, 23
 REACH = 24               # leg reach (m)
 HLEG2 = 25               # (hip-to-ankle height)^2 (m^2)
 T1_MIN, T1_MAX = 26, 27  # allowed first landing time after the replan (s)
-HEADER = 28
+# foot A already in the air (``set_state``'s ``swing``): 1.0 when it is, else 0.0 (A then
+# lifts from AX, AY at LIFT_SAMPLE); its height (m) and velocity (m/s) at sample 0
+AIR = 28
+AZ, AVX, AVY, AVZ = 29, 30, 31, 32
+HEADER = 33
 #: section IV: p_ref_0 = p_ref_1 = p0, the first step's swing starts at sample 2 (a fixed
 #: part of the formulation, not a parameter: eq. 30's rho^2 term in ``steps`` assumes it)
 LIFT_SAMPLE = 2
@@ -109,9 +113,20 @@ def new_problem(params: dict, omega: float, lam: float, mu: float) -> np.ndarray
 
 
 def set_state(prob: np.ndarray, zmp, xi, eta, sole_a, sole_b, a_is_left: bool,
-              t1_min_s: float = 0.0, t1_max_s: float = 1e9) -> None:
-    """Write the measured state of one replan into ``prob`` in place."""
+              t1_min_s: float = 0.0, t1_max_s: float = 1e9, swing=None) -> None:
+    """
+    Write the measured state of one replan into ``prob`` in place.
+
+    ``swing``: None when foot A is on the floor, else its height (m) and velocity (m/s)
+    ``(z, vx, vy, vz)``: its first swing then continues from ``sole_a`` at sample 0
+    (``swing.fill_first_swing``).
+    """
     prob[T1_MIN], prob[T1_MAX] = t1_min_s, t1_max_s
+    if swing is None:
+        prob[AIR], prob[AZ], prob[AVX], prob[AVY], prob[AVZ] = 0.0, 0.0, 0.0, 0.0, 0.0
+    else:
+        prob[AIR] = 1.0
+        prob[AZ], prob[AVX], prob[AVY], prob[AVZ] = swing
     prob[P0X], prob[P0Y] = zmp[0], zmp[1]
     prob[XI0X], prob[XI0Y] = xi[0], xi[1]
     prob[ETA0X], prob[ETA0Y] = eta[0], eta[1]

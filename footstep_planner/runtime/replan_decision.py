@@ -24,6 +24,7 @@ from typing import Callable, TYPE_CHECKING
 
 from footstep_planner.lipm.prediction import command_zmp_pieces, lipm_forward
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+from footstep_planner.optimizer.swing import sole_state_at
 from footstep_planner.timing.latency import OutputDelay, stamp_key
 from footstep_planner.types import DecisionRecord, JointPlan, RecoveryPlan
 from footstep_planner.whole_body.generator import WholeBodyGenerator
@@ -99,7 +100,10 @@ class ReplanDecision:
         Return ``state`` run forward to ``t_exec_s`` (s, robot clock) under the command followed.
 
         The LIPM runs over the ZMP the robot is commanded (``lipm.prediction``); the soles
-        and contacts are where the running plan has them at ``t_exec_s``.
+        and contacts are where the running plan has them at ``t_exec_s``, and a foot the
+        plan has in the air then continues its swing: its position (with height) and
+        velocity from the plan's sole samples (``swing.sole_state_at``), its lift-off time
+        from the plan's contacts.
         """
         plan = self.plan if self.planner.trigger.following else None
         command = None if plan is None else (plan.t0_s, plan.dt_s, plan.zmp_ref)
@@ -110,14 +114,30 @@ class ReplanDecision:
         zmp = pieces[-1][0]
         left, right = state.left_sole, state.right_sole
         contacts = (state.left_contact, state.right_contact)
+        swing: dict = {}
         if plan is not None:
             k = min(max(int((t_exec_s - plan.t0_s) / plan.dt_s), 0), plan.n_samples - 1)
             left = (float(plan.left_sole[k, 0]), float(plan.left_sole[k, 1]))
             right = (float(plan.right_sole[k, 0]), float(plan.right_sole[k, 1]))
             contacts = (bool(plan.left_contact[k]), bool(plan.right_contact[k]))
+            if contacts[0] != contacts[1]:
+                sole, flags = ((plan.left_sole, plan.left_contact) if contacts[1]
+                               else (plan.right_sole, plan.right_contact))
+                pos, v = sole_state_at(sole, t_exec_s - plan.t0_s, plan.dt_s)
+                down = np.flatnonzero(flags[:k + 1])
+                lift = (plan.t0_s + plan.dt_s * int(down[-1]) if down.size else
+                        plan.lift_off_s if math.isfinite(plan.lift_off_s) else plan.t0_s)
+                swing = {'swing_pos': tuple(float(x) for x in pos),
+                         'swing_vel': tuple(float(x) for x in v),
+                         'lift_off_s': min(lift, t_exec_s)}
+                if contacts[1]:
+                    left = swing['swing_pos'][:2]
+                else:
+                    right = swing['swing_pos'][:2]
         return PlannerState(zmp=(float(zmp[0]), float(zmp[1])), com=com, com_vel=vel,
                             left_sole=left, right_sole=right, time_s=t_exec_s,
-                            left_contact=contacts[0], right_contact=contacts[1]).validated()
+                            left_contact=contacts[0], right_contact=contacts[1],
+                            **swing).validated()
 
     def _replan(self, state, now_r, res, t_start) -> None:
         """
