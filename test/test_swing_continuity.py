@@ -52,10 +52,29 @@ def cycloid_state(plan, t_s):
     return first.side, pos, vel
 
 
-def predicted(state, plan, t_exec_s):
-    """``ReplanDecision.predicted_state`` of a runtime following ``plan``."""
-    runtime = SimpleNamespace(plan=plan, planner=SimpleNamespace(
-        trigger=SimpleNamespace(following=True), omega=PLANNER.omega))
+def at_time(plan, values, t_s):
+    """Return ``values`` (N, d) sampled like ``plan``, linearly interpolated at ``t_s``."""
+    u = (t_s - plan.t0_s) / plan.dt_s
+    k, f = int(u), u - int(u)
+    return (1 - f) * values[k] + f * values[k + 1]
+
+
+def predicted(state, plan, t_exec_s, command=None):
+    """
+    ``ReplanDecision.predicted_state`` of a runtime following ``plan``.
+
+    ``command``: the WholeBodyPlan the robot executes (the trigger's reference), else the
+    plan itself.
+    """
+    com, vel = (plan.com, plan.com_vel) if command is None else \
+        (command.com_multilink, command.com_vel_multilink)
+
+    def reference_state(t_s):
+        return at_time(plan, com, t_s), at_time(plan, vel, t_s)
+
+    trigger = SimpleNamespace(following=True, reference_state=reference_state)
+    runtime = SimpleNamespace(plan=plan, planner=SimpleNamespace(trigger=trigger,
+                                                                 omega=PLANNER.omega))
     return ReplanDecision.predicted_state(runtime, state, t_exec_s)
 
 
@@ -120,7 +139,7 @@ def test_the_first_window_of_a_mid_swing_replan_starts_at_the_running_joints(aft
     running = gen.full(plan)
     t_exec = T0_S + after_s
     # sampled a tick plus the act margin before the act time, as the runtime does
-    ahead = predicted(measured_state(plan, running, t_exec - 0.006), plan, t_exec)
+    ahead = predicted(measured_state(plan, running, t_exec - 0.006), plan, t_exec, running)
     feasible, dq, dqd = first_window_jump(gen, plan, running, ahead, t_exec)
     assert feasible
     # the reference: the same replan with the swing restarted from the floor (no swing state)

@@ -134,6 +134,12 @@ class ReplanDecision:
                     left = swing['swing_pos'][:2]
                 else:
                     right = swing['swing_pos'][:2]
+                # the measured COM velocity holds the swing leg's momentum, which the
+                # whole body adds again on top of the point mass's: take out the running
+                # command's part of it
+                ref_vel = self.planner.trigger.reference_state(t_exec_s)[1]
+                vel = (vel[0] - (float(ref_vel[0]) - float(plan.com_vel[k, 0])),
+                       vel[1] - (float(ref_vel[1]) - float(plan.com_vel[k, 1])))
         return PlannerState(zmp=(float(zmp[0]), float(zmp[1])), com=com, com_vel=vel,
                             left_sole=left, right_sole=right, time_s=t_exec_s,
                             left_contact=contacts[0], right_contact=contacts[1],
