@@ -20,7 +20,7 @@ footstep_planner:
       first_step_time_min_s: 0.15
       first_step_time_max_s: 0.5
       first_step_time_min_swinging_s: 0.05
-      swing_time_min_s: 0.25
+      swing_time_min_s: 0.2
       first_foot_deadband_m: 0.005
       zero_step_margin_m: 0.03
       search_margin_fraction: 0.25

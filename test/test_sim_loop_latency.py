@@ -121,9 +121,6 @@ def test_the_papers_push_is_recovered_despite_latency(input_delay_s, output_dela
     assert out['replans'] <= MAX_REPLANS, out
 
 
-@pytest.mark.xfail(strict=True, reason='4 of 8 recovered: the sideways pushes ask for steps '
-                   'past the width limit, and their least-bad mid-swing plans are adopted '
-                   '(doc/design/swing_state.md)')
 def test_a_second_push_is_recovered_in_at_least_7_of_8_cases():
     cases = {(d, gap): run_pushes(second_push(d, gap))
              for d in ('forward', 'sideways') for gap in SECOND_PUSH_GAPS_S}

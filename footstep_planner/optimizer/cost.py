@@ -214,10 +214,9 @@ def _air_phase(prob, k0, k_end, q, xi_end, e, hip_fy, swing, w2, peaks):
     """
     Sample k0 .. k_end-1 with constant ZMP ``q`` (m) while foot A is still in the air.
 
-    The stance foot B (its hip offset ``hip_fy``) carries the reach; A accelerates as the
-    polynomials ``swing = (1 / k1, ax, ay, az)`` (m/s^2 in tau = k / k1, ``swing.
-    airborne_swing``). ``e``, ``xi_end`` and ``peaks`` as in ``_segment`` (eq. 28 per
-    segment). Returns the eta error at k_end and the updated peaks.
+    Only the stance foot B (hip offset ``hip_fy``) reaches; A accelerates as ``swing = (1 /
+    k1, ax, ay, az)``, polynomials (m/s^2) in tau = k / k1 (``swing.airborne_swing``);
+    ``e``, ``xi_end``, ``peaks`` and the return value as in ``_segment`` (eq. 28).
     """
     n = int(prob[pb.N_SAMPLES])
     m = k_end - k0
@@ -226,13 +225,11 @@ def _air_phase(prob, k0, k_end, q, xi_end, e, hip_fy, swing, w2, peaks):
     half_w2 = 0.5 * w2
     kx, ky = half_w2 * (xi_end[0] - q[0]), half_w2 * (xi_end[1] - q[1])
     fx_e, fy_e = half_w2 * e[0], half_w2 * e[1]
-    rx = q[0] - prob[pb.BX]
-    ry = q[1] + hip_fy - prob[pb.BY]
+    rx, ry = q[0] - prob[pb.BX], q[1] + hip_fy - prob[pb.BY]
     inv_k1, cx, cy, cz = swing
     acc2, reach2 = peaks
     for j in range(m):
-        r = prob[o_rev + j]
-        g = prob[o_mu + j]
+        r, g = prob[o_rev + j], prob[o_mu + j]
         acx = kx * r + fx_e * g           # COM acceleration of the LIPM (m/s^2)
         acy = ky * r + fy_e * g
         tau = (k0 + j) * inv_k1
@@ -252,8 +249,8 @@ def _airborne_first_step(prob, p1, k1, xil, xi1, hip_a, w2):
     """
     Sample 0 .. k1-1 when foot A is in the air at the replan: it lands on P1 at ``k1``.
 
-    ZMP at p0 for samples 0, 1 and on the stance foot B from LIFT_SAMPLE (the reference
-    is unchanged); only B is on the floor. Returns eta - B at k1 and the peaks.
+    ZMP at p0, then on B from LIFT_SAMPLE (as without a swing state); returns eta - B at
+    k1 and the peaks.
     """
     dur = k1 * prob[pb.DT]
     cx, cy, cz = airborne_swing(prob, p1[0], p1[1], k1)

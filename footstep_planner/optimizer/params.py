@@ -42,7 +42,7 @@ OPTIMIZER_PARAMS = (
     ParamSpec('planner.first_step_time_min_swinging_s', 0.05,
               'earliest first landing when the stepping foot is already in the air (s)',
               min=0.015, max=2.0),
-    ParamSpec('planner.swing_time_min_s', 0.25,
+    ParamSpec('planner.swing_time_min_s', 0.2,
               'an airborne foot lands no earlier than this after its lift-off (s)',
               min=0.0, max=2.0),
     ParamSpec('planner.first_foot_deadband_m', 0.005,

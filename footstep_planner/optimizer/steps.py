@@ -95,9 +95,7 @@ def search_box(prob: np.ndarray, margin_fraction: float = 0.0):
     The first step lies within the step length and width limits around the stance foot B,
     on A's side of it, landing within the state's window ``prob[T1_MIN] .. prob[T1_MAX]``
     (``set_state``). ``margin_fraction`` widens each side by that fraction of its range, so
-    that DIRECT's first samples fall on the limits (design note, "params (optimizer)"),
-    except below the earliest landing of a foot already in the air: landing sooner would
-    squeeze the rest of its swing into a few samples.
+    that DIRECT's first samples fall on the limits (design note, "params (optimizer)").
     """
     bx, by, sgn = prob[pb.BX], prob[pb.BY], prob[pb.SGN]
     length = prob[pb.L_MAX]
@@ -106,10 +104,7 @@ def search_box(prob: np.ndarray, margin_fraction: float = 0.0):
     lo = np.array([bx - length, min(y_a, y_b), prob[pb.T1_MIN]])
     hi = np.array([bx + length, max(y_a, y_b), prob[pb.T1_MAX]])
     pad = margin_fraction * (hi - lo)
-    lo, hi = lo - pad, hi + pad
-    if prob[pb.AIR] != 0.0:
-        lo[2] = prob[pb.T1_MIN]
-    return lo, hi
+    return lo - pad, hi + pad
 
 
 def step_positions(prob: np.ndarray, z) -> tuple:
