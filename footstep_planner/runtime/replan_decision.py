@@ -111,14 +111,15 @@ class ReplanDecision:
         """
         Return ``state`` run forward to ``t_exec_s`` (s, robot clock) under the command followed.
 
-        The LIPM runs over the ZMP the robot is commanded (``lipm.prediction``); the soles
-        and contacts are where the running plan has them at ``t_exec_s``, and a foot the
-        plan has in the air then continues its swing if that plan was sent (the robot
-        executes it): its position (with height) and
+        The LIPM runs over the ZMP the robot is commanded (``lipm.prediction``) by the
+        plan whose trajectory it executes (the last one sent); the soles and contacts are
+        where that plan has them at ``t_exec_s``, and a foot it has in the air then
+        continues its swing: its position (with height) and
         velocity from the plan's sole samples (``swing.sole_state_at``), its lift-off time
         from the plan's contacts.
         """
-        plan = self.plan if self.planner.trigger.following else None
+        # the plan the robot executes: an adopted plan whose window was not sent moved nothing
+        plan = self._sent_plan if self.planner.trigger.following else None
         command = None if plan is None else (plan.t0_s, plan.dt_s, plan.zmp_ref)
         pieces = command_zmp_pieces(state.zmp, state.time_s, t_exec_s, command)
         if not pieces:
@@ -133,7 +134,7 @@ class ReplanDecision:
             left = (float(plan.left_sole[k, 0]), float(plan.left_sole[k, 1]))
             right = (float(plan.right_sole[k, 0]), float(plan.right_sole[k, 1]))
             contacts = (bool(plan.left_contact[k]), bool(plan.right_contact[k]))
-            if contacts[0] != contacts[1] and self._sent_plan is plan:
+            if contacts[0] != contacts[1]:
                 sole, flags = ((plan.left_sole, plan.left_contact) if contacts[1]
                                else (plan.right_sole, plan.right_contact))
                 pos, v = sole_state_at(sole, t_exec_s - plan.t0_s, plan.dt_s)
