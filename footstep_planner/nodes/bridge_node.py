@@ -195,17 +195,16 @@ def main(args=None) -> int:
     """
     Run the bridge until SIGINT or SIGTERM: exit code 0 (1 for a bad parameter or driver).
 
-    The signals are ours, not rclpy's: see ``footstep_planner.nodes.shutdown``. A signal during
-    construction is only noted (so the driver, once made, is closed by ``destroy_node``) and the
-    bridge then stops without spinning.
+    The signals are ours, not rclpy's, and only end the spin (``footstep_planner.nodes.
+    shutdown``): a signal during construction is noted, the driver, once made, is closed by
+    ``destroy_node``, and the bridge then stops without spinning.
     """
     from footstep_planner.nodes.shutdown import init_ros, spin_until_stopped
-    node = None
+    node = stop = None
     status = 0
     try:
         stop = init_ros(args)
-        with stop.deferred():
-            node = Hrp3lBridgeNode()
+        node = Hrp3lBridgeNode()
         spin_until_stopped(node, stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -213,6 +212,8 @@ def main(args=None) -> int:
         print(f'{NODE_NAME}: {exc}', file=sys.stderr)
         status = 1
     finally:
+        if stop is not None:
+            stop.stopping()  # nothing interrupts the clean-up
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

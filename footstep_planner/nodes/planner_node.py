@@ -26,6 +26,7 @@ sample planned from), ``/diagnostics``. All names are remappable.
 """
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 
@@ -114,13 +115,15 @@ class PolledInputs:
 class FootstepPlannerNode(Node):
     """Inputs -> PlannerRuntime.tick every ``node.tick_period_s`` -> publications."""
 
-    def __init__(self):
+    def __init__(self, warm_up_guard=contextlib.nullcontext):
+        # warm_up_guard(): the context the warm-up runs in (main: a stop signal may end it)
         super().__init__('footstep_planner')
         self._specs = all_param_specs()
         self._values = declare_from_specs(self, self._specs)
         self.runtime = PlannerRuntime(self._values)
         t0 = time.perf_counter()
-        self.runtime.warm_up()  # compile every hot path before the first tick
+        with warm_up_guard():
+            self.runtime.warm_up()  # compile every hot path before the first tick
         self.get_logger().info(f'warm-up done in {time.perf_counter() - t0:.2f} s')
         self.add_on_set_parameters_callback(validating_callback(self._specs, self._apply))
 
@@ -178,13 +181,14 @@ def main(args=None):
     """
     Run the node until SIGINT or SIGTERM (exit code 0; 2 for a bad parameter).
 
-    The signals are ours, not rclpy's: see ``footstep_planner.nodes.shutdown`` for why.
+    The signals are ours, not rclpy's, and only end the spin (``footstep_planner.nodes.
+    shutdown``), except during the warm-up (seconds of numba and numpy), which they interrupt.
     """
     from footstep_planner.nodes.shutdown import init_ros, spin_until_stopped
-    node = None
+    node = stop = None
     try:
         stop = init_ros(args)
-        node = FootstepPlannerNode()  # a signal during the warm-up (seconds) interrupts it
+        node = FootstepPlannerNode(warm_up_guard=stop.interruptible)
         spin_until_stopped(node, stop)
     except ConfigurationError as exc:
         print(f'footstep_planner: bad parameter: {exc}', file=sys.stderr)
@@ -192,6 +196,8 @@ def main(args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        if stop is not None:
+            stop.stopping()  # nothing interrupts the clean-up
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
