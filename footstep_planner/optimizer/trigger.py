@@ -19,14 +19,39 @@ When to replan (paper section V): a body shift trigger, then plan-following tole
   against the plan then fires on a robot that is on track, and each needless replan
   restarts a swing; against the command it measures what it should: a push or a tracking
   error (design note doc/design/optimizer_whole_body.md, "trigger").
+* A new command is compared from when the robot has it, not from when it was sent: with
+  ``await_arrival`` (the runtime sets it once the bridge echoes its trajectories) a command
+  passed to ``follow_command`` waits until :meth:`command_arrived` says when the bridge
+  took it; samples stamped before are still compared with the command before. Live, the
+  full trajectory replaced the first window 130-180 ms after the plan, 20-30 ms in flight
+  to the bridge, and the samples of that flight (the robot on the first window) were
+  judged against the full trajectory: the ~1-3 cm by which the two drift apart (they are
+  corrected apart) fired "off plan". Without an arrival within ``arrival_wait_s`` of its
+  sending it is taken from then on.
+* The reference is interpolated linearly between its frames (``dt_s`` apart, 5 ms), as
+  the bridge interpolates the trajectory the robot follows: held frame to frame, a DCM
+  moving at 2 m/s (the paper's push) is read up to 1 cm off at the end of each frame, a
+  robot on track seen off plan (design note doc/design/node_exits.md).
+* One disturbance, one replan: a replan that fired off plan and was not adopted (its first
+  window infeasible, the running plan kept: :meth:`restore`) leaves the same deviation, and
+  the next samples would fire again and again. After it the trigger fires only once the
+  deviation has grown by another ``plan_tolerance_m`` beyond the one that fired (a second
+  disturbance), or once it has come back within ``REARM_FRACTION`` of the tolerance (the
+  robot is on track again; a deviation hovering about the tolerance, as after the full
+  trajectory replaced the first window, is the same disturbance); a new plan clears this.
 * When a plan has been executed, its final COM becomes the new original position.
 """
 from __future__ import annotations
 
+from collections import deque
 import math
 from typing import Any
 
 from footstep_planner.optimizer.plan_builder import last_zmp_change
+
+#: after a replan that was not adopted, the trigger re-arms once the deviation is back within
+#: this share of ``plan_tolerance_m`` (hysteresis: one disturbance, one replan)
+REARM_FRACTION = 0.5
 
 
 class ReplanTrigger:
@@ -53,14 +78,37 @@ class ReplanTrigger:
         # (t0_s, dt_s, com (M, 2) m, com_vel (M, 2) m/s)
         self._reference: tuple[float, float, Any, Any] | None = None
         self.last_reason = ''       # why the last True of observe(): 'body shift' / 'off plan'
+        self.last_deviation_m = 0.0  # the deviation (m) of the last observe() while following
+        self._fired_m = 0.0          # the deviation (m) of the last 'off plan' firing
+        # after a replan that was not adopted, fire off plan only past this (m); 0: tolerance
+        self._refire_m = 0.0
+        # commands not yet at the robot: (t0_s, dt_s, com, com_vel, sent at s), oldest first
+        self.await_arrival = False
+        self.arrival_wait_s = 0.1
+        self._pending: deque = deque(maxlen=8)
+        # the command before the newest: compared with samples stamped before ``_from_s``
+        self._previous: tuple[float, float, Any, Any] | None = None
+        self._from_s = -math.inf
+        self._last_time_s = -math.inf   # the newest sample observed (s, robot clock)
 
     def snapshot(self) -> tuple:
         """Return the trigger's state, for :meth:`restore` (a replan that is not adopted)."""
-        return self.origin, self._plan_end_s, self._reference
+        return (self.origin, self._plan_end_s, self._reference, self._fired_m,
+                tuple(self._pending), self._previous, self._from_s)
 
     def restore(self, snapshot: tuple) -> None:
-        """Go back to a :meth:`snapshot`: the running plan is followed as before."""
-        self.origin, self._plan_end_s, self._reference = snapshot
+        """
+        Go back to a :meth:`snapshot`: the running plan is followed as before.
+
+        The replan was not adopted: the same disturbance fires again only once its
+        deviation has grown by ``plan_tolerance_m`` (module doc).
+        """
+        (self.origin, self._plan_end_s, self._reference, fired_m, pending, self._previous,
+         self._from_s) = snapshot
+        self._pending = deque(pending, maxlen=self._pending.maxlen)
+        self._fired_m = fired_m
+        if self._reference is not None and fired_m > 0.0:
+            self._refire_m = fired_m + self.plan_tolerance_m
 
     @property
     def following(self) -> bool:
@@ -71,6 +119,8 @@ class ReplanTrigger:
         """Forget the running plan; the next observed COM (or ``origin_xy``) is the origin."""
         self._plan_end_s = -math.inf
         self._reference = None
+        self._fired_m = self._refire_m = 0.0
+        self._forget_commands()
         self.origin = None if origin_xy is None else (float(origin_xy[0]), float(origin_xy[1]))
 
     def plan_started(self, plan) -> None:
@@ -81,6 +131,8 @@ class ReplanTrigger:
         robot.
         """
         self._reference = (plan.t0_s, plan.dt_s, plan.com, plan.com_vel)
+        self._fired_m = self._refire_m = 0.0
+        self._forget_commands()
         # the plan moves until its last ZMP change (the last landing, or a zero-step
         # plan's return to the centre)
         if plan.footsteps:
@@ -89,15 +141,46 @@ class ReplanTrigger:
             last = plan.t0_s + plan.dt_s * last_zmp_change(plan.zmp_ref)
         self._plan_end_s = last + self.settle_time_s
 
+    def _forget_commands(self) -> None:
+        self._pending.clear()
+        self._previous, self._from_s = None, -math.inf
+
     def follow_command(self, t0_s: float, dt_s: float, com, com_vel) -> None:
         """
-        Compare with the commanded motion from now on.
+        Compare with the commanded motion from now on (``await_arrival``: once it arrived).
 
         Its COM (M, 2) m and velocity (M, 2) m/s at ``t0_s + k dt_s`` (the multi-link COM of
         the joint trajectory the robot is executing); past its last frame the last one holds.
         """
-        if self.following:
-            self._reference = (float(t0_s), float(dt_s), com, com_vel)
+        if not self.following:
+            return
+        command = (float(t0_s), float(dt_s), com, com_vel)
+        if self.await_arrival:
+            self._pending.append(command + (self._last_time_s,))
+        else:
+            self._reference = command
+
+    def command_arrived(self, t0_s: float, stamp_s: float) -> None:
+        """
+        Say the bridge took the oldest pending command of plan ``t0_s`` at ``stamp_s`` (s).
+
+        Samples stamped from ``stamp_s`` on (robot clock) are compared with it. An echo of
+        another plan's command (sent before the running plan) changes nothing.
+        """
+        if self._pending and abs(self._pending[0][0] - t0_s) < 1e-9:
+            self._activate(self._pending.popleft()[:4], stamp_s)
+
+    def _activate(self, command: tuple, from_s: float) -> None:
+        if self._reference is None or command[2] is not self._reference[2]:
+            self._previous = self._reference  # a window of the same command changes nothing
+            self._from_s = from_s
+        self._reference = command
+
+    def _expire(self, time_s: float) -> None:
+        """Take the pending commands sent ``arrival_wait_s`` before ``time_s`` (s) as arrived."""
+        while self._pending and time_s - self._pending[0][4] > self.arrival_wait_s:
+            command = self._pending.popleft()
+            self._activate(command[:4], command[4] + self.arrival_wait_s)
 
     def running(self, time_s: float) -> bool:
         return self.following and time_s <= self._plan_end_s
@@ -106,13 +189,22 @@ class ReplanTrigger:
         """
         Return ``(com (2,) m, com_vel (2,) m/s)`` to compare the state with at ``time_s``.
 
-        The commanded motion's, else the running plan's (a plan must run).
+        The commanded motion's, else the running plan's (a plan must run), interpolated
+        linearly between its frames; before the first and after the last, that frame.
         """
         assert self._reference is not None, 'no plan is running'
-        t0, dt, ref_com, ref_vel = self._reference
-        k = int(math.floor((time_s - t0) / dt + 1e-9))
-        k = min(max(k, 0), ref_com.shape[0] - 1)
-        return ref_com[k], ref_vel[k]
+        reference = self._reference
+        if self._previous is not None and time_s < self._from_s:
+            reference = self._previous  # the robot did not have the newest command yet
+        t0, dt, ref_com, ref_vel = reference
+        last = ref_com.shape[0] - 1
+        x = min(max((time_s - t0) / dt, 0.0), float(last))
+        k = min(int(x + 1e-9), last)
+        f = x - k
+        if f <= 1e-9 or k == last:
+            return ref_com[k], ref_vel[k]
+        return ((1.0 - f) * ref_com[k] + f * ref_com[k + 1],
+                (1.0 - f) * ref_vel[k] + f * ref_vel[k + 1])
 
     def deviation_m(self, com, com_vel, time_s: float) -> float:
         """
@@ -135,16 +227,24 @@ class ReplanTrigger:
 
     def observe(self, com, com_vel, time_s: float) -> bool:
         """Return True when a replan is due for the measured COM (m), velocity (m/s)."""
+        self._last_time_s = max(self._last_time_s, time_s)
+        self._expire(time_s)
         if self._reference is not None and not self.running(time_s):
             # executed: the robot now stands where the command (else the plan) ended
             final = self._reference[2][-1]
             self.origin = (float(final[0]), float(final[1]))
             self._reference = None
+            self._forget_commands()
         if self.origin is None:
             self.origin = (float(com[0]), float(com[1]))
         if self.following:
-            fired, self.last_reason = (self.deviation_m(com, com_vel, time_s)
-                                       > self.plan_tolerance_m), 'off plan'
+            deviation = self.last_deviation_m = self.deviation_m(com, com_vel, time_s)
+            if deviation <= REARM_FRACTION * self.plan_tolerance_m:
+                self._refire_m = 0.0   # back on track: the next disturbance fires as usual
+            fired = deviation > max(self.plan_tolerance_m, self._refire_m)
+            if fired:
+                self._fired_m = deviation
+            self.last_reason = 'off plan'
         else:
             fired, self.last_reason = self.shift_m(com) > self.body_shift_m, 'body shift'
         return fired

@@ -88,18 +88,23 @@ class InputJudging:
         """
         Read the bridge's command echoes: output delays, and from when samples show a plan.
 
-        The echo of the newest plan says from when its samples show the new command.
-        Without an echo within ``node.echo_wait_s`` of the act time, judging resumes at
-        that time. A probe's echo only measures the output delay. ``now_r``: now on the
-        robot's clock (s).
+        The echo of the newest plan says from when its samples show the new command; each
+        trajectory's echo, from when the trigger compares samples with it. Without an
+        echo within ``node.echo_wait_s`` of the act time, judging resumes at that time. A
+        probe's echo only measures the output delay. ``now_r``: now on the robot's clock
+        (s).
         """
         echoes = self.inputs.echoes
+        trigger = self.planner.trigger
         while echoes:
             echo = echoes.popleft()
             self.output_delay.echoed(echo)
             if echo.source == ECHO_PROBE:
                 continue
-            self._echoes_seen = True
+            if not self._echoes_seen:   # the bridge echoes: compare a command once it acts
+                self._echoes_seen = trigger.await_arrival = True
+                trigger.arrival_wait_s = self.params['node.echo_wait_s']
+            trigger.command_arrived(echo.trajectory_stamp_s, echo.stamp_s)
             if self._awaiting is not None and \
                     stamp_key(echo.trajectory_stamp_s) == stamp_key(self._awaiting[0]):
                 self._judge_from_s = max(self._awaiting[1], echo.stamp_s)
