@@ -111,3 +111,35 @@ def test_without_an_echo_judging_resumes_at_the_act_time(runtime):
     runtime._take_echoes(90.015 + runtime.params['node.echo_wait_s'] + 1e-3)
     assert runtime.echo_missing == before + 1
     assert runtime._awaiting is None and runtime._judge_from_s == pytest.approx(90.015)
+
+
+@pytest.mark.parametrize('seed', [0, 1])
+def test_one_push_gives_at_most_two_replans_with_jitter_and_a_late_full_trajectory(seed):
+    """
+    The live pattern of the spurious re-triggers, in process (the design note node_exits.md).
+
+    Inputs 10 ms late plus up to 10 ms of jitter, outputs 20 + 15 ms, and the whole body
+    slow enough (1 piece of 25 frames a tick) that the full trajectory replaces the first
+    window about 110 ms after the plan, as on a loaded machine. Before the trigger's
+    hysteresis, arrival-gated commands and interpolated reference these seeds replanned
+    9 and 7 times ("off plan: kept the running plan" again and again).
+    """
+    from footstep_planner.config import load_param_file
+    from footstep_planner.runtime.planner_runtime import PlannerRuntime
+    from footstep_planner.sim.robot_loop import SimulatedRobotLoop
+    params = load_param_file()
+    params.update({'node.deterministic_work': True, 'node.work_pieces_per_tick': 1,
+                   'whole_body.chunk_frames': 25})
+    rt = PlannerRuntime(params)
+    rt.warm_up()
+    loop = SimulatedRobotLoop(rt, input_delay_s=0.010, output_delay_s=0.020,
+                              input_jitter_s=0.010, output_jitter_s=0.015, rng=seed)
+    t = 100.0
+    loop.arm(t)
+    for k in range(3000):
+        t += 0.001
+        if k == 500:
+            loop.push([597.0, 0.0, 0.0])   # the paper's push, forward
+        loop.step(t)
+        assert not loop.driver.fallen, f'fell at {t:.3f} s after {rt.replans} replans'
+    assert 1 <= rt.replans <= 2, (rt.replans, rt.replan_reasons, rt.kept_running)
