@@ -16,9 +16,10 @@ runs in the main thread at the next bytecode, and that bytecode may be Python co
 rclpy's C++ runs on its behalf, such as the message class that ``take_message`` builds
 from a received message. A KeyboardInterrupt raised there leaves the C++ code a null
 object, and pybind11 raises ``RuntimeError: Unable to convert call argument '0' to Python
-object`` instead: exit code 1 (the bridge, once in 50 demo runs; reproduced in process in
-doc/design/node_exits.md). So a stop signal sets ``signum`` and the spin loop, which
-checks it after every callback, returns; ``main`` cleans up and returns 0. The main thread
+object`` instead: exit code 1 (the bridge's rare exit 1 in the demo; the design note
+doc/design/node_exits.md has the reproduction and the counts). So a stop signal sets
+``signum`` and the spin loop, which checks it after every callback, returns; ``main``
+cleans up and returns 0. The main thread
 sees a signal only once its wait returns: the nodes' own timers (1 ms tick) bound that
 delay, as no rclpy guard condition wakes the wait from a Python handler.
 

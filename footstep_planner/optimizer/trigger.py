@@ -22,16 +22,14 @@ When to replan (paper section V): a body shift trigger, then plan-following tole
 * A new command is compared from when the robot has it, not from when it was sent: with
   ``await_arrival`` (the runtime sets it once the bridge echoes its trajectories) a command
   passed to ``follow_command`` waits until :meth:`command_arrived` says when the bridge
-  took it; samples stamped before are still compared with the command before. Live, the
-  full trajectory replaced the first window 130-180 ms after the plan, 20-30 ms in flight
-  to the bridge, and the samples of that flight (the robot on the first window) were
-  judged against the full trajectory: the ~1-3 cm by which the two drift apart (they are
-  corrected apart) fired "off plan". Without an arrival within ``arrival_wait_s`` of its
-  sending it is taken from then on.
-* The reference is interpolated linearly between its frames (``dt_s`` apart, 5 ms), as
-  the bridge interpolates the trajectory the robot follows: held frame to frame, a DCM
-  moving at 2 m/s (the paper's push) is read up to 1 cm off at the end of each frame, a
-  robot on track seen off plan (design note doc/design/node_exits.md).
+  took it; samples stamped before are still compared with the command before. Otherwise
+  the samples of the flight, showing the robot on the first window, are judged against the
+  full trajectory that replaces it, and the two are corrected apart and drift apart: "off
+  plan" on a robot on track (figures in the design note doc/design/node_exits.md). Without
+  an arrival within ``arrival_wait_s`` of its sending a command is taken from then on.
+* The reference is interpolated linearly between its frames (``dt_s`` apart), as the
+  bridge interpolates the trajectory the robot follows: held frame to frame, a fast DCM
+  is read off by its speed times up to a frame at the end of each frame.
 * One disturbance, one replan: a replan that fired off plan and was not adopted (its first
   window infeasible, the running plan kept: :meth:`restore`) leaves the same deviation, and
   the next samples would fire again and again. After it the trigger fires only once the
