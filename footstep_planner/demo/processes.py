@@ -43,7 +43,15 @@ def start_node(module: str, params_file, log_path, env=None, ros_args=()) -> sub
                          *ros_args], log_path, env)
 
 
-def stop(proc: subprocess.Popen, timeout_s: float = 5.0, sig: int = signal.SIGINT) -> tuple:
+#: a node that has not exited this long after the signal hangs (s): on a loaded machine the
+#: nodes' clean exit itself (destroy, rclpy shutdown, the interpreter's) can take seconds
+#: (doc/design/node_exits.md), and a node interrupts a stuck callback after
+#: ``nodes.shutdown.GRACE_S``
+STOP_TIMEOUT_S = 10.0
+
+
+def stop(proc: subprocess.Popen, timeout_s: float = STOP_TIMEOUT_S,
+         sig: int = signal.SIGINT) -> tuple:
     """
     Stop ``proc``: send ``sig`` (SIGINT by default), then SIGKILL after ``timeout_s`` (s).
 

@@ -40,7 +40,7 @@ from rclpy.signals import SignalHandlerOptions
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 #: after a stop signal a callback may run this long before it is interrupted (s); the
-#: demo's ``processes.stop`` kills after 5 s
+#: demo's ``processes.stop`` kills after ``STOP_TIMEOUT_S``
 GRACE_S = 2.0
 
 
