@@ -24,16 +24,18 @@ DISCRETIZATIONS = ('euler', 'exact')
 @dataclass(frozen=True)
 class Footstep:
     """
-    One planned landing: side, sole position and landing time.
+    One planned landing: side, sole position, landing time and heading.
 
     ``side`` 'left'/'right', sole position ``x``, ``y`` (m, world), landing time
-    ``t_land_s`` (s, same clock as the planner state).
+    ``t_land_s`` (s, same clock as the planner state), heading ``yaw_rad`` (rad about z,
+    0 for the recovery steps; last, so positional construction stays valid).
     """
 
     side: str
     x: float
     y: float
     t_land_s: float
+    yaw_rad: float = 0.0
 
 
 @dataclass
@@ -46,6 +48,8 @@ class RecoveryPlan:
     ``left_sole`` / ``right_sole`` (N, 3) sole positions (m) including swing height;
     ``left_contact`` / ``right_contact`` (N,) bool. ``cost`` is the peak COM-to-foot
     relative acceleration (m/s^2) plus penalties; ``evaluations`` counts cost evaluations.
+    ``left_yaw_rad`` / ``right_yaw_rad`` / ``body_yaw_rad`` (N,) rad: the soles' and the
+    waist's yaw about z (a walking pattern's); None means 0 (flat, axis-aligned).
     """
 
     t0_s: float
@@ -64,6 +68,9 @@ class RecoveryPlan:
     feasible: bool
     reason: str = ''
     params: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    left_yaw_rad: np.ndarray | None = None
+    right_yaw_rad: np.ndarray | None = None
+    body_yaw_rad: np.ndarray | None = None
 
     @property
     def n_samples(self) -> int:

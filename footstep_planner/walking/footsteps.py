@@ -58,8 +58,8 @@ class WalkingStep:
         return SolePose(self.x, self.y, self.yaw_rad)
 
     def footstep(self) -> Footstep:
-        """Return the ``types.Footstep`` of this landing (without the yaw, until the merge)."""
-        return Footstep(self.side, self.x, self.y, self.t_land_s)
+        """Return the ``types.Footstep`` of this landing, its yaw included."""
+        return Footstep(self.side, self.x, self.y, self.t_land_s, self.yaw_rad)
 
 
 class SolePose(NamedTuple):

@@ -169,9 +169,11 @@ class WalkingPattern:
         """
         Return the pattern as a ``types.RecoveryPlan`` for the whole body and streaming.
 
-        Soles (n, 3) without their yaw (RecoveryPlan has none yet: design note), footsteps
-        as ``types.Footstep``; cost 0, feasible, ``params`` = the eq. 30 shift (m).
+        Soles (n, 3) m with their yaw and the waist's (``yaws_rad``, rad) for the whole
+        body's rotations, footsteps as ``types.Footstep``; cost 0, feasible, ``params`` =
+        the eq. 30 shift (m).
         """
+        left_yaw, right_yaw, body_yaw = self.yaws_rad()
         return RecoveryPlan(
             t0_s=self.t0_s, dt_s=self.dt_s, com_height_m=self.com_height_m,
             footsteps=tuple(s.footstep() for s in self.steps),
@@ -181,7 +183,8 @@ class WalkingPattern:
             left_contact=self.table[:, kn.LC] > 0.5, right_contact=self.table[:, kn.RC] > 0.5,
             cost=0.0, evaluations=0, feasible=True,
             reason='walking' + (' (stopping)' if self.stopping else ''),
-            params=self.zmp_shift_m.copy())
+            params=self.zmp_shift_m.copy(), left_yaw_rad=left_yaw, right_yaw_rad=right_yaw,
+            body_yaw_rad=body_yaw)
 
 
 class WalkingPatternGenerator:
@@ -309,7 +312,7 @@ class WalkingPatternGenerator:
             float(state.com[1]), float(state.com_vel[0]), float(state.com_vel[1]),
             tuple(map(float, state.left)), tuple(map(float, state.right)),
             self.params['walking.swing_height_m'], lq.omega, lq.lam, lq.mu, lq.residual_tol_m,
-            k_from, k_to)
+            k_from, k_to, self.params['walking.swing_vertical_share'])
         table = np.empty((self.n, kn.N_COLUMNS))
         kn.fill_pattern(knots, swings, grid, table, self.buffers, self._eq30)
         return WalkingPattern(state.time_s, self.dt_s, lq.com_height_m, table, tuple(steps),

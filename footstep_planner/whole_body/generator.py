@@ -40,6 +40,7 @@ from footstep_planner.whole_body.multilink_zmp import GRAVITY_MPS2
 from footstep_planner.whole_body.params import STRICT_PREFIXES, WHOLE_BODY_PARAMS
 from footstep_planner.whole_body.plans import check_plan, standing_plan, WholeBodyPlan
 from footstep_planner.whole_body.posture import BodyModel, BodyTrajectory, leg_parameters
+from footstep_planner.whole_body.yaw_rotations import plan_rotations
 import hrp3l_description as hrp
 import numpy as np
 
@@ -208,10 +209,10 @@ class WholeBodyGenerator:
         work.offset[:, :] = self.standing_offset[:, None]
         fill = min(ext, m + 2)   # the frames the kernels pose
         left, right = _soles(plan, ext, fill)
-        eye = self.eye(ext)
+        waist_R, left_R, right_R = plan_rotations(plan, ext, fill, self.eye(ext))
         lead = self._waist_lead(plan, ext, fill)
-        trajectory = BodyTrajectory(np.full(ext, self.params['whole_body.body_height_m']), eye,
-                                    left, eye, right, eye, 1.0 + lead)
+        trajectory = BodyTrajectory(np.full(ext, self.params['whole_body.body_height_m']),
+                                    waist_R, left, left_R, right, right_R, 1.0 + lead)
         inputs = zc.CorrectionInputs(np.ascontiguousarray(plan.com[0], dtype=np.float64),
                                      np.ascontiguousarray(plan.com_vel[0], dtype=np.float64),
                                      pplan, trajectory, lead)
