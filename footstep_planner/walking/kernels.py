@@ -17,9 +17,13 @@ Python-level slicing would cost more than the arithmetic (as ``plan_builder``):
    boundary condition at the end of the preview), removed by a ZMP shift ``d`` that
    decays linearly to 0 over one double-support window: the smallest change of the
    reference that makes the COM of eq. 28 nondivergent from the current state;
-3. both soles: the cycloid of ``optimizer.swing.fill_swing`` for x, y, z and the same
-   cycloid profile ``tau - sin(2 pi tau) / (2 pi)`` for the yaw, so the sole turns with
-   zero rate at lift-off and touch-down;
+3. both soles: the cycloid of ``optimizer.swing.fill_swing`` for z; x, y and the yaw
+   follow the same cycloid profile ``s - sin(2 pi s) / (2 pi)`` over the middle of the
+   swing only, ``s`` going from 0 to 1 while ``tau`` goes from ``a`` to ``1 - a``
+   (``a`` = ``walking.swing_vertical_share``): the sole rises and comes down vertically
+   at the ends, so a touch-down detected a few mm above the floor (a real sole's, or the
+   mock's ``contact_height_m``) finds the foot already at its landing pose, not short of
+   it (doc/design/walking.md, "Walking on the mock");
 4. the COM and its velocity of eq. 28 in the stable form of ``lipm.singular_lq``
    (``com_kernel``).
 """
@@ -74,7 +78,8 @@ class PatternGrid(NamedTuple):
     ``n`` samples of ``dt_s`` (s); current ZMP ``p0`` (m), COM (m), COM velocity (m/s);
     both soles' poses at t0 (m, rad; a foot in the air: its lift-off pose); swing height
     (m); the pendulum's ``omega`` (1/s), ``lam``, ``mu`` (``LipmConstants``) and residual
-    tolerance (m); the eq. 30 shift's window ``k_shift_from .. k_shift_to`` (samples).
+    tolerance (m); the eq. 30 shift's window ``k_shift_from .. k_shift_to`` (samples);
+    the share of the swing at each end in which the sole moves only vertically.
     """
 
     n: int
@@ -94,6 +99,7 @@ class PatternGrid(NamedTuple):
     residual_tol_m: float
     k_shift_from: int
     k_shift_to: int
+    vertical_share: float
 
 
 class PatternBuffers(NamedTuple):
@@ -172,17 +178,20 @@ def _swing_rows(table, swings, j, c0, c_contact, k_from, k_to, grid, buf):
     k0, k1 = swings.k_lift[j], swings.k_land[j]
     fill_swing(buf.pos, buf.acc, buf.contact, swings.sx[j], swings.sy[j], swings.ex[j],
                swings.ey[j], k0, k1, grid.dt_s, grid.swing_height_m, k_from, k_to)
+    dx, dy = swings.ex[j] - swings.sx[j], swings.ey[j] - swings.sy[j]
     dyaw = swings.eyaw[j] - swings.syaw[j]
+    a = grid.vertical_share
     for k in range(k_from, k_to):
-        table[k, c0], table[k, c0 + 1], table[k, c0 + 2] = buf.pos[k, 0], buf.pos[k, 1], \
-            buf.pos[k, 2]
         if k <= k0:
             u = 0.0
         elif k >= k1:
             u = 1.0
         else:
             tau = (k - k0) / (k1 - k0)
-            u = tau - math.sin(TWO_PI * tau) / TWO_PI
+            s = min(max((tau - a) / (1.0 - 2.0 * a), 0.0), 1.0)
+            u = s - math.sin(TWO_PI * s) / TWO_PI
+        table[k, c0], table[k, c0 + 1] = swings.sx[j] + dx * u, swings.sy[j] + dy * u
+        table[k, c0 + 2] = buf.pos[k, 2]
         table[k, c0 + 3] = swings.syaw[j] + dyaw * u
         table[k, c_contact] = 1.0 if buf.contact[k] else 0.0
 
