@@ -45,6 +45,7 @@ from footstep_planner.runtime.input_judging import InputJudging
 from footstep_planner.runtime.params import all_param_specs, RUNTIME_PARAMS
 from footstep_planner.runtime.replan_decision import ReplanDecision
 from footstep_planner.runtime.sole_estimator import SoleEstimator
+from footstep_planner.runtime.walking_mode import WalkingMode
 from footstep_planner.runtime.window_streaming import WindowStreaming
 from footstep_planner.timing.latency import DelayStats, OutputDelay
 from footstep_planner.timing.tick_stats import TickStats
@@ -67,7 +68,8 @@ class TickResult:
     duration_s: float = 0.0
 
 
-class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagnostics):
+class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagnostics,
+                     WalkingMode):
     """
     Latest inputs -> trigger -> replan -> whole body -> messages, one tick at a time.
 
@@ -137,6 +139,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         # {sample stamp (ns): act time (s)} of decisions taken live (a replay of their
         # recording sets it), so a replan from such a sample is dated as it was live
         self.recorded_act_times = {}
+        self._init_walking(params)      # walking_mode: the walker, idle until started
 
     # ------------------------------------------------------------- start-up
     @property
@@ -158,6 +161,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
             pass
         ma.plan_to_com_path(plan, self.frame_id, stride=self.params['node.path_stride'])
         self.planner.reset()
+        self._warm_up_walking()
 
     def reset(self) -> None:
         """Forget the running plan (the robot stands again); inputs and counters stay."""
@@ -168,6 +172,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self._footsteps_due = None
         self._next_window_s = math.inf
         self._soles = None
+        self._reset_walking()
 
     def adopt_inputs(self, other: 'PlannerRuntime') -> None:
         """
@@ -215,6 +220,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
                 self._inputs_ok = False
         else:
             self.inputs.com_backlog.clear()  # never judge samples from before an input gap
+        triggered = self._walking_step(now_s, now_r, triggered, res)  # walking_mode
         if triggered:
             self._replan(state, now_r, res, t_start)
         else:
