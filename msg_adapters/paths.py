@@ -14,6 +14,8 @@ package's convention — each pose's ``header.frame_id`` names the sole that lan
 """
 from __future__ import annotations
 
+import math
+
 from footstep_planner.types import Footstep, RecoveryPlan
 from geometry_msgs.msg import PoseStamped
 from msg_adapters.errors import AdapterError
@@ -131,8 +133,8 @@ def footsteps_to_path(plan_or_steps, frame_id: str = 'odom') -> Path:
     """
     Build a Path of one pose per footstep.
 
-    Each pose: position on the floor (m) in ``frame_id``, stamp = landing time, pose
-    ``header.frame_id`` = the sole.
+    Each pose: position on the floor (m) in ``frame_id``, orientation the step's yaw
+    about z, stamp = landing time, pose ``header.frame_id`` = the sole.
 
     Args:
         plan_or_steps: a RecoveryPlan or a sequence of Footstep.
@@ -155,7 +157,8 @@ def footsteps_to_path(plan_or_steps, frame_id: str = 'odom') -> Path:
         ps.header.frame_id = SOLE_FRAMES[step.side]
         ps.pose.position.x = float(step.x)
         ps.pose.position.y = float(step.y)
-        ps.pose.orientation.w = 1.0
+        yaw = float(step.yaw_rad)   # 0 for a recovery step; about z (REP-103)
+        ps.pose.orientation.z, ps.pose.orientation.w = math.sin(0.5 * yaw), math.cos(0.5 * yaw)
         poses.append(ps)
     if poses:
         msg.header.stamp = poses[0].header.stamp
@@ -184,7 +187,9 @@ def path_to_footsteps(msg: Path) -> tuple:
         t = time_to_s(ps.header.stamp)
         if not np.isfinite([x, y]).all():
             raise AdapterError(f'footstep pose #{i}: non-finite position')
-        steps.append(Footstep(side=side, x=float(x), y=float(y), t_land_s=t))
+        q = ps.pose.orientation
+        yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        steps.append(Footstep(side=side, x=float(x), y=float(y), t_land_s=t, yaw_rad=yaw))
     return tuple(steps)
 
 
