@@ -124,3 +124,16 @@ def test_a_push_while_walking_ends_the_walk_and_replans(runtime):
     assert log.replans >= 1
     assert any('walking ended by a trigger' in e for e in log.events)
     assert not runtime.walking
+
+
+def test_a_goal_list_is_walked_on_the_mock_and_ends_standing(runtime):
+    goals = [('left', (0.15, 0.09, 0.0)), ('right', (0.3, -0.09, 0.1)),
+             ('left', (0.45, 0.11, 0.2))]
+    log = walk_on_mock(runtime, 500.0, 100, goals=goals, settle_s=1.0)
+    assert not log.fallen and log.replans == 0, log.events
+    assert not math.isnan(log.stood_at_s)
+    landed = log.landings[:3]
+    for (t, side, x, y, yaw), (goal_side, (gx, gy, gyaw)) in zip(landed, goals):
+        assert side == goal_side
+        assert math.hypot(x - gx, y - gy) < LANDING_TOL_M and abs(yaw - gyaw) < 0.01
+    assert len(log.landings) == 4                 # and the closing step
