@@ -62,14 +62,16 @@ def _record_dcm(runtime, loop, t_s: float, log: WalkLog) -> None:
 
 
 def walk_on_mock(runtime, t0_s: float, n_steps: int, command=None, goals=None,
-                 settle_s: float = 2.0, tick_s: float = 1e-3, push=None) -> WalkLog:
+                 settle_s: float = 2.0, tick_s: float = 1e-3, push=None,
+                 delays=(0.0, 0.0)) -> WalkLog:
     """
     Stand 0.2 s, walk ``n_steps`` landings, stop, stand ``settle_s``: the WalkLog.
 
-    ``push``: ``(time after t0 s, force (3,) N)`` to push the mock once while walking.
+    ``push``: ``(time after t0 s, force (3,) N)`` to push the mock once while walking;
+    ``delays``: the loop's input and output delays (s).
     """
     runtime.reset()
-    loop = SimulatedRobotLoop(runtime)
+    loop = SimulatedRobotLoop(runtime, input_delay_s=delays[0], output_delay_s=delays[1])
     loop.arm(t0_s)
     log = WalkLog(loop=loop)
     replans0 = runtime.replans
@@ -97,3 +99,50 @@ def walk_on_mock(runtime, t0_s: float, n_steps: int, command=None, goals=None,
         k += 1
     log.replans = runtime.replans - replans0
     return log
+
+
+def measure(input_delay_s: float = 0.0, output_delay_s: float = 0.0) -> list:
+    """
+    Return one summary line per walk of doc/design/walking.md's table (figures in mm, ms).
+
+    Forward 0.25 m steps, sideways 0.12 m, turning 0.3 rad/s, forward with turning; each
+    10 steps, stop, 2 s standing, with the given transport delays (s).
+    """
+    from footstep_planner.runtime.planner_runtime import PlannerRuntime
+    from footstep_planner.walking.footsteps import VelocityCommand
+
+    class Timed(PlannerRuntime):
+        def tick(self, now_s):
+            res = super().tick(now_s)
+            regen = any(e.startswith('walking plan') for e in res.events)
+            (self.regen_s if regen else self.other_s).append(res.duration_s)
+            return res
+
+    rt = Timed(DETERMINISTIC)
+    rt.warm_up()
+    lines = []
+    for name, cmd, t0 in (('forward', VelocityCommand(0.3125, 0.0, 0.0), 100.0),
+                          ('sideways', VelocityCommand(0.0, 0.075, 0.0), 200.0),
+                          ('turning', VelocityCommand(0.0, 0.0, 0.3), 300.0),
+                          ('forward+turn', VelocityCommand(0.25, 0.0, 0.3), 400.0)):
+        rt.regen_s, rt.other_s, late0 = [], [], rt.late_whole_body
+        log = walk_on_mock(rt, t0, 10, cmd, delays=(input_delay_s, output_delay_s))
+        land = max(math.hypot(x - log.planned_step(s, t).x, y - log.planned_step(s, t).y)
+                   for t, s, x, y, _ in log.landings)
+        dc = 1e3 * np.array([g for _, g in log.dcm_to_command_m])
+        dp = 1e3 * np.array([g for _, g in log.dcm_to_pattern_m])
+        r, o = 1e3 * np.array(rt.regen_s), 1e3 * np.array(rt.other_s)
+        lines.append(
+            f'{name}: fallen={log.fallen} landings={len(log.landings)} replans={log.replans} '
+            f'landing error max={land * 1e3:.4f} mm; DCM-command max={dc.max():.1f} '
+            f'p50={np.median(dc):.1f} mm; DCM-pattern max={dp.max():.1f} '
+            f'p50={np.median(dp):.1f} mm; late whole body={rt.late_whole_body - late0}; '
+            f'regenerating ticks {r.size} median={np.median(r):.2f} max={r.max():.2f} ms; '
+            f'other ticks median={np.median(o):.3f} p99={np.percentile(o, 99):.2f} ms')
+    return lines
+
+
+if __name__ == '__main__':
+    import sys
+    for line in measure(*map(float, sys.argv[1:3])):
+        print(line)
