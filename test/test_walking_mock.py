@@ -137,3 +137,34 @@ def test_a_goal_list_is_walked_on_the_mock_and_ends_standing(runtime):
         assert side == goal_side
         assert math.hypot(x - gx, y - gy) < LANDING_TOL_M and abs(yaw - gyaw) < 0.01
     assert len(log.landings) == 4                 # and the closing step
+
+
+def test_a_new_command_while_walking_turns_from_the_next_landing_without_a_replan(runtime):
+    switched = {}
+    original = runtime.tick
+
+    def tick(now_s):
+        """Walk forward; after the fourth walking plan (the third landing), turn too."""
+        res = original(now_s)
+        if not switched and runtime.walker.regenerations >= 4:
+            runtime.set_walking_command(VelocityCommand(0.2, 0.0, 0.3))
+            switched['t'] = now_s
+        return res
+
+    runtime.tick = tick
+    try:
+        log = walk_on_mock(runtime, 600.0, 8, VelocityCommand(0.2, 0.0, 0.0), settle_s=1.0)
+    finally:
+        del runtime.tick
+    assert switched and not log.fallen and log.replans == 0, log.events
+    landed = log.landings[:8]
+    yaws = np.array([yaw for _, _, _, _, yaw in landed])
+    before = np.array([t < switched['t'] for t, *_ in landed])
+    np.testing.assert_allclose(yaws[before], 0.0, atol=1e-9)
+    turns = np.diff(yaws)
+    # each later step turns by 0.3 rad/s x 0.8 s or (the step in flight) not at all
+    assert np.all((np.abs(turns) < 1e-6) | (np.abs(turns - 0.24) < 1e-6)), turns
+    assert yaws[-1] > 0.4
+    for t, side, x, y, _ in log.landings:
+        step = log.planned_step(side, t)
+        assert math.hypot(x - step.x, y - step.y) < LANDING_TOL_M

@@ -76,6 +76,9 @@ class WalkingMode:
         """
         Ask the next tick to start walking from standing: a velocity command or goals.
 
+        Carried out once the robot stands (no plan running: after a recovery or a walk's
+        stop, once it has settled) and the inputs are fresh; until then it waits.
+
         Args:
             command: ``VelocityCommand`` (vx, vy m/s, yaw rate rad/s, world-aligned in the
                 walking frame); ignored with ``goals``.
@@ -91,8 +94,7 @@ class WalkingMode:
 
     def stop_walking(self) -> None:
         """Stop: the next free step closes the feet, then the robot stands."""
-        if self._walk_request is not None:
-            self._walk_request = None
+        self._walk_request = None
         self.walker.request_stop()
 
     def _reset_walking(self) -> None:
@@ -118,7 +120,8 @@ class WalkingMode:
                 self.walker = Walker(self.params_for_walker)
                 res.events.append('walking ended by a trigger: the replan recovers')
             return True
-        if self._walk_request is not None and self._inputs_ok and not self.walking:
+        if self._walk_request is not None and self._inputs_ok and not self.walking \
+                and not self.planner.trigger.running(now_r):   # standing: start
             _, command, goals = self._walk_request
             self._walk_request = None
             self.walking = True
