@@ -25,16 +25,18 @@ DISCRETIZATIONS = ('euler', 'exact')
 @dataclass(frozen=True)
 class Footstep:
     """
-    One planned landing: side, sole position and landing time.
+    One planned landing: side, sole position, landing time and heading.
 
     ``side`` 'left'/'right', sole position ``x``, ``y`` (m, world), landing time
-    ``t_land_s`` (s, same clock as the planner state).
+    ``t_land_s`` (s, same clock as the planner state), heading ``yaw_rad`` (rad about z,
+    0 for the recovery steps; last, so positional construction stays valid).
     """
 
     side: str
     x: float
     y: float
     t_land_s: float
+    yaw_rad: float = 0.0
 
 
 @dataclass
@@ -49,6 +51,8 @@ class RecoveryPlan:
     relative acceleration (m/s^2) plus penalties; ``evaluations`` counts cost evaluations.
     ``lift_off_s`` (s): when the foot already in the air at ``t0_s`` left the floor, NaN
     when none was (or it is not known).
+    ``left_yaw_rad`` / ``right_yaw_rad`` / ``body_yaw_rad`` (N,) rad: the soles' and the
+    waist's yaw about z (a walking pattern's); None means 0 (flat, axis-aligned).
     """
 
     t0_s: float
@@ -68,6 +72,9 @@ class RecoveryPlan:
     reason: str = ''
     params: np.ndarray = field(default_factory=lambda: np.zeros(0))
     lift_off_s: float = math.nan
+    left_yaw_rad: np.ndarray | None = None
+    right_yaw_rad: np.ndarray | None = None
+    body_yaw_rad: np.ndarray | None = None
 
     @property
     def n_samples(self) -> int:

@@ -21,6 +21,7 @@ from footstep_planner.types import RecoveryPlan
 from footstep_planner.whole_body import zmp_correction as zc
 from footstep_planner.whole_body.correction_loop import Correction, new_loop_state
 from footstep_planner.whole_body.posture import BodyTrajectory
+from footstep_planner.whole_body.yaw_rotations import plan_rotations
 import numpy as np
 
 
@@ -80,6 +81,10 @@ class WindowBuffers:
         self._lead_key: tuple | None = None
         self.lead = np.zeros(self.ext)              # waist lead scale - 1, per frame
         self.scale = np.ones(self.ext)              # 1 + lead
+        # the waist's and the soles' rotations (3, ext, 3, 3): identities unless a plan had
+        # yaws (a walking pattern's), rewritten only then and once after
+        self.rotations = np.ascontiguousarray(np.broadcast_to(np.eye(3), (3, self.ext, 3, 3)))
+        self._yawed = False
         self._correction: Correction | None = None
         # (plan, full-cap settings) of a window returned short of the full cap
         self._pending: tuple | None = None
@@ -102,6 +107,7 @@ class WindowBuffers:
         work.offset[:, :] = gen.standing_offset[:, None]
         fill = min(self.ext, m + 2)   # the frames the kernels pose
         fill_soles(plan, fill, (self.left, self.right))
+        self._fill_rotations(gen, plan, fill)
         self._waist_lead(gen, plan, fill)
         self.waist_z.fill(gen.params['whole_body.body_height_m'])
         self.x0[:] = plan.com[0]
@@ -113,15 +119,25 @@ class WindowBuffers:
                 kept.settings._replace(max_iterations=settings.max_iterations) == settings:
             kept.restart(settings)
             return kept
-        eye = gen.eye(self.ext)
-        trajectory = BodyTrajectory(self.waist_z, eye, self.left, eye, self.right, eye,
-                                    self.scale)
+        waist_r, left_r, right_r = self.rotations
+        trajectory = BodyTrajectory(self.waist_z, waist_r, self.left, left_r, self.right,
+                                    right_r, self.scale)
         inputs = zc.CorrectionInputs(self.x0, self.xdot0, self.pplan, trajectory, self.lead)
         # room for every iteration of the full cap: the window may be resumed (``solve``)
         cap = max(settings.max_iterations, int(gen.params['whole_body.max_iterations']))
         loop = new_loop_state(cap, self.ext)
         self._correction = Correction(settings, lipm, gen.body, inputs, work, loop)
         return self._correction
+
+    def _fill_rotations(self, gen, plan: RecoveryPlan, fill: int) -> None:
+        """Write the plan's yaws as rotations (``yaw_rotations``); identities without."""
+        yawed = any(y is not None for y in (plan.body_yaw_rad, plan.left_yaw_rad,
+                                            plan.right_yaw_rad))
+        if yawed or self._yawed:
+            for out, rotation in zip(self.rotations,
+                                     plan_rotations(plan, self.ext, fill, gen.eye(self.ext))):
+                out[:] = rotation
+        self._yawed = yawed
 
     def solve(self, gen, plan: RecoveryPlan, m: int):
         """
