@@ -58,3 +58,8 @@ hrp3l_bridge:
       gravity_gain: 1.0
       gravity_filter_s: 0.02
       contact_force_n: 30.0
+      unloaded_ankle_return_s: 0.05
+      swing_world_weight: 1.0
+      swing_height_m: 0.005
+      swing_blend_s: 0.03
+      landing_release_s: 0.1

@@ -53,6 +53,16 @@ _TABLE = (
      0.0, 1.0),
     ('contact_force_n', 30.0, 'a foot whose sensor reads more normal force supports (N).',
      1.0, 1000.0),
+    ('unloaded_ankle_return_s', 0.05, "time constant pulling an unloaded foot's ankle "
+     'correction back to zero, so it lands flat (s).', 0.001, 1.0e3),
+    ('swing_world_weight', 1.0, 'share of the swing foot placed in the world relative to the '
+     'stance sole rather than to the tilted waist (0: off, 1: all) (-).', 0.0, 1.0),
+    ('swing_height_m', 0.005, "a sole commanded this far above the other one's plane swings "
+     '(m).', 0.0005, 0.1),
+    ('swing_blend_s', 0.03, 'how long the world placement takes to fade in after lift-off '
+     '(s).', 0.0, 1.0),
+    ('landing_release_s', 0.1, 'how long the world placement takes to fade out once the '
+     'swing foot is loaded (s).', 0.0, 2.0),
 )
 
 
@@ -80,6 +90,11 @@ class StabilizerParams(NamedTuple):
     gravity_gain: float = 1.0
     gravity_filter_s: float = 0.02
     contact_force_n: float = 30.0
+    unloaded_ankle_return_s: float = 0.05
+    swing_world_weight: float = 1.0
+    swing_height_m: float = 0.005
+    swing_blend_s: float = 0.03
+    landing_release_s: float = 0.1
 
     def checked(self) -> 'StabilizerParams':
         """

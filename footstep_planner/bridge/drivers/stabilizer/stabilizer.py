@@ -32,6 +32,7 @@ from footstep_planner.bridge.drivers.stabilizer.feedback import (ankle_rates, cl
 from footstep_planner.bridge.drivers.stabilizer.gravity import SagFeedForward
 from footstep_planner.bridge.drivers.stabilizer.params import StabilizerParams
 from footstep_planner.bridge.drivers.stabilizer.reference import Reference, tilt_of
+from footstep_planner.bridge.drivers.stabilizer.swing import SwingPlacement
 from footstep_planner.whole_body.leg_ik import IK_OK, leg_ik_kernel
 import hrp3l_description as hrp
 import numpy as np
@@ -70,6 +71,7 @@ class Stabilizer:
         self.reference = Reference(model, p.reference_filter_s)
         self.sag = SagFeedForward(model, p.servo_kp_nm_per_rad, p.gravity_gain,
                                   p.gravity_filter_s)
+        self.swing = SwingPlacement(p.swing_height_m, p.swing_blend_s, p.landing_release_s)
         self._half = (0.5 * float(sole_length_m), 0.5 * float(sole_width_m))
         self._sensor_in_sole = _sensor_in_sole(model)
         sign = (1.0, -1.0)
@@ -91,6 +93,7 @@ class Stabilizer:
         self.cop_desired = np.zeros((2, 2))      # each sole's desired CoP (m, sole frame)
         self.reference.reset()
         self.sag.reset()
+        self.swing.reset()
 
     def update(self, command_rad, wrenches, imu, estimator, dt_s: float) -> np.ndarray:
         """
@@ -117,6 +120,8 @@ class Stabilizer:
                   for i in range(2)]
         cops = [self._cop(w) for w in wrenches]
         self._feedback(estimator, frames, weights, supporting, cops, normal, dt_s)
+        if p.swing_world_weight > 0.0:
+            self.swing.update(self.reference.sole_rel, estimator, supporting, dt_s)
         self._attitude(estimator, weights, dt_s)
         out = command + self._leg_corrections(estimator)
         out += self.sag.update(command, imu.orientation_xyzw, self.share, self.cop_desired,
@@ -174,6 +179,8 @@ class Stabilizer:
             realised += share[i] * (o + r[:2, :2] @ local)
             if supporting[i]:
                 rates[i] = ankle_rates(local, cops[i], normal[i], p.ankle_damping_nms_per_rad)
+            else:  # an unloaded foot lands flat: its stance correction fades fast
+                self.ankle_rad[i] *= math.exp(-dt_s / p.unloaded_ankle_return_s)
         self.share = share
         self.zmp_desired = realised if share.sum() > 0.0 else np.asarray(wanted)
         leaky_step(self.ankle_rad, rates, p.ankle_return_s, p.ankle_limit_rad, dt_s)
@@ -214,6 +221,14 @@ class Stabilizer:
                 self.ik_failures += 1
                 continue
             delta[6 * i:6 * i + 6] = moved - base
+            w = self.params.swing_world_weight * self.swing.weight[i]
+            placed = None if w <= 0.0 else self._solve(i, np.zeros(3), np.eye(3),
+                                                       *self.swing.target[i])
+            if placed is not None:
+                # the swing sole where the world placement has it (:mod:`.swing`)
+                delta[6 * i:6 * i + 6] += w * (placed - moved)
+            elif w > 0.0:
+                self.ik_failures += 1
         return delta
 
     def _solve(self, i: int, waist_p, waist_r, sole_p, sole_r):
