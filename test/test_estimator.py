@@ -190,3 +190,29 @@ def test_a_foot_at_its_friction_edge_is_re_placed_not_trusted(model):
     est.update(_joints(q2[7:], np.zeros(12)), sliding, imu)
     np.testing.assert_allclose(est.sole_position[1][:2], right.translation[:2], atol=1e-9)
     np.testing.assert_allclose(est.base_position, base.translation, atol=1e-9)
+
+
+def test_through_an_impact_the_velocity_is_carried_by_the_forces_not_the_joints(model):
+    est = KinematicEstimator(model=model, impact_hold_s=0.01)
+    q, _, _, _, base = _single_support_state(model, np.random.default_rng(6))
+    imu = _imu(base.rotation)
+    lifted = (_wrench('lfsensor', (0, 0, 520.0)), _wrench('rfsensor'))
+    est.update(_joints(q[7:], np.zeros(12), 0.0), lifted, imu)
+    v0 = est.com_velocity.copy()
+    # the right foot lands: the joints jolt (1 rad/s at every joint) for the impact's period
+    jolt = np.ones(12)
+    landed = (_wrench('lfsensor', (0, 0, 300.0)), _wrench('rfsensor', (0, 0, 220.0)))
+    for k in range(1, 6):
+        c, _ = est.update(_joints(q[7:], jolt, k * DT), landed, imu)
+    assert est.impact_updates == 5
+    # Newton: about the weight sensed, over 5 ms: the velocity barely changes (the jolt ignored)
+    assert np.linalg.norm(c.velocity[:2] - v0[:2]) < 0.02
+    plain = KinematicEstimator(model=model)
+    plain.update(_joints(q[7:], np.zeros(12), 0.0), lifted, imu)
+    for k in range(1, 6):
+        jolted, _ = plain.update(_joints(q[7:], jolt, k * DT), landed, imu)
+    assert np.linalg.norm(jolted.velocity[:2] - v0[:2]) > 0.1   # what the hold avoids
+    # after the hold the kinematics take over again
+    for k in range(6, 20):
+        c, _ = est.update(_joints(q[7:], jolt, k * DT), landed, imu)
+    np.testing.assert_allclose(c.velocity, jolted.velocity, atol=1e-9)

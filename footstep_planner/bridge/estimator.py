@@ -33,6 +33,13 @@ unbounded position noise, so the kinematics re-place it instead of it holding th
   the waist follows through the kinematics, the heading turned by the IMU's yaw;
 - a sole landing after a flight is placed where that estimate puts it.
 
+Impacts: at a touchdown the joints' velocities jolt for a few milliseconds (the sole stops,
+the servos take the shock), and the kinematic COM velocity of step 4 is off by 0.3-0.9 m/s
+(doc/design/mujoco_recovery.md). For ``impact_hold_s`` after a touchdown the COM velocity
+is carried by Newton instead (the last estimate, accelerated by the ankle sensors' forces
+over the mass and gravity, as in flight), its position still from the kinematics; the
+planner's trigger reads the velocity through the DCM.
+
 World frame: REP-103, floor at z = 0. SI units throughout (m, m/s, rad, N).
 """
 from __future__ import annotations
@@ -86,21 +93,29 @@ class KinematicEstimator:
         slip_ratio: a loaded foot whose tangential over normal force (-) exceeds this may
             slide and does not hold the waist; ``inf`` trusts every loaded foot (the
             estimator before slip handling).
+        impact_hold_s: for this long (s) after a touchdown the COM velocity comes from the
+            sensors' forces (Newton), not from the jolted joint velocities; 0: never.
 
     Raises:
-        ValueError: a contact threshold that is not finite and > 0 N, a slip ratio <= 0.
+        ValueError: a contact threshold that is not finite and > 0 N, a slip ratio <= 0, a
+            negative impact hold.
 
     """
 
     def __init__(self, contact_threshold_n: float = 30.0, model=None,
-                 slip_ratio: float = 0.7):
+                 slip_ratio: float = 0.7, impact_hold_s: float = 0.0):
         import pinocchio as pin
         if not (math.isfinite(contact_threshold_n) and contact_threshold_n > 0.0):
             raise ValueError(f'contact_threshold_n must be finite and > 0 N, got '
                              f'{contact_threshold_n!r}')
         if not slip_ratio > 0.0:
             raise ValueError(f'slip_ratio must be > 0, got {slip_ratio!r}')
+        if not (math.isfinite(impact_hold_s) and impact_hold_s >= 0.0):
+            raise ValueError(f'impact_hold_s must be finite and >= 0 s, got {impact_hold_s!r}')
         self.slip_ratio = float(slip_ratio)
+        self.impact_hold_s = float(impact_hold_s)
+        self.impact_updates = 0           # updates whose velocity Newton carried (impacts)
+        self._touchdown_s = -math.inf     # the last touchdown's stamp (s)
         self._pin = pin
         self.model = model if model is not None else hrp.load_model()
         self.data = self.model.createData()
@@ -180,9 +195,15 @@ class KinematicEstimator:
         self.flight = not any(contact)
         self.slip_updates += any(sliding)
         self.flight_updates += self.flight
+        if any(contact[i] and not self.in_contact[i] for i in range(2)):
+            self._touchdown_s = joints.stamp_s
         if anchors:
+            velocity = self.com_velocity
             self._place_base(imu.orientation_xyzw, anchors)
             self._com_from_base(wrenches, anchors)
+            if joints.stamp_s - self._touchdown_s < self.impact_hold_s:
+                self.impact_updates += 1
+                self.com_velocity = velocity + self._acceleration(wrenches, contact) * dt_s
         else:
             self._dead_reckon(imu, wrenches, contact, max(dt_s, 0.0))
         self._zmp_from_wrenches(wrenches, contact)
@@ -215,6 +236,16 @@ class KinematicEstimator:
         move; doc/design/mujoco_recovery.md.)
         """
         tilt, imu_yaw = self._tilt_and_imu_yaw(imu.orientation_xyzw)
+        self.com_velocity = self.com_velocity + self._acceleration(wrenches, contact) * dt_s
+        self.com = self.com + self.com_velocity * dt_s
+        if not math.isfinite(self._yaw_offset):
+            self._yaw_offset = _yaw(self.base_rotation) - imu_yaw
+        self.base_rotation = _rot_z(imu_yaw + self._yaw_offset) @ tilt
+        self.base_position = self.com - self.base_rotation @ self._com_rel
+        self.base_velocity = self.com_velocity - self.base_rotation @ self._vcom_rel
+
+    def _acceleration(self, wrenches, contact: list) -> np.ndarray:
+        """Return the COM's acceleration (3,) m/s^2: the feet's sensed forces / mass + gravity."""
         force = np.zeros(3)
         for i in range(2):
             if contact[i]:
@@ -222,13 +253,7 @@ class KinematicEstimator:
                     wrenches[i].force, dtype=np.float64)
         accel = force / self._mass_kg
         accel[2] -= GRAVITY_MPS2
-        self.com_velocity = self.com_velocity + accel * dt_s
-        self.com = self.com + self.com_velocity * dt_s
-        if not math.isfinite(self._yaw_offset):
-            self._yaw_offset = _yaw(self.base_rotation) - imu_yaw
-        self.base_rotation = _rot_z(imu_yaw + self._yaw_offset) @ tilt
-        self.base_position = self.com - self.base_rotation @ self._com_rel
-        self.base_velocity = self.com_velocity - self.base_rotation @ self._vcom_rel
+        return accel
 
     def _place_base(self, imu_quat_xyzw, stance: list) -> None:
         """Place the waist: attitude from the IMU and the stance soles, then position (2-3)."""
