@@ -7,3 +7,10 @@ footstep_planner:
       # gives the same trajectories on a loaded machine (the physics is chaotic after the
       # push, so a budget in seconds made every run different)
       deterministic_work: true
+    trigger:
+      # the DCM-off-the-plan trigger at 0.5 m (the packaged 0.03 m) leaves a running plan to
+      # run: in MuJoCo the true DCM leaves any plan by 3 cm within tens of milliseconds, and
+      # each "off plan" replan restarted the steps from a worse state (45-230 replans, every
+      # case fell); with one plan run to its end 300-350 N are recovered
+      # (doc/design/mujoco_recovery.md, "The stabiliser during steps")
+      plan_tolerance_m: 0.5

@@ -160,11 +160,13 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
     """
     runtime.reset()
     replans0 = runtime.replans
+    reasons0 = dict(runtime.replan_reasons)
     t = 100.0
     loop, d = _chain(runtime, model, stabilized, driver_kwargs, gains, t)
     log = {'near_edge': 0, 'ticks': 0, 'airborne_ms': 0, 'est_error_max_m': 0.0,
            'est_vel_error_max_mps': 0.0, 'slip_m': 0.0, 'landings': [], 'first_plan': None,
-           'last_soles': soles_xy(d), 'shadow_error_max_m': dict.fromkeys(shadows or {}, 0.0)}
+           'last_soles': soles_xy(d), 'shadow_error_max_m': dict.fromkeys(shadows or {}, 0.0),
+           'dcm_off_plan_m': []}
     for shadow in (shadows or {}).values():
         shadow.update(*d._readings)
     fell_at = None
@@ -173,15 +175,26 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
         t += DT_S
         if k == int(round(PUSH_AT_S / DT_S)):
             d.apply_push([force_n * direction[0], force_n * direction[1], 0.0], 0.1)
+        running = runtime.plan
         _, result = loop.step(t)
         if result.replanned and log['first_plan'] is None:
             log['first_plan'] = result.plan
         truth = d.ground_truth()
+        if result.replanned and running is not None:
+            log['dcm_off_plan_m'].append(dcm_off_plan_m(running, truth, t))
         if not upright(truth):
             fell_at = k * DT_S
             break
         _record(log, d, truth, contact, runtime.plan, t)
         _shadow(log['shadow_error_max_m'], shadows or {}, d, truth)
+    counts = (runtime.replans - replans0,
+              {r: n - reasons0.get(r, 0) for r, n in runtime.replan_reasons.items()
+               if n > reasons0.get(r, 0)})
+    return _result(d, log, fell_at, counts)
+
+
+def _result(d, log: dict, fell_at, counts: tuple) -> dict:
+    """Return a recovery's figures from its driver and log; ``counts``: (replans, reasons)."""
     truth = d.ground_truth()
     soles = soles_xy(d)
     first = log.pop('first_plan')
@@ -194,12 +207,33 @@ def recovery(runtime, model, force_n: float, direction, stabilized: bool = True,
             'com_from_centre_m': float(np.linalg.norm(truth.com[:2] - soles.mean(axis=0))),
             'com_speed_mps': float(np.linalg.norm(truth.com_velocity[:2])),
             'near_edge_share': log.pop('near_edge') / ticks,
-            'replans': runtime.replans - replans0, 'reasons': dict(runtime.replan_reasons),
+            'replans': counts[0], 'reasons': counts[1],
             'blends': d.blend.blends if d.blend is not None else 0,
             'est_error_end_m': float(np.linalg.norm(d.read_estimate()[0].position[:2]
                                                     - truth.com[:2])),
             'slip_updates': d.estimator.slip_updates,
             'flight_updates': d.estimator.flight_updates, **log}
+
+
+def dcm_off_plan_m(plan, truth, t_s: float) -> float:
+    """Return how far (m) the true DCM is from ``plan``'s DCM at ``t_s`` (s, plan clock)."""
+    omega = math.sqrt(9.80665 / plan.com_height_m)
+    k = min(max(int(round((t_s - plan.t0_s) / plan.dt_s)), 0), plan.n_samples - 1)
+    planned = plan.com[k] + plan.com_vel[k] / omega
+    true = truth.com[:2] + truth.com_velocity[:2] / omega
+    return float(np.linalg.norm(true - planned))
+
+
+def summary(run: dict) -> str:
+    """Return a recovery's table row: verdict, replans (off plan), slip, DCM off plan."""
+    verdict = ('recovered' if recovered(run) else 'upright, not at rest'
+               if run['fell_at_s'] is None else f'fell at {run["fell_at_s"]:.2f} s')
+    off = np.array(run['dcm_off_plan_m'])
+    dcm = (f'{np.median(off) * 100:.1f} cm median, {int((off > 0.03).sum())} of {off.size} > 3 cm'
+           if off.size else '-')
+    off_plan = sum(n for r, n in run['reasons'].items() if 'off' in r)
+    return (f'{verdict} | {run["replans"]} ({off_plan}) | '
+            f'{run["slip_m"] * 100:.1f} cm | {run["airborne_ms"]} ms | {dcm}')
 
 
 def _chain(runtime, model, stabilized: bool, driver_kwargs, gains: dict, t_s: float):

@@ -5,11 +5,12 @@ The estimator when the feet slide and fly: the paper's push with the planner's r
 
 The chain of ``stabilizer_runs.recovery`` (planner runtime, bridge, MuJoCo robot with the
 stabiliser), with config/planner_mujoco.yaml's deterministic whole-body work so that the run
-is the same on every machine load. Pushed forward (597 N, 0.1 s), the feet bounce, leave
-the floor and slide by centimetres before the robot falls. Two estimators beside the
-driver's read the same sensors: the one that trusts every loaded foot (``slip_ratio`` inf)
-and the default one. Judged against MuJoCo's own COM while the waist tilts < 10 deg.
-Figures: doc/design/mujoco_recovery.md.
+is the same on every machine load, and the run of that note's first table (the packaged
+0.03 m plan tolerance, the swing foot not placed in the world). Pushed forward (597 N,
+0.1 s), the feet bounce, leave the floor and slide by centimetres before the robot falls.
+Two estimators beside the driver's read the same sensors: the one that trusts every loaded
+foot (``slip_ratio`` inf) and the default one. Judged against MuJoCo's own COM while the
+waist tilts < 10 deg. Figures: doc/design/mujoco_recovery.md.
 """
 from footstep_planner.bridge.estimator import KinematicEstimator
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
@@ -21,12 +22,12 @@ import stabilizer_runs as runs
 @pytest.fixture(scope='module')
 def forward_run():
     model = hrp.load_model()
-    runtime = PlannerRuntime(runs.planner_params())
+    runtime = PlannerRuntime(runs.planner_params(**{'trigger.plan_tolerance_m': 0.03}))
     runtime.warm_up()
     shadows = {'trusting': KinematicEstimator(model=model, slip_ratio=float('inf')),
                'default': KinematicEstimator(model=model)}
     run = runs.recovery(runtime, model, 597.0, (1.0, 0.0), True, seconds=1.5,
-                        shadows=shadows)
+                        shadows=shadows, swing_world_weight=0.0, unloaded_ankle_return_s=1e3)
     return run, shadows
 
 
