@@ -7,7 +7,8 @@ The recovery cases of doc/design/mujoco_recovery.md, one table row each, from th
 DIRECTIONS (+1 forward, -1 backward) comma-separated; ``name=value`` sets a stabiliser gain
 (``swing_world_weight=0``), ``drv.name=value`` a driver argument (``drv.impact_hold_s=0.01``),
 ``plan.name=value`` a planner parameter over config/planner_mujoco.yaml
-(``plan.trigger.plan_tolerance_m=0.03``), ``seconds=`` the run's length (s). Each row: the
+(``plan.trigger.plan_tolerance_m=0.03``), ``seconds=`` the run's length (s),
+``runtime=swing_hold`` the prototype ``recovery_prototypes.SwingHoldRuntime``. Each row: the
 verdict, replans (of them ``off plan``), true sole slip, both feet off, the true DCM off the
 running plan at the replans.
 """
@@ -26,6 +27,8 @@ def _arguments(argv) -> tuple:
     gains, driver, planner, seconds = {}, {}, {}, 5.0
     for arg in argv:
         name, value = arg.split('=')
+        if name == 'runtime':
+            continue
         if name == 'seconds':
             seconds = float(value)
         elif name.startswith('drv.'):
@@ -43,7 +46,10 @@ def main(argv) -> None:
     directions = [float(d) for d in argv[2].split(',')]
     gains, driver, planner, seconds = _arguments(argv[3:])
     model = hrp.load_model()
-    runtime = PlannerRuntime(runs.planner_params(**planner))
+    kind = PlannerRuntime
+    if 'runtime=swing_hold' in argv:
+        from recovery_prototypes import SwingHoldRuntime as kind
+    runtime = kind(runs.planner_params(**planner))
     runtime.warm_up()
     for direction in directions:
         for force in forces:
