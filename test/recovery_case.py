@@ -8,7 +8,8 @@ DIRECTIONS (+1 forward, -1 backward) comma-separated; ``name=value`` sets a stab
 (``swing_world_weight=0``), ``drv.name=value`` a driver argument (``drv.impact_hold_s=0.01``),
 ``plan.name=value`` a planner parameter over config/planner_mujoco.yaml
 (``plan.trigger.plan_tolerance_m=0.03``), ``seconds=`` the run's length (s),
-``runtime=swing_hold`` the prototype ``recovery_prototypes.SwingHoldRuntime``. Each row: the
+``runtime=swing_hold`` / ``runtime=kinematic_soles`` the prototypes
+``recovery_prototypes.SwingHoldRuntime`` / ``KinematicSolesRuntime``. Each row: the
 verdict, replans (of them ``off plan``), true sole slip, both feet off, the true DCM off the
 running plan at the replans.
 """
@@ -49,6 +50,8 @@ def main(argv) -> None:
     kind = PlannerRuntime
     if 'runtime=swing_hold' in argv:
         from recovery_prototypes import SwingHoldRuntime as kind
+    elif 'runtime=kinematic_soles' in argv:
+        from recovery_prototypes import KinematicSolesRuntime as kind
     runtime = kind(runs.planner_params(**planner))
     runtime.warm_up()
     for direction in directions:
