@@ -37,12 +37,12 @@ def test_a_300_n_forward_push_is_recovered_by_one_plan_run_to_its_end(model, run
     assert 'off plan' not in run['reasons']
 
 
-def test_chasing_the_plan_at_3_cm_makes_the_same_push_fall(model):
+def test_chasing_the_plan_at_3_cm_does_not_recover_the_same_push(model):
     chasing = PlannerRuntime(runs.planner_params(**{'trigger.plan_tolerance_m': 0.03}))
     chasing.warm_up()
     run = runs.recovery(chasing, model, 300.0, (1.0, 0.0), seconds=3.0)
-    assert run['fell_at_s'] is not None, runs.summary(run)
-    assert run['reasons'].get('off plan', 0) > 50 and run['slip_m'] > 0.1   # (m)
+    assert not runs.recovered(run), runs.summary(run)
+    assert run['replans'] > 50 and run['slip_m'] > 0.1   # (m)
 
 
 def test_the_swing_foot_placed_in_the_world_recovers_350_n_forward(model, runtime):

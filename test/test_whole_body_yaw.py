@@ -101,8 +101,7 @@ def test_ik_soles_turn_with_the_plan_in_pinocchio_fk(gen, turning_plan):
     assert worst_pos < 1e-6          # m
 
 
-def test_the_first_window_turns_too_and_a_plan_without_yaws_after_it_does_not(gen,
-                                                                            turning_plan):
+def test_the_first_window_turns_too_and_a_plan_without_yaws_does_not(gen, turning_plan):
     plan = turning_plan
     window = gen.first_window(plan)   # the trigger tick's path, from kept buffers
     full = gen.full(plan)

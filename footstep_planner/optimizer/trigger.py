@@ -139,6 +139,10 @@ class ReplanTrigger:
             last = plan.t0_s + plan.dt_s * last_zmp_change(plan.zmp_ref)
         self._plan_end_s = last + self.settle_time_s
 
+    def hold_until(self, end_s: float) -> None:
+        """Follow the running plan at least until ``end_s`` (s), e.g. a walk's stop at rest."""
+        self._plan_end_s = max(self._plan_end_s, float(end_s))
+
     def _forget_commands(self) -> None:
         self._pending.clear()
         self._previous, self._from_s = None, -math.inf

@@ -38,6 +38,9 @@ RUNTIME_PARAMS = (
               "with the first landing no earlier than this, down to the first plan's own, "
               'and send the first feasible window (s; 0: no retry)',
               min=0.0, max=2.0),
+    ParamSpec('node.continue_swing', False,
+              "a replan while the running plan has a foot in the air continues that foot's "
+              'swing from its commanded position and velocity instead of restarting it'),
     ParamSpec('node.echo_wait_s', 0.1,
               'after a new plan acts, wait this long for its echo before judging (s)',
               min=0.0, max=1.0),

@@ -113,8 +113,8 @@ class ReplanDecision:
 
         The LIPM runs over the ZMP the robot is commanded (``lipm.prediction``) by the
         plan whose trajectory it executes (the last one sent); the soles and contacts are
-        where that plan has them at ``t_exec_s``, and a foot it has in the air then
-        continues its swing: its position (with height) and
+        where that plan has them at ``t_exec_s``, and with ``node.continue_swing`` a foot
+        it has in the air then continues its swing: its position (with height) and
         velocity from the plan's sole samples (``swing.sole_state_at``), its lift-off time
         from the plan's contacts.
         """
@@ -134,7 +134,7 @@ class ReplanDecision:
             left = (float(plan.left_sole[k, 0]), float(plan.left_sole[k, 1]))
             right = (float(plan.right_sole[k, 0]), float(plan.right_sole[k, 1]))
             contacts = (bool(plan.left_contact[k]), bool(plan.right_contact[k]))
-            if contacts[0] != contacts[1]:
+            if contacts[0] != contacts[1] and self.params['node.continue_swing']:
                 sole, flags = ((plan.left_sole, plan.left_contact) if contacts[1]
                                else (plan.right_sole, plan.right_contact))
                 pos, v = sole_state_at(sole, t_exec_s - plan.t0_s, plan.dt_s)

@@ -174,7 +174,7 @@ class WalkingMode:
             self._follow(window)
         else:
             res.events.append(f'walking window infeasible, nothing sent: {window.reason}')
-        self._adopt(plan, window, now_r, res)
+        self._adopt(plan, window, now_r, res, window.feasible, False)
 
     def _follow_until_rest(self, plan: RecoveryPlan) -> None:
         """
@@ -184,12 +184,11 @@ class WalkingMode:
         ``trigger.settle_time_s``; a walk's stop moves the ZMP to the soles' centre for
         ``walking.start_shift_s`` more, and the COM still rides towards it: judged as
         standing then, the body-shift test would fire on the walk's own end. Through the
-        trigger's ``snapshot``/``restore`` (origin, end time, reference).
+        trigger's ``hold_until``.
         """
         trigger = self.planner.trigger
-        end_s = plan.t0_s + plan.dt_s * last_zmp_change(plan.zmp_ref) + trigger.settle_time_s
-        origin, planned_end_s, reference = trigger.snapshot()
-        trigger.restore((origin, max(planned_end_s, end_s), reference))
+        trigger.hold_until(plan.t0_s + plan.dt_s * last_zmp_change(plan.zmp_ref)
+                           + trigger.settle_time_s)
 
     def _warm_up_walking(self) -> None:
         """Compile the walking pattern's kernels once (numba), then stand again."""
@@ -209,4 +208,5 @@ class WalkingMode:
 
         def _follow(self, sent) -> None: ...
 
-        def _adopt(self, plan, window, now_r, res) -> None: ...
+        def _adopt(self, plan, window, now_r, res, sent: bool,
+                   fallback: bool) -> None: ...
