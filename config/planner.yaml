@@ -68,3 +68,19 @@ footstep_planner:
       chunk_frames: 100            # frames per incremental piece (WholeBodyJob.step)
       com_alignment_passes: 4      # Newton steps matching the first frame's COM to the state
       velocity_alignment_s: 0.1    # > 0: waist lead so the multi-link COM starts at the measured velocity
+    # --- walking (issue 11; footstep_planner/walking/params.py, doc/design/walking.md); the
+    # kinematic limits are limits.* above, shared with the recovery steps
+    walking:
+      step_duration_s: 0.8         # landing to landing, double support included
+      double_support_s: 0.2        # landing to the next lift-off
+      start_shift_s: 0.8           # double support before the first lift-off and after the closing landing
+      max_step_forward_m: 0.25     # body advance per step from cmd_vel (also <= limits.step_length_max_m)
+      max_step_lateral_m: 0.12     # lateral opening beyond the nominal width per step
+      max_yaw_per_step_rad: 0.3    # heading change per step
+      swing_height_m: 0.04         # cycloid peak
+      swing_vertical_share: 0.15   # share of the swing at each end with vertical sole motion only
+      preview_horizon_s: 3.0       # the regenerated pattern (eq. 28 with eq. 30 over it)
+      max_goal_steps: 64           # most landings for a footstep_goal list
+    # --- the node (footstep_planner/runtime/params.py; the other node.* keep their defaults)
+    node:
+      cmd_vel_timeout_s: 0.5       # a walk started by cmd_vel stops after this long without a Twist

@@ -5,7 +5,8 @@ msg_adapters: the only code that knows ROS message types.
 
 Converts measurements (Odometry, PointStamped, WrenchStamped, JointState, Imu) into
 ``footstep_planner.types`` and back, plans into JointTrajectory / Path / MarkerArray, and
-node health into DiagnosticArray, and a simulator's ground truth of the waist into
+node health into DiagnosticArray, walking commands (``cmd_vel`` Twist, ``footstep_goal``
+Path) into plain tuples, and a simulator's ground truth of the waist into
 Odometry (``sim/ground_truth``, for judging only). Everything raises :class:`AdapterError` (an
 ``InputError``) on non-finite or inconsistent data. No ``rclpy.init`` is needed.
 """
@@ -28,6 +29,8 @@ from msg_adapters.robot_state import RobotStateMessages
 from msg_adapters.stamps import duration_to_s, s_to_duration, s_to_time, time_to_s
 from msg_adapters.trajectory import (joint_plan_to_trajectory, trajectory_to_arrays,
                                      TrajectoryArrays, TrajectoryBuilder)
+from msg_adapters.walking_commands import (is_stop, path_to_sole_goals, quaternion_to_yaw,
+                                           twist_to_velocity_command)
 
 __all__ = [
     'AdapterError', 'OK', 'WARN', 'ERROR', 'STALE',
@@ -43,4 +46,5 @@ __all__ = [
     'TrajectoryArrays', 'TrajectoryBuilder', 'joint_plan_to_trajectory', 'trajectory_to_arrays',
     'BaseTruth', 'fill_ground_truth_odometry', 'ground_truth_to_odometry',
     'odometry_to_base_truth',
+    'twist_to_velocity_command', 'is_stop', 'path_to_sole_goals', 'quaternion_to_yaw',
 ]

@@ -14,7 +14,7 @@ import json
 import platform
 import sys
 
-SECTIONS = ('core', 'optimizer', 'whole_body', 'tick', 'bridge', 'replay', 'mujoco')
+SECTIONS = ('core', 'optimizer', 'whole_body', 'tick', 'walking', 'bridge', 'replay', 'mujoco')
 
 
 def add_arguments(parser) -> None:

@@ -21,6 +21,9 @@ INPUT_ROLES = ('com_state', 'zmp', 'lfsensor', 'rfsensor', 'joint_states')
 PAIRED_ROLES = ('zmp', 'lfsensor', 'rfsensor')
 #: inputs used when present, never waited for
 OPTIONAL_ROLES = ('command_echo',)
+#: walking commands (the node's ``cmd_vel`` and ``footstep_goal``): never waited for, their
+#: refusals counted beside the sensors'
+COMMAND_ROLES = ('cmd_vel', 'footstep_goal')
 
 
 class InputBuffer:
@@ -36,7 +39,7 @@ class InputBuffer:
     def __init__(self, joint_names, timeout_s: float):
         self.joint_names = frozenset(joint_names)
         self.timeout_s = float(timeout_s)
-        self.rejected = dict.fromkeys(INPUT_ROLES, 0)
+        self.rejected = dict.fromkeys(INPUT_ROLES + COMMAND_ROLES, 0)
         self.last_rejection = ''
         self.clear()
 

@@ -66,11 +66,21 @@ RUNTIME_PARAMS = (
               min=0.1, max=10.0),
     ParamSpec('node.stats_window_ticks', 2000, 'ticks kept for the p50/p99/max statistics',
               min=100, max=100000),
+    ParamSpec('node.cmd_vel_timeout_s', 0.5,
+              'a walk started by cmd_vel stops when no Twist has come for this long (s)',
+              min=0.05, max=60.0),
 )
 
 
 def all_param_specs() -> tuple:
-    """Every parameter the planner node declares: model, optimizer, whole body, node."""
+    """
+    Every parameter the planner node declares: model, optimizer, whole body, walking, node.
+
+    Walking adds only its own ``walking.*``: the kinematic ``limits.*`` and the model it
+    reads are the planner's (one file sets recovery and walking alike).
+    """
     from footstep_planner.optimizer.params import PLANNER_PARAMS
+    from footstep_planner.walking.params import WALKING_OWN_PARAMS
     from footstep_planner.whole_body.generator import WHOLE_BODY_PARAMS
-    return tuple(PLANNER_PARAMS) + tuple(WHOLE_BODY_PARAMS) + RUNTIME_PARAMS
+    return (tuple(PLANNER_PARAMS) + tuple(WHOLE_BODY_PARAMS) + tuple(WALKING_OWN_PARAMS)
+            + RUNTIME_PARAMS)
