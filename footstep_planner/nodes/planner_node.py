@@ -295,10 +295,20 @@ class FootstepPlannerNode(Node):
                 msg.status.extend(ma.diagnostics_to_msg(
                     now_s, [self._walking.status(self.runtime, now_s)]).status)
             self._pubs[topic].publish(msg)
+        if result.events:  # decisions: a replan, a walking plan, an infeasible window
+            self._log_events(result)
         # the callback's own I/O (draining, publishing) beside the tick's work: a RELIABLE
         # publisher can block while a subscriber does not acknowledge
         self.runtime.io_stats.record(time.perf_counter() - t0 - result.duration_s)
         self._collector.after_tick(now_s)
+
+    def _log_events(self, result) -> None:
+        """Log the tick's decisions (a few a second while walking; after the publishing)."""
+        text = '; '.join(result.events)
+        if result.replanned:
+            trigger = self.runtime.planner.trigger
+            text += f' (DCM to the command {trigger.last_deviation_m * 1e3:.1f} mm)'
+        self.get_logger().info(text)
 
     def destroy_node(self):
         self._inputs.destroy()
