@@ -110,10 +110,10 @@ class Listener:
 
     def _on_steps(self, msg):
         # a plan holds the step in flight and every later one: it revises those it covers
+        # (an empty one, a stop with the feet closed, revises every step not landed: none
+        # lands within 0.1 s of a plan's publication, made just ahead of a landing)
         steps = self.ma.path_to_footsteps(msg)
-        if not steps:
-            return
-        first_s = min(step.t_land_s for step in steps) - 1e-6
+        first_s = min((step.t_land_s for step in steps), default=time.time() + 0.1) - 1e-6
         self.planned = {k: s for k, s in self.planned.items() if s.t_land_s < first_s}
         for step in steps:
             self.planned[(step.side, int(round(step.t_land_s * 1e3)))] = step
