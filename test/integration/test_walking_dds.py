@@ -79,7 +79,7 @@ class Listener:
         self.node = rclpy.create_node('walking_test', context=self.context)
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.driver, self.walking, self.ticks = [], [], []  # (stamp s, values)
-        self.tick = None
+        self.tick, self.arrivals = None, {}
         self.planned = {}    # (side, landing ms) -> Footstep, as the newest plan has it
         self.decisions, self.last_com, self.armed = [], None, False
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 50)
@@ -102,6 +102,8 @@ class Listener:
         for name, level, _, values in statuses:
             if name == 'hrp3l_bridge: driver':
                 self.driver.append((stamp, values))
+            elif name == 'hrp3l_bridge: trajectories':
+                self.arrivals = values
             elif name == 'footstep_planner: walking':
                 self.walking.append((stamp, values))
             elif name == 'footstep_planner: tick':
@@ -222,6 +224,7 @@ def _walk(ear, logs, start):
             'fallen': any(str(d['fallen']).lower() == 'true' for s, d in ear.driver
                           if s >= t_start),
             'landings': len(ear.landings(t_start)), 'walking': ear.walking_values(),
+            'arrivals': {k: v for k, v in ear.arrivals.items() if 'late' in k},
             'late_whole_body': int(ear.tick[1]['late_whole_body']) - late0,
             'tick_max_ms': max((float(v['tick_max_us']) * 1e-3 for t, v in ear.ticks
                                 if t >= t_start), default=math.nan),
@@ -237,7 +240,8 @@ def _check(name, figures):
     print(f"{name}: {figures['landings']} landings, {len(steps)} planned steps judged, "
           f'worst sole-to-plan {worst * 1e3:.2f} mm, DCM-to-command max '
           f"{figures['dcm_max_m'] * 1e3:.1f} mm, replans {figures['replans']}, decisions "
-          f"{figures['decisions']}, fallen {figures['fallen']}; late whole body "
+          f"{figures['decisions']}, fallen {figures['fallen']}; bridge "
+          f"{figures['arrivals']}; late whole body "
           f"{figures['late_whole_body']}, tick max {figures['tick_max_ms']:.1f} ms, DCM per "
           f"report {figures['dcm_per_report_mm']} mm; replans by reason "
           f"{figures['reasons']}, decisions (s after the start, what) {figures['decided']}")
