@@ -124,3 +124,14 @@ def test_the_summary_lists_the_pushes_and_recovered_means_all(tmp_path, monkeypa
     assert out['recovered'] is False
     assert [(p['time_s'], p['duration_s'], p['recovered']) for p in out['pushes']] == [
         (1.0, 0.1, True), (4.0, 0.2, False)]
+
+
+def test_the_planner_figures_come_from_its_tick_status_not_its_walking_status():
+    from footstep_planner.demo.recovery_report import _add_plan_or_report, Recording
+    import msg_adapters as ma
+    msg = ma.diagnostics_to_msg(1.0, [
+        ('footstep_planner: tick', ma.OK, 'ok', {'replans': '1', 'tick_p99_us': '300.0'}),
+        ('footstep_planner: walking', ma.OK, 'standing', {'walking': 'false'})])
+    rec = Recording(t_zero_s=0.0)
+    _add_plan_or_report(rec, '/diagnostics', msg, 1.0)
+    assert rec.planner_diagnostics == {'replans': '1', 'tick_p99_us': '300.0'}

@@ -67,7 +67,7 @@ class Operator:
 
     def _on_diag(self, msg):
         for name, level, message, values in ma.diagnostics_from_msg(msg)[1]:
-            if name.startswith('footstep_planner'):
+            if name == PLANNER_TICK_STATUS:   # not its walking status
                 self.planner_status = (level, message)
             if name == PLANNER_TICK_STATUS and 'tick_p99_us' in values:
                 self.tick_p99_us.append((time.time(), float(values['tick_p99_us'])))

@@ -128,7 +128,7 @@ def _add_plan_or_report(rec: Recording, topic: str, msg, t: float) -> None:
     elif topic == '/diagnostics':
         _, statuses = ma.diagnostics_from_msg(msg)
         for name, _level, _message, values in statuses:
-            if name.startswith('footstep_planner'):
+            if name == 'footstep_planner: tick':   # not its walking status
                 rec.planner_diagnostics = values
             elif name.endswith(': driver'):
                 rec.driver_diagnostics = values
