@@ -18,8 +18,18 @@ and ``stop_walking`` are requests the next tick carries out (the node's ``cmd_ve
 * the trigger follows the walking plan like a recovery plan (``plan_started``, then the
   commanded multi-link motion): no replan while the measured DCM stays within
   ``trigger.plan_tolerance_m`` of it;
-* a trigger (a push) ends walking: the DIRECT replan takes over from the measured state as
-  from standing (recovery while walking needs the swing-foot state: the design note).
+* a trigger (a push) hands over to the DIRECT replan (the same search as from standing,
+  paper section IV): its state is the measured one predicted to the act time under the
+  walking plan the robot executes (``ReplanDecision.predicted_state``), the contacts of
+  that plan and, in single support, the swing foot's position, velocity and lift-off, so
+  the recovery decides the next two landings and the next landing time and the foot in
+  the air continues its swing (``doc/design/swing_state.md``). The recovery is planned in
+  the world frame with axis-aligned soles: straight walks only (a turned walk's recovery
+  needs the stance sole's yaw frame: the design note);
+* once recovered (the recovery plan has ended and the robot stands), the walk resumes
+  toward the same command: a velocity command restarts as it was, a goal list with its
+  goals not yet landed when the push came (``walking_resumes``); ``stop_walking`` in the
+  meantime cancels that.
 
 The walk ends standing: after ``stop_walking`` the next free step closes the feet, and
 the walker stands ``walking.start_shift_s`` after the closing landing; the last pattern
@@ -36,7 +46,7 @@ from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerStat
 from footstep_planner.timing.latency import OutputDelay
 from footstep_planner.types import RecoveryPlan
 from footstep_planner.walking.footsteps import SolePose, VelocityCommand
-from footstep_planner.walking.horizon import STANDING, Walker
+from footstep_planner.walking.horizon import STANDING, Walker, WALKING
 from footstep_planner.walking.pattern import WalkingPattern, WalkingState
 from footstep_planner.whole_body.generator import WholeBodyGenerator
 import msg_adapters as ma
@@ -68,6 +78,7 @@ class WalkingMode:
         self.walking_regenerations = 0  # walking plans sent to the whole body
         self.walking_plans: list = []   # (the WalkingPattern, its RecoveryPlan), newest last
         self._walk_request: tuple | None = None
+        self.walking_resumes = 0        # walks resumed after a recovery
         self._walk_keep = 8             # patterns kept in walking_plans (tests, tools)
 
     # -------------------------------------------------------------- requests
@@ -116,14 +127,15 @@ class WalkingMode:
         """
         if triggered:
             if self.walking:
-                self.walking = False
-                self.walker = Walker(self.params_for_walker)
-                res.events.append('walking ended by a trigger: the replan recovers')
+                self._hand_over_to_recovery(now_r, res)
             return True
         if self._walk_request is not None and self._inputs_ok and not self.walking \
                 and not self.planner.trigger.running(now_r):   # standing: start
-            _, command, goals = self._walk_request
+            what, command, goals = self._walk_request
             self._walk_request = None
+            if what == 'resume':
+                self.walking_resumes += 1
+                res.events.append(f'walking resumed after the recovery at t={now_r:.3f}s')
             self.walking = True
             t_act = self.act_time_s(now_r)
             self._send_walking(self.walker.start(self._standing_state(now_s, t_act),
@@ -142,6 +154,27 @@ class WalkingMode:
             self.walking = False
             res.events.append(f'walking: standing at t={now_r:.3f}s')
         return False
+
+    def _hand_over_to_recovery(self, now_r: float, res) -> None:
+        """
+        End the walk on a trigger and ask for its resumption once the recovery stands.
+
+        The replan that follows in this tick starts from the walking plan the robot
+        executes (it stays the sent plan until the recovery's first window goes out), so
+        the swing foot's state comes from it. Kept for the resumption: the velocity
+        command, or the goals whose landing is later than the act time (``now_r`` s).
+        """
+        old = self.walker
+        goals = None
+        if old.goal_steps is not None:
+            t_act = self.act_time_s(now_r)
+            goals = [(s.side, s.pose) for s in old.goal_steps if s.t_land_s > t_act]
+        stopping = old.mode != WALKING and goals is None
+        self.walking = False
+        self.walker = Walker(self.params_for_walker)
+        res.events.append('walking ended by a trigger: the replan recovers')
+        if not stopping and (goals is None or goals):
+            self._walk_request = ('resume', old.command if goals is None else None, goals)
 
     def _standing_state(self, now_s: float, t_act_s: float) -> WalkingState:
         """Return the measured state predicted to ``t_act_s`` (s) as a WalkingState."""
@@ -174,7 +207,7 @@ class WalkingMode:
             self._follow(window)
         else:
             res.events.append(f'walking window infeasible, nothing sent: {window.reason}')
-        self._adopt(plan, window, now_r, res)
+        self._adopt(plan, window, now_r, res, window.feasible, False)
 
     def _follow_until_rest(self, plan: RecoveryPlan) -> None:
         """
@@ -188,8 +221,8 @@ class WalkingMode:
         """
         trigger = self.planner.trigger
         end_s = plan.t0_s + plan.dt_s * last_zmp_change(plan.zmp_ref) + trigger.settle_time_s
-        origin, planned_end_s, reference = trigger.snapshot()
-        trigger.restore((origin, max(planned_end_s, end_s), reference))
+        snap = trigger.snapshot()   # (origin, end time, reference, the rest as it is)
+        trigger.restore((snap[0], max(snap[1], end_s)) + tuple(snap[2:]))
 
     def _warm_up_walking(self) -> None:
         """Compile the walking pattern's kernels once (numba), then stand again."""
@@ -209,4 +242,4 @@ class WalkingMode:
 
         def _follow(self, sent) -> None: ...
 
-        def _adopt(self, plan, window, now_r, res) -> None: ...
+        def _adopt(self, plan, window, now_r, res, sent: bool, fallback: bool) -> None: ...
