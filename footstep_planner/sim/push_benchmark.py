@@ -25,6 +25,10 @@ at the COM from standing, forward, with both discretizations.
 process, one case per ``--directions`` (default forward and backward), judged from the
 simulator's truth (``footstep_planner.sim.mujoco_pushes``); ``--frames DIR`` adds a strip of
 key frames per case, rendered offscreen.
+
+``--walking`` runs instead IHMC's push-recovery walking protocol on the mock in process
+(``footstep_planner.sim.walking_pushes``): the largest recovered dv (m/s) per direction and
+phase, beside the targets and IHMC's Atlas values; ``--plot PATH`` writes it as a PNG.
 """
 from __future__ import annotations
 
@@ -68,6 +72,15 @@ def add_arguments(parser) -> None:
     parser.add_argument('--frames', default=None, metavar='DIR',
                         help='--driver mujoco: write a PNG strip of key frames per case '
                              '(offscreen rendering: MUJOCO_GL=egl or osmesa)')
+    parser.add_argument('--walking', action='store_true',
+                        help="IHMC's walking protocol on the mock: largest recovered dv per "
+                             'direction and phase (sim.walking_pushes)')
+    parser.add_argument('--ladder', type=float, nargs='*', default=None,
+                        help='--walking: the dv rungs tried, rising (m/s; default 0.1 .. 1.0)')
+    parser.add_argument('--step-duration-s', type=float, default=None,
+                        help='--walking: walking.step_duration_s (s)')
+    parser.add_argument('--plot', default=None, metavar='PNG',
+                        help='--walking: write the table as a bar plot (PNG)')
 
 
 def _times(params) -> list:
@@ -199,7 +212,36 @@ def _run_mujoco(args) -> int:
     return 0 if all(c['recovered'] for c in result['cases']) else 1
 
 
+def _run_walking(args, params) -> int:
+    """Run ``--walking``: print the protocol's table (or JSON); 0 when every target is met."""
+    from footstep_planner.sim.walking_pushes import plot_protocol, run_protocol
+    if args.step_duration_s is not None:
+        params = dict(params or {}, **{'walking.step_duration_s': args.step_duration_s})
+    kwargs = {} if not args.ladder else {'ladder': tuple(sorted(args.ladder))}
+    result = run_protocol(params, **kwargs)
+    if args.plot:
+        result['plot'] = plot_protocol(result, args.plot)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        table = result['table']
+        phases = list(next(iter(table.values())))
+        print(f"{'direction':>10} " + ' '.join(f'{p:>11}' for p in phases)
+              + f" {'target':>7} {'Atlas':>6}")
+        for d, row in table.items():
+            print(f'{d:>10} ' + ' '.join(f'{row[p]:11.2f}' for p in phases)
+                  + f" {result['targets'][d]:7.2f} {result['atlas'][d]:6.2f}")
+        print('targets met:', result['targets_met'])
+    return 0 if all(result['targets_met'].values()) else 1
+
+
 def run(args) -> int:
+    if getattr(args, 'walking', False):
+        params = None
+        if args.params:
+            from footstep_planner.config import load_param_file
+            params = load_param_file(args.params)
+        return _run_walking(args, params)
     if args.driver == 'mujoco':
         return _run_mujoco(args)
     params = None
