@@ -26,6 +26,12 @@ and ``stop_walking`` are requests the next tick carries out (the node's ``cmd_ve
   the air continues its swing (``doc/design/swing_state.md``). The recovery is planned in
   the world frame with axis-aligned soles: straight walks only (a turned walk's recovery
   needs the stance sole's yaw frame: the design note);
+* with ``walking.recovery_steps`` the recovery from a walk always steps: no zero-step plan
+  (a ZMP shift in the double support) until the robot stands again. In a walking double
+  support the support polygon is long (the step length) and a forward push's DCM is still
+  inside it, so DIRECT was never asked: the zero-step plans held the ZMP at the front
+  sole's edge, the multi-link robot did not follow it, and the step came too late (measured
+  on the protocol: a forward 0.5 m/s push at 0.45 of the double support fell without it);
 * once recovered (the recovery plan has ended and the robot stands), the walk resumes
   toward the same command: a velocity command restarts as it was, a goal list with its
   goals not yet landed when the push came (``walking_resumes``); ``stop_walking`` in the
@@ -79,6 +85,7 @@ class WalkingMode:
         self.walking_plans: list = []   # (the WalkingPattern, its RecoveryPlan), newest last
         self._walk_request: tuple | None = None
         self.walking_resumes = 0        # walks resumed after a recovery
+        self._zero_step_margin: float | None = None   # the planner's, while recovering
         self._walk_keep = 8             # patterns kept in walking_plans (tests, tools)
 
     # -------------------------------------------------------------- requests
@@ -110,6 +117,7 @@ class WalkingMode:
 
     def _reset_walking(self) -> None:
         """Forget the walk (the runtime's ``reset``): the walker stands again."""
+        self._recovered()
         self.walker = Walker(self.params_for_walker)
         self.walking, self._walk_request = False, None
 
@@ -133,6 +141,7 @@ class WalkingMode:
                 and not self.planner.trigger.running(now_r):   # standing: start
             what, command, goals = self._walk_request
             self._walk_request = None
+            self._recovered()
             if what == 'resume':
                 self.walking_resumes += 1
                 res.events.append(f'walking resumed after the recovery at t={now_r:.3f}s')
@@ -141,6 +150,8 @@ class WalkingMode:
             self._send_walking(self.walker.start(self._standing_state(now_s, t_act),
                                                  command, goals), now_r, res)
         if not self.walking:
+            if self._walk_request is None and not self.planner.trigger.running(now_r):
+                self._recovered()
             return False
         w = self.walker
         if self.act_time_s(now_r) >= w.next_regeneration_s:
@@ -175,6 +186,17 @@ class WalkingMode:
         res.events.append('walking ended by a trigger: the replan recovers')
         if not stopping and (goals is None or goals):
             self._walk_request = ('resume', old.command if goals is None else None, goals)
+        if self.params_for_walker['walking.recovery_steps'] and \
+                self._zero_step_margin is None:
+            # inside_double_support with a margin past the sole's half-width: never inside
+            self._zero_step_margin = self.planner.params['planner.zero_step_margin_m']
+            self.planner.params['planner.zero_step_margin_m'] = math.inf
+
+    def _recovered(self) -> None:
+        """Give the planner its zero-step plans back (the recovery from a walk is over)."""
+        if self._zero_step_margin is not None:
+            self.planner.params['planner.zero_step_margin_m'] = self._zero_step_margin
+            self._zero_step_margin = None
 
     def _standing_state(self, now_s: float, t_act_s: float) -> WalkingState:
         """Return the measured state predicted to ``t_act_s`` (s) as a WalkingState."""

@@ -218,7 +218,8 @@ def _run_walking(args, params) -> int:
     if args.step_duration_s is not None:
         params = dict(params or {}, **{'walking.step_duration_s': args.step_duration_s})
     kwargs = {} if not args.ladder else {'ladder': tuple(sorted(args.ladder))}
-    result = run_protocol(params, **kwargs)
+    result = run_protocol(params, progress=lambda d, p, dv: print(
+        f'{d} at {p}: {dv:.2f} m/s', file=sys.stderr, flush=True), **kwargs)
     if args.plot:
         result['plot'] = plot_protocol(result, args.plot)
     if args.json:

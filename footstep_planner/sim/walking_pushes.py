@@ -197,7 +197,7 @@ def largest_recovered(runtime, direction: str, phase: str, ladder: tuple) -> tup
 
 
 def run_protocol(params: dict | None = None, ladder: tuple = LADDER,
-                 directions=DIRECTIONS, phases=PHASES) -> dict:
+                 directions=DIRECTIONS, phases=PHASES, progress=None) -> dict:
     """
     Run the protocol per direction and phase: the largest recovered dv beside the targets.
 
@@ -205,6 +205,7 @@ def run_protocol(params: dict | None = None, ladder: tuple = LADDER,
         params: planner parameters over the defaults (``walking.step_duration_s`` sets the
             step duration); the deterministic work is added.
         ladder: the dv rungs (m/s, rising); directions, phases: the cells run.
+        progress: called ``progress(direction, phase, dv m/s)`` after each cell, or None.
 
     Returns:
         ``{'table': {direction: {phase: dv m/s}}, 'targets', 'atlas', 'targets_met',
@@ -221,6 +222,8 @@ def run_protocol(params: dict | None = None, ladder: tuple = LADDER,
             best, tried = largest_recovered(runtime, direction, phase, ladder)
             table.setdefault(direction, {})[phase] = best
             cases += [c.summary() for c in tried]
+            if progress is not None:
+                progress(direction, phase, best)
     met = {d: all(v >= TARGET_DV[d] - 1e-9 for v in table[d].values()) for d in table}
     return {'step_m': STEP_M, 'steps': STEPS, 'push_s': PUSH_S, 'box_m': BOX_M,
             'step_duration_s': runtime.walker.generator.period_s,

@@ -46,6 +46,8 @@ WALKING_OWN_PARAMS = (
               min=0.5, max=10.0),
     ParamSpec('walking.max_goal_steps', 64,
               'most steps taken to walk a footstep goal list (count)', min=1, max=10000),
+    ParamSpec('walking.recovery_steps', True,
+              'a recovery from a walk always steps: no zero-step plan until it stands again'),
 )
 
 #: the parameters a walking pattern reads: the model, the planner's limits, walking.*
