@@ -181,19 +181,13 @@ def _judge(res: CaseResult, driver, goals: list) -> None:
 
 def largest_recovered(runtime, direction: str, phase: str, ladder: tuple) -> tuple:
     """
-    Return ``(largest dv m/s recovered, [CaseResult])`` climbing ``ladder`` (m/s, rising).
+    Return ``(largest dv m/s recovered, [CaseResult])`` over every rung of ``ladder`` (m/s).
 
-    The climb stops at the first failure (the largest before it is the answer; 0 when the
-    first rung fails).
+    Every rung is run (a smaller push may fail where a larger one is recovered: the
+    results keep them all); 0 when none is recovered.
     """
-    best, cases = 0.0, []
-    for dv in ladder:
-        case = run_case(runtime, direction, phase, dv)
-        cases.append(case)
-        if not case.recovered:
-            break
-        best = dv
-    return best, cases
+    cases = [run_case(runtime, direction, phase, dv) for dv in ladder]
+    return max([c.dv_mps for c in cases if c.recovered], default=0.0), cases
 
 
 def run_protocol(params: dict | None = None, ladder: tuple = LADDER,
@@ -208,26 +202,32 @@ def run_protocol(params: dict | None = None, ladder: tuple = LADDER,
         progress: called ``progress(direction, phase, dv m/s)`` after each cell, or None.
 
     Returns:
-        ``{'table': {direction: {phase: dv m/s}}, 'targets', 'atlas', 'targets_met',
-        'cases': [...]}``.
+        ``{'table': {direction: {phase: dv m/s}}, 'failed_dv': {direction: {phase: [dv]}},
+        'targets', 'atlas', 'targets_met', 'cases': [...]}``.
 
     """
     from footstep_planner.runtime.planner_runtime import PlannerRuntime
     runtime = PlannerRuntime(dict(params or {}, **DETERMINISTIC))
     runtime.warm_up()
     table: dict = {}
+    failed: dict = {}
     cases: list = []
     for direction in directions:
         for phase in phases:
             best, tried = largest_recovered(runtime, direction, phase, ladder)
             table.setdefault(direction, {})[phase] = best
+            failed.setdefault(direction, {})[phase] = [c.dv_mps for c in tried
+                                                        if not c.recovered]
             cases += [c.summary() for c in tried]
             if progress is not None:
                 progress(direction, phase, best)
-    met = {d: all(v >= TARGET_DV[d] - 1e-9 for v in table[d].values()) for d in table}
+    # met: the target and every rung up to it recovered
+    met = {d: all(v >= TARGET_DV[d] - 1e-9 and not [f for f in failed[d][ph]
+                                                    if f <= TARGET_DV[d] + 1e-9]
+                  for ph, v in table[d].items()) for d in table}
     return {'step_m': STEP_M, 'steps': STEPS, 'push_s': PUSH_S, 'box_m': BOX_M,
             'step_duration_s': runtime.walker.generator.period_s,
-            'table': table, 'targets': TARGET_DV, 'atlas': ATLAS_DV,
+            'table': table, 'failed_dv': failed, 'targets': TARGET_DV, 'atlas': ATLAS_DV,
             'targets_met': met, 'cases': cases}
 
 
