@@ -216,8 +216,8 @@ def run_protocol(params: dict | None = None, ladder: tuple = LADDER,
         for phase in phases:
             best, tried = largest_recovered(runtime, direction, phase, ladder)
             table.setdefault(direction, {})[phase] = best
-            failed.setdefault(direction, {})[phase] = [c.dv_mps for c in tried
-                                                        if not c.recovered]
+            failed.setdefault(direction, {})[phase] = [
+                c.dv_mps for c in tried if not c.recovered]
             cases += [c.summary() for c in tried]
             if progress is not None:
                 progress(direction, phase, best)
