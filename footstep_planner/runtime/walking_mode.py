@@ -26,11 +26,13 @@ and ``stop_walking`` are requests the next tick carries out (the node's ``cmd_ve
   the air continues its swing (``doc/design/swing_state.md``). The recovery is planned in
   the world frame with axis-aligned soles: straight walks only (a turned walk's recovery
   needs the stance sole's yaw frame: the design note);
-* with ``walking.recovery_steps`` the recovery from a walk that has lifted a foot always
-  steps: no zero-step plan (a ZMP shift in the double support) until the robot stands
-  again (a push in the start's double support, the feet side by side, is caught as from
-  standing). Only the hand-over's replan stepping was tried too: the next replan, 10 ms
-  later, shifted the ZMP again and the same push fell. In a walking double
+* with ``walking.recovery_steps``, a push in a walking double support (after a lift-off:
+  the feet a step apart) is recovered by steps: no zero-step plan (a ZMP shift) until the
+  robot stands again. Tried and not kept: only the hand-over's replan stepping (the next
+  replan, 10 ms later, shifted the ZMP again and the same push fell); forbidding it after
+  a push in single support too (the recovery kept stepping after its landings and small
+  backward pushes fell). A push in the start's double support (the feet side by side) is
+  caught as from standing. In a walking double
   support the support polygon is long (the step length) and a forward push's DCM is still
   inside it, so DIRECT was never asked: the zero-step plans held the ZMP at the front
   sole's edge, the multi-link robot did not follow it, and the step came too late (measured
@@ -189,14 +191,22 @@ class WalkingMode:
         res.events.append('walking ended by a trigger: the replan recovers')
         if not stopping and (goals is None or goals):
             self._walk_request = ('resume', old.command if goals is None else None, goals)
-        # a walking double support (a step lifted already): the feet are a step apart
-        stepped = old.last_landed is not None or any(
-            s.t_lift_s <= now_r for s in old.steps)
-        if self.params_for_walker['walking.recovery_steps'] and stepped and \
+        if self.params_for_walker['walking.recovery_steps'] and \
+                self._in_walking_double_support(old, self.act_time_s(now_r)) and \
                 self._zero_step_margin is None:
             # inside_double_support with a margin past the sole's half-width: never inside
             self._zero_step_margin = self.planner.params['planner.zero_step_margin_m']
             self.planner.params['planner.zero_step_margin_m'] = math.inf
+
+    @staticmethod
+    def _in_walking_double_support(walker: Walker, t_s: float) -> bool:
+        """Return True when ``walker`` has both feet down at ``t_s`` (s) after a lift-off."""
+        if walker.pattern is None or t_s < walker.pattern.t0_s:
+            return False
+        sample = walker.pattern.sample(t_s)
+        stepped = walker.last_landed is not None or any(
+            s.t_lift_s <= t_s for s in walker.steps)
+        return bool(sample.left_contact and sample.right_contact and stepped)
 
     def _recovered(self) -> None:
         """Give the planner its zero-step plans back (the recovery from a walk is over)."""

@@ -47,7 +47,7 @@ WALKING_OWN_PARAMS = (
     ParamSpec('walking.max_goal_steps', 64,
               'most steps taken to walk a footstep goal list (count)', min=1, max=10000),
     ParamSpec('walking.recovery_steps', True,
-              'a recovery from a walk always steps: no zero-step plan until it stands again'),
+              'a push in a walking double support is recovered by steps, no zero-step plan'),
 )
 
 #: the parameters a walking pattern reads: the model, the planner's limits, walking.*
