@@ -124,6 +124,7 @@ def run_case(runtime, direction: str, phase: str, dv_mps: float, t0_s: float = 1
     loop = SimulatedRobotLoop(runtime)
     loop.arm(t0_s)
     driver = loop.driver
+    mass_kg = float(getattr(driver, 'mass_kg'))   # the mock's (the protocol runs on the mock)
     goals = goal_list(runtime.walker.limits.nominal_width_m)
     res = CaseResult(direction, phase, dv_mps)
     replans0, resumed0 = runtime.replans, runtime.walking_resumes
@@ -139,7 +140,7 @@ def run_case(runtime, direction: str, phase: str, dv_mps: float, t0_s: float = 1
             res.push_time_s = t_push
             swing_side = side
         if dv_mps > 0.0 and abs(t - t_push) < 0.5e-3:
-            driver.apply_push(push_force_n(direction, swing_side, dv_mps, driver.mass_kg),
+            driver.apply_push(push_force_n(direction, swing_side, dv_mps, mass_kg),
                               PUSH_S, 'constant')
         _, out = loop.step(t)
         res.events += out.events
