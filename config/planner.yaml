@@ -81,6 +81,7 @@ footstep_planner:
       swing_vertical_share: 0.15   # share of the swing at each end with vertical sole motion only
       preview_horizon_s: 3.0       # the regenerated pattern (eq. 28 with eq. 30 over it)
       max_goal_steps: 64           # most landings for a footstep_goal list
+      recovery_steps: true         # a push while walking is answered with steps, never a ZMP shift only
     # --- the node (footstep_planner/runtime/params.py; the other node.* keep their defaults)
     node:
       cmd_vel_timeout_s: 0.5       # a walk started by cmd_vel stops after this long without a Twist

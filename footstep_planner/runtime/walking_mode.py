@@ -18,8 +18,29 @@ and ``stop_walking`` are requests the next tick carries out (the node's ``cmd_ve
 * the trigger follows the walking plan like a recovery plan (``plan_started``, then the
   commanded multi-link motion): no replan while the measured DCM stays within
   ``trigger.plan_tolerance_m`` of it;
-* a trigger (a push) ends walking: the DIRECT replan takes over from the measured state as
-  from standing (recovery while walking needs the swing-foot state: the design note).
+* a trigger (a push) hands over to the DIRECT replan (the same search as from standing,
+  paper section IV): its state is the measured one predicted to the act time under the
+  walking plan the robot executes (``ReplanDecision.predicted_state``), the contacts of
+  that plan and, in single support, the swing foot's position, velocity and lift-off, so
+  the recovery decides the next two landings and the next landing time and the foot in
+  the air continues its swing (``doc/design/swing_state.md``). The recovery is planned in
+  the world frame with axis-aligned soles: straight walks only (a turned walk's recovery
+  needs the stance sole's yaw frame: the design note);
+* with ``walking.recovery_steps``, a push in a walking double support (after a lift-off:
+  the feet a step apart) is recovered by steps: no zero-step plan (a ZMP shift) until the
+  robot stands again. Tried and not kept: only the hand-over's replan stepping (the next
+  replan, 10 ms later, shifted the ZMP again and the same push fell); forbidding it after
+  a push in single support too (the recovery kept stepping after its landings and small
+  backward pushes fell). A push in the start's double support (the feet side by side) is
+  caught as from standing. In a walking double
+  support the support polygon is long (the step length) and a forward push's DCM is still
+  inside it, so DIRECT was never asked: the zero-step plans held the ZMP at the front
+  sole's edge, the multi-link robot did not follow it, and the step came too late (measured
+  on the protocol: a forward 0.5 m/s push at 0.45 of the double support fell without it);
+* once recovered (the recovery plan has ended and the robot stands), the walk resumes
+  toward the same command: a velocity command restarts as it was, a goal list with its
+  goals not yet landed when the push came (``walking_resumes``); ``stop_walking`` in the
+  meantime cancels that.
 
 The walk ends standing: after ``stop_walking`` the next free step closes the feet, and
 the walker stands ``walking.start_shift_s`` after the closing landing; the last pattern
@@ -36,7 +57,7 @@ from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerStat
 from footstep_planner.timing.latency import OutputDelay
 from footstep_planner.types import RecoveryPlan
 from footstep_planner.walking.footsteps import SolePose, VelocityCommand
-from footstep_planner.walking.horizon import STANDING, Walker
+from footstep_planner.walking.horizon import STANDING, Walker, WALKING
 from footstep_planner.walking.pattern import WalkingPattern, WalkingState
 from footstep_planner.whole_body.generator import WholeBodyGenerator
 import msg_adapters as ma
@@ -68,6 +89,8 @@ class WalkingMode:
         self.walking_regenerations = 0  # walking plans sent to the whole body
         self.walking_plans: list = []   # (the WalkingPattern, its RecoveryPlan), newest last
         self._walk_request: tuple | None = None
+        self.walking_resumes = 0        # walks resumed after a recovery
+        self._zero_step_margin: float | None = None   # the planner's, while recovering
         self._walk_keep = 8             # patterns kept in walking_plans (tests, tools)
 
     # -------------------------------------------------------------- requests
@@ -99,6 +122,7 @@ class WalkingMode:
 
     def _reset_walking(self) -> None:
         """Forget the walk (the runtime's ``reset``): the walker stands again."""
+        self._recovered()
         self.walker = Walker(self.params_for_walker)
         self.walking, self._walk_request = False, None
 
@@ -116,19 +140,23 @@ class WalkingMode:
         """
         if triggered:
             if self.walking:
-                self.walking = False
-                self.walker = Walker(self.params_for_walker)
-                res.events.append('walking ended by a trigger: the replan recovers')
+                self._hand_over_to_recovery(now_r, res)
             return True
         if self._walk_request is not None and self._inputs_ok and not self.walking \
                 and not self.planner.trigger.running(now_r):   # standing: start
-            _, command, goals = self._walk_request
+            what, command, goals = self._walk_request
             self._walk_request = None
+            self._recovered()
+            if what == 'resume':
+                self.walking_resumes += 1
+                res.events.append(f'walking resumed after the recovery at t={now_r:.3f}s')
             self.walking = True
             t_act = self.act_time_s(now_r)
             self._send_walking(self.walker.start(self._standing_state(now_s, t_act),
                                                  command, goals), now_r, res)
         if not self.walking:
+            if self._walk_request is None and not self.planner.trigger.running(now_r):
+                self._recovered()
             return False
         w = self.walker
         if self.act_time_s(now_r) >= w.next_regeneration_s:
@@ -142,6 +170,49 @@ class WalkingMode:
             self.walking = False
             res.events.append(f'walking: standing at t={now_r:.3f}s')
         return False
+
+    def _hand_over_to_recovery(self, now_r: float, res) -> None:
+        """
+        End the walk on a trigger and ask for its resumption once the recovery stands.
+
+        The replan that follows in this tick starts from the walking plan the robot
+        executes (it stays the sent plan until the recovery's first window goes out), so
+        the swing foot's state comes from it. Kept for the resumption: the velocity
+        command, or the goals whose landing is later than the act time (``now_r`` s).
+        """
+        old = self.walker
+        goals = None
+        if old.goal_steps is not None:
+            t_act = self.act_time_s(now_r)
+            goals = [(s.side, s.pose) for s in old.goal_steps if s.t_land_s > t_act]
+        stopping = old.mode != WALKING and goals is None
+        self.walking = False
+        self.walker = Walker(self.params_for_walker)
+        res.events.append('walking ended by a trigger: the replan recovers')
+        if not stopping and (goals is None or goals):
+            self._walk_request = ('resume', old.command if goals is None else None, goals)
+        if self.params_for_walker['walking.recovery_steps'] and \
+                self._in_walking_double_support(old, self.act_time_s(now_r)) and \
+                self._zero_step_margin is None:
+            # inside_double_support with a margin past the sole's half-width: never inside
+            self._zero_step_margin = self.planner.params['planner.zero_step_margin_m']
+            self.planner.params['planner.zero_step_margin_m'] = math.inf
+
+    @staticmethod
+    def _in_walking_double_support(walker: Walker, t_s: float) -> bool:
+        """Return True when ``walker`` has both feet down at ``t_s`` (s) after a lift-off."""
+        if walker.pattern is None or t_s < walker.pattern.t0_s:
+            return False
+        sample = walker.pattern.sample(t_s)
+        stepped = walker.last_landed is not None or any(
+            s.t_lift_s <= t_s for s in walker.steps)
+        return bool(sample.left_contact and sample.right_contact and stepped)
+
+    def _recovered(self) -> None:
+        """Give the planner its zero-step plans back (the recovery from a walk is over)."""
+        if self._zero_step_margin is not None:
+            self.planner.params['planner.zero_step_margin_m'] = self._zero_step_margin
+            self._zero_step_margin = None
 
     def _standing_state(self, now_s: float, t_act_s: float) -> WalkingState:
         """Return the measured state predicted to ``t_act_s`` (s) as a WalkingState."""
