@@ -73,7 +73,7 @@ def predicted(state, plan, t_exec_s, command=None):
         return at_time(plan, com, t_s), at_time(plan, vel, t_s)
 
     trigger = SimpleNamespace(following=True, reference_state=reference_state)
-    runtime = SimpleNamespace(plan=plan, _sent_plan=plan, params={'node.continue_swing': True},
+    runtime = SimpleNamespace(plan=plan, _sent_plan=plan, _continues_swing=lambda plan: True,
                               planner=SimpleNamespace(trigger=trigger, omega=PLANNER.omega))
     return ReplanDecision.predicted_state(runtime, state, t_exec_s)
 

@@ -163,11 +163,13 @@ class ReplanDecision:
         """
         Return True when a replan continues ``plan``'s swing instead of restarting it.
 
-        Always for a walking plan (``walking_mode``: a walk is mostly single support);
-        for a recovery plan only with ``node.continue_swing`` (the design note swing_state.md).
+        Always for a walking plan and a recovery from a walk (``walking_mode``: a walk is
+        mostly single support); for a recovery from standing only with
+        ``node.continue_swing`` (the design note swing_state.md).
         """
-        return bool(self.params['node.continue_swing']) or any(
-            walked is plan for _, walked in getattr(self, 'walking_plans', ()))
+        from_a_walk = getattr(self, 'from_a_walk', None)
+        return bool(self.params['node.continue_swing']) or (
+            from_a_walk is not None and from_a_walk(plan))
 
     def _replan(self, state, now_r, res, t_start) -> None:
         """

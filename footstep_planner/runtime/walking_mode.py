@@ -171,6 +171,12 @@ class WalkingMode:
             res.events.append(f'walking: standing at t={now_r:.3f}s')
         return False
 
+    def from_a_walk(self, plan) -> bool:
+        """Return True for a walking plan, or while a recovery from a walk runs."""
+        if self._walk_request is not None and self._walk_request[0] == 'resume':
+            return True
+        return any(walked is plan for _, walked in self.walking_plans)
+
     def _hand_over_to_recovery(self, now_r: float, res) -> None:
         """
         End the walk on a trigger and ask for its resumption once the recovery stands.
