@@ -27,6 +27,21 @@ SOLE_FRAMES = {'left': 'l_sole', 'right': 'r_sole'}
 SIDE_OF_FRAME = {v: k for k, v in SOLE_FRAMES.items()}
 
 
+def pose_side(pose_stamped, index: int, what: str) -> str:
+    """
+    Return 'left'/'right' for a sole pose by its ``frame_id`` (``l_sole``/``r_sole``).
+
+    Raises:
+        AdapterError: naming ``what`` and the pose's ``index`` when the frame is no sole.
+
+    """
+    side = SIDE_OF_FRAME.get(pose_stamped.header.frame_id)
+    if side is None:
+        raise AdapterError(f"{what} pose #{index}: frame '{pose_stamped.header.frame_id}' is "
+                           f'not a sole ({sorted(SIDE_OF_FRAME)})')
+    return side
+
+
 def _xy_path_pieces(times_s: np.ndarray, xy: np.ndarray, z_m: float, frame_id: str,
                     what: str, stride: int, chunk_poses: int):
     """
@@ -179,10 +194,7 @@ def path_to_footsteps(msg: Path) -> tuple:
     """
     steps = []
     for i, ps in enumerate(msg.poses):
-        side = SIDE_OF_FRAME.get(ps.header.frame_id)
-        if side is None:
-            raise AdapterError(f"footstep pose #{i}: frame '{ps.header.frame_id}' is not a sole "
-                               f'({sorted(SIDE_OF_FRAME)})')
+        side = pose_side(ps, i, 'footstep')
         x, y = ps.pose.position.x, ps.pose.position.y
         t = time_to_s(ps.header.stamp)
         if not np.isfinite([x, y]).all():

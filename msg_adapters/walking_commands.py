@@ -24,7 +24,7 @@ import math
 
 from geometry_msgs.msg import Twist
 from msg_adapters.errors import AdapterError
-from msg_adapters.paths import SIDE_OF_FRAME
+from msg_adapters.paths import pose_side
 from nav_msgs.msg import Path
 
 #: a unit quaternion's x, y beyond this (about 0.1 deg of tilt) is not a flat sole
@@ -102,10 +102,7 @@ def path_to_sole_goals(msg: Path, frame_id: str | None = None) -> list:
                            f"planner's '{frame_id}' (no transform here)")
     goals = []
     for i, ps in enumerate(msg.poses):
-        side = SIDE_OF_FRAME.get(ps.header.frame_id)
-        if side is None:
-            raise AdapterError(f"footstep_goal pose #{i}: frame '{ps.header.frame_id}' is not "
-                               f'a sole ({sorted(SIDE_OF_FRAME)})')
+        side = pose_side(ps, i, 'footstep_goal')
         p, q = ps.pose.position, ps.pose.orientation
         if not all(math.isfinite(v) for v in (p.x, p.y, p.z)):
             raise AdapterError(f'footstep_goal pose #{i}: non-finite position')
