@@ -14,6 +14,7 @@ whole body: the tick overruns, the robot keeps moving).
 from __future__ import annotations
 
 import math
+import time
 from typing import Callable, cast, TYPE_CHECKING
 
 from footstep_planner.optimizer.planner import FootPlacementPlanner
@@ -46,8 +47,14 @@ class WindowStreaming:
         return int(round(2 * self.params['node.window_period_s'] / self.dt_s)) + 1
 
     def _background(self, now_r, res, t_start) -> None:
-        """Spend a non-trigger tick: footsteps due, deferred work, then a window if due."""
-        budget = self.params['node.work_budget_s']
+        """
+        Spend a non-trigger tick: footsteps due, deferred work, then a window if due.
+
+        The deferred work gets what is left of ``node.work_budget_s`` after this tick's work
+        so far (``t_start``: the tick's start, ``time.perf_counter`` s), e.g. a refined first
+        window: at least one piece.
+        """
+        budget = self.params['node.work_budget_s'] - (time.perf_counter() - t_start)
         if self._footsteps_due is not None:
             res.outputs.append(self._footsteps_due())
             self._footsteps_due = None
