@@ -187,7 +187,8 @@ class ReplanDecision:
         predicted = self.predicted_state(state, t_exec)
         plan = self.planner.replan(predicted)
         window = self.whole_body.first_window(plan)
-        if not window.feasible and plan.feasible and not self._commanding() and \
+        running = self._commanding() and self._steps_ahead(t_exec)
+        if not window.feasible and plan.feasible and not running and \
                 self.params['node.retry_first_step_time_min_s'] > 0.0:
             plan, window = self._retry_slower(predicted, plan, window, res)
         self.replans += 1
@@ -196,7 +197,7 @@ class ReplanDecision:
                           f'steps={len(plan.footsteps)} feasible={plan.feasible}')
         # retry only with samples taken once this plan would have acted
         self._judge_from_s = t_exec
-        keep = not window.feasible and self._commanding()
+        keep = not window.feasible and running
         least_bad = not window.feasible and not keep and self._within_joint_limits(window)
         what = 'kept the running plan' if keep else \
             'adopted the least-bad window' if least_bad else 'adopted'
@@ -314,6 +315,18 @@ class ReplanDecision:
     def _commanding(self) -> bool:
         """Return True while the robot follows a feasible trajectory of the running plan."""
         return self.plan is not None and self._sent_plan is self.plan
+
+    def _steps_ahead(self, t_exec_s: float) -> bool:
+        """
+        Return True if the running plan still has a landing after ``t_exec_s`` (s, robot).
+
+        Once its last foot is down, what is left of a plan is standing on its final support,
+        which the bridge's hold at the end does as well: such a plan is no reason to keep
+        the robot from a new replan's window, feasible or the least bad (a second push
+        after a recovery fell with every replan kept; see the design note soak.md).
+        """
+        steps = self.plan.footsteps if self.plan is not None else ()
+        return bool(steps) and steps[-1].t_land_s > t_exec_s
 
     def _adopt(self, plan, window, now_r, res, sent: bool, fallback: bool) -> None:
         """
