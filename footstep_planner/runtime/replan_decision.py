@@ -163,13 +163,15 @@ class ReplanDecision:
         """
         Return True when a replan continues ``plan``'s swing instead of restarting it.
 
-        Always for a walking plan and a recovery from a walk (``walking_mode``: a walk is
-        mostly single support); for a recovery from standing only with
-        ``node.continue_swing`` (the design note swing_state.md).
+        Always for a walking plan and a recovery from a walk (``from_a_walk``, the hook
+        ``walking_mode.WalkingMode`` provides: a walk is mostly single support); for a
+        recovery from standing only with ``node.continue_swing`` (the design note
+        swing_state.md).
         """
-        from_a_walk = getattr(self, 'from_a_walk', None)
-        return bool(self.params['node.continue_swing']) or (
-            from_a_walk is not None and from_a_walk(plan))
+        return bool(self.params['node.continue_swing']) or self.from_a_walk(plan)
+
+    if TYPE_CHECKING:  # WalkingMode's hook: it follows ReplanDecision in PlannerRuntime's bases
+        def from_a_walk(self, plan: RecoveryPlan) -> bool: ...
 
     def _replan(self, state, now_r, res, t_start) -> None:
         """
