@@ -105,6 +105,18 @@ def test_zero_step_plan_when_the_dcm_is_inside_the_support():
     assert np.all(plan.left_contact) and np.all(plan.right_contact)
 
 
+@settings(max_examples=15, deadline=None)
+@given(vx=st.floats(-0.05, 0.05), vy=st.floats(-0.05, 0.05), cx=st.floats(-0.01, 0.01))
+def test_replan_without_zero_step_steps_and_leaves_the_params_untouched(vx, vy, cx):
+    state = _state((vx, vy), com=(cx, 0.0))   # the DCM inside the support: zero-step allowed
+    before = dict(PLANNER.params)
+    assert PLANNER.replan(state).footsteps == ()
+    plan = PLANNER.replan(state, zero_step=False)
+    assert len(plan.footsteps) == 3 and plan.evaluations > 0
+    assert 'zero-step' not in plan.reason
+    assert PLANNER.params == before
+
+
 def test_infeasible_push_gives_least_bad_flagged_plan():
     plan = PLANNER.replan(_state((4.0, 1.0)))
     assert not plan.feasible and ('limit' in plan.reason or 'reach' in plan.reason)

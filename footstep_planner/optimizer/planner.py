@@ -290,8 +290,8 @@ class FootPlacementPlanner:
                                     k_return, s.left_sole, s.right_sole, s.com, s.com_vel,
                                     'zero-step: the divergent component is inside the support')
 
-    def replan(self, state: PlannerState,
-               first_step_time_min_s: float | None = None) -> RecoveryPlan:
+    def replan(self, state: PlannerState, first_step_time_min_s: float | None = None,
+               zero_step: bool = True) -> RecoveryPlan:
         """
         Return a RecoveryPlan from ``state`` (see the module docstring); never NaN.
 
@@ -302,17 +302,20 @@ class FootPlacementPlanner:
                 contacts, time (s).
             first_step_time_min_s: the earliest first landing (s), when the caller needs
                 a slower first step than ``planner.first_step_time_min_s`` allows.
+            zero_step: False never returns a zero-step plan: the caller needs steps even
+                when the DCM is supported (``walking.recovery_steps``).
 
         Returns:
             The RecoveryPlan: footsteps, landing times, sampled ZMP/COM/soles (section IV),
-            or a zero-step plan (only a ZMP shift) when the DCM is already supported.
+            or a zero-step plan (only a ZMP shift) when the DCM is already supported and
+            ``zero_step`` allows it.
 
         Raises:
             InputError: a non-finite or implausible state, before any work.
 
         """
         s = state.validated()
-        plan = self._zero_step(s)
+        plan = self._zero_step(s) if zero_step else None
         if plan is None:
             s, side, origin, lo, hi = self.prepare(s, first_step_time_min_s)
             z, f, count = self.optimize(lo, hi)
