@@ -127,6 +127,37 @@ class ComState:
 
 
 @dataclass
+class BaseTruth:
+    """
+    The simulator's state of ``base_link``, world frame (REP-103).
+
+    ``stamp_s`` (s); ``position`` (3,) m; ``orientation_xyzw`` (4,) unit quaternion;
+    ``linear_velocity`` (3,) m/s and ``angular_velocity`` (3,) rad/s, both expressed in the
+    world frame. From ``sim/ground_truth`` (``msg_adapters.ground_truth``): for judging a
+    run only, never read by the planner or the robot side.
+    """
+
+    stamp_s: float
+    position: np.ndarray
+    orientation_xyzw: np.ndarray
+    linear_velocity: np.ndarray
+    angular_velocity: np.ndarray
+
+    def rotation(self) -> np.ndarray:
+        """Return the rotation matrix (3, 3) of ``base_link`` in the world."""
+        return quat_xyzw_to_matrix(self.orientation_xyzw)
+
+
+def quat_xyzw_to_matrix(q) -> np.ndarray:
+    """Return the rotation matrix (3, 3) of a unit quaternion ``(x, y, z, w)``."""
+    x, y, z, w = (float(v) for v in q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+@dataclass
 class ZmpSample:
     """Measured ZMP (3,) m in the world frame at ``stamp_s``."""
 

@@ -13,8 +13,8 @@ Odometry (``sim/ground_truth``, for judging only). Everything raises :class:`Ada
 from msg_adapters.diagnostics import (diagnostics_from_msg, diagnostics_to_msg, ERROR,
                                       format_value, OK, STALE, WARN, worst_level)
 from msg_adapters.errors import AdapterError
-from msg_adapters.ground_truth import (BaseTruth, fill_ground_truth_odometry,
-                                       ground_truth_to_odometry, odometry_to_base_truth)
+from msg_adapters.ground_truth import (fill_ground_truth_odometry, ground_truth_to_odometry,
+                                       odometry_to_base_truth)
 from msg_adapters.inputs import (com_state_to_odometry, decision_to_time_reference,
                                  echo_to_time_reference, imu_sample_to_msg, imu_to_sample,
                                  joint_state_sample_to_msg, joint_state_to_sample,
@@ -44,7 +44,6 @@ __all__ = [
     'path_to_arrays', 'plan_path_pieces', 'plan_to_com_path', 'plan_to_zmp_path',
     'RobotStateMessages', 'time_to_s', 's_to_time', 'duration_to_s', 's_to_duration',
     'TrajectoryArrays', 'TrajectoryBuilder', 'joint_plan_to_trajectory', 'trajectory_to_arrays',
-    'BaseTruth', 'fill_ground_truth_odometry', 'ground_truth_to_odometry',
-    'odometry_to_base_truth',
+    'fill_ground_truth_odometry', 'ground_truth_to_odometry', 'odometry_to_base_truth',
     'twist_to_velocity_command', 'is_stop', 'path_to_sole_goals', 'quaternion_to_yaw',
 ]

@@ -11,13 +11,12 @@ Convention (nav_msgs/Odometry as its definition says): ``header.frame_id`` is th
 frame (``odom``), ``child_frame_id`` is ``base_link``; the pose is ``base_link`` in the
 world (m, unit quaternion), the twist is ``base_link``'s linear (m/s) and angular (rad/s)
 velocity relative to the world, *expressed in ``base_link``* (the child frame; Pinocchio's
-free-flyer velocity convention too). :class:`BaseTruth` carries both velocities expressed
-in the world frame; the adapters rotate between the two.
+free-flyer velocity convention too). ``footstep_planner.types.BaseTruth`` carries both
+velocities expressed in the world frame; the adapters rotate between the two.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
+from footstep_planner.types import BaseTruth, quat_xyzw_to_matrix
 from msg_adapters.errors import AdapterError
 from msg_adapters.fields import set_xyz
 from msg_adapters.stamps import fill_stamp, time_to_s
@@ -27,36 +26,6 @@ import numpy as np
 BASE_FRAME = 'base_link'
 #: a quaternion whose norm differs from 1 by more than this is refused
 QUAT_NORM_TOLERANCE = 1e-6
-
-
-@dataclass
-class BaseTruth:
-    """
-    The simulator's state of ``base_link``, world frame (REP-103).
-
-    ``stamp_s`` (s); ``position`` (3,) m; ``orientation_xyzw`` (4,) unit quaternion;
-    ``linear_velocity`` (3,) m/s and ``angular_velocity`` (3,) rad/s, both expressed in the
-    world frame.
-    """
-
-    stamp_s: float
-    position: np.ndarray
-    orientation_xyzw: np.ndarray
-    linear_velocity: np.ndarray
-    angular_velocity: np.ndarray
-
-    def rotation(self) -> np.ndarray:
-        """Return the rotation matrix (3, 3) of ``base_link`` in the world."""
-        return quat_xyzw_to_matrix(self.orientation_xyzw)
-
-
-def quat_xyzw_to_matrix(q) -> np.ndarray:
-    """Return the rotation matrix (3, 3) of a unit quaternion ``(x, y, z, w)``."""
-    x, y, z, w = (float(v) for v in q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
 def _checked(position, quat, linear, angular) -> tuple:

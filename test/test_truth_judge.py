@@ -10,6 +10,7 @@ are the independent references.
 import math
 
 from footstep_planner.sim import truth_judge as tj
+from footstep_planner.types import BaseTruth
 import hrp3l_description as hrp
 import numpy as np
 import pytest
@@ -68,7 +69,6 @@ def test_the_boxes_are_where_mujoco_draws_them(model, kinematics):
         quat /= np.linalg.norm(quat)
         joints = rng.uniform(lower, upper)
         series = tj.TruthSeries()
-        from msg_adapters import BaseTruth
         series.add(BaseTruth(0.0, np.array([0.1, -0.2, 0.7]), quat, np.zeros(3), np.zeros(3)),
                    0.0, joints, np.zeros(12))
         got = kinematics.evaluate(series, 0)
@@ -115,7 +115,6 @@ def test_a_fall_is_judged_a_fall(model, kinematics):
 
 def test_a_leg_through_the_floor_is_not_only_the_soles(kinematics):
     """The waist upright and high enough, one leg stretched down through the floor."""
-    from msg_adapters import BaseTruth
     series = tj.TruthSeries()
     joints = np.zeros(12)   # straight legs: the soles 0.77 m below the waist
     for k in range(10):
