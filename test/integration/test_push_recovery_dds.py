@@ -8,36 +8,23 @@ sends a malformed and a NaN trajectory while the planner's is running, lets the 
 recover, listens to the watchdog on the silence after the plan, and stops both with
 SIGINT.
 """
-import os
-from pathlib import Path
 import time
 
-from footstep_planner.demo.processes import start_node, stop
+from footstep_planner.demo.processes import stop
 import numpy as np
 import pytest
 
 pytestmark = pytest.mark.ros
 
-REPO = Path(__file__).resolve().parents[2]
-
 
 @pytest.fixture(scope='module')
-def stack(tmp_path_factory):
-    logs = tmp_path_factory.mktemp('logs')
-    env = dict(os.environ)
-    procs = {'bridge': start_node('footstep_planner.nodes.bridge_node',
-                                  REPO / 'config' / 'bridge.yaml', logs / 'bridge.log', env),
-             'planner': start_node('footstep_planner.nodes.planner_node',
-                                   REPO / 'config' / 'planner.yaml', logs / 'planner.log', env)}
-    yield procs, logs
-    for proc in procs.values():
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+def stack(node_pair):
+    pair = node_pair()
+    return pair.procs, pair.logs, pair.domain_id
 
 
 class Listener:
-    def __init__(self):
+    def __init__(self, domain_id: int):
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import WrenchStamped
         import msg_adapters as ma
@@ -49,7 +36,7 @@ class Listener:
         from trajectory_msgs.msg import JointTrajectory
         self.ma, self.rclpy = ma, rclpy
         self.context = rclpy.Context()
-        rclpy.init(context=self.context)
+        rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('push_recovery_test', context=self.context)
         self.com, self.trajectories, self.diag, self.footsteps = [], [], {}, None
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
@@ -127,8 +114,8 @@ def _rejections(diag):
 def test_push_recovery_over_dds(stack):
     from geometry_msgs.msg import WrenchStamped
     from std_srvs.srv import SetBool
-    procs, logs = stack
-    ear = Listener()
+    procs, logs, domain_id = stack
+    ear = Listener(domain_id)
     ma = ear.ma
     try:
         def planner_ready():

@@ -17,19 +17,16 @@ refused and counted, a walk whose ``cmd_vel`` falls silent stops by the timeout,
 nodes exit 0 on SIGINT.
 """
 import math
-import os
-from pathlib import Path
 import time
 
-from footstep_planner.demo.processes import start_node, stop
+from footstep_planner.demo.processes import stop
 import pytest
 
 pytestmark = pytest.mark.ros
 
-REPO = Path(__file__).resolve().parents[2]
 #: the bridge's driver status at 10 Hz: a sole stands >= 1 s after its landing (0.8 s steps,
 #: 0.2 s double support), so each executed step is seen standing several times
-BRIDGE_ARGS = ('-p', 'diagnostics_period_s:=0.1')
+BRIDGE_PARAMS = {'diagnostics_period_s': 0.1}
 STEPS = 10
 LANDING_TOLERANCE_M = 0.01
 DCM_TOLERANCE_M = 0.02
@@ -43,27 +40,17 @@ CASES = {  # name -> (vx m/s, vy m/s, yaw rate rad/s)
 
 
 @pytest.fixture(scope='module')
-def stack(tmp_path_factory):
-    logs = tmp_path_factory.mktemp('logs')
-    env = dict(os.environ)
-    procs = {'bridge': start_node('footstep_planner.nodes.bridge_node',
-                                  REPO / 'config' / 'bridge.yaml', logs / 'bridge.log', env,
-                                  ros_args=BRIDGE_ARGS),
-             'planner': start_node('footstep_planner.nodes.planner_node',
-                                   REPO / 'config' / 'planner.yaml', logs / 'planner.log', env)}
-    ear = Listener()
-    yield procs, logs, ear
+def stack(node_pair):
+    pair = node_pair(bridge_params=BRIDGE_PARAMS)
+    ear = Listener(pair.domain_id)
+    yield pair.procs, pair.logs, ear
     ear.close()
-    for proc in procs.values():
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
 
 
 class Listener:
     """The test's node: walking commands out; driver, plan and planner figures in."""
 
-    def __init__(self):
+    def __init__(self, domain_id: int):
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Twist
         import msg_adapters as ma
@@ -75,7 +62,7 @@ class Listener:
         from std_srvs.srv import SetBool
         self.ma, self.rclpy, self.Twist = ma, rclpy, Twist
         self.context = rclpy.Context()
-        rclpy.init(context=self.context)
+        rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('walking_test', context=self.context)
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.driver, self.walking, self.ticks = [], [], []  # (stamp s, values)
