@@ -11,6 +11,7 @@ SIGINT.
 import time
 
 from footstep_planner.demo.processes import stop
+from listener_node import ListenerNode
 import numpy as np
 import pytest
 
@@ -23,21 +24,18 @@ def stack(node_pair):
     return pair.procs, pair.logs, pair.domain_id
 
 
-class Listener:
+class Listener(ListenerNode):
     def __init__(self, domain_id: int):
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import WrenchStamped
         import msg_adapters as ma
         from nav_msgs.msg import Odometry
         from nav_msgs.msg import Path as PathMsg
-        import rclpy
         from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
         from std_srvs.srv import SetBool
         from trajectory_msgs.msg import JointTrajectory
-        self.ma, self.rclpy = ma, rclpy
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node('push_recovery_test', context=self.context)
+        self.ma = ma
+        super().__init__('push_recovery_test', domain_id)
         self.com, self.trajectories, self.diag, self.footsteps = [], [], {}, None
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.node.create_subscription(Odometry, '/com_state', self._on_com,
@@ -56,8 +54,6 @@ class Listener:
             JointTrajectory, '/joint_trajectory',
             QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self.enable = self.node.create_client(SetBool, '/hrp3l_bridge/enable')
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
 
     def _on_com(self, msg):
         s = self.ma.odometry_to_com_state(msg)
@@ -72,19 +68,6 @@ class Listener:
 
     def _on_steps(self, msg):
         self.footsteps = self.ma.path_to_footsteps(msg)
-
-    def spin(self, seconds, until=None):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.02)
-            if until is not None and until():
-                return True
-        return until() if until is not None else True
-
-    def close(self):
-        self.executor.shutdown()
-        self.node.destroy_node()
-        self.rclpy.shutdown(context=self.context)
 
 
 def _bad_trajectories(ma):

@@ -20,6 +20,7 @@ import math
 import time
 
 from footstep_planner.demo.processes import stop
+from listener_node import ListenerNode
 import pytest
 
 pytestmark = pytest.mark.ros
@@ -47,7 +48,7 @@ def stack(node_pair):
     ear.close()
 
 
-class Listener:
+class Listener(ListenerNode):
     """The test's node: walking commands out; driver, plan and planner figures in."""
 
     def __init__(self, domain_id: int):
@@ -56,14 +57,11 @@ class Listener:
         import msg_adapters as ma
         from nav_msgs.msg import Odometry
         from nav_msgs.msg import Path as PathMsg
-        import rclpy
         from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
         from sensor_msgs.msg import TimeReference
         from std_srvs.srv import SetBool
-        self.ma, self.rclpy, self.Twist = ma, rclpy, Twist
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node('walking_test', context=self.context)
+        self.ma, self.Twist = ma, Twist
+        super().__init__('walking_test', domain_id)
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.driver, self.walking, self.ticks = [], [], []  # (stamp s, values)
         self.tick, self.arrivals = None, {}
@@ -81,8 +79,6 @@ class Listener:
         self.command = None  # streamed at 20 Hz while not None
         self.node.create_timer(0.05, self._send_command)
         self.enable = self.node.create_client(SetBool, '/hrp3l_bridge/enable')
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
 
     def _on_diag(self, msg):
         stamp, statuses = self.ma.diagnostics_from_msg(msg)
@@ -120,14 +116,6 @@ class Listener:
         self.command = None
         self.cmd_pub.publish(self.Twist())
 
-    def spin(self, seconds, until=None):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.02)
-            if until is not None and until():
-                return True
-        return until() if until is not None else True
-
     def landings(self, since_s):
         """Return ``[(stamp s, side)]``: contact regained, in driver samples after since_s."""
         out, previous = [], None
@@ -140,11 +128,6 @@ class Listener:
 
     def walking_values(self):
         return self.walking[-1][1] if self.walking else {}
-
-    def close(self):
-        self.executor.shutdown()
-        self.node.destroy_node()
-        self.rclpy.shutdown(context=self.context)
 
 
 def _bring_up(procs, logs, ear):
