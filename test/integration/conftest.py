@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import os
 from pathlib import Path
+from typing import Callable, Iterator
 
 from footstep_planner.demo.processes import start_node, stop
 import pytest
@@ -49,7 +50,7 @@ def _stop_all(procs: list) -> None:
 
 
 @pytest.fixture(scope='module')
-def node_pair(tmp_path_factory):
+def node_pair(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Callable[..., NodePair]]:
     """Return a factory of bridge + planner pairs; stop each process at the module's end."""
     started: list = []
 

@@ -36,7 +36,10 @@ class Listener(ListenerNode):
         from trajectory_msgs.msg import JointTrajectory
         self.ma = ma
         super().__init__('push_recovery_test', domain_id)
-        self.com, self.trajectories, self.diag, self.footsteps = [], [], {}, None
+        self.com: list = []
+        self.trajectories: list = []
+        self.diag: dict = {}
+        self.footsteps = None
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.node.create_subscription(Odometry, '/com_state', self._on_com,
                                       qos_profile_sensor_data)
@@ -45,7 +48,7 @@ class Listener(ListenerNode):
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 50)
         self.node.create_subscription(PathMsg, '/planned_footsteps', self._on_steps, reliable)
         from sensor_msgs.msg import TimeReference
-        self.decisions = []
+        self.decisions: list = []
         self.node.create_subscription(
             TimeReference, '/planner_decision',
             lambda m: self.decisions.append(ma.time_reference_to_decision(m)), reliable)

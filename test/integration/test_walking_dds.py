@@ -63,10 +63,14 @@ class Listener(ListenerNode):
         self.ma, self.Twist = ma, Twist
         super().__init__('walking_test', domain_id)
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.driver, self.walking, self.ticks = [], [], []  # (stamp s, values)
-        self.tick, self.arrivals = None, {}
-        self.planned = {}    # (side, landing ms) -> Footstep, as the newest plan has it
-        self.decisions, self.last_com, self.armed = [], None, False
+        self.driver: list = []   # (stamp s, values), as the walking and ticks lists
+        self.walking: list = []
+        self.ticks: list = []
+        self.tick = None
+        self.arrivals: dict = {}
+        self.planned: dict = {}  # (side, landing ms) -> Footstep, as the newest plan has it
+        self.decisions: list = []
+        self.last_com, self.armed = None, False
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 50)
         self.node.create_subscription(PathMsg, '/planned_footsteps', self._on_steps, reliable)
         self.node.create_subscription(
