@@ -8,50 +8,38 @@ sends a malformed and a NaN trajectory while the planner's is running, lets the 
 recover, listens to the watchdog on the silence after the plan, and stops both with
 SIGINT.
 """
-import os
-from pathlib import Path
 import time
 
-from footstep_planner.demo.processes import start_node, stop
+from footstep_planner.demo.processes import stop
+from listener_node import ListenerNode
 import numpy as np
 import pytest
 
 pytestmark = pytest.mark.ros
 
-REPO = Path(__file__).resolve().parents[2]
-
 
 @pytest.fixture(scope='module')
-def stack(tmp_path_factory):
-    logs = tmp_path_factory.mktemp('logs')
-    env = dict(os.environ)
-    procs = {'bridge': start_node('footstep_planner.nodes.bridge_node',
-                                  REPO / 'config' / 'bridge.yaml', logs / 'bridge.log', env),
-             'planner': start_node('footstep_planner.nodes.planner_node',
-                                   REPO / 'config' / 'planner.yaml', logs / 'planner.log', env)}
-    yield procs, logs
-    for proc in procs.values():
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+def stack(node_pair):
+    pair = node_pair()
+    return pair.procs, pair.logs, pair.domain_id
 
 
-class Listener:
-    def __init__(self):
+class Listener(ListenerNode):
+    def __init__(self, domain_id: int):
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import WrenchStamped
         import msg_adapters as ma
         from nav_msgs.msg import Odometry
         from nav_msgs.msg import Path as PathMsg
-        import rclpy
         from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
         from std_srvs.srv import SetBool
         from trajectory_msgs.msg import JointTrajectory
-        self.ma, self.rclpy = ma, rclpy
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('push_recovery_test', context=self.context)
-        self.com, self.trajectories, self.diag, self.footsteps = [], [], {}, None
+        self.ma = ma
+        super().__init__('push_recovery_test', domain_id)
+        self.com: list = []
+        self.trajectories: list = []
+        self.diag: dict = {}
+        self.footsteps = None
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.node.create_subscription(Odometry, '/com_state', self._on_com,
                                       qos_profile_sensor_data)
@@ -60,7 +48,7 @@ class Listener:
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 50)
         self.node.create_subscription(PathMsg, '/planned_footsteps', self._on_steps, reliable)
         from sensor_msgs.msg import TimeReference
-        self.decisions = []
+        self.decisions: list = []
         self.node.create_subscription(
             TimeReference, '/planner_decision',
             lambda m: self.decisions.append(ma.time_reference_to_decision(m)), reliable)
@@ -69,8 +57,6 @@ class Listener:
             JointTrajectory, '/joint_trajectory',
             QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self.enable = self.node.create_client(SetBool, '/hrp3l_bridge/enable')
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
 
     def _on_com(self, msg):
         s = self.ma.odometry_to_com_state(msg)
@@ -85,19 +71,6 @@ class Listener:
 
     def _on_steps(self, msg):
         self.footsteps = self.ma.path_to_footsteps(msg)
-
-    def spin(self, seconds, until=None):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.02)
-            if until is not None and until():
-                return True
-        return until() if until is not None else True
-
-    def close(self):
-        self.executor.shutdown()
-        self.node.destroy_node()
-        self.rclpy.shutdown(context=self.context)
 
 
 def _bad_trajectories(ma):
@@ -127,8 +100,8 @@ def _rejections(diag):
 def test_push_recovery_over_dds(stack):
     from geometry_msgs.msg import WrenchStamped
     from std_srvs.srv import SetBool
-    procs, logs = stack
-    ear = Listener()
+    procs, logs, domain_id = stack
+    ear = Listener(domain_id)
     ma = ear.ma
     try:
         def planner_ready():

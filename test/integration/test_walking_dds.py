@@ -17,19 +17,17 @@ refused and counted, a walk whose ``cmd_vel`` falls silent stops by the timeout,
 nodes exit 0 on SIGINT.
 """
 import math
-import os
-from pathlib import Path
 import time
 
-from footstep_planner.demo.processes import start_node, stop
+from footstep_planner.demo.processes import stop
+from listener_node import ListenerNode
 import pytest
 
 pytestmark = pytest.mark.ros
 
-REPO = Path(__file__).resolve().parents[2]
 #: the bridge's driver status at 10 Hz: a sole stands >= 1 s after its landing (0.8 s steps,
 #: 0.2 s double support), so each executed step is seen standing several times
-BRIDGE_ARGS = ('-p', 'diagnostics_period_s:=0.1')
+BRIDGE_PARAMS = {'diagnostics_period_s': 0.1}
 STEPS = 10
 LANDING_TOLERANCE_M = 0.01
 DCM_TOLERANCE_M = 0.02
@@ -43,45 +41,36 @@ CASES = {  # name -> (vx m/s, vy m/s, yaw rate rad/s)
 
 
 @pytest.fixture(scope='module')
-def stack(tmp_path_factory):
-    logs = tmp_path_factory.mktemp('logs')
-    env = dict(os.environ)
-    procs = {'bridge': start_node('footstep_planner.nodes.bridge_node',
-                                  REPO / 'config' / 'bridge.yaml', logs / 'bridge.log', env,
-                                  ros_args=BRIDGE_ARGS),
-             'planner': start_node('footstep_planner.nodes.planner_node',
-                                   REPO / 'config' / 'planner.yaml', logs / 'planner.log', env)}
-    ear = Listener()
-    yield procs, logs, ear
+def stack(node_pair):
+    pair = node_pair(bridge_params=BRIDGE_PARAMS)
+    ear = Listener(pair.domain_id)
+    yield pair.procs, pair.logs, ear
     ear.close()
-    for proc in procs.values():
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
 
 
-class Listener:
+class Listener(ListenerNode):
     """The test's node: walking commands out; driver, plan and planner figures in."""
 
-    def __init__(self):
+    def __init__(self, domain_id: int):
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Twist
         import msg_adapters as ma
         from nav_msgs.msg import Odometry
         from nav_msgs.msg import Path as PathMsg
-        import rclpy
         from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
         from sensor_msgs.msg import TimeReference
         from std_srvs.srv import SetBool
-        self.ma, self.rclpy, self.Twist = ma, rclpy, Twist
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node('walking_test', context=self.context)
+        self.ma, self.Twist = ma, Twist
+        super().__init__('walking_test', domain_id)
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.driver, self.walking, self.ticks = [], [], []  # (stamp s, values)
-        self.tick, self.arrivals = None, {}
-        self.planned = {}    # (side, landing ms) -> Footstep, as the newest plan has it
-        self.decisions, self.last_com, self.armed = [], None, False
+        self.driver: list = []   # (stamp s, values), as the walking and ticks lists
+        self.walking: list = []
+        self.ticks: list = []
+        self.tick = None
+        self.arrivals: dict = {}
+        self.planned: dict = {}  # (side, landing ms) -> Footstep, as the newest plan has it
+        self.decisions: list = []
+        self.last_com, self.armed = None, False
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 50)
         self.node.create_subscription(PathMsg, '/planned_footsteps', self._on_steps, reliable)
         self.node.create_subscription(
@@ -94,8 +83,6 @@ class Listener:
         self.command = None  # streamed at 20 Hz while not None
         self.node.create_timer(0.05, self._send_command)
         self.enable = self.node.create_client(SetBool, '/hrp3l_bridge/enable')
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
 
     def _on_diag(self, msg):
         stamp, statuses = self.ma.diagnostics_from_msg(msg)
@@ -133,14 +120,6 @@ class Listener:
         self.command = None
         self.cmd_pub.publish(self.Twist())
 
-    def spin(self, seconds, until=None):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.02)
-            if until is not None and until():
-                return True
-        return until() if until is not None else True
-
     def landings(self, since_s):
         """Return ``[(stamp s, side)]``: contact regained, in driver samples after since_s."""
         out, previous = [], None
@@ -153,11 +132,6 @@ class Listener:
 
     def walking_values(self):
         return self.walking[-1][1] if self.walking else {}
-
-    def close(self):
-        self.executor.shutdown()
-        self.node.destroy_node()
-        self.rclpy.shutdown(context=self.context)
 
 
 def _bring_up(procs, logs, ear):
