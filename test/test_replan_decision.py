@@ -152,8 +152,8 @@ def _limits_from(runtime, monkeypatch, limit_s):
     """Make every plan asked for a first landing later than ``limit_s`` (s) past the limits."""
     asked, replan = [], runtime.planner.replan
 
-    def replan_within(state, first_step_time_min_s=None):
-        plan = replan(state, first_step_time_min_s=first_step_time_min_s)
+    def replan_within(state, first_step_time_min_s=None, zero_step=True):
+        plan = replan(state, first_step_time_min_s=first_step_time_min_s, zero_step=zero_step)
         asked.append((first_step_time_min_s, plan))
         if first_step_time_min_s is not None and first_step_time_min_s > limit_s:
             plan.feasible, plan.reason = False, 'made past the step limits by the test'

@@ -82,3 +82,4 @@ def test_a_recovery_from_a_walk_steps_and_gives_the_zero_step_plans_back(runtime
     assert case.recovered, case.summary()
     assert case.recovery is not None and case.recovery.footsteps
     assert runtime.planner.params['planner.zero_step_margin_m'] == margin
+    assert not runtime.recovering_by_steps   # zero-step replans allowed again

@@ -172,6 +172,11 @@ class ReplanDecision:
 
     if TYPE_CHECKING:  # WalkingMode's hook: it follows ReplanDecision in PlannerRuntime's bases
         def from_a_walk(self, plan: RecoveryPlan) -> bool: ...
+        recovering_by_steps: bool   # WalkingMode's: a recovery from a walk takes steps
+
+    def _zero_step_allowed(self) -> bool:
+        """Return False while a push in a walking double support is recovered by steps."""
+        return not self.recovering_by_steps
 
     def _replan(self, state, now_r, res, t_start) -> None:
         """
@@ -187,7 +192,7 @@ class ReplanDecision:
             t_exec = self.act_time_s(now_r)
         before = self.planner.trigger.snapshot()
         predicted = self.predicted_state(state, t_exec)
-        plan = self.planner.replan(predicted)
+        plan = self.planner.replan(predicted, zero_step=self._zero_step_allowed())
         window = self.whole_body.first_window(plan)
         running = self._commanding() and self._steps_ahead(t_exec)
         if not window.feasible and plan.feasible and not running and \
@@ -257,7 +262,8 @@ class ReplanDecision:
         first_s = plan.footsteps[0].t_land_s - plan.t0_s
         tried, past = [], []
         for t_min_s in _retry_minima(retry_s, first_s):
-            slower = self.planner.replan(predicted, first_step_time_min_s=t_min_s)
+            slower = self.planner.replan(predicted, first_step_time_min_s=t_min_s,
+                                         zero_step=self._zero_step_allowed())
             if not slower.feasible:
                 tried.append(f'>= {t_min_s:.3f} s past the step limits')
                 past.append((slower.cost, t_min_s, slower))

@@ -90,7 +90,7 @@ class WalkingMode:
         self.walking_plans: list = []   # (the WalkingPattern, its RecoveryPlan), newest last
         self._walk_request: tuple | None = None
         self.walking_resumes = 0        # walks resumed after a recovery
-        self._zero_step_margin: float | None = None   # the planner's, while recovering
+        self.recovering_by_steps = False  # no zero-step replan (walking.recovery_steps)
         self._walk_keep = 8             # patterns kept in walking_plans (tests, tools)
 
     # -------------------------------------------------------------- requests
@@ -198,11 +198,8 @@ class WalkingMode:
         if not stopping and (goals is None or goals):
             self._walk_request = ('resume', old.command if goals is None else None, goals)
         if self.params_for_walker['walking.recovery_steps'] and \
-                self._in_walking_double_support(old, self.act_time_s(now_r)) and \
-                self._zero_step_margin is None:
-            # inside_double_support with a margin past the sole's half-width: never inside
-            self._zero_step_margin = self.planner.params['planner.zero_step_margin_m']
-            self.planner.params['planner.zero_step_margin_m'] = math.inf
+                self._in_walking_double_support(old, self.act_time_s(now_r)):
+            self.recovering_by_steps = True
 
     @staticmethod
     def _in_walking_double_support(walker: Walker, t_s: float) -> bool:
@@ -215,10 +212,8 @@ class WalkingMode:
         return bool(sample.left_contact and sample.right_contact and stepped)
 
     def _recovered(self) -> None:
-        """Give the planner its zero-step plans back (the recovery from a walk is over)."""
-        if self._zero_step_margin is not None:
-            self.planner.params['planner.zero_step_margin_m'] = self._zero_step_margin
-            self._zero_step_margin = None
+        """Allow zero-step replans again (the recovery from a walk is over)."""
+        self.recovering_by_steps = False
 
     def _standing_state(self, now_s: float, t_act_s: float) -> WalkingState:
         """Return the measured state predicted to ``t_act_s`` (s) as a WalkingState."""
