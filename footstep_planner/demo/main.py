@@ -10,11 +10,12 @@ recover, stops everything (SIGINT; each node's exit code is in the summary), the
 (Fig. 3 and 4 of the paper, plus a top view) and prints a summary from the bag.
 ``--push`` (repeatable) pushes several times in one run (``demo_pushes``), ``--repeat N``
 runs the whole demo N times (``demo_repeat``), ``--soak-s`` runs one long live soak
-(``demo_soak``). ``--driver mujoco`` runs the bridge on the MuJoCo robot instead of the
-mock, records the simulator's truth (``/sim/ground_truth``) and judges the recovery from it
-(``footstep_planner.sim.truth_judge``); ``--frames`` adds a strip of key frames rendered
-offscreen from that truth. ``ros2 launch footstep_planner footstep_planner.launch.py``
-starts the same pair on a full ROS 2 install.
+(``demo_soak``). ``--walk`` walks forward on ``cmd_vel`` instead, is pushed mid-walk,
+recovers and walks on (``demo.walk``). ``--driver mujoco`` runs the bridge on the MuJoCo
+robot instead of the mock, records the simulator's truth (``/sim/ground_truth``) and
+judges the recovery from it (``footstep_planner.sim.truth_judge``); ``--frames`` adds a
+strip of key frames rendered offscreen from that truth. ``ros2 launch footstep_planner
+footstep_planner.launch.py`` starts the same pair on a full ROS 2 install.
 """
 from __future__ import annotations
 
@@ -41,6 +42,26 @@ def _seconds(text: str) -> float:
     if not (math.isfinite(value) and value > 0.0):
         raise argparse.ArgumentTypeError(f'{text}: expected a duration > 0 s')
     return value
+
+
+def _speed(text: str) -> float:
+    """Argparse type of ``--walk-speed-mps``: a forward speed in (0, 1] m/s."""
+    value = float(text)
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f'{text}: expected a forward speed in (0, 1] m/s')
+    return value
+
+
+def _steps(text: str) -> int:
+    """Argparse type of ``--walk-steps-after``: 1..20 landings."""
+    value = int(text)
+    if not 1 <= value <= 20:
+        raise argparse.ArgumentTypeError(f'{text}: expected 1..20 steps')
+    return value
+
+
+#: the walking demo's push without ``--push``: mid-swing of the 4th step at 0.25 m/s, forward
+WALK_PUSH_TEXT = '250@3.5:0:0.1'
 
 
 def add_arguments(parser) -> None:
@@ -78,11 +99,23 @@ def add_arguments(parser) -> None:
     parser.add_argument('--soak-s', type=_seconds, default=None, metavar='SECONDS',
                         help='soak test instead: a push every 10 s for this long (see '
                              'demo_soak), memory and tick p99 sampled; a low-rate bag only')
+    parser.add_argument('--walk', action='store_true',
+                        help='walking demo: walk forward on cmd_vel, get pushed (--push; '
+                             f'default {WALK_PUSH_TEXT}), recover, walk on, stop')
+    parser.add_argument('--walk-speed-mps', type=_speed, default=0.25, metavar='VX',
+                        help='--walk: the forward cmd_vel (m/s)')
+    parser.add_argument('--walk-steps-after', type=_steps, default=4, metavar='N',
+                        help='--walk: landings after the recovery before the stop; a run '
+                             'with fewer did not recover')
     parser.add_argument('--json', action='store_true', help='print the summary as JSON')
 
 
 def usage_conflict(args):
     """Why these options cannot go together, or None."""
+    if getattr(args, 'walk', False) and (args.soak_s is not None or args.repeat > 1
+                                         or args.driver != 'mock' or args.frames):
+        return ('--walk runs once on the mock robot: no --soak-s, --repeat, --driver mujoco '
+                'or --frames')
     if args.soak_s is not None and (args.repeat > 1 or args.push):
         return '--soak-s has its own pushes and runs once: no --repeat or --push with it'
     if args.soak_s is not None and args.driver != 'mock':
@@ -105,6 +138,8 @@ def run(args) -> int:
     if args.frames:
         from footstep_planner.sim.truth_frames import prefer_offscreen
         prefer_offscreen()  # before anything in this process imports mujoco
+    if getattr(args, 'walk', False):
+        return _run_walk(args)
     if args.soak_s is not None:
         from footstep_planner.demo.soak import run_soak
         return run_soak(args)
@@ -118,4 +153,19 @@ def run(args) -> int:
         print(json.dumps(summary, indent=2))
     else:
         print_summary(summary)
+    return 0 if summary['recovered'] else 1
+
+
+def _run_walk(args) -> int:
+    """Run ``demo --walk`` once; print its summary; 0 if the walk recovered."""
+    from footstep_planner.demo.pushes import parse_push, pushes_from_args
+    from footstep_planner.demo.walk import print_walk_summary, run_walk_once
+    if not args.push:
+        args.push = [parse_push(WALK_PUSH_TEXT)]
+    summary = run_walk_once(args, Path(args.out).resolve(), pushes_from_args(args),
+                            default_domain())
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print_walk_summary(summary)
     return 0 if summary['recovered'] else 1

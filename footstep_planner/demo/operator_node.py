@@ -16,19 +16,26 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from footstep_planner.demo.processes import start_python, stop
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import Twist, WrenchStamped
 import msg_adapters as ma
 from nav_msgs.msg import Odometry
 from rcl_interfaces.srv import SetParameters
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from rclpy.publisher import Publisher
 from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from std_srvs.srv import SetBool
 
 BRIDGE = 'hrp3l_bridge'
 DRIVER_STATUS = f'{BRIDGE}: driver'
 PLANNER_TICK_STATUS = 'footstep_planner: tick'
+PLANNER_WALKING_STATUS = 'footstep_planner: walking'
+#: the walking demo streams its cmd_vel at this period (s), well inside the planner's
+#: ``node.cmd_vel_timeout_s``
+CMD_VEL_PERIOD_S = 0.05
+#: the COM is at rest below this speed (m/s)
+REST_SPEED_MPS = 0.05
 #: a push's duration is set on the bridge this long before the push (s), and never sooner
 #: than SET_AFTER_PUSH_S after the previous push went out (which the bridge must have
 #: taken with the previous duration: it reads the parameter when a push arrives)
@@ -56,6 +63,10 @@ class Operator:
         self.com_count = 0
         self.com_tail: deque | None = None  # (stamp s, x, y, vx, vy) rows if kept
         self.push_duration_s: float | None = None  # the bridge's push.duration_s as set
+        self.walking_state: tuple = (None, False)  # (epoch s, walking) of the last report
+        self.landings: list = []          # [(epoch s, side)]: contact regained, per report
+        self.command: tuple | None = None  # (vx m/s, vy m/s, yaw rate rad/s) streamed
+        self._cmd_pub: Publisher | None = None
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, 10)
         self.node.create_subscription(Odometry, '/com_state', self._on_com,
                                       qos_profile_sensor_data)
@@ -72,7 +83,64 @@ class Operator:
             if name == PLANNER_TICK_STATUS and 'tick_p99_us' in values:
                 self.tick_p99_us.append((time.time(), float(values['tick_p99_us'])))
             elif name == DRIVER_STATUS:
+                self._count_landings(values)
                 self.driver_values = values
+            elif name == PLANNER_WALKING_STATUS:
+                self.walking_state = (time.time(), values.get('walking') == 'true')
+
+    def _count_landings(self, values: dict) -> None:
+        for side in ('left', 'right'):
+            key = f'{side}_contact'
+            if (str(values.get(key)).lower() == 'true'
+                    and str(self.driver_values.get(key, 'true')).lower() != 'true'):
+                self.landings.append((time.time(), side))
+
+    def fallen(self) -> bool:
+        """Return whether the driver's last report says the robot has fallen."""
+        return str(self.driver_values.get('fallen', 'false')).lower() == 'true'
+
+    def walk(self, command: tuple) -> None:
+        """Stream ``cmd_vel`` ``command`` (vx m/s, vy m/s, yaw rate rad/s) from now on."""
+        if self._cmd_pub is None:
+            self._cmd_pub = self.node.create_publisher(
+                Twist, '/cmd_vel', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+            self.node.create_timer(CMD_VEL_PERIOD_S, self._send_command)
+        self.command = tuple(float(c) for c in command)
+        self._send_command()
+
+    def _send_command(self) -> None:
+        if self.command is not None and self._cmd_pub is not None:
+            msg = Twist()
+            msg.linear.x, msg.linear.y, msg.angular.z = self.command
+            self._cmd_pub.publish(msg)
+
+    def stop_walking(self) -> None:
+        """End the ``cmd_vel`` stream with a zero Twist (the planner closes the feet)."""
+        self.command = None
+        if self._cmd_pub is not None:
+            self._cmd_pub.publish(Twist())
+
+    def wait_standing(self, timeout_s: float, hold_s: float = 1.0) -> bool:
+        """
+        Spin until the robot has stood still for ``hold_s`` (s), at most ``timeout_s`` (s).
+
+        Standing: the planner reports standing, both soles are down and the COM is slower
+        than ``REST_SPEED_MPS``, without a break for ``hold_s``.
+        """
+        if self.com_tail is None:
+            self.keep_com(50)
+        since = [math.inf]
+
+        def standing() -> bool:
+            d, tail = self.driver_values, self.com_tail
+            now = (self.walking_state[0] is not None and not self.walking_state[1]
+                   and all(str(d.get(f'{s}_contact')).lower() == 'true'
+                           for s in ('left', 'right'))
+                   and tail is not None and len(tail) > 0
+                   and math.hypot(tail[-1][3], tail[-1][4]) < REST_SPEED_MPS)
+            since[0] = min(since[0], time.monotonic()) if now else math.inf
+            return time.monotonic() - since[0] >= hold_s
+        return self.wait(standing, timeout_s, {})
 
     def _on_com(self, msg):
         self.com_count += 1
