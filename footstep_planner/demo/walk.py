@@ -5,7 +5,8 @@
 
 The same processes as the standing demo (the bridge with the mock driver, the planner, the
 demo's operator, the recorder) on a private ROS domain; the bridge reports its driver
-status at 10 Hz (``diagnostics_period_s``) so every landing is seen. The operator streams
+status at 10 Hz (``diagnostics_period_s``) so every landing is seen, and steps an executor
+stall in full (``max_step_s``) so the mock keeps the clock's time. The operator streams
 ``cmd_vel`` at 20 Hz from the recording's start, delivers the pushes (``--push``, times
 after the recording starts), keeps walking until the walk has gone on for
 ``--walk-steps-after`` landings after the recovery, sends a zero Twist, and records until
@@ -23,8 +24,11 @@ from footstep_planner.demo.session import (keep_previous, progress, RECORDED_TOP
                                            ros_env)
 from footstep_planner.resources import share_path
 
-#: the walking demo's bridge: driver status at 10 Hz, so each landing is seen standing
-BRIDGE_ARGS = ('-p', 'diagnostics_period_s:=0.1', '-p', 'driver:=mock')
+#: the walking demo's bridge: driver status at 10 Hz, so each landing is seen standing, and
+#: an executor stall stepped in full (up to 0.1 s, in the mock's 1 ms sub-steps): cut to
+#: the default 0.02 s, the mock's time falls behind the clock the plan runs on while the
+#: robot walks (doc/design/walking.md, "demo --walk")
+BRIDGE_ARGS = ('-p', 'diagnostics_period_s:=0.1', '-p', 'max_step_s:=0.1', '-p', 'driver:=mock')
 #: how long the walk may take to go on for the asked steps after the last push (s)
 RESUME_TIMEOUT_S = 30.0
 #: how long the robot may take to stand after the stop (s), and the rest recorded then
@@ -197,5 +201,7 @@ def print_walk_summary(s: dict) -> None:
     print(f"DCM to the plan's: max {w['dcm_error_max_m'] * 1e3:.1f} mm; before the push "
           f"{w['dcm_error_before_push_max_m'] * 1e3:.1f} mm, after the walk resumed "
           f"{w['dcm_error_after_resume_max_m'] * 1e3:.1f} mm")
+    print(f"replans without a push: {w['replans_before_push']} before it, "
+          f"{w['replans_after_resume']} after the walk resumed")
     ex, ey = w['box_error_m']
     print(f"at rest in the box: {w['at_rest_in_box']} (COM - centre ({ex:+.3f}, {ey:+.3f}) m)")

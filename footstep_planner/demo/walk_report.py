@@ -191,8 +191,9 @@ def walk_figures(rec: WalkRecording, timing: dict, com) -> dict:
 
     Returns:
         Steps taken (landings reported), landing errors against the plan (max, m), the
-        DCM to the command (max before the push and after the walk resumed, m), whether the
-        walk resumed and the steps after, the fall flag and the box figures.
+        DCM to the command (max before the push and after the walk resumed, m), the replans
+        before the push and after the walk resumed (none is asked for), whether the walk
+        resumed and the steps after, the fall flag and the box figures.
 
     """
     push_s = timing['t_push_s'] - timing['t_zero_s']
@@ -213,6 +214,9 @@ def walk_figures(rec: WalkRecording, timing: dict, com) -> dict:
         'dcm_error_before_push_max_m': _dcm_max_m(rec, -math.inf, push_s),
         'dcm_error_after_resume_max_m': (
             _dcm_max_m(rec, resume_s + 1.0, stop_s) if resume_s is not None else math.nan),
+        'replans_before_push': sum(1 for t, _ in rec.decisions if t < push_s),
+        'replans_after_resume': sum(1 for t, _ in rec.decisions
+                                    if resume_s is not None and t > resume_s + 0.05),
         'walk_resumed': resume_s is not None,
         'resume_time_s': resume_s,
         'steps_after_recovery': len(after),   # the walk's, up to the stop command
