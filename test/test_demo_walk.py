@@ -96,7 +96,7 @@ def test_at_rest_in_the_box_is_ihmc_s_box_and_still():
 
 def _figures(**kw):
     base = {'fallen': False, 'walk_resumed': True, 'steps_after_recovery': 4,
-            'at_rest_in_box': True, 'box_error_m': [0.1, 0.0]}
+            'at_rest_in_box': True, 'box_error_m': [0.1, 0.0], 'progress_m': 0.6}
     return dict(base, **kw)
 
 
@@ -105,6 +105,9 @@ def test_the_verdict_needs_no_fall_the_steps_after_and_rest_in_the_box():
     assert not walk_verdict(_figures(steps_after_recovery=3), 4)[0]
     assert not walk_verdict(_figures(walk_resumed=False), 1)[0]
     assert not walk_verdict(_figures(fallen=True), 4)[0]
+    assert walk_verdict(_figures(progress_m=0.4), 4, 0.4)[0]
+    assert not walk_verdict(_figures(progress_m=-3.3), 4, 0.4)[0]   # walked back
+    assert not walk_verdict(_figures(progress_m=math.nan), 4, 0.4)[0]
     ok, reasons = walk_verdict(_figures(at_rest_in_box=False, box_error_m=[0.4, 0.0]), 4)
     assert not ok and 'COM - centre = (+0.400, +0.000) m' in reasons[0]
 
@@ -144,7 +147,8 @@ def test_demo_walk_over_dds_walks_is_pushed_and_reports_the_walk(walk_run):
     assert first['planned'] and first['error_m'] <= 0.01, first   # the first step on plan
     assert walk['fallen'] == summary['fallen'] and (summary['recovered'] == (
         not walk['fallen'] and walk['at_rest_in_box'] and walk['walk_resumed']
-        and walk['steps_after_recovery'] >= STEPS_AFTER)), summary['judge']
+        and walk['steps_after_recovery'] >= STEPS_AFTER
+        and walk['progress_m'] >= 0.5 * STEPS_AFTER * 0.25 * 0.8)), summary['judge']
     assert Path(summary['bag']).is_dir()
     for name in ('walk_top_view.png', 'walk_com_zmp.png', 'com_zmp.png'):
         assert (out / name).stat().st_size > 10_000

@@ -154,6 +154,18 @@ def run_walk_once(args, out: Path, pushes: list, domain: int) -> dict:
     return dict(summary, exit_codes=codes, ros_domain=domain)
 
 
+def min_progress_m(args) -> float:
+    """
+    Return the COM's least advance (m) from the push to the stop for a walk that walked on.
+
+    Half the nominal advance of ``--walk-steps-after`` steps at ``--walk-speed-mps`` with
+    the packaged planner's ``walking.step_duration_s``.
+    """
+    from footstep_planner.config import load_param_file
+    step_s = float(load_param_file().get('walking.step_duration_s', 0.8))
+    return 0.5 * args.walk_steps_after * args.walk_speed_mps * step_s
+
+
 def summarize_walk(bag, timing: dict, out_dir, args) -> dict:
     """
     Return the walking demo's summary: the standing demo's, the walking figures, the verdict.
@@ -169,7 +181,7 @@ def summarize_walk(bag, timing: dict, out_dir, args) -> dict:
     rec = read_recording(bag, t_zero_s=timing['t_zero_s'])
     walk = read_walk(bag, timing['t_zero_s'])
     fig = walk_figures(walk, timing, (rec.com_t, rec.com, rec.com_vel))
-    ok, reasons = walk_verdict(fig, args.walk_steps_after)
+    ok, reasons = walk_verdict(fig, args.walk_steps_after, min_progress_m(args))
     pushes = [(p['t_s'] - timing['t_zero_s'], p['duration_s']) for p in timing['pushes']]
     plots = plot_walk(rec, walk, fig, pushes, out_dir)
     after = [t for t, _ in walk.decisions if t >= pushes[0][0]]
@@ -201,6 +213,7 @@ def print_walk_summary(s: dict) -> None:
     print(f"DCM to the plan's: max {w['dcm_error_max_m'] * 1e3:.1f} mm; before the push "
           f"{w['dcm_error_before_push_max_m'] * 1e3:.1f} mm, after the walk resumed "
           f"{w['dcm_error_after_resume_max_m'] * 1e3:.1f} mm")
+    print(f"COM advance along the command from the push to the stop: {w['progress_m']:+.3f} m")
     print(f"replans without a push: {w['replans_before_push']} before it, "
           f"{w['replans_after_resume']} after the walk resumed")
     ex, ey = w['box_error_m']

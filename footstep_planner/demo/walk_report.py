@@ -205,6 +205,8 @@ def walk_figures(rec: WalkRecording, timing: dict, com) -> dict:
     final = (tuple(_sole(rec.driver[-1][1], s) for s in ('left', 'right'))
              if rec.driver else None)
     rest, box_err = at_rest_in_box(com[0], com[1], com[2], final)
+    progress = _progress_m(com[0], com[1], timing.get('command', (1.0, 0.0, 0.0)),
+                           push_s, stop_s)
     return {
         'steps_taken': len(errors),
         'steps_before_push': sum(1 for e in errors if e['t_s'] <= push_s),
@@ -221,6 +223,7 @@ def walk_figures(rec: WalkRecording, timing: dict, com) -> dict:
         'resume_time_s': resume_s,
         'steps_after_recovery': len(after),   # the walk's, up to the stop command
         'stop_time_s': stop_s,
+        'progress_m': progress,
         'fallen': any(_true(v, 'fallen') for _, v in rec.driver),
         'at_rest_in_box': rest,
         'box_error_m': list(box_err),
@@ -229,14 +232,27 @@ def walk_figures(rec: WalkRecording, timing: dict, com) -> dict:
     }
 
 
-def walk_verdict(fig: dict, min_steps_after: int) -> tuple:
+def _progress_m(com_t, com, command, push_s: float, stop_s: float) -> float:
+    """Return how far (m) the COM went along the command's direction from push to stop."""
+    if len(com_t) == 0 or math.hypot(command[0], command[1]) == 0.0:
+        return math.nan
+    i, j = (min(int(np.searchsorted(com_t, t)), len(com_t) - 1) for t in (push_s, stop_s))
+    u = np.asarray(command[:2], dtype=float) / math.hypot(command[0], command[1])
+    return float(np.dot(com[j, :2] - com[i, :2], u))
+
+
+def walk_verdict(fig: dict, min_steps_after: int, min_progress_m: float = 0.0) -> tuple:
     """
     Return (recovered, reasons it did not) of a walk's figures (:func:`walk_figures`).
 
-    Recovered: no fall, at least ``min_steps_after`` landings after the walk resumed, at
-    rest inside IHMC's box at the end.
+    Recovered: no fall, at least ``min_steps_after`` landings after the walk resumed, the
+    COM ``min_progress_m`` (m) or more along the command from the push to the stop (it
+    walked on, not back), at rest inside IHMC's box at the end.
     """
     reasons = []
+    if not fig['progress_m'] >= min_progress_m:
+        reasons.append(f"the COM went {fig['progress_m']:+.3f} m along the command from the "
+                       f'push to the stop, < {min_progress_m:.3f} m')
     if fig['fallen']:
         reasons.append('the driver reported a fall')
     if not fig['walk_resumed']:
