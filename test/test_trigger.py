@@ -191,3 +191,36 @@ def test_a_command_never_echoed_is_taken_arrival_wait_s_after_it_was_sent():
     assert trig.deviation_m((0.28, 0.0), (2.0, 0.0), 0.14) == pytest.approx(0.0)
     assert not _off(trig, 0.16, 0.025)               # taken from 0.15 s on
     assert trig.deviation_m((0.345, 0.0), (2.0, 0.0), 0.16) == pytest.approx(0.0)
+
+
+def test_a_continued_plan_is_compared_with_the_running_command_until_its_own_arrives():
+    trig, com, vel = _following()
+    trig.await_arrival = True
+    trig.follow_command(0.0, DT, com, vel)
+    trig.command_arrived(0.0, 0.02)                  # the walk's command, at the bridge
+    regenerated = com + np.array([0.005, 0.0])       # its point-mass COM, 5 mm off
+    trig.plan_continued(_plan(regenerated, vel))
+    assert trig.deviation_m((0.2, 0.0), (2.0, 0.0), 0.1) == pytest.approx(0.0)
+    trig.follow_command(0.0, DT, regenerated, vel)  # its first window, in flight
+    assert trig.deviation_m((0.22, 0.0), (2.0, 0.0), 0.11) == pytest.approx(0.0)
+    trig.command_arrived(0.0, 0.12)                  # taken by the bridge at 0.12 s
+    assert trig.deviation_m((0.245, 0.0), (2.0, 0.0), 0.12) == pytest.approx(0.0)
+
+
+def test_a_started_plan_replaces_the_command_at_once():
+    # the contrast: plan_started compares with the new plan's own COM straight away
+    trig, com, vel = _following()
+    trig.await_arrival = True
+    trig.follow_command(0.0, DT, com, vel)
+    trig.command_arrived(0.0, 0.02)
+    trig.plan_started(_plan(com + np.array([0.005, 0.0]), vel))
+    assert trig.deviation_m((0.2, 0.0), (2.0, 0.0), 0.1) == pytest.approx(0.005)
+
+
+def test_a_continued_plan_with_nothing_followed_starts_it():
+    trig = ReplanTrigger(0.03, 0.03, 0.5, W_1S)
+    com, vel = _line(2.0)
+    trig.observe((0.0, 0.0), (0.0, 0.0), 0.0)
+    trig.plan_continued(_plan(com, vel))
+    assert trig.following and trig.running(1.0)
+    assert trig.deviation_m((0.2, 0.0), (2.0, 0.0), 0.1) == pytest.approx(0.0)

@@ -133,11 +133,30 @@ class ReplanTrigger:
         self._forget_commands()
         # the plan moves until its last ZMP change (the last landing, or a zero-step
         # plan's return to the centre)
+        self._plan_end_s = self._end_of(plan)
+
+    def plan_continued(self, plan) -> None:
+        """
+        Follow ``plan``, which continues the running motion (a walk's regenerated horizon).
+
+        Unlike ``plan_started``, the command the robot is executing stays the reference
+        until the new plan's own command arrives (``follow_command``, ``command_arrived``):
+        the new plan's point-mass COM differs from the commanded multi-link motion by a few
+        mm, and that step alone must not fire. The re-arm state is kept (the plan answers
+        no new disturbance). With nothing followed yet, as ``plan_started``.
+        """
+        if self._reference is None:
+            self.plan_started(plan)
+            return
+        self._plan_end_s = self._end_of(plan)
+
+    def _end_of(self, plan) -> float:
+        """Return when ``plan`` stops moving (s): its last ZMP change plus the settle time."""
         if plan.footsteps:
             last = max(s.t_land_s for s in plan.footsteps)
         else:
             last = plan.t0_s + plan.dt_s * last_zmp_change(plan.zmp_ref)
-        self._plan_end_s = last + self.settle_time_s
+        return last + self.settle_time_s
 
     def hold_until(self, end_s: float) -> None:
         """Follow the running plan at least until ``end_s`` (s), e.g. a walk's stop at rest."""

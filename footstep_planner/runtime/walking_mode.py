@@ -227,12 +227,19 @@ class WalkingMode:
         """
         Send the pattern's first whole-body window and make it the running plan.
 
-        The whole-body job and the streaming then go on as for a recovery plan.
+        The whole-body job and the streaming then go on as for a recovery plan. A
+        regeneration of the running walk keeps the trigger on the command being executed
+        until the new one is echoed (``ReplanTrigger.plan_continued``).
         """
         plan = pattern.recovery_plan()
         window = self.whole_body.first_window(plan)
+        regenerated = self._commanding() and bool(self.walking_plans) and \
+            self.walking_plans[-1][1] is self.plan
         self.planner.last_plan = plan
-        self.planner.trigger.plan_started(plan)
+        if regenerated:   # the walk goes on: compare with the running command until echoed
+            self.planner.trigger.plan_continued(plan)
+        else:
+            self.planner.trigger.plan_started(plan)
         if pattern.stopping:
             self._follow_until_rest(plan)
         self.walking_regenerations += 1
