@@ -106,7 +106,7 @@ def second_push(direction: str, gap_s: float) -> list:
 #: cases the planner does not recover yet (issue: a live loop that survives latency); strict,
 #: so a case that starts to pass fails here until it is taken off the list (why it fails:
 #: doc/design/latency_grid.md)
-NOT_YET = {(0.1, 0.05, 'forward'), (0.1, 0.05, 'backward')}
+NOT_YET = {(0.1, 0.05, 'forward')}
 GRID = [pytest.param(i, o, d, id=f'in{1000 * i:.0f}ms-out{1000 * o:.0f}ms-{d}',
                      marks=[pytest.mark.xfail(strict=True, reason='not recovered yet')]
                      if (i, o, d) in NOT_YET else [])

@@ -266,3 +266,50 @@ def test_a_level_body_first_window_stays_on_the_floor_and_closer_to_the_plan(
     level = aligned_gen.first_window(paper_push_plan, n_frames=frames)
     assert level.feasible, level.reason
     assert level.zmp_error_m < flat.first_window(paper_push_plan, n_frames=frames).zmp_error_m
+
+
+@pytest.fixture(scope='module', params=[1.0, -1.0], ids=['forward', 'backward'])
+def late_push_plan(request):
+    """
+    Return the planner's plan from the paper's push seen 156 ms late (the 100 + 50 ms case).
+
+    The first step goes 0.4 m in 0.14 s: the swing leg lifts and drops the multi-link COM
+    fast enough that, with the waist at one height, the floor would have to pull.
+    """
+    from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
+    planner = FootPlacementPlanner.from_yaml()
+    s = request.param
+    h = 0.5 * planner.params['limits.nominal_width_m']
+    state = PlannerState(zmp=(0.08 * s, 0.0), com=(0.1268 * s, 0.0),
+                         com_vel=(0.6347 * s, 0.0), left_sole=(0.0, h),
+                         right_sole=(0.0, -h), time_s=0.0)
+    return planner.replan(state)
+
+
+def test_an_unlevelled_floor_pull_is_levelled_before_the_floor_is_judged(aligned_gen,
+                                                                         late_push_plan):
+    """
+    Check that a floor pull of the unlevelled body is levelled away, not taken as the plan's.
+
+    With the waist at one height (``height_gain`` 0: no levelling) the first evaluation
+    needs the floor to pull; levelled first, the same frames stay on the floor, with no
+    correction fed back from the pass (the iteration count stays 0), and the window of the
+    trigger tick is feasible.
+    """
+    plan, m = late_push_plan, 40
+    assert plan.feasible and plan.footsteps[0].t_land_s - plan.t0_s <= 0.15
+    _, stop_flat, _, _ = _run(aligned_gen, plan, m, 0, height_gain=0.0)
+    assert stop_flat == zc.STOP_FLOOR_PULL
+    its, stop, _, prob = _run(aligned_gen, plan, m, 0, height_gain=1.0)
+    assert stop == zc.STOP_ITERATION_CAP and its == 0
+    assert prob.loop.levelled[0] >= 1
+    window = aligned_gen.first_window(plan)
+    assert window.feasible, window.reason
+
+
+def test_a_body_on_the_floor_is_not_levelled_before_its_first_correction(aligned_gen,
+                                                                         paper_push_plan):
+    """The levelling-only pass is taken only for a floor pull: the paper's push has none."""
+    _, stop, _, prob = _run(aligned_gen, paper_push_plan, 40, 5, height_gain=1.0)
+    assert stop != zc.STOP_FLOOR_PULL
+    assert prob.loop.levelled[0] == 0

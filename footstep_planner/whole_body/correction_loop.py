@@ -9,6 +9,7 @@ check (error, ``stop_code``, correction). Where the loop is lives in a ``LoopSta
 the same kernel serves both callers: ``correct`` runs it to the end in one compiled call
 (chunk = the whole window: ``first_window``, ``full``), and ``WholeBodyJob`` calls it a
 few pieces per planner tick. Same kernels in the same order, so the two agree bit for bit.
+A floor pull before the first correction is levelled away first (``_level_first``).
 """
 from __future__ import annotations
 
@@ -22,9 +23,13 @@ from footstep_planner.whole_body.zmp_correction import (align_first_frame, apply
                                                         CorrectionSettings, CorrectionWork,
                                                         evaluate_frames, level_body, posed_frames,
                                                         regenerate_com, stop_code, STOP_DIVERGED,
-                                                        STOP_ITERATION_CAP, zmp_error, zmp_offset)
+                                                        STOP_FLOOR_PULL, STOP_ITERATION_CAP,
+                                                        zmp_error, zmp_offset)
 import numba
 import numpy as np
+
+#: levelling-only passes a correction may take when its unlevelled body pulls on the floor
+LEVEL_PASSES = 2
 
 
 class LoopState(NamedTuple):
@@ -40,6 +45,7 @@ class LoopState(NamedTuple):
     best_pref: np.ndarray  # (2, N) the reference before the last correction (m)
     offset_m: np.ndarray   # (2,) at the stop: the eq. 30-weighted mean error (zmp_offset)
     beyond_m: np.ndarray   # (1,) at the stop: the distance from the fixed point (m)
+    levelled: np.ndarray   # (1,) int64: levelling-only passes before the first correction
 
 
 def new_loop_state(max_iterations: int, n_samples: int) -> LoopState:
@@ -50,7 +56,7 @@ def new_loop_state(max_iterations: int, n_samples: int) -> LoopState:
                      forced=np.zeros(1, dtype=i64), stop=np.zeros(1, dtype=i64),
                      history=np.empty(int(max_iterations) + 1),
                      best_pref=np.empty((2, int(n_samples))), offset_m=np.zeros(2),
-                     beyond_m=np.zeros(1))
+                     beyond_m=np.zeros(1), levelled=np.zeros(1, dtype=i64))
     restart(loop)
     return loop
 
@@ -61,7 +67,29 @@ def restart(loop: LoopState) -> None:
     loop.iteration[0] = 0
     loop.forced[0] = CONTINUE
     loop.stop[0] = CONTINUE
+    loop.levelled[0] = 0
     loop.history.fill(np.nan)
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
+def _level_first(settings, inputs, work, loop, stop):
+    """
+    Level the body for another evaluation when the unlevelled one pulls on the floor.
+
+    Before the first correction the waist is at one height, and a fast swing leg lifts and
+    drops the multi-link COM by more than gravity allows (``level_body``); that floor pull
+    is the unlevelled body's, not the plan's. So, up to ``LEVEL_PASSES`` times, the waist
+    is levelled and the frames evaluated again before the floor is judged, without a
+    correction: the ZMP error of a near-zero normal force says nothing of the reference.
+    Returns True when it levelled (the loop goes on).
+    """
+    if stop != STOP_FLOOR_PULL or loop.iteration[0] > 0 or settings.height_gain <= 0.0 or \
+            loop.levelled[0] >= LEVEL_PASSES:
+        return False
+    level_body(work, inputs.trajectory.waist_z, settings.m_frames, settings.height_gain)
+    loop.levelled[0] += 1
+    loop.cursor[0] = -1
+    return True
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True, inline='always')
@@ -79,6 +107,8 @@ def _check(settings, lipm, inputs, work, loop):
     if stop == CONTINUE:
         stop = stop_code(settings, lipm, inputs.pplan, work, loop.history, it, loop.fails[0],
                          loop.fz_min_n[0])
+        if _level_first(settings, inputs, work, loop, stop):
+            return False
         if stop == STOP_DIVERGED:
             work.pref[:, :] = loop.best_pref
             loop.iteration[0] = it - 1
