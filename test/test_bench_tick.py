@@ -18,3 +18,13 @@ def test_quick_tick_benchmark_reports_steady_and_trigger_ticks():
                                                     'message'))
     assert out['tick_steady_median_us'] == out['tick_steady_us']['median']
     assert out['tick_trigger_without_retry_us']['runs'] == 30 - out['tick_trigger_retried']
+    # every stage-tick of the pipeline, the worst of them per trigger, the latency
+    ticks = out['tick_trigger_stage_ticks_us']
+    assert ticks['decision']['runs'] == ticks['first window']['runs'] == 30
+    assert ticks['refinement']['runs'] + ticks.get('after', {'runs': 0})['runs'] == 30
+    worst = out['tick_trigger_us']
+    pipeline = [name for name in ticks if name not in ('refinement', 'after')]
+    assert worst['max'] >= max(ticks[name]['max'] for name in pipeline)
+    latency = out['tick_trigger_latency_ticks']
+    assert latency['runs'] == 30 and latency['median'] >= 1
+    assert out['tick_trigger_latency_us']['median'] >= 1000 * latency['median']

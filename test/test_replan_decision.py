@@ -1,30 +1,32 @@
 # Copyright 2026 footstep_planner developers
 # SPDX-License-Identifier: Apache-2.0
-"""The replan decision: dated at the act time, first window in the same tick, decision said."""
+"""The replan decision: dated at the act time, first window in the next tick, decision said."""
 import dataclasses
 
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
-from footstep_planner.runtime.replan_decision import RETRY_TRIES
+from footstep_planner.runtime.trigger_pipeline import RETRY_TRIES
 import hrp3l_description as hrp
 import msg_adapters as ma
 import numpy as np
+from pipeline_ticks import push_pipeline
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import echo_probes, probes, push
+from runtime_ticks import echo_probes
 
 
-def test_push_replans_and_sends_the_first_window_in_the_same_tick(runtime):
+def test_push_replans_and_sends_the_first_window_in_the_next_tick(runtime):
     standing_inputs(runtime, 20.0)
     runtime.tick(20.0)
-    res = push(runtime, 20.001)
+    res = push_pipeline(runtime, 20.001)
     assert res.replanned and res.plan is not None
-    traj = [m for t, m in res.outputs if t == 'joint_trajectory']
-    assert len(traj) == 1
-    msg = traj[0]
+    traj = res.topic('joint_trajectory')
+    assert [k for k, _ in traj] == [1]
+    msg = traj[0][1]
     assert list(msg.joint_names) == list(hrp.JOINT_NAMES)
-    # dated when it will act: after the tick, the output delay and the margin
-    act_s = 20.001 + sum(runtime.params[k] for k in (
+    # dated when it will act: after the trigger tick, the tick that sends it, the output
+    # delay and the margin
+    act_s = 20.001 + runtime.params['node.tick_period_s'] + sum(runtime.params[k] for k in (
         'node.tick_period_s', 'node.output_delay_s', 'node.command_margin_s'))
     assert ma.time_to_s(msg.header.stamp) == pytest.approx(act_s, abs=1e-6)
     times = [ma.duration_to_s(p.time_from_start) for p in msg.points]
@@ -38,14 +40,14 @@ def test_push_replans_and_sends_the_first_window_in_the_same_tick(runtime):
 def test_each_replan_says_its_decision_with_the_sample_and_the_act_time(runtime):
     standing_inputs(runtime, 25.0)
     runtime.tick(25.0)
-    res = push(runtime, 25.001)
+    res = push_pipeline(runtime, 25.001)
     assert res.replanned
-    decisions = [ma.time_reference_to_decision(m) for t, m in res.outputs
-                 if t == 'planner_decision']
-    assert len(decisions) == 1
-    d = decisions[0]
+    decisions = [(k, ma.time_reference_to_decision(m))
+                 for k, m in res.topic('planner_decision')]
+    assert len(decisions) == 1 and decisions[0][0] == 1   # said where it is concluded
+    d = decisions[0][1]
     assert d.sample_stamp_s == pytest.approx(25.001, abs=1e-9)
-    assert d.act_time_s == pytest.approx(runtime.act_time_s(25.001), abs=1e-9)
+    assert d.act_time_s == pytest.approx(runtime.act_time_s(25.001, 1), abs=1e-9)
     assert d.what.endswith('adopted')
 
 
@@ -64,12 +66,12 @@ def test_the_first_plan_is_dated_with_the_delay_the_probes_measured(runtime):
         standing_inputs(runtime, t)
         echo_probes(runtime, runtime.tick(t), 0.050)
     assert runtime.output_delay.estimate_s == pytest.approx(0.050, abs=1e-9)
-    res = push(runtime, t + 0.001)
-    assert res.replanned and not probes(res)     # no probe in a replan's tick
-    traj = [m for topic, m in res.outputs if topic == 'joint_trajectory']
-    act_s = t + 0.001 + runtime.params['node.tick_period_s'] + 0.050 + \
+    res = push_pipeline(runtime, t + 0.001)
+    assert res.replanned and not res.topic('output_probe')   # no probe in its ticks
+    traj = res.topic('joint_trajectory')
+    act_s = t + 0.001 + 2 * runtime.params['node.tick_period_s'] + 0.050 + \
         runtime.params['node.command_margin_s']
-    assert ma.time_to_s(traj[0].header.stamp) == pytest.approx(act_s, abs=1e-6)
+    assert ma.time_to_s(traj[0][1].header.stamp) == pytest.approx(act_s, abs=1e-6)
     diag = runtime.diagnostics(t)['output_delay']
     assert diag['source'] == 'probe' and diag['probe']['p99'] == pytest.approx(50.0)
 
@@ -90,14 +92,19 @@ def test_an_infeasible_first_window_with_nothing_running_is_retried_with_a_slowe
     monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
     standing_inputs(runtime, 60.0)
     runtime.tick(60.0)
-    res = push(runtime, 60.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
-    assert len(calls) == 2 and res.plan is calls[1] and res.plan.feasible
+    res = push_pipeline(runtime, 60.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    assert len(calls) == 2 and res.plan is calls[0] and runtime.plan is calls[1]
+    assert runtime.plan.feasible
     retry_s = runtime.params['node.retry_first_step_time_min_s']
-    assert res.plan.footsteps[0].t_land_s - res.plan.t0_s >= retry_s - 0.003
+    assert runtime.plan.footsteps[0].t_land_s - runtime.plan.t0_s >= retry_s - 0.003
     assert any('retried with the first landing' in e and e.endswith('feasible')
                for e in res.events), res.events
-    traj = [m for topic, m in res.outputs if topic == 'joint_trajectory']
-    assert len(traj) == 1 and runtime.planner.last_plan is res.plan
+    # one stage a tick: the rung's replan, then its window, dated for the tick that sends it
+    assert res.stages == ['decision', 'first window', 'rung replan', 'rung window']
+    traj = res.topic('joint_trajectory')
+    assert [k for k, _ in traj] == [3] and runtime.planner.last_plan is runtime.plan
+    assert ma.time_to_s(traj[0][1].header.stamp) == pytest.approx(
+        runtime.act_time_s(res.times[3]), abs=1e-9) == runtime.plan.t0_s
 
 
 def _past_the_joint_limits(window):
@@ -107,12 +114,11 @@ def _past_the_joint_limits(window):
 
 
 def _trajectories(res) -> list:
-    return [m for topic, m in res.outputs if topic == 'joint_trajectory']
+    return [m for _, m in res.topic('joint_trajectory')]
 
 
 def _decision(res):
-    return next(ma.time_reference_to_decision(m) for t, m in res.outputs
-                if t == 'planner_decision')
+    return next(ma.time_reference_to_decision(m) for _, m in res.topic('planner_decision'))
 
 
 def test_a_failed_retry_sends_the_first_plans_window_as_the_least_bad(runtime, monkeypatch):
@@ -124,11 +130,14 @@ def test_a_failed_retry_sends_the_first_plans_window_as_the_least_bad(runtime, m
     monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
     standing_inputs(runtime, 62.0)
     runtime.tick(62.0)
-    sent_before = runtime.least_bad_sent
-    res = push(runtime, 62.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
-    assert res.replanned and len(_trajectories(res)) == 1
-    assert 2 <= len(calls) <= 1 + RETRY_TRIES and res.plan is calls[0]
-    assert runtime.plan is res.plan and runtime.planner.last_plan is res.plan
+    sent_before, late = runtime.least_bad_sent, runtime.late_first_windows
+    res = push_pipeline(runtime, 62.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    assert res.replanned and len(_trajectories(res)) == 1 and res.plan is calls[0]
+    # the last resort: the decision's plan planned again, for the tick that sends it
+    assert 3 <= len(calls) <= 2 + RETRY_TRIES and runtime.plan is calls[-1]
+    assert runtime.planner.last_plan is runtime.plan and res.stages[-1] == 'last window'
+    assert runtime.plan.t0_s == pytest.approx(runtime.act_time_s(res.times[-1]), abs=1e-9)
+    assert runtime.late_first_windows == late
     assert runtime._commanding() and runtime.least_bad_sent == sent_before + 1
     assert any('sent as the least bad' in e for e in res.events), res.events
     assert _decision(res).what.endswith('adopted the least-bad window')
@@ -142,7 +151,7 @@ def test_a_least_bad_window_past_the_joint_limits_is_not_sent(runtime, monkeypat
     monkeypatch.setattr(runtime.whole_body, 'first_window', first_window)
     standing_inputs(runtime, 63.0)
     runtime.tick(63.0)
-    res = push(runtime, 63.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    res = push_pipeline(runtime, 63.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
     assert res.replanned and not _trajectories(res) and not runtime._commanding()
     assert any('nothing sent' in e for e in res.events), res.events
     assert _decision(res).what.endswith(': adopted')
@@ -176,16 +185,19 @@ def test_a_retry_takes_the_slowest_first_step_within_the_limits_never_one_past(
     asked = _limits_from(runtime, monkeypatch, 0.22)
     standing_inputs(runtime, 66.0)
     runtime.tick(66.0)
-    res = push(runtime, 66.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))   # a 0.17 s first step
+    res = push_pipeline(runtime, 66.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))   # 0.17 s step
     retried = [t for t, _ in asked if t is not None]
     assert retried[0] == runtime.params['node.retry_first_step_time_min_s']
     assert retried == sorted(retried, reverse=True) and retried[-1] <= 0.22
-    assert res.plan is calls[-1] is asked[-1][1] and res.plan.feasible
+    assert runtime.plan is calls[-1] is asked[-1][1] and runtime.plan.feasible
+    # a rung past the step limits costs its replan's tick only
+    assert res.stages == ['decision', 'first window'] + ['rung replan'] * len(retried) + [
+        'rung window']
     past = [plan for t, plan in asked if t is not None and t > 0.22]
     assert len(past) == 2 and not any(plan is c for plan in past for c in calls)
     assert any('past the step limits' not in e and e.endswith('feasible')
                for e in res.events if 'retried' in e), res.events
-    assert [m for topic, m in res.outputs if topic == 'joint_trajectory']
+    assert _trajectories(res)
 
 
 def test_a_retry_past_the_step_limits_is_whole_body_checked_least_cost_first(
@@ -202,11 +214,15 @@ def test_a_retry_past_the_step_limits_is_whole_body_checked_least_cost_first(
     asked = _limits_from(runtime, monkeypatch, 0.0)
     standing_inputs(runtime, 69.0)
     runtime.tick(69.0)
-    res = push(runtime, 69.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))
-    past = [plan for t, plan in asked if t is not None]
-    assert len(past) == RETRY_TRIES and len(calls) == 2
-    assert calls[1] is min(past, key=lambda plan: plan.cost) is res.plan
-    assert not res.plan.feasible and runtime.planner.last_plan is res.plan
+    res = push_pipeline(runtime, 69.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))
+    rungs = [(t, plan) for t, plan in asked[1:1 + RETRY_TRIES]]
+    assert all(t is not None and not plan.feasible for t, plan in rungs)
+    # the least costly rung, planned again with its minimum for the tick that sends it
+    cheapest = min(rungs, key=lambda tp: tp[1].cost)[0]
+    assert len(asked) == 2 + RETRY_TRIES and asked[-1][0] == cheapest and len(calls) == 2
+    assert calls[1] is asked[-1][1] is runtime.plan
+    assert not runtime.plan.feasible and runtime.planner.last_plan is runtime.plan
+    assert res.stages[-2:] == ['past replan', 'past window']
     assert len(_trajectories(res)) == 1 and runtime._commanding()
     assert any('past them' in e and e.endswith('sent') for e in res.events), res.events
 
@@ -221,9 +237,11 @@ def test_a_retry_with_every_window_infeasible_sends_the_least_bad(runtime, monke
     asked = _limits_from(runtime, monkeypatch, 0.0)
     standing_inputs(runtime, 68.0)
     runtime.tick(68.0)
-    res = push(runtime, 68.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))
-    assert len(asked) == 1 + RETRY_TRIES and len(calls) == 1 + RETRY_TRIES
-    assert res.plan is calls[0] and runtime.planner.last_plan is res.plan
+    res = push_pipeline(runtime, 68.001, com=(-0.035, 0.0), vel=(-0.8, 0.0))
+    # the decision, the rungs (all past the limits), each of them again, the last resort
+    assert len(asked) == 2 + 2 * RETRY_TRIES and len(calls) == 2 + RETRY_TRIES
+    assert asked[-1][0] is None and runtime.plan is calls[-1] is asked[-1][1]
+    assert res.plan is calls[0] and runtime.planner.last_plan is runtime.plan
     assert len(_trajectories(res)) == 1
     retry = next(e for e in res.events if 'retried' in e)
     assert retry.count('past the step limits') == RETRY_TRIES, retry
@@ -233,7 +251,7 @@ def _running_plan(runtime, t_s):
     """Stand, push at ``t_s`` (s): return the tick whose feasible plan now runs."""
     standing_inputs(runtime, t_s)
     runtime.tick(t_s)
-    res = push(runtime, t_s + 0.001)
+    res = push_pipeline(runtime, t_s + 0.001)
     assert res.replanned and _trajectories(res) and runtime._commanding()
     return res
 
@@ -248,8 +266,9 @@ def test_an_infeasible_replan_never_throws_away_the_running_plan(runtime, monkey
     monkeypatch.setattr(runtime.whole_body, 'first_window',
                         lambda plan, n_frames=None: spoil(real(plan, n_frames)))
     assert first.plan is running
-    res = push(runtime, 70.05, com=(0.25, 0.0), vel=(1.2, 0.0))   # far off the plan
+    res = push_pipeline(runtime, 70.05, com=(0.25, 0.0), vel=(1.2, 0.0))   # far off the plan
     assert res.replanned and res.plan is not running
+    assert res.stages == ['decision', 'first window']   # no retry while a plan runs
     assert runtime.plan is running and runtime._commanding() and not _trajectories(res)
     assert runtime.kept_running == kept + 1
     assert runtime.planner.last_plan is running   # the trigger still follows it
@@ -263,10 +282,10 @@ def test_a_running_least_bad_plan_is_kept_against_a_new_infeasible_one(runtime, 
                         lambda plan, n_frames=None: _make_infeasible(real(plan, n_frames)))
     standing_inputs(runtime, 72.0)
     runtime.tick(72.0)
-    res = push(runtime, 72.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    res = push_pipeline(runtime, 72.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
     assert _trajectories(res) and runtime._least_bad
     running, sent = runtime.plan, runtime.least_bad_sent
-    res = push(runtime, 72.05, com=(-0.25, 0.0), vel=(-1.2, 0.0))
+    res = push_pipeline(runtime, 72.05, com=(-0.25, 0.0), vel=(-1.2, 0.0))
     assert res.replanned and runtime.plan is running and not _trajectories(res)
     assert runtime.least_bad_sent == sent
 
@@ -292,7 +311,7 @@ def test_no_retry_when_switched_off_or_the_steps_cannot_capture(why):
         rt.planner.replan = least_bad
     standing_inputs(rt, 64.0)
     rt.tick(64.0)
-    res = push(rt, 64.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
+    res = push_pipeline(rt, 64.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
     assert res.replanned and len(calls) == 1
     assert not any('retried' in e for e in res.events)
 

@@ -97,6 +97,7 @@ def test_the_tick_after_a_trigger_sends_the_window_corrected_to_the_full_cap():
     # what the robot gets before it acts must be the uncapped window, bit for bit
     from footstep_planner.config import load_param_file
     from footstep_planner.whole_body.generator import WholeBodyGenerator
+    from pipeline_ticks import push_pipeline
     from runtime_ticks import fresh, push, warmed_runtime
     params = load_param_file()
     assert params['whole_body.window_max_iterations'] < params['whole_body.max_iterations']
@@ -110,19 +111,20 @@ def test_the_tick_after_a_trigger_sends_the_window_corrected_to_the_full_cap():
         rt.tick(t)
         com = (0.035 * np.cos(ang), 0.035 * np.sin(ang))
         vel = (0.5 * np.cos(ang), 0.5 * np.sin(ang))
-        first = push(rt, t + 1e-3, com, vel)
+        first = push_pipeline(rt, t + 1e-3, com, vel)
         assert first.replanned
-        sent = [m for topic, m in first.outputs if topic == 'joint_trajectory']
+        sent = first.topic('joint_trajectory')
         if not sent:
             continue
-        plan, sent = first.plan, copy.deepcopy(sent[0])   # the pool reuses its messages
+        plan, sent = rt.plan, copy.deepcopy(sent[0][1])   # the pool reuses its messages
         want = uncapped.first_window(plan)
         want = ma.joint_plan_to_trajectory(want, 0, want.n_frames, stamp_s=plan.t0_s)
-        again = [m for topic, m in push(rt, t + 2e-3, com, vel).outputs
-                 if topic == 'joint_trajectory']
+        after = push(rt, first.times[-1] + 1e-3, com, vel)   # the tick after the one sending
+        assert after.stage == 'refinement'
+        again = [m for topic, m in after.outputs if topic == 'joint_trajectory']
         if again:
             refined += 1
             assert again == [want]
-        else:   # complete in the trigger tick
+        else:   # complete in the tick that sent it
             assert sent == want
     assert refined > 0

@@ -15,6 +15,13 @@ def summarize_us(samples_s) -> dict:
             'max': float(a.max()), 'runs': int(a.size)}
 
 
+def summarize_counts(samples) -> dict:
+    """Return the median, p99, max and number of counts (ticks, items): as counted."""
+    a = np.asarray(samples, dtype=np.float64)
+    return {'median': float(np.median(a)), 'p99': float(np.percentile(a, 99)),
+            'max': float(a.max()), 'runs': int(a.size)}
+
+
 def time_calls(fn, runs: int, warmup: int = 10) -> np.ndarray:
     """Durations (s) of ``runs`` calls of ``fn()`` after ``warmup`` untimed ones."""
     for _ in range(warmup):

@@ -47,6 +47,7 @@ from footstep_planner.runtime.input_judging import InputJudging
 from footstep_planner.runtime.params import all_param_specs, RUNTIME_PARAMS
 from footstep_planner.runtime.replan_decision import ReplanDecision
 from footstep_planner.runtime.sole_estimator import SoleEstimator
+from footstep_planner.runtime.trigger_pipeline import PendingReplan, TriggerPipeline
 from footstep_planner.runtime.walking_mode import WalkingMode
 from footstep_planner.runtime.window_streaming import WindowStreaming
 from footstep_planner.timing.latency import DelayStats, OutputDelay
@@ -66,12 +67,13 @@ class TickResult:
     outputs: list = field(default_factory=list)   # (topic, ros message) to publish now
     replanned: bool = False
     plan: object = None                           # the RecoveryPlan of this tick's replan
+    stage: str = ''                               # the trigger pipeline's stage, if any
     events: list = field(default_factory=list)    # short strings, for replay summaries
     duration_s: float = 0.0
 
 
-class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagnostics,
-                     WalkingMode):
+class PlannerRuntime(InputJudging, ReplanDecision, TriggerPipeline, WindowStreaming,
+                     RuntimeDiagnostics, WalkingMode):
     """
     Latest inputs -> trigger -> replan -> whole body -> messages, one tick at a time.
 
@@ -112,6 +114,9 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self._job = None
         # the plan whose first window the next tick finishes (refine_window)
         self._refine_plan: RecoveryPlan | None = None
+        self._pending_replan: PendingReplan | None = None   # a trigger's pipeline in flight
+        self.pipeline_ticks = 0         # ticks from the last trigger to its conclusion
+        self.late_first_windows = 0     # first windows sent after their act time's tick
         self._next_window_s = math.inf
         self._pending = []              # deferred visualisation messages, one per tick
         self._footsteps_due = None      # the last replan's footsteps, for the next tick
@@ -174,7 +179,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         """Forget the running plan (the robot stands again); inputs and counters stay."""
         self.planner.reset()
         self.plan = self.joint_plan = self._job = self._sent_plan = None
-        self._refine_plan = None
+        self._refine_plan = self._pending_replan = None
         self._least_bad = False
         self._judge_from_s, self._awaiting = -math.inf, None
         self._pending = []
@@ -216,10 +221,31 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         res.events.clear()
         res.replanned = False
         res.plan = None
+        res.stage = ''
         now_r = now_s + self.clock_offset_s      # the same instant on the robot's clock
-        self._take_echoes(now_r)
         self._input_problem = self.inputs.problem(now_s)
         self._inputs_ok = not self._input_problem
+        if self._pending_replan is not None:   # a trigger's pipeline: its next stage only
+            if not self._inputs_ok:
+                self.inputs.com_backlog.clear()
+            self._pipeline_tick(now_r, res)
+        else:
+            self._plain_tick(now_s, now_r, res, t_start)
+        if now_s >= self._next_diag_s:
+            self._next_diag_s = now_s + self.params['node.diagnostics_period_s']
+            res.outputs.append(('/diagnostics', self.diagnostics_msg(now_s)))
+        res.duration_s = time.perf_counter() - t_start
+        self.stats.record(t_start, res.duration_s)
+        return res
+
+    def _plain_tick(self, now_s: float, now_r: float, res: TickResult, t_start: float) -> None:
+        """
+        Judge the samples and replan on a trigger, else refine, stream and probe.
+
+        ``now_s``, ``now_r``: now on the planner's and the robot's clock (s); ``t_start``:
+        the tick's start (``time.perf_counter`` s).
+        """
+        self._take_echoes(now_r)
         triggered = False
         if self._inputs_ok:
             try:
@@ -231,20 +257,13 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
             self.inputs.com_backlog.clear()  # never judge samples from before an input gap
         triggered = self._walking_step(now_s, now_r, triggered, res)  # walking_mode
         if triggered:
-            self._replan(state, now_r, res, t_start)
-            sent = res.plan is self.plan and self._sent_plan is self.plan
-            self._refine_plan = res.plan if sent else None
-        else:
-            if self._refine_plan is not None:
-                self._refine_window(res)
-            self._background(now_r, res, t_start)
-            self._probe(now_r, res)
-        if now_s >= self._next_diag_s:
-            self._next_diag_s = now_s + self.params['node.diagnostics_period_s']
-            res.outputs.append(('/diagnostics', self.diagnostics_msg(now_s)))
-        res.duration_s = time.perf_counter() - t_start
-        self.stats.record(t_start, res.duration_s)
-        return res
+            self._replan(state, now_r, res, t_start)   # the decision: its window next tick
+            return
+        if self._refine_plan is not None:
+            res.stage = 'refinement'
+            self._refine_window(res)
+        self._background(now_r, res, t_start)
+        self._probe(now_r, res)
 
     def _refine_window(self, res: TickResult) -> None:
         """

@@ -5,10 +5,12 @@ The replan decision: when a new plan acts, the state it starts from, and whether
 
 A mixin of :class:`~footstep_planner.runtime.planner_runtime.PlannerRuntime`. On a trigger
 the measured state is predicted to the time the new command will act (now + this tick +
-the measured output delay + a margin), under the command the robot follows
-(``lipm.prediction``: the LIPM of eq. 1 run over the commanded ZMP), and planned from
-there. An infeasible first window never replaces a running trajectory: the running plan
-stays. With nothing running, the first window to send is chosen by a stated order: the
+the tick that sends its window + the measured output delay + a margin), under the command
+the robot follows (``lipm.prediction``: the LIPM of eq. 1 run over the commanded ZMP), and
+planned from there; the next tick builds the plan's first window and concludes
+(``trigger_pipeline``: one heavy stage per tick). An infeasible first window never replaces
+a running trajectory: the running plan stays. With nothing running, the first window to
+send is chosen by a stated order, one candidate a stage (``trigger_pipeline``): the
 plan's own if feasible; else the first feasible window of a plan with a slower first step
 within the step limits (``node.retry_first_step_time_min_s`` down to the failed plan's
 own: the point-mass plan does not see the legs' dynamics, which a fast long first step
@@ -23,12 +25,12 @@ live node did.
 from __future__ import annotations
 
 import math
-import time
 from typing import Callable, TYPE_CHECKING
 
 from footstep_planner.lipm.prediction import command_zmp_pieces, lipm_forward
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
 from footstep_planner.optimizer.swing import sole_state_at
+from footstep_planner.runtime.trigger_pipeline import PendingReplan, PIPELINE_TICKS
 from footstep_planner.timing.latency import OutputDelay, stamp_key
 from footstep_planner.types import DecisionRecord, JointPlan, RecoveryPlan
 from footstep_planner.whole_body.generator import WholeBodyGenerator
@@ -38,22 +40,6 @@ import numpy as np
 
 #: in a whole-body reason: a leg did not reach its target (``whole_body.generator``)
 UNREACHABLE = ' leg unreachable '
-
-#: earliest first landings a retry tries, from node.retry_first_step_time_min_s down to the
-#: failed plan's own: each costs a replan (and a first window when within the step limits)
-RETRY_TRIES = 5
-
-
-def _retry_minima(retry_s: float, first_s: float) -> list:
-    """
-    Return the earliest first landings a retry tries (s), slowest first.
-
-    ``RETRY_TRIES`` of them, evenly from ``retry_s`` down to the failed plan's own first
-    landing ``first_s`` (one, ``retry_s``, when that is not earlier).
-    """
-    if first_s >= retry_s:
-        return [retry_s]
-    return [float(t) for t in np.linspace(retry_s, first_s, RETRY_TRIES)]
 
 
 def _once(build, *args):
@@ -79,6 +65,9 @@ class ReplanDecision:
     replans: int
     replan_latency_s: float
     kept_running: int
+    late_first_windows: int
+    _refine_plan: RecoveryPlan | None
+    _pending_replan: PendingReplan | None
     #: first windows sent although infeasible (the least bad; see ``_replan``), and whether
     #: the running plan was sent as the least bad there was (``_adopt``): class defaults,
     #: each runtime counts its own
@@ -96,16 +85,17 @@ class ReplanDecision:
     _awaiting: tuple[float, float] | None
     _sent_plan: RecoveryPlan | None
 
-    def act_time_s(self, now_r: float) -> float:
+    def act_time_s(self, now_r: float, ticks_ahead: int = 0) -> float:
         """
-        Return when a trajectory published in this tick will act (s, robot clock).
+        Return when a trajectory published ``ticks_ahead`` ticks after this one acts (s).
 
-        After this tick, the measured output delay and ``node.command_margin_s``.
-        ``now_r``: now on the robot's clock (s).
+        After the publishing tick's end, the measured output delay and
+        ``node.command_margin_s``. ``now_r``: now on the robot's clock (s); the result is
+        on it too.
         """
         p = self.params
-        return (now_r + p['node.tick_period_s'] + self.output_delay.estimate_s
-                + p['node.command_margin_s'])
+        return (now_r + (1 + ticks_ahead) * p['node.tick_period_s']
+                + self.output_delay.estimate_s + p['node.command_margin_s'])
 
     def predicted_state(self, state: PlannerState, t_exec_s: float) -> PlannerState:
         """
@@ -173,54 +163,65 @@ class ReplanDecision:
 
     def _replan(self, state, now_r, res, t_start) -> None:
         """
-        Plan from ``state`` predicted to the act time; adopt the plan or keep the running one.
+        Take the decision of a trigger: plan from ``state`` predicted to the act time.
 
-        The plan is adopted if its first window is feasible or nothing runs (the order of
-        the module doc); the decision's text says which, and whether the least bad went out.
+        The trigger tick's stage of the pipeline (``trigger_pipeline``): the act time is
+        that of a window sent ``PIPELINE_TICKS`` later, when the next tick builds the
+        plan's first window and concludes (``_conclude``). ``now_r``: now (s, robot
+        clock); ``t_start``: the tick's start (``time.perf_counter`` s).
         """
         reason = self.planner.trigger.last_reason
         self.replan_reasons[reason] = self.replan_reasons.get(reason, 0) + 1
         t_exec = self.recorded_act_times.pop(stamp_key(state.time_s), None)
         if t_exec is None:
-            t_exec = self.act_time_s(now_r)
+            t_exec = self.act_time_s(now_r, PIPELINE_TICKS)
         before = self.planner.trigger.snapshot()
-        predicted = self.predicted_state(state, t_exec)
-        plan = self.planner.replan(predicted)
-        window = self.whole_body.first_window(plan)
-        if not window.feasible and plan.feasible and not self._commanding() and \
-                self.params['node.retry_first_step_time_min_s'] > 0.0:
-            plan, window = self._retry_slower(predicted, plan, window, res)
+        plan = self.planner.replan(self.predicted_state(state, t_exec))
         self.replans += 1
-        res.replanned, res.plan = True, plan
+        res.replanned, res.plan, res.stage = True, plan, 'decision'
         res.events.append(f'replan t={now_r:.3f}s ({reason}) cost={plan.cost:.3f} '
                           f'steps={len(plan.footsteps)} feasible={plan.feasible}')
         # retry only with samples taken once this plan would have acted
-        self._judge_from_s = t_exec
+        self._judge_from_s, self._refine_plan = t_exec, None
+        self._pending_replan = PendingReplan(state, reason, now_r, t_exec, before, t_start,
+                                             plan)
+
+    def _conclude(self, pending: PendingReplan, plan, window, now_r, res) -> None:
+        """
+        Adopt ``plan`` and send its first ``window``, or keep the running plan.
+
+        The plan is adopted if its first window is feasible or nothing runs (the order of
+        the module doc); the decision's text says which, and whether the least bad went out.
+        The decision is dated with the trigger tick's act time (a replay dates its plans
+        from it); a plan of the retry ladder starts later, at its own (``plan.t0_s``).
+        """
         keep = not window.feasible and self._commanding()
         least_bad = not window.feasible and not keep and self._within_joint_limits(window)
         what = 'kept the running plan' if keep else \
             'adopted the least-bad window' if least_bad else 'adopted'
         res.outputs.append(('planner_decision', ma.decision_to_time_reference(DecisionRecord(
-            state.time_s, t_exec, f'{reason}: {what}'))))
+            pending.state.time_s, pending.act_s, f'{pending.reason}: {what}'))))
+        self._judge_from_s = max(self._judge_from_s, plan.t0_s)
         if keep:   # the running trajectory, feasible or the least bad, beats an infeasible one
-            self.planner.trigger.restore(before)
+            self.planner.trigger.restore(pending.before)
             self.planner.last_plan = self.plan
             self.kept_running += 1
             res.events.append(f'kept the running plan: first window infeasible: '
                               f'{window.reason}')
-            self.replan_latency_s = time.perf_counter() - t_start
             return
         if not window.feasible and not least_bad:   # nothing runs: adopted, nothing sent
             res.events.append(f'first window infeasible, nothing sent: {window.reason}')
         else:
-            self._send_first_window(plan, window, least_bad, now_r, t_exec, res)
-        self.replan_latency_s = time.perf_counter() - t_start
+            if self.act_time_s(now_r) > plan.t0_s + 1e-9:   # a late tick ate the margin
+                self.late_first_windows += 1
+            self._send_first_window(plan, window, least_bad, now_r, res)
+            self._refine_plan = plan
         self._adopt(plan, window, now_r, res, window.feasible or least_bad,
                     least_bad or not plan.feasible)
 
-    def _send_first_window(self, plan, window, least_bad, now_r, t_exec, res) -> None:
+    def _send_first_window(self, plan, window, least_bad, now_r, res) -> None:
         """
-        Send ``window``, the first of ``plan``, and follow it (``now_r``, ``t_exec``: s).
+        Send ``window``, the first of ``plan``, and follow it (``now_r``: now, s).
 
         ``least_bad``: it is infeasible, and sent because nothing feasible runs and it is
         within the joint limits (``_within_joint_limits``): standing still, the robot falls.
@@ -234,65 +235,7 @@ class ReplanDecision:
         self.output_delay.sent(plan.t0_s, now_r)
         self._follow(window)
         if self._echoes_seen:  # judge the new command's samples once it is followed
-            self._judge_from_s, self._awaiting = math.inf, (plan.t0_s, t_exec)
-
-    def _retry_slower(self, predicted: PlannerState, plan: RecoveryPlan, window,
-                      res) -> tuple:
-        """
-        Plan once more from ``predicted`` with a slower first step: ``(plan, window)`` to use.
-
-        Called when the first window of ``plan`` (a step plan within its limits) is
-        infeasible and nothing runs. The earliest first landing tried goes from
-        ``node.retry_first_step_time_min_s`` down to ``plan``'s own (``RETRY_TRIES``); the
-        first plan within the step limits whose first window is feasible is taken. Without
-        one, the plans past the step limits are checked by the whole body, least cost
-        first, and the first with a feasible window is taken. Without either, ``plan`` and
-        ``window`` stay and the planner follows ``plan`` again. (A least-bad ``plan``'s push
-        is beyond the steps' reach: a slower step reaches less, so it is not retried.)
-        """
-        retry_s = self.params['node.retry_first_step_time_min_s']
-        first_s = plan.footsteps[0].t_land_s - plan.t0_s
-        tried, past = [], []
-        for t_min_s in _retry_minima(retry_s, first_s):
-            slower = self.planner.replan(predicted, first_step_time_min_s=t_min_s)
-            if not slower.feasible:
-                tried.append(f'>= {t_min_s:.3f} s past the step limits')
-                past.append((slower.cost, t_min_s, slower))
-                continue
-            slower_window = self.whole_body.first_window(slower)
-            if slower_window.feasible:
-                res.events.append(f'first window infeasible ({window.reason}); retried with '
-                                  f'the first landing >= {t_min_s:.3f} s: feasible')
-                return slower, slower_window
-            tried.append(f'>= {t_min_s:.3f} s: {slower_window.reason}')
-        taken = self._past_the_limits(past, window, res)
-        if taken is not None:
-            return taken
-        res.events.append(f'first window infeasible ({window.reason}); retried with the '
-                          f"first landing {'; '.join(tried)}")
-        self.planner.last_plan = plan
-        self.planner.trigger.plan_started(plan)
-        return plan, window
-
-    def _past_the_limits(self, past: list, window, res) -> tuple | None:
-        """
-        Return ``(plan, window)`` of the least costly plan ``past`` with a feasible window.
-
-        ``past``: ``[(cost, earliest first landing s, plan)]`` of retries past the step
-        limits; None if none of their first windows is feasible. The planner then follows
-        the plan taken. ``window``: the failed first window, for the event.
-        """
-        for cost, t_min_s, slower in sorted(past, key=lambda c: c[0]):
-            slower_window = self.whole_body.first_window(slower)
-            if slower_window.feasible:
-                res.events.append(f'first window infeasible ({window.reason}); retried: '
-                                  f'no plan within the step limits has a feasible window; '
-                                  f'the first landing >= {t_min_s:.3f} s is past them (cost '
-                                  f'{cost:.1f}) with a feasible whole body: sent')
-                self.planner.last_plan = slower
-                self.planner.trigger.plan_started(slower)
-                return slower, slower_window
-        return None
+            self._judge_from_s, self._awaiting = math.inf, (plan.t0_s, plan.t0_s)
 
     def _within_joint_limits(self, joint_plan) -> bool:
         """
