@@ -74,7 +74,7 @@ class PendingReplan:
     act_s: float                  # the act time of a window sent in the tick after it
     before: tuple                 # the trigger's snapshot from before the replan
     t_start: float                # the trigger tick's start
-    plan: RecoveryPlan            # the candidate whose window the next window stage builds
+    plan: RecoveryPlan | None     # the candidate whose window the next stage builds, if any
     kind: str = FIRST             # the candidate's kind (module doc)
     t_min_s: float | None = None  # its earliest first landing (s), None: the planner's own
     ticks: int = 0                # ticks since the trigger tick
@@ -114,9 +114,9 @@ class TriggerPipeline:
 
     def _window_stage(self, pending: PendingReplan, now_r: float, res) -> None:
         """Build the candidate's first window: conclude, or go on down the ladder."""
-        plan = pending.plan
+        plan, pending.plan = pending.plan, None
+        assert plan is not None   # a window stage follows a candidate's replan
         window = self.whole_body.first_window(plan)
-        pending.plan = None
         if window.feasible:
             if pending.kind != FIRST:
                 res.events.append(self._retry_event(pending, window))
