@@ -49,14 +49,15 @@ def _standing_inputs(runtime: PlannerRuntime, now_s: float, com_xy=(0.0, 0.0),
 
 def run(quick: bool = False) -> dict:
     """
-    Time the steady and the trigger tick, with the replan and the prediction as baselines.
+    Time the steady tick and a trigger's ticks, with the replan and the prediction beside.
 
     Args:
         quick: few runs (smoke test) instead of the full benchmark.
 
     Returns:
-        ``{name: figures}``: durations as ``summarize_us`` gives them (us), the trigger tick
-        over the replan (ratio) and whether both targets are met.
+        ``{name: figures}``: durations as ``summarize_us`` gives them (us), per stage-tick
+        and for the worst tick of a trigger, the latency to the first window sent (ticks,
+        us), the worst tick over the replan (ratio) and whether both targets are met.
 
     Raises:
         RuntimeError: the pushed state did not trigger a replan.

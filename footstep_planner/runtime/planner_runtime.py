@@ -13,12 +13,16 @@ robot's clock. Each ``tick(now_s)``:
    output delay (``input_judging``);
 2. shows the trigger (paper V) every COM sample received since the last tick, each with the
    ZMP and forces of its stamp (``input_judging``);
-3. on a trigger predicts the state at the time the new command will act, plans from there
-   and returns the first window of the whole-body trajectory; a replan whose first window
-   is infeasible leaves a feasible running plan in place, and with none running the window
-   to send is chosen by a stated order, slower first steps first (``replan_decision``);
-   the window is corrected within ``whole_body.window_max_iterations`` (the trigger tick's
-   budget), and the next tick sends it again corrected to the full cap, before it acts;
+3. on a trigger predicts the state at the time the new command will act and plans from
+   there (the decision); the next tick builds the first window of the whole-body
+   trajectory and sends it, so no tick does more than one heavy stage, and the act time
+   counts that tick (``trigger_pipeline``); a replan whose first window is infeasible
+   leaves a feasible running plan in place, and with none running the window to send is
+   chosen by a stated order, slower first steps first, one stage a tick
+   (``replan_decision``, ``trigger_pipeline``); while the pipeline runs no sample is
+   judged; the window is corrected within ``whole_body.window_max_iterations`` (the
+   window tick's budget), and the tick after it sends it again corrected to the full cap,
+   before it acts;
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
    trajectory and streams it in overlapping windows, each sent early enough for the output
    delay (``window_streaming``);
@@ -267,14 +271,14 @@ class PlannerRuntime(InputJudging, ReplanDecision, TriggerPipeline, WindowStream
 
     def _refine_window(self, res: TickResult) -> None:
         """
-        Send the first window of the trigger tick's plan again, corrected to the full cap.
+        Send the first window just sent again, corrected to the full cap.
 
-        The trigger tick corrects its window within ``whole_body.window_max_iterations``
-        (its time budget); this tick, before that window acts (the act time leaves the
-        output delay and ``node.command_margin_s``), finishes the correction and sends the
-        window the full cap gives, under the same stamp, so the robot executes what an
-        uncapped trigger tick would have sent. A refinement that is not feasible is not
-        sent: the feasible window sent stays.
+        The tick that sends a first window corrects it within
+        ``whole_body.window_max_iterations`` (its time budget); this tick, before that
+        window acts (the act time leaves the output delay and ``node.command_margin_s``),
+        finishes the correction and sends the window the full cap gives, under the same
+        stamp, so the robot executes what an uncapped window would have been. A refinement
+        that is not feasible is not sent: the feasible window sent stays.
         """
         plan, self._refine_plan = self._refine_plan, None
         if plan is None or plan is not self.plan or self._sent_plan is not plan:
