@@ -121,15 +121,23 @@ def test_an_infeasible_replan_in_the_pipeline_never_replaces_a_running_plan(
 
 
 def test_no_sample_is_judged_while_the_pipeline_runs(runtime, monkeypatch):
-    log = _count_heavy(runtime, monkeypatch, spoil_first=1)
+    log = _count_heavy(runtime, monkeypatch, spoil_first=1)   # the ladder: several ticks
     standing_inputs(runtime, 18.0)
     runtime.tick(18.0)
     replans = runtime.replans
-    # a pushed sample each tick, further off every time: judged only after the conclusion
-    res = push_pipeline(runtime, 18.001, com=(-0.035, 0.0), vel=(-0.5, 0.0))
-    assert runtime.replans == replans + 1 and res.stages[0] == 'decision'
-    assert sum(stage == 'decision' for stage in res.stages) == 1
-    assert len(res.stages) > 2 and log.count('window') >= 2
+    standing_inputs(runtime, 18.001, (-0.035, 0.0), (-0.5, 0.0))
+    assert runtime.tick(18.001).stage == 'decision'
+    t, stages = 18.001, []
+    while runtime._pending_replan is not None:
+        t += 1e-3
+        # far off the plan and stamped after its act time: judged, it would trigger
+        standing_inputs(runtime, t + 0.04, (0.2, 0.0), (1.0, 0.0))
+        res = runtime.tick(t)
+        assert not res.replanned
+        stages.append(res.stage)
+    assert runtime.replans == replans + 1 and len(stages) >= 3 and log.count('window') >= 2
+    standing_inputs(runtime, t + 1e-3 + 0.04, (0.2, 0.0), (1.0, 0.0))
+    assert runtime.tick(t + 1e-3).replanned   # once it concluded, the sample is judged
 
 
 def test_deterministic_work_gives_the_same_outputs_in_the_same_ticks():
