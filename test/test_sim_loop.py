@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """SimulatedRobotLoop: the bridge, the mock and the planner on one simulated clock."""
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
+from footstep_planner.runtime.trigger_pipeline import PIPELINE_TICKS
 from footstep_planner.sim.robot_loop import _copy_message, SimulatedRobotLoop
 import pytest
 
@@ -301,11 +302,15 @@ def test_the_first_plan_of_a_50ms_output_delay_is_dated_with_the_measured_delay(
         return bridge(msg, now_s)
     loop.core.on_trajectory = on_trajectory
     log = pushed_run(loop, 120.0, 700, push_tick=500)
-    _, t, _, outputs, _ = next(entry for entry in log if entry[4] is not None)
-    decision = next(m for topic, m in outputs if topic == 'planner_decision')
+    # the decision in the trigger tick, its first window (and the decision's message) one
+    # tick later (runtime/trigger_pipeline.py): the act time counts both ticks
+    i = next(i for i, entry in enumerate(log) if entry[4] is not None)
+    t = log[i][1]
+    decision = next(m for topic, m in log[i + 1][3] if topic == 'planner_decision')
     act_s = time_to_s(decision.header.stamp)
     p = rt.params
-    assert act_s == pytest.approx(t + p['node.tick_period_s'] + 0.050 + p['node.command_margin_s'],
-                                  abs=1e-6)
+    ticks = 1 + PIPELINE_TICKS
+    assert act_s == pytest.approx(t + ticks * p['node.tick_period_s'] + 0.050
+                                  + p['node.command_margin_s'], abs=1e-6)
     received_s, stamp_s = arrived[0]
     assert stamp_s == pytest.approx(act_s, abs=1e-6) and received_s < act_s

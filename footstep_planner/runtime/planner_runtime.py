@@ -13,12 +13,16 @@ robot's clock. Each ``tick(now_s)``:
    output delay (``input_judging``);
 2. shows the trigger (paper V) every COM sample received since the last tick, each with the
    ZMP and forces of its stamp (``input_judging``);
-3. on a trigger predicts the state at the time the new command will act, plans from there
-   and returns the first window of the whole-body trajectory; a replan whose first window
-   is infeasible leaves a feasible running plan in place, and with none running the window
-   to send is chosen by a stated order, slower first steps first (``replan_decision``);
-   the window is corrected within ``whole_body.window_max_iterations`` (the trigger tick's
-   budget), and the next tick sends it again corrected to the full cap, before it acts;
+3. on a trigger predicts the state at the time the new command will act and plans from
+   there (the decision); the next tick builds the first window of the whole-body
+   trajectory and sends it, so no tick does more than one heavy stage, and the act time
+   counts that tick (``trigger_pipeline``); a replan whose first window is infeasible
+   leaves a feasible running plan in place, and with none running the window to send is
+   chosen by a stated order, slower first steps first, one stage a tick
+   (``replan_decision``, ``trigger_pipeline``); while the pipeline runs no sample is
+   judged; the window is corrected within ``whole_body.window_max_iterations`` (the
+   window tick's budget), and the tick after it sends it again corrected to the full cap,
+   before it acts;
 4. otherwise spends at most ``node.work_budget_s`` on the rest of the 5 s whole-body
    trajectory and streams it in overlapping windows, each sent early enough for the output
    delay (``window_streaming``);
@@ -47,6 +51,7 @@ from footstep_planner.runtime.input_judging import InputJudging
 from footstep_planner.runtime.params import all_param_specs, RUNTIME_PARAMS
 from footstep_planner.runtime.replan_decision import ReplanDecision
 from footstep_planner.runtime.sole_estimator import SoleEstimator
+from footstep_planner.runtime.trigger_pipeline import PendingReplan, TriggerPipeline
 from footstep_planner.runtime.walking_mode import WalkingMode
 from footstep_planner.runtime.window_streaming import WindowStreaming
 from footstep_planner.timing.latency import DelayStats, OutputDelay
@@ -66,12 +71,13 @@ class TickResult:
     outputs: list = field(default_factory=list)   # (topic, ros message) to publish now
     replanned: bool = False
     plan: object = None                           # the RecoveryPlan of this tick's replan
+    stage: str = ''                               # the trigger pipeline's stage, if any
     events: list = field(default_factory=list)    # short strings, for replay summaries
     duration_s: float = 0.0
 
 
-class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagnostics,
-                     WalkingMode):
+class PlannerRuntime(InputJudging, ReplanDecision, TriggerPipeline, WindowStreaming,
+                     RuntimeDiagnostics, WalkingMode):
     """
     Latest inputs -> trigger -> replan -> whole body -> messages, one tick at a time.
 
@@ -112,6 +118,9 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         self._job = None
         # the plan whose first window the next tick finishes (refine_window)
         self._refine_plan: RecoveryPlan | None = None
+        self._pending_replan: PendingReplan | None = None   # a trigger's pipeline in flight
+        self.pipeline_ticks = 0         # ticks from the last trigger to its conclusion
+        self.late_first_windows = 0     # first windows sent after their act time's tick
         self._next_window_s = math.inf
         self._pending = []              # deferred visualisation messages, one per tick
         self._footsteps_due = None      # the last replan's footsteps, for the next tick
@@ -174,7 +183,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         """Forget the running plan (the robot stands again); inputs and counters stay."""
         self.planner.reset()
         self.plan = self.joint_plan = self._job = self._sent_plan = None
-        self._refine_plan = None
+        self._refine_plan = self._pending_replan = None
         self._least_bad = False
         self._judge_from_s, self._awaiting = -math.inf, None
         self._pending = []
@@ -216,10 +225,31 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
         res.events.clear()
         res.replanned = False
         res.plan = None
+        res.stage = ''
         now_r = now_s + self.clock_offset_s      # the same instant on the robot's clock
-        self._take_echoes(now_r)
         self._input_problem = self.inputs.problem(now_s)
         self._inputs_ok = not self._input_problem
+        if self._pending_replan is not None:   # a trigger's pipeline: its next stage only
+            if not self._inputs_ok:
+                self.inputs.com_backlog.clear()
+            self._pipeline_tick(now_r, res)
+        else:
+            self._plain_tick(now_s, now_r, res, t_start)
+        if now_s >= self._next_diag_s:
+            self._next_diag_s = now_s + self.params['node.diagnostics_period_s']
+            res.outputs.append(('/diagnostics', self.diagnostics_msg(now_s)))
+        res.duration_s = time.perf_counter() - t_start
+        self.stats.record(t_start, res.duration_s)
+        return res
+
+    def _plain_tick(self, now_s: float, now_r: float, res: TickResult, t_start: float) -> None:
+        """
+        Judge the samples and replan on a trigger, else refine, stream and probe.
+
+        ``now_s``, ``now_r``: now on the planner's and the robot's clock (s); ``t_start``:
+        the tick's start (``time.perf_counter`` s).
+        """
+        self._take_echoes(now_r)
         triggered = False
         if self._inputs_ok:
             try:
@@ -231,31 +261,24 @@ class PlannerRuntime(InputJudging, ReplanDecision, WindowStreaming, RuntimeDiagn
             self.inputs.com_backlog.clear()  # never judge samples from before an input gap
         triggered = self._walking_step(now_s, now_r, triggered, res)  # walking_mode
         if triggered:
-            self._replan(state, now_r, res, t_start)
-            sent = res.plan is self.plan and self._sent_plan is self.plan
-            self._refine_plan = res.plan if sent else None
-        else:
-            if self._refine_plan is not None:
-                self._refine_window(res)
-            self._background(now_r, res, t_start)
-            self._probe(now_r, res)
-        if now_s >= self._next_diag_s:
-            self._next_diag_s = now_s + self.params['node.diagnostics_period_s']
-            res.outputs.append(('/diagnostics', self.diagnostics_msg(now_s)))
-        res.duration_s = time.perf_counter() - t_start
-        self.stats.record(t_start, res.duration_s)
-        return res
+            self._replan(state, now_r, res, t_start)   # the decision: its window next tick
+            return
+        if self._refine_plan is not None:
+            res.stage = 'refinement'
+            self._refine_window(res)
+        self._background(now_r, res, t_start)
+        self._probe(now_r, res)
 
     def _refine_window(self, res: TickResult) -> None:
         """
-        Send the first window of the trigger tick's plan again, corrected to the full cap.
+        Send the first window just sent again, corrected to the full cap.
 
-        The trigger tick corrects its window within ``whole_body.window_max_iterations``
-        (its time budget); this tick, before that window acts (the act time leaves the
-        output delay and ``node.command_margin_s``), finishes the correction and sends the
-        window the full cap gives, under the same stamp, so the robot executes what an
-        uncapped trigger tick would have sent. A refinement that is not feasible is not
-        sent: the feasible window sent stays.
+        The tick that sends a first window corrects it within
+        ``whole_body.window_max_iterations`` (its time budget); this tick, before that
+        window acts (the act time leaves the output delay and ``node.command_margin_s``),
+        finishes the correction and sends the window the full cap gives, under the same
+        stamp, so the robot executes what an uncapped window would have been. A refinement
+        that is not feasible is not sent: the feasible window sent stays.
         """
         plan, self._refine_plan = self._refine_plan, None
         if plan is None or plan is not self.plan or self._sent_plan is not plan:
