@@ -9,7 +9,7 @@ hrp3l_bridge:
     watchdog_timeout_s: 0.5     # no valid joint_trajectory for this long -> hold (from the last message)
     max_trajectory_points: 10000
     frame_id: odom              # world frame of com_state, zmp and external_force
-    max_step_s: 0.02            # longest step handed to the driver after an executor stall
+    max_step_s: 0.1             # longest step handed to the driver after an executor stall
     diagnostics_period_s: 1.0
     stats_window_ticks: 2000
     entry_blend_s: 0.05         # mujoco/real drivers: a jump into a new trajectory fades out over this

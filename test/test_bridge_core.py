@@ -209,3 +209,16 @@ def test_a_malformed_probe_is_refused_counted_and_reported(core):
     name, level, message, values = _probe_status(core)
     assert level == ma.WARN and message == reason
     assert values['refused'] == 1 and values['echoed'] == 0
+
+
+def test_after_an_executor_stall_the_simulated_robot_keeps_the_clock_s_time(core):
+    # a late tick hands the mock the whole stall (up to max_step_s), so its physics runs
+    # on the clock's time and a loaded machine does not make the robot lag its commands
+    core.arm(0.0)
+    t = run(core, 0.0, 0.1)
+    sim0 = core.driver.time_s
+    core.tick(t + 0.06)                    # 60 ms without a tick
+    assert core.driver.time_s - sim0 == pytest.approx(0.06, abs=1e-9)
+    core.tick(t + 0.06 + core.params['max_step_s'] + 0.5)   # past the bound: cut to it
+    assert core.driver.time_s - sim0 == pytest.approx(0.06 + core.params['max_step_s'],
+                                                      abs=1e-9)

@@ -64,7 +64,7 @@ BRIDGE_PARAMS = (
     ParamSpec('max_trajectory_points', 10000, 'longest joint_trajectory accepted (points)',
               min=2, max=100000),
     ParamSpec('frame_id', 'odom', 'world frame of com_state, zmp and external_force'),
-    ParamSpec('max_step_s', 0.02, 'longest time step handed to the driver in one tick, to '
+    ParamSpec('max_step_s', 0.1, 'longest time step handed to the driver in one tick, to '
               'which a longer stall of the executor is cut (s)', min=0.001, max=0.1),
     ParamSpec('diagnostics_period_s', 1.0, 'period of /diagnostics (s)', min=0.1, max=10.0),
     ParamSpec('stats_window_ticks', 2000, 'ticks kept for the tick p50/p99/max', min=100,
