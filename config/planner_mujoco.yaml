@@ -14,3 +14,11 @@ footstep_planner:
       # case fell); with one plan run to its end 300-350 N are recovered
       # (doc/design/mujoco_recovery.md, "The stabiliser during steps")
       plan_tolerance_m: 0.5
+    limits:
+      # the HRP3L's sole rectangle is centred 0.02 m ahead of the sole frame
+      # (hrp3l_description.FOOT_CENTER_X_M); 0.02 here puts the planner's support polygon
+      # and its steps' ZMP about that centre (footstep_planner/optimizer/sole_geometry.py).
+      # Kept at 0 until test/test_mujoco_steps.py's contrasts move to a push that needs a
+      # step: with 0.02, 300 and 350 N forward are caught without one
+      # (doc/design/mujoco_recovery.md, "The real sole rectangle")
+      sole_center_x_m: 0.0

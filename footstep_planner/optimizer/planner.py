@@ -12,7 +12,9 @@ by DIRECT over (x1, y1, t1) with the second step solved from eq. 30, or a zero-s
 
 The state is moved to a frame centred on the stance sole before the search, so the
 result does not depend on where in the world the robot stands (and no precision is lost
-far from the origin).
+far from the origin). The search runs on the sole rectangles' centres,
+``limits.sole_center_x_m`` ahead of the sole frames the state and the plan name
+(``sole_geometry``).
 """
 from __future__ import annotations
 
@@ -28,6 +30,7 @@ from footstep_planner.optimizer.direct import DirectWorkspace
 from footstep_planner.optimizer.params import PLANNER_PARAMS, resolve_planner_params
 from footstep_planner.optimizer.plan_builder import (build_step_plan, build_zero_step_plan,
                                                      inside_double_support, zero_step_target)
+from footstep_planner.optimizer.sole_geometry import to_sole_centres, to_sole_frames
 from footstep_planner.optimizer.steps import first_foot, search_box
 from footstep_planner.optimizer.trigger import ReplanTrigger
 from footstep_planner.types import RecoveryPlan
@@ -311,7 +314,8 @@ class FootPlacementPlanner:
             InputError: a non-finite or implausible state, before any work.
 
         """
-        s = state.validated()
+        centre_x_m = self.params['limits.sole_center_x_m']
+        s = to_sole_centres(state.validated(), centre_x_m)
         plan = self._zero_step(s)
         if plan is None:
             s, side, origin, lo, hi = self.prepare(s, first_step_time_min_s)
@@ -332,6 +336,7 @@ class FootPlacementPlanner:
                                    origin, f, count, feasible, reason, com0, s.com_vel)
             if s.swing_pos is not None:
                 plan.lift_off_s = s.time_s if s.lift_off_s is None else s.lift_off_s
+        plan = to_sole_frames(plan, centre_x_m)
         self.last_plan = plan
         self.trigger.plan_started(plan)
         return plan
