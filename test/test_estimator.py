@@ -216,3 +216,36 @@ def test_through_an_impact_the_velocity_is_carried_by_the_forces_not_the_joints(
     for k in range(6, 20):
         c, _ = est.update(_joints(q[7:], jolt, k * DT), landed, imu)
     np.testing.assert_allclose(c.velocity, jolted.velocity, atol=1e-9)
+
+
+def test_a_joint_jolt_moves_the_limited_velocity_by_the_limit_only(model):
+    limit_mps2 = 20.0
+    est = KinematicEstimator(model=model, velocity_innovation_mps2=limit_mps2)
+    plain = KinematicEstimator(model=model)
+    q, _, _, _, base = _single_support_state(model, np.random.default_rng(6))
+    imu = _imu(base.rotation)
+    weight = (_wrench('lfsensor', (0, 0, 300.0)), _wrench('rfsensor', (0, 0, 220.0)))
+    for e in (est, plain):
+        e.update(_joints(q[7:], np.zeros(12), 0.0), weight, imu)
+    v0 = est.com_velocity.copy()
+    np.testing.assert_allclose(v0, plain.com_velocity, atol=1e-12)
+    # the joints jolt (1 rad/s at every joint) for 5 ms: the kinematic velocity jumps
+    jolt = np.ones(12)
+    for k in range(1, 6):
+        limited, _ = est.update(_joints(q[7:], jolt, k * DT), weight, imu)
+        jolted, _ = plain.update(_joints(q[7:], jolt, k * DT), weight, imu)
+    assert np.linalg.norm(jolted.velocity - v0) > 0.1
+    # Newton on the sensed forces (about the weight: the sensor frames tilt by the random
+    # joints, a few m/s^2 sideways at most) plus at most the limit over the 5 ms
+    assert np.linalg.norm(limited.velocity - v0) <= limit_mps2 * 5 * DT + 0.03
+    assert est.limited_updates == 5 and plain.limited_updates == 0
+    # a steady kinematic velocity is reached at about the limit's rate, then followed exactly
+    for k in range(6, 400):
+        limited, _ = est.update(_joints(q[7:], jolt, k * DT), weight, imu)
+        jolted, _ = plain.update(_joints(q[7:], jolt, k * DT), weight, imu)
+    np.testing.assert_allclose(limited.velocity, jolted.velocity, atol=1e-6)
+
+
+def test_the_velocity_innovation_limit_must_be_positive(model):
+    with pytest.raises(ValueError, match='velocity_innovation_mps2'):
+        KinematicEstimator(model=model, velocity_innovation_mps2=0.0)

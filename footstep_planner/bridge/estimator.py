@@ -40,6 +40,13 @@ is carried by Newton instead (the last estimate, accelerated by the ankle sensor
 over the mass and gravity, as in flight), its position still from the kinematics; the
 planner's trigger reads the velocity through the DCM.
 
+Velocity innovation limit: with a finite ``velocity_innovation_mps2`` the kinematic COM
+velocity corrects Newton's prediction (the last estimate, accelerated by the sensed forces
+and gravity) by at most that acceleration times the period: the COM's velocity cannot jump,
+only an acceleration the ankle sensors do not see (a push) moves it off Newton, so a jolt
+of the joints at an impact is cut to a few centimetres per second while the motion the
+forces explain is followed without lag (a complementary filter with a slew limit).
+
 World frame: REP-103, floor at z = 0. SI units throughout (m, m/s, rad, N).
 """
 from __future__ import annotations
@@ -95,15 +102,19 @@ class KinematicEstimator:
             estimator before slip handling).
         impact_hold_s: for this long (s) after a touchdown the COM velocity comes from the
             sensors' forces (Newton), not from the jolted joint velocities; 0: never.
+        velocity_innovation_mps2: the largest COM acceleration (m/s^2) the ankle sensors
+            may miss: the kinematic velocity moves Newton's prediction by at most this
+            times the period; ``inf``: the kinematic velocity as it is.
 
     Raises:
         ValueError: a contact threshold that is not finite and > 0 N, a slip ratio <= 0, a
-            negative impact hold.
+            negative impact hold, a velocity innovation limit that is not > 0.
 
     """
 
     def __init__(self, contact_threshold_n: float = 30.0, model=None,
-                 slip_ratio: float = 0.7, impact_hold_s: float = 0.0):
+                 slip_ratio: float = 0.7, impact_hold_s: float = 0.0,
+                 velocity_innovation_mps2: float = math.inf):
         import pinocchio as pin
         if not (math.isfinite(contact_threshold_n) and contact_threshold_n > 0.0):
             raise ValueError(f'contact_threshold_n must be finite and > 0 N, got '
@@ -112,6 +123,11 @@ class KinematicEstimator:
             raise ValueError(f'slip_ratio must be > 0, got {slip_ratio!r}')
         if not (math.isfinite(impact_hold_s) and impact_hold_s >= 0.0):
             raise ValueError(f'impact_hold_s must be finite and >= 0 s, got {impact_hold_s!r}')
+        if not velocity_innovation_mps2 > 0.0:
+            raise ValueError(f'velocity_innovation_mps2 must be > 0, got '
+                             f'{velocity_innovation_mps2!r}')
+        self.velocity_innovation_mps2 = float(velocity_innovation_mps2)
+        self.limited_updates = 0          # updates whose kinematic velocity was limited
         self.slip_ratio = float(slip_ratio)
         self.impact_hold_s = float(impact_hold_s)
         self.impact_updates = 0           # updates whose velocity Newton carried (impacts)
@@ -201,9 +217,12 @@ class KinematicEstimator:
             velocity = self.com_velocity
             self._place_base(imu.orientation_xyzw, anchors)
             self._com_from_base(wrenches, anchors)
+            predicted = velocity + self._acceleration(wrenches, contact) * dt_s
             if joints.stamp_s - self._touchdown_s < self.impact_hold_s:
                 self.impact_updates += 1
-                self.com_velocity = velocity + self._acceleration(wrenches, contact) * dt_s
+                self.com_velocity = predicted
+            else:
+                self._limit_innovation(predicted, dt_s)
         else:
             self._dead_reckon(imu, wrenches, contact, max(dt_s, 0.0))
         self._zmp_from_wrenches(wrenches, contact)
@@ -211,6 +230,18 @@ class KinematicEstimator:
         stamp = joints.stamp_s
         return (ComState(stamp, self.com.copy(), self.com_velocity.copy()),
                 ZmpSample(stamp, np.array([self.zmp[0], self.zmp[1], 0.0])))
+
+    def _limit_innovation(self, predicted, dt_s: float) -> None:
+        """Move Newton's ``predicted`` velocity (m/s) toward the kinematic one, rate-limited."""
+        if not math.isfinite(self.velocity_innovation_mps2):
+            return
+        innovation = self.com_velocity - predicted
+        limit = self.velocity_innovation_mps2 * max(dt_s, 0.0)
+        size = float(np.linalg.norm(innovation))
+        if size > limit:
+            self.limited_updates += 1
+            innovation = innovation * (limit / size)
+        self.com_velocity = predicted + innovation
 
     def _at_friction_edge(self, wrench) -> bool:
         """Return whether a foot's tangential force exceeds ``slip_ratio`` of its normal one."""

@@ -93,6 +93,8 @@ class MujocoDriver(MotorDriver):
             which a loaded foot may slide and does not hold the waist (``inf``: never).
         impact_hold_s: how long (s) after a touchdown the estimator carries the COM
             velocity by the sensed forces rather than the jolted joint velocities; 0 never.
+        velocity_innovation_mps2: the estimator's largest COM acceleration (m/s^2) the
+            ankle sensors may miss (``KinematicEstimator``); ``inf``: no limit.
 
     Raises:
         DriverError: a parameter out of range.
@@ -105,7 +107,8 @@ class MujocoDriver(MotorDriver):
                  sole_width_m: float = hrp.FOOT_WIDTH_M, push_height_m: float = PUSH_HEIGHT_M,
                  contact_threshold_n: float = 30.0, fall_height_m: float = 0.35, model=None,
                  stabilizer: StabilizerParams | None = None, entry_blend_s: float = 0.0,
-                 slip_ratio: float = 0.7, impact_hold_s: float = 0.0):
+                 slip_ratio: float = 0.7, impact_hold_s: float = 0.0,
+                 velocity_innovation_mps2: float = math.inf):
         _check_positive(timestep_s=timestep_s, friction=friction, sole_width_m=sole_width_m,
                         servo_kp_nm_per_rad=servo_kp_nm_per_rad, sole_length_m=sole_length_m,
                         push_height_m=push_height_m, contact_threshold_n=contact_threshold_n,
@@ -133,7 +136,8 @@ class MujocoDriver(MotorDriver):
         try:
             self.estimator = KinematicEstimator(contact_threshold_n, model=model,
                                                 slip_ratio=slip_ratio,
-                                                impact_hold_s=impact_hold_s)
+                                                impact_hold_s=impact_hold_s,
+                                                velocity_innovation_mps2=velocity_innovation_mps2)
         except ValueError as exc:
             raise DriverError(f'MujocoDriver: {exc}') from exc
         lower, upper, velocity = hrp.joint_limits(self.estimator.model)
