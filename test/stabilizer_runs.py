@@ -43,6 +43,16 @@ def soles_xy(driver) -> np.ndarray:
     return np.array(out)
 
 
+def sole_centres_xy(driver) -> np.ndarray:
+    """Return the true sole rectangles' centres (2, 2) m, left then right."""
+    out = []
+    for name in hrp.SOLE_FRAMES:
+        b = mujoco.mj_name2id(driver.model, mujoco.mjtObj.mjOBJ_BODY, name)
+        rot = driver.data.xmat[b].reshape(3, 3)
+        out.append((driver.data.xpos[b] + rot @ (hrp.FOOT_CENTER_X_M, 0.0, 0.0))[:2])
+    return np.array(out)
+
+
 def upright(truth) -> bool:
     """Return whether the robot stands: waist above 0.45 m, tilt below 20 deg."""
     return bool(truth.base_position[2] > 0.45 and tilt_deg(truth) < 20.0)
@@ -204,7 +214,9 @@ def _result(d, log: dict, fell_at, counts: tuple) -> dict:
     ticks = max(log.pop('ticks'), 1)
     return {'fell_at_s': fell_at, 'upright': upright(truth), 'tilt_deg': tilt_deg(truth),
             'base_z_m': float(truth.base_position[2]), 'soles': soles, 'planned': planned,
-            'com_from_centre_m': float(np.linalg.norm(truth.com[:2] - soles.mean(axis=0))),
+            'com_from_centre_m': float(np.linalg.norm(truth.com[:2]
+                                                      - sole_centres_xy(d).mean(axis=0))),
+            'com_from_frames_m': float(np.linalg.norm(truth.com[:2] - soles.mean(axis=0))),
             'com_speed_mps': float(np.linalg.norm(truth.com_velocity[:2])),
             'near_edge_share': log.pop('near_edge') / ticks,
             'replans': counts[0], 'reasons': counts[1],
@@ -289,7 +301,12 @@ def _shadow(errors: dict, shadows: dict, d, truth) -> None:
 
 
 def recovered(run: dict) -> bool:
-    """Return the brief's verdict: upright, at rest within 3 cm of the support centre."""
+    """
+    Return the brief's verdict: upright, at rest within 3 cm of the support centre.
+
+    The support centre is the middle of the true sole rectangles' centres, not of the
+    sole frames (``com_from_frames_m``), 2 cm behind them.
+    """
     return bool(run['fell_at_s'] is None and run['upright'] and run['com_from_centre_m'] < 0.03
                 and run['com_speed_mps'] < 0.05)
 
