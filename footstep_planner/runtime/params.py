@@ -52,6 +52,10 @@ RUNTIME_PARAMS = (
     ParamSpec('node.window_period_s', 0.1,
               'a new overlapping window of the 5 s trajectory is sent this often (s)',
               min=0.01, max=1.0),
+    ParamSpec('node.window_lead_s', 0.5,
+              'each streamed window reaches this far ahead of its start, at least two '
+              'window periods, so a stalled planner leaves the robot trajectory (s)',
+              min=0.02, max=5.0),
     ParamSpec('node.work_budget_s', 0.0005,
               'time a non-trigger tick may spend on the rest of the whole body (s)',
               min=0.00005, max=0.01),

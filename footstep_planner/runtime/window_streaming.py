@@ -6,8 +6,9 @@ Deferred work and streaming: the rest of the whole body, the pictures, the windo
 A mixin of :class:`~footstep_planner.runtime.planner_runtime.PlannerRuntime`. A tick without
 a trigger spends at most ``node.work_budget_s`` on the full-horizon whole-body job (the
 iterative ZMP correction on the multi-link model, paper III-B), else builds one piece of the
-deferred visualisation messages, and streams the trajectory in overlapping windows of two
-``node.window_period_s``, each sent early enough for the output delay. When the first window
+deferred visualisation messages, and streams the trajectory in overlapping windows, one every
+``node.window_period_s``, each reaching ``node.window_lead_s`` ahead and sent early enough for
+the output delay. When the first window
 is about to run out before the full trajectory is done, the job is finished at once (a late
 whole body: the tick overruns, the robot keeps moving).
 """
@@ -43,8 +44,16 @@ class WindowStreaming:
     _footsteps_due: Callable[[], tuple] | None
 
     def _stream_frames(self) -> int:
-        """Return the frames of one streamed window: two window periods, both ends in."""
-        return int(round(2 * self.params['node.window_period_s'] / self.dt_s)) + 1
+        """
+        Return the frames of one streamed window, both ends in.
+
+        ``node.window_lead_s``, at least two window periods: a window goes out every period,
+        so the bridge holds between the lead less a period and the lead of trajectory; a
+        planner stalled for less than that (an executor starved of the CPU) leaves the
+        robot moving (the design note soak.md).
+        """
+        lead_s = max(2 * self.params['node.window_period_s'], self.params['node.window_lead_s'])
+        return int(round(lead_s / self.dt_s)) + 1
 
     def _background(self, now_r, res, t_start) -> None:
         """
@@ -93,7 +102,7 @@ class WindowStreaming:
         It starts at the frame due when it reaches the bridge (``_arrival_s``), not at
         ``now_r`` (s, robot clock): the bridge skips what is past (JTC semantics), so a
         window from now would lose one output delay of its two periods. The next goes out a
-        period later and arrives a period before this one runs out.
+        period later, long before this one runs out (``_stream_frames``).
         """
         self._next_window_s = now_r + self.params['node.window_period_s']
         if self.joint_plan is None and self._job is not None:

@@ -25,6 +25,10 @@ the trajectories' way (the same output delay line, in order with them) and the b
 echoes each at once on ``/command_echo`` the same way. An echo is delivered only to a
 runtime that says ``accepts_command_echo``; it is always in the step's message list, so a
 recording keeps it.
+
+A stalled planner (``stall(start_s, duration_s)``): its executor starved of the CPU, it
+neither ticks nor takes its inputs, which wait in the transport; when it runs again it takes
+the backlog and ticks. The bridge and the robot go on meanwhile.
 """
 from __future__ import annotations
 
@@ -82,6 +86,12 @@ class SimulatedRobotLoop:
         self._sequence = 0        # send order: breaks ties between topics due at one tick
         self.echoes_sent = 0      # command echoes of trajectories the bridge sent
         self.probe_echoes_sent = 0   # and of output probes
+        self._stalls: list = []   # (start s, end s) in which the planner does not run
+        self._stalled_result = None
+
+    def stall(self, start_s: float, duration_s: float) -> None:
+        """Stop the planner from ``start_s`` (s, the loop's clock) for ``duration_s`` (s)."""
+        self._stalls.append((float(start_s), float(start_s) + float(duration_s)))
 
     def arm(self, now_s: float) -> None:
         ok, why = self.core.arm(now_s)
@@ -111,6 +121,10 @@ class SimulatedRobotLoop:
             sensors.append((topic, msg))
             if role is not None:
                 self._send_input(topic, role, sample, now_s)
+        if any(a <= now_s < b for a, b in self._stalls):
+            for _, (topic, msg) in self._output.pop_due(now_s):   # what was in flight lands
+                self._to_bridge(topic, msg, now_s, sensors)
+            return sensors, self._stalled()
         self._deliver_inputs(now_s)
         result = self.runtime.tick(now_s)
         for topic, msg in result.outputs:
@@ -122,6 +136,13 @@ class SimulatedRobotLoop:
         # an echo due now reaches the planner now, before its next tick (as a callback would)
         self._deliver_inputs(now_s)
         return sensors, result
+
+    def _stalled(self):
+        """Return an empty TickResult: what a stalled planner's tick produced."""
+        from footstep_planner.runtime.planner_runtime import TickResult
+        if self._stalled_result is None:
+            self._stalled_result = TickResult()
+        return self._stalled_result
 
     def in_flight(self) -> tuple:
         """Return the messages in flight: ``(to the planner, to the bridge)``."""
