@@ -65,6 +65,11 @@ def test_pushes_on_the_mujoco_robot_report_the_truth_judges_verdict(capsys):
     assert verdict['figures']['rate_hz'] == pytest.approx(500.0)
     assert case['replans'] >= 1     # the planner saw the push and replanned
     assert 'frames' not in case
+    # the robot against its plan from the trigger on (sim/plan_tracking.py)
+    track = case['plan_tracking']
+    assert track['trigger_s'] > 0.0 and track['zmp']['samples'] > 0
+    assert 0.0 < track['zmp']['rms_m'] <= track['zmp']['max_m']
+    assert all(land['side'] in ('left', 'right') for land in track['landings'])
 
 
 def test_pushes_on_the_mujoco_robot_refuse_bad_input(capsys):

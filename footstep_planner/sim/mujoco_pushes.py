@@ -10,7 +10,10 @@ MuJoCo one with the packaged ``config/bridge.yaml`` (``driver: mujoco`` and its
 bridge node does). The robot stands ``push_at_s`` (s), is pushed on the waist
 (``mujoco.push_height_m``), and runs ``settle_s`` (s) more. The verdict is
 :func:`footstep_planner.sim.truth_judge.judge` of the simulator's truth, sampled at the
-bridge's ``ground_truth_rate_hz`` through the ``sim/ground_truth`` message adapter.
+bridge's ``ground_truth_rate_hz`` through the ``sim/ground_truth`` message adapter. Each
+case also reports how the robot did what was planned (``plan_tracking``: the measured ZMP
+against the plan's, the landings against the last plan's steps, the single-support time
+with the ZMP on a sole edge; ``sim/plan_tracking.py``).
 """
 from __future__ import annotations
 
@@ -19,6 +22,7 @@ from pathlib import Path
 import tempfile
 import time
 
+from footstep_planner.sim.plan_tracking import PlanTracking, sample_mujoco
 from footstep_planner.sim.truth_judge import judge, truth_curves, TruthKinematics, TruthSeries
 import yaml
 
@@ -73,7 +77,7 @@ def run_case(runtime, params_path, direction_deg: float, force_n: float, push_at
     period_s = 1.0 / loop.core.params['ground_truth_rate_hz']
     a = math.radians(direction_deg)
     force = (force_n * math.cos(a), force_n * math.sin(a), 0.0)
-    series = TruthSeries()
+    series, tracking = TruthSeries(), PlanTracking()
     loop.arm(T0_S)
     wall0 = time.perf_counter()
     fell_s, due_s = None, -math.inf
@@ -83,6 +87,7 @@ def run_case(runtime, params_path, direction_deg: float, force_n: float, push_at
         if k == n_push:
             loop.push(force)
         loop.step(t)
+        sample_mujoco(tracking, t, runtime, loop.driver)
         if t >= due_s - 1e-9:
             series.add_driver_truth(loop.driver, t - T0_S)
             due_s = t + period_s
@@ -99,7 +104,8 @@ def run_case(runtime, params_path, direction_deg: float, force_n: float, push_at
             'replan_reasons': {k: n - reasons0.get(k, 0) for k, n in
                                getattr(runtime, 'replan_reasons', {}).items()
                                if n > reasons0.get(k, 0)},
-            'wall_s': wall_s, 'real_time_factor': (series.t[-1] / wall_s) if wall_s else None}
+            'wall_s': wall_s, 'real_time_factor': (series.t[-1] / wall_s) if wall_s else None,
+            'plan_tracking': tracking.report()}
     return case, series
 
 
