@@ -42,6 +42,7 @@ class RuntimeDiagnostics:
     kept_running: int
     least_bad_sent: int
     echo_missing: int
+    off_plan_unconfirmed: int
     replan_reasons: dict[str, int]
     _echoes_seen: bool
     _inputs_ok: bool
@@ -82,6 +83,7 @@ class RuntimeDiagnostics:
                 'stale_samples': self.stale_samples, 'kept_running': self.kept_running,
                 'least_bad_sent': self.least_bad_sent,
                 'echo_missing': self.echo_missing, 'echoes_seen': self._echoes_seen,
+                'off_plan_unconfirmed': self.off_plan_unconfirmed,
                 'replan_reasons': dict(self.replan_reasons),
                 'input_problem': self._input_problem,
                 'plan_feasible': None if self.plan is None else bool(self.plan.feasible)}
@@ -116,6 +118,7 @@ class RuntimeDiagnostics:
                        'kept_running': str(d['kept_running']),
                        'least_bad_sent': str(d['least_bad_sent']),
                        'echo_missing': str(d['echo_missing']),
+                       'off_plan_unconfirmed': str(d['off_plan_unconfirmed']),
                        'output_delay_estimate_ms': f"{d['output_delay_estimate_s'] * 1e3:.2f}"})
         od = d['output_delay']
         values.update({f'output_delay_{source}_{q}_ms': f'{od[source][q]:.2f}'

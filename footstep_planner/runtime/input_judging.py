@@ -9,9 +9,12 @@ or the measured state left the command), oldest first, each with the ZMP and for
 own stamp: the decisions are then a function of the sample stream alone, not of the ticks'
 timing. A sample older than ``node.max_input_age_s`` is refused for planning; one taken
 before the last new command acted is not judged (it shows the old command, which the replan
-already answered: one disturbance, one replan). The command echoes say from when the
-samples show the new command; they and the echoes of the output probes measure the output
-delay.
+already answered: one disturbance, one replan). While a plan is followed, a deviation
+from it replans only once it has lasted ``OFF_PLAN_CONFIRM_S``: a landing or a switch of
+the command puts the measured DCM past the tolerance for a sample or two, and a plan
+adopted from such a sample mid-step made the robot fall (the design note node_exits.md,
+"Live failures hunted"). The command echoes say from when the samples show the new command;
+they and the echoes of the output probes measure the output delay.
 """
 from __future__ import annotations
 
@@ -20,6 +23,10 @@ from footstep_planner.runtime.input_buffer import InputBuffer
 from footstep_planner.runtime.sole_estimator import SoleEstimator
 from footstep_planner.timing.latency import DelayStats, OutputDelay, stamp_key
 from footstep_planner.types import ECHO_PROBE, RecoveryPlan
+
+#: an off-plan deviation replans once every judged sample for this long (s) was past the
+#: tolerance; a shorter one is counted (``off_plan_unconfirmed``) and not answered
+OFF_PLAN_CONFIRM_S = 0.015
 
 
 class InputJudging:
@@ -38,6 +45,11 @@ class InputJudging:
     _awaiting: tuple[float, float] | None
     _soles: tuple | None
     _sole_estimator: SoleEstimator
+    #: stamp (s, robot clock) of the first sample of the off-plan run being confirmed
+    _off_plan_since_s: float | None = None
+    #: off-plan runs that ended before ``OFF_PLAN_CONFIRM_S`` (class default; each runtime
+    #: counts its own)
+    off_plan_unconfirmed: int = 0
 
     def on_input(self, role: str, sample, now_s: float) -> bool:
         """
@@ -120,8 +132,9 @@ class InputJudging:
         Show the trigger every COM sample received since the last tick: ``(state, triggered)``.
 
         Oldest first, each with the ZMP and forces of its stamp, until one calls for a
-        replan (the rest wait for the next tick, to be judged against the new plan). Too
-        old a sample is refused; one taken before the last new command acted is skipped
+        replan (the rest wait for the next tick, to be judged against the new plan); an
+        off-plan deviation only once confirmed (``_confirmed``). Too old a sample is
+        refused; one taken before the last new command acted is skipped
         (``_judge_from_s``). ``now_s``, ``now_r``: now on the planner's and the robot's
         clock (s).
         """
@@ -140,9 +153,32 @@ class InputJudging:
             if com.stamp_s < self._judge_from_s:
                 continue
             state = self.planner_state(now_s, com, paired).validated()
-            if self.planner.should_replan(state):
+            if self._confirmed(self.planner.should_replan(state), com.stamp_s):
                 return state, True
         return state, False
+
+    def _confirmed(self, fired: bool, stamp_s: float) -> bool:
+        """
+        Return True when the trigger's firing on the sample stamped ``stamp_s`` (s) stands.
+
+        A body shift stands at once; an off-plan deviation once the judged samples have been
+        past the tolerance for ``OFF_PLAN_CONFIRM_S`` without a break (module doc). While
+        walking (``walking_mode``) every firing stands: the rule is measured on recoveries.
+        """
+        trigger = self.planner.trigger
+        confirming = (fired and trigger.last_reason == 'off plan' and trigger.following
+                      and not getattr(self, 'walking', False))
+        if not confirming:
+            if self._off_plan_since_s is not None and not fired:
+                self.off_plan_unconfirmed += 1
+            self._off_plan_since_s = None
+            return fired
+        if self._off_plan_since_s is None:
+            self._off_plan_since_s = stamp_s
+        if stamp_s - self._off_plan_since_s < OFF_PLAN_CONFIRM_S - 1e-9:
+            return False
+        self._off_plan_since_s = None
+        return True
 
     def planner_state(self, now_s: float, com=None, paired=None) -> PlannerState:
         """
