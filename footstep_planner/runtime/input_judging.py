@@ -10,9 +10,10 @@ own stamp: the decisions are then a function of the sample stream alone, not of 
 timing. A sample older than ``node.max_input_age_s`` is refused for planning; one taken
 before the last new command acted is not judged (it shows the old command, which the replan
 already answered: one disturbance, one replan). While a plan is followed, a deviation
-from it replans only once it has lasted ``OFF_PLAN_CONFIRM_S``: a landing or a switch of
-the command puts the measured DCM past the tolerance for a sample or two, and a plan
-adopted from such a sample mid-step made the robot fall (the design note node_exits.md,
+from it replans only once it has lasted ``OFF_PLAN_CONFIRM_S`` (unless the replan would
+continue the swing): a landing or a switch of the command puts the measured DCM past the
+tolerance for a sample or two, and a plan adopted from such a sample mid-step made the
+robot fall (the design note node_exits.md,
 "Live failures hunted"). The command echoes say from when the samples show the new command;
 they and the echoes of the output probes measure the output delay.
 """
@@ -162,11 +163,13 @@ class InputJudging:
         Return True when the trigger's firing on the sample stamped ``stamp_s`` (s) stands.
 
         A body shift stands at once; an off-plan deviation once the judged samples have been
-        past the tolerance for ``OFF_PLAN_CONFIRM_S`` without a break (module doc). While
-        walking (``walking_mode``) every firing stands: the rule is measured on recoveries.
+        past the tolerance for ``OFF_PLAN_CONFIRM_S`` without a break (module doc). With
+        ``node.continue_swing`` (a mid-swing replan continues the swing instead of
+        restarting it) and while walking (``walking_mode``) every firing stands.
         """
         trigger = self.planner.trigger
         confirming = (fired and trigger.last_reason == 'off plan' and trigger.following
+                      and not self.params['node.continue_swing']
                       and not getattr(self, 'walking', False))
         if not confirming:
             if self._off_plan_since_s is not None and not fired:
