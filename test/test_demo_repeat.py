@@ -30,6 +30,7 @@ def _fake_runs(monkeypatch, verdicts, codes=None):
 
 
 def test_json_document_with_rate_replans_and_exit_codes(monkeypatch, tmp_path, capsys):
+    monkeypatch.delenv('ROS_DOMAIN_ID', raising=False)
     calls = _fake_runs(monkeypatch, [True, False, True], {1: {'bridge': 1, 'planner': 0}})
     code = cli.main(['demo', '--repeat', '3', '--json', '--out', str(tmp_path),
                      '--push', '597@0.5', '--push', '400@3:90:0.2'])
@@ -44,6 +45,15 @@ def test_json_document_with_rate_replans_and_exit_codes(monkeypatch, tmp_path, c
     assert len({domain for _, _, domain in calls}) == 3          # a domain each
     assert all(1 <= domain <= 200 for _, _, domain in calls)
     assert [len(p) for _, p, _ in calls] == [2, 2, 2]
+
+
+def test_with_ros_domain_id_set_every_run_uses_it(monkeypatch, tmp_path, capsys):
+    # the user's isolation wins over the random domains (another team's may be 1..200)
+    monkeypatch.setenv('ROS_DOMAIN_ID', '57')
+    calls = _fake_runs(monkeypatch, [True, True, True])
+    assert cli.main(['demo', '--repeat', '3', '--json', '--out', str(tmp_path)]) == 0
+    assert [domain for _, _, domain in calls] == [57, 57, 57]
+    assert json.loads(capsys.readouterr().out)['of'] == 3
 
 
 def test_text_report_and_exit_code_0_when_all_recovered(monkeypatch, tmp_path, capsys):

@@ -220,6 +220,12 @@ class Operator:
         rclpy.try_shutdown(context=self.context)
 
 
+#: how long (s) the demo waits for a healthy planner report; while it waits, a planner that
+#: exits ends the wait at once. A cold kernel cache compiles in the planner's warm-up: 82 s
+#: and more than 90 s were measured on a loaded 2-core machine (design note node_exits.md)
+PLANNER_READY_S = 300.0
+
+
 def bring_up(op: Operator, procs, progress) -> bool:
     """Wait for the bridge's COM states, arm it, wait for a healthy planner report."""
     progress('waiting for the robot (bridge) and the planner (planner warm-up compiles)')
@@ -231,7 +237,7 @@ def bring_up(op: Operator, procs, progress) -> bool:
         return False
     progress('servos armed')
     if not op.wait(lambda: op.planner_status is not None and op.planner_status[0] < ma.ERROR,
-                   90.0, procs):
+                   PLANNER_READY_S, procs):
         progress(f'planner not ready: {op.planner_status}')
         return False
     return True

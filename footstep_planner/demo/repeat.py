@@ -5,7 +5,9 @@
 
 Each run is a whole demo (``demo.run_once``: fresh bridge and planner processes, its own
 bag and plots) in ``OUT/run-01``, ``OUT/run-02``, ... on a ROS domain of its own (distinct
-random domains, so a node that outlives its run cannot talk to the next one). Prints each
+random domains, so a node that outlives its run cannot talk to the next one), or on
+``ROS_DOMAIN_ID`` for every run when it is set (the user's isolation wins; each run's nodes
+are stopped before the next starts: ``domains``). Prints each
 run's summary, then the recovery rate, the replans per run and both nodes' exit codes per
 run; ``--json`` prints one document ``{"runs": [...], "recovered": k, "of": N, ...}``.
 The exit code is 0 only if every run recovered.
@@ -13,6 +15,7 @@ The exit code is 0 only if every run recovered.
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 import random
 
@@ -48,13 +51,20 @@ def print_report(report: dict) -> None:
                                    for node in NODES))
 
 
+def run_domains(count: int, ros_domain_id: str | None) -> list:
+    """Return the ROS domain of each of ``count`` runs: ``ros_domain_id`` if set, else random."""
+    if ros_domain_id:
+        return [int(ros_domain_id)] * count
+    return random.SystemRandom().sample(range(1, 201), count)
+
+
 def run_repeat(args) -> int:
     """``args.repeat`` demo runs; 0 if all recovered, else 1."""
     from footstep_planner.demo.pushes import pushes_from_args
     from footstep_planner.demo.session import print_summary, run_once
     out = Path(args.out).resolve()
     pushes = pushes_from_args(args)
-    domains = random.SystemRandom().sample(range(1, 201), args.repeat)
+    domains = run_domains(args.repeat, os.environ.get('ROS_DOMAIN_ID'))
     runs = []
     for k, domain in enumerate(domains):
         run_out = out / f'run-{k + 1:02d}'
