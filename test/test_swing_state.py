@@ -11,7 +11,7 @@ from footstep_planner.exceptions import InputError
 from footstep_planner.optimizer import problem as pb
 from footstep_planner.optimizer.cost import evaluate_parts, reference_cost
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
-from footstep_planner.optimizer.swing import CLEARANCE_SHARE, fill_first_swing, RISE_FRACTION
+from footstep_planner.optimizer.swing import CLEARANCE_SHARE, fill_first_swing, RISE_FRACTION as RISE
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
@@ -20,7 +20,6 @@ import pytest
 PLANNER = FootPlacementPlanner()
 HALF_W = 0.5 * PLANNER.params['limits.nominal_width_m']
 STEP_H = PLANNER.params['swing.step_height_m']
-RISE = RISE_FRACTION
 DT = PLANNER.params['dt_s']
 #: the mock's contact height (``mock.contact_height_m``): a sole lower than this touches down
 MOCK_CONTACT_M = 0.005
@@ -92,8 +91,8 @@ def test_the_airborne_height_stays_above_the_floor_and_lands_at_rest(z0, vz, k1)
 
 
 @settings(max_examples=80, deadline=None)
-@given(z0=st.floats(0.0, 0.1),
-       vel=st.tuples(st.floats(-2.5, 2.5), st.floats(-1, 1), st.floats(-3, 3)),
+@given(z0=st.floats(0.0, 0.1), vel=st.tuples(st.floats(-2.5, 2.5), st.floats(-1, 1),
+                                              st.floats(-3, 3)),
        x1=st.floats(-0.3, 0.5), y1=st.floats(0.1, 0.4), k1=st.integers(10, 100))
 def test_the_airborne_foot_keeps_the_clearance_until_its_last_descent(z0, vel, x1, y1, k1):
     """A low continued swing does not near the floor far from its landing (design note)."""
