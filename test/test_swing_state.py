@@ -11,7 +11,7 @@ from footstep_planner.exceptions import InputError
 from footstep_planner.optimizer import problem as pb
 from footstep_planner.optimizer.cost import evaluate_parts, reference_cost
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
-from footstep_planner.optimizer.swing import CLEARANCE_SHARE, fill_first_swing, RISE_FRACTION as RISE
+from footstep_planner.optimizer.swing import fill_first_swing
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
@@ -21,8 +21,6 @@ PLANNER = FootPlacementPlanner()
 HALF_W = 0.5 * PLANNER.params['limits.nominal_width_m']
 STEP_H = PLANNER.params['swing.step_height_m']
 DT = PLANNER.params['dt_s']
-#: the mock's contact height (``mock.contact_height_m``): a sole lower than this touches down
-MOCK_CONTACT_M = 0.005
 
 
 def airborne_state(z0, vel, com_vel=(0.5, 0.1), foot=(0.05, HALF_W), zmp=(0.0, -HALF_W)):
@@ -79,36 +77,14 @@ def test_the_airborne_height_stays_above_the_floor_and_lands_at_rest(z0, vz, k1)
     assert pos[0, 2] == pytest.approx(z0, abs=1e-15)
     assert np.all(pos[:, 2] >= -1e-12)
     assert pos[k1, 2] == 0.0 and acc[k1, 2] == 0.0
-    rise_s, clearance = RISE * k1 * DT, CLEARANCE_SHARE * STEP_H
-    tau = np.arange(k1) / k1
-    up = tau < RISE
-    if vz * rise_s >= -2.5 * z0:   # not clamped: the height starts at the measured rate
-        ref, _ = quintic_reference(z0, vz, clearance, rise_s, tau[up] / RISE)
-        np.testing.assert_allclose(pos[:k1][up, 2], ref, atol=1e-12)
-    ref, _ = quintic_reference(clearance, 0.0, 0.0, k1 * DT - rise_s,
-                               (tau[~up] - RISE) / (1 - RISE))
-    np.testing.assert_allclose(pos[:k1][~up, 2], ref, atol=1e-12)
-
-
-@settings(max_examples=80, deadline=None)
-@given(z0=st.floats(0.0, 0.1), vel=st.tuples(st.floats(-2.5, 2.5), st.floats(-1, 1),
-                                              st.floats(-3, 3)),
-       x1=st.floats(-0.3, 0.5), y1=st.floats(0.1, 0.4), k1=st.integers(10, 100))
-def test_the_airborne_foot_keeps_the_clearance_until_its_last_descent(z0, vel, x1, y1, k1):
-    """A low continued swing does not near the floor far from its landing (design note)."""
-    pos, _, _ = first_swing(airborne_state(z0, vel), x1, y1, k1)
-    tau = np.arange(k1 + 1) / k1
-    first_down = int(np.ceil(RISE * k1 - 1e-9))
-    if RISE * k1 == first_down:   # the descent starts on a sample: at the clearance
-        assert pos[first_down, 2] == pytest.approx(CLEARANCE_SHARE * STEP_H, abs=1e-12)
-    down = pos[first_down:k1 + 1, 2]
-    assert np.all(np.diff(down) <= 1e-12)                     # the last descent only descends
-    assert down.min() >= 0.0 and tau[first_down] >= RISE
-    left_m = np.hypot(pos[first_down:k1 + 1, 0] - x1, pos[first_down:k1 + 1, 1] - y1)
-    low = down < MOCK_CONTACT_M                                # the mock would see a touchdown
-    # by then the horizontal motion is nearly done (the quintic's rest: (1 - tau)^3 left)
-    scale_m = np.hypot(x1 - 0.05, y1 - HALF_W) + np.hypot(*vel[:2]) * k1 * DT
-    assert np.all(left_m[low] <= 0.03 * scale_m), (left_m[low], down[low])
+    if vz * k1 * DT >= -2.5 * z0:   # not clamped: the height starts at the measured rate
+        tau = np.arange(k1 + 1) / k1
+        ref, _ = quintic_reference(z0, vz, 0.0, k1 * DT, tau)
+        if vz > 0.0:   # plus the clearance bump, flat to the second derivative at both ends
+            ref += 64.0 * max(STEP_H - 0.5 * z0, 0.0) * tau ** 3 * (1 - tau) ** 3
+        np.testing.assert_allclose(pos[:k1 + 1, 2], ref, atol=1e-12)
+    if vz > 0.0 and z0 < STEP_H and k1 % 2 == 0:   # still rising: the cycloid's clearance
+        assert pos[k1 // 2, 2] >= STEP_H - 1e-9       # (at mid-swing, a sample when k1 even)
 
 
 @settings(max_examples=80, deadline=None)

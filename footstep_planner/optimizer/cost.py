@@ -34,8 +34,7 @@ import math
 from footstep_planner.optimizer import problem as pb
 from footstep_planner.optimizer.steps import (landing_samples, second_step, step_positions,
                                               third_step, zmp_reference)
-from footstep_planner.optimizer.swing import (accel_coefficients, airborne_swing,
-                                              height_accel_coefficients, piece_phase, poly4,
+from footstep_planner.optimizer.swing import (accel_coefficients, airborne_swing, poly4,
                                               sole_trajectories)
 import numba
 import numpy as np
@@ -216,8 +215,7 @@ def _air_phase(prob, k0, k_end, q, xi_end, e, hip_fy, swing, w2, peaks):
     Sample k0 .. k_end-1 with constant ZMP ``q`` (m) while foot A is still in the air.
 
     Only the stance foot B (hip offset ``hip_fy``) reaches; A accelerates as ``swing = (1 /
-    k1, ax, ay, az)``, polynomials (m/s^2) in tau = k / k1, the height's in its pieces'
-    phases (``swing.airborne_swing``);
+    k1, ax, ay, az)``, polynomials (m/s^2) in tau = k / k1 (``swing.airborne_swing``);
     ``e``, ``xi_end``, ``peaks`` and the return value as in ``_segment`` (eq. 28).
     """
     n = int(prob[pb.N_SAMPLES])
@@ -237,8 +235,7 @@ def _air_phase(prob, k0, k_end, q, xi_end, e, hip_fy, swing, w2, peaks):
         tau = (k0 + j) * inv_k1
         bx = acx - poly4(cx, tau)         # the airborne foot relative to the COM
         by = acy - poly4(cy, tau)
-        piece, u = piece_phase(tau)
-        bz = poly4(cz[piece], u)
+        bz = poly4(cz, tau)
         acc2 = max(acc2, acx * acx + acy * acy, bx * bx + by * by + bz * bz)
         hx = rx + acx / w2                # stance hip over the stance ankle (m)
         hy = ry + acy / w2
@@ -258,7 +255,7 @@ def _airborne_first_step(prob, p1, k1, xil, xi1, hip_a, w2):
     dur = k1 * prob[pb.DT]
     cx, cy, cz = airborne_swing(prob, p1[0], p1[1], k1)
     swing = (1.0 / k1, accel_coefficients(cx, dur), accel_coefficients(cy, dur),
-             height_accel_coefficients(cz, dur))
+             accel_coefficients(cz, dur))
     p0 = (prob[pb.P0X], prob[pb.P0Y])
     b = (prob[pb.BX], prob[pb.BY])
     e = (prob[pb.ETA0X] - p0[0], prob[pb.ETA0Y] - p0[1])

@@ -21,14 +21,11 @@ lands on P1 at the first landing, T = k1 dt later, at rest. Per axis a quintic i
 
     s0 + v0 T tau + (10 h - 6 v0 T) tau^3 + (-15 h + 8 v0 T) tau^4 + (6 h - 3 v0 T) tau^5
 
-with ``h = end - s0``. Its height does not follow the horizontal progress (a low foot far
-from its landing would near the floor with the distance left in proportion): over the
-first ``RISE_FRACTION`` of the swing the same quintic from ``z0`` (rate ``vz0``, clamped to
-``vz0 T_r >= -2.5 z0`` so it stays above the floor) to the clearance ``zc`` (a share of the
-step height, low: the height's acceleration is part of the peak the search minimises) at
-rest, then the rest-to-rest quintic from ``zc`` to 0 over the last part
-(``airborne_height``): the foot is at the clearance when its last descent starts and lands
-at rest, continuous to the second derivative where the two pieces meet.
+with ``h = end - s0``. Its height: the same from ``z0`` to 0, which stays above the floor
+when ``vz0 T >= -2.5 z0`` (the rate is clamped to that), plus, while the foot still rises,
+a bump ``64 H tau^3 (1 - tau)^3`` (H = step height - z0 / 2: at mid-swing the foot is at
+least at the step height, the cycloid's clearance) that leaves both ends unchanged to the
+second derivative.
 """
 from __future__ import annotations
 
@@ -42,10 +39,6 @@ import numpy as np
 TWO_PI = 2.0 * math.pi
 #: the quintic height from z0 (vz0 T >= -FLOOR_RATE z0) stays >= 0 over the swing
 FLOOR_RATE = 2.5
-#: share of an airborne swing (in tau) before its last descent from the clearance
-RISE_FRACTION = 0.6
-#: an airborne swing's clearance before its last descent, as a share of the step height
-CLEARANCE_SHARE = 0.4
 
 
 @numba.njit(cache=True, nogil=True)
@@ -89,48 +82,23 @@ def _quintic(s0, v0_t, end):
             0.0)
 
 
-@numba.njit(cache=True, nogil=True, inline='always')
-def airborne_height(prob, dur_s):
-    """
-    Return the airborne height's two pieces (module docstring) over a swing of ``dur_s`` s.
-
-    ``(rise, descent)``: seven position coefficients (m) each, of tau^0 .. tau^6 in the
-    piece's own phase (``piecewise``); the rise ends at the clearance at rest.
-    """
-    z0 = max(prob[pb.AZ], 0.0)
-    clearance = CLEARANCE_SHARE * prob[pb.STEP_H]
-    vz_t = max(prob[pb.AVZ] * RISE_FRACTION * dur_s, -FLOOR_RATE * z0)
-    return _quintic(z0, vz_t, clearance), _quintic(clearance, 0.0, 0.0)
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def piece_phase(tau):
-    """Return (piece, phase in the piece) of swing phase ``tau``: 0 the rise, 1 the descent."""
-    if tau < RISE_FRACTION:
-        return 0, tau / RISE_FRACTION
-    return 1, (tau - RISE_FRACTION) / (1.0 - RISE_FRACTION)
-
-
 @numba.njit(cache=True, nogil=True)
 def airborne_swing(prob, x1, y1, k1):
     """
     Return the airborne foot A's first swing to (x1, y1) m at sample ``k1`` (module docstring).
 
-    ``(cx, cy, (rise, descent))``: seven position coefficients (m) of tau^0 .. tau^6 each,
-    tau = k / k1 for x and y and the pieces' own phases for the height (``piece_phase``),
-    from A's state at sample 0 (``problem.AX``, ``AY``, ``AZ``, ``AV*``).
+    Three tuples (x, y, height) of seven position coefficients (m) of tau^0 .. tau^6,
+    tau = k / k1, from A's state at sample 0 (``problem.AX``, ``AY``, ``AZ``, ``AV*``).
     """
     dur = k1 * prob[pb.DT]
     cx = _quintic(prob[pb.AX], prob[pb.AVX] * dur, x1)
     cy = _quintic(prob[pb.AY], prob[pb.AVY] * dur, y1)
-    return cx, cy, airborne_height(prob, dur)
-
-
-@numba.njit(cache=True, nogil=True, inline='always')
-def height_accel_coefficients(cz, dur_s):
-    """Return both height pieces' acceleration coefficients (m/s^2) over a ``dur_s`` s swing."""
-    return (accel_coefficients(cz[0], RISE_FRACTION * dur_s),
-            accel_coefficients(cz[1], (1.0 - RISE_FRACTION) * dur_s))
+    z0 = max(prob[pb.AZ], 0.0)
+    vz_t = max(prob[pb.AVZ] * dur, -FLOOR_RATE * z0)
+    z = _quintic(z0, vz_t, 0.0)
+    bump = 64.0 * max(prob[pb.STEP_H] - 0.5 * z0, 0.0) if prob[pb.AVZ] > 0.0 else 0.0
+    cz = (z[0], z[1], z[2], z[3] + bump, z[4] - 3.0 * bump, z[5] + 3.0 * bump, -bump)
+    return cx, cy, cz
 
 
 @numba.njit(cache=True, nogil=True, inline='always')
@@ -167,9 +135,8 @@ def fill_first_swing(prob, pos, acc, contact, x1, y1, k1, k2):
         fill_swing(pos, acc, contact, prob[pb.AX], prob[pb.AY], x1, y1, pb.LIFT_SAMPLE, k1,
                    dt, h, 0, k2)
         return
-    cx, cy, cz = airborne_swing(prob, x1, y1, k1)
+    coef = airborne_swing(prob, x1, y1, k1)
     dur = k1 * dt
-    cz_acc = height_accel_coefficients(cz, dur)
     for k in range(k2):
         if k >= k1:
             pos[k, 0], pos[k, 1], pos[k, 2] = x1, y1, 0.0
@@ -177,12 +144,9 @@ def fill_first_swing(prob, pos, acc, contact, x1, y1, k1, k2):
             contact[k] = True
             continue
         tau = k / k1
-        for axis, c in enumerate((cx, cy)):
-            pos[k, axis] = poly6(c, tau)
-            acc[k, axis] = poly4(accel_coefficients(c, dur), tau)
-        piece, u = piece_phase(tau)
-        pos[k, 2] = poly6(cz[piece], u)
-        acc[k, 2] = poly4(cz_acc[piece], u)
+        for axis in range(3):
+            pos[k, axis] = poly6(coef[axis], tau)
+            acc[k, axis] = poly4(accel_coefficients(coef[axis], dur), tau)
         contact[k] = False
 
 
