@@ -8,9 +8,9 @@ just over ``trigger.plan_tolerance_m`` for one or two samples (a landing, a comm
 was replanned at once, the plan adopted mid-step, and the robot fell.
 """
 from footstep_planner.runtime.input_judging import OFF_PLAN_CONFIRM_S
+from pipeline_ticks import push_pipeline
 from planner_samples import standing_inputs
 import pytest
-from runtime_ticks import push
 
 T0_S = 10.0
 DT_S = 0.001
@@ -26,9 +26,9 @@ def _stand(runtime) -> float:
 
 def _following(runtime) -> float:
     """Push ``runtime``, let the plan act; return the time (s) of the last sample fed."""
-    t = _stand(runtime) + DT_S
-    res = push(runtime, t)
+    res = push_pipeline(runtime, _stand(runtime) + DT_S)   # decided, then sent a tick later
     assert res.replanned and res.plan is runtime.plan
+    t = res.times[-1]
     for _ in range(100):   # 0.1 s on the command: nothing to replan
         t += DT_S
         assert not _on_command(runtime, t).replanned
@@ -76,5 +76,7 @@ def test_a_lasting_deviation_replans_once_confirmed(runtime):
 
 def test_a_body_shift_replans_at_once(runtime):
     """The first trigger (paper V, standing) is not delayed: the push's own sample plans."""
-    res = push(runtime, _stand(runtime) + DT_S)
-    assert res.replanned and runtime.planner.trigger.last_reason == 'body shift'
+    t = _stand(runtime) + DT_S
+    res = push_pipeline(runtime, t)
+    assert res.replanned and res.times[0] == t   # the push's own sample
+    assert runtime.planner.trigger.last_reason == 'body shift'

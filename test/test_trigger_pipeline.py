@@ -12,7 +12,7 @@ import dataclasses
 from footstep_planner.runtime.planner_runtime import PlannerRuntime
 from footstep_planner.runtime.trigger_pipeline import PIPELINE_TICKS
 import msg_adapters as ma
-from pipeline_ticks import push_pipeline
+from pipeline_ticks import MAX_CONFIRM_TICKS, push_pipeline
 from planner_samples import standing_inputs
 import pytest
 
@@ -136,8 +136,14 @@ def test_no_sample_is_judged_while_the_pipeline_runs(runtime, monkeypatch):
         assert not res.replanned
         stages.append(res.stage)
     assert runtime.replans == replans + 1 and len(stages) >= 3 and log.count('window') >= 2
-    standing_inputs(runtime, t + 1e-3 + 0.04, (0.2, 0.0), (1.0, 0.0))
-    assert runtime.tick(t + 1e-3).replanned   # once it concluded, the sample is judged
+    # once it concluded, the samples are judged: off the plan for OFF_PLAN_CONFIRM_S
+    fired = []
+    for k in range(1, MAX_CONFIRM_TICKS + 1):
+        standing_inputs(runtime, t + k * 1e-3 + 0.04, (0.2, 0.0), (1.0, 0.0))
+        if runtime.tick(t + k * 1e-3).replanned:
+            fired.append(k)
+            break
+    assert fired, 'the off-plan sample was never judged after the pipeline concluded'
 
 
 def test_deterministic_work_gives_the_same_outputs_in_the_same_ticks():
@@ -160,3 +166,16 @@ def test_deterministic_work_gives_the_same_outputs_in_the_same_ticks():
         runs.append(out)
     assert runs[0] == runs[1]
     assert runs[0][0][0] == 'decision' and 'joint_trajectory' in runs[0][1][1]
+
+
+def test_a_zero_step_plan_with_an_infeasible_window_ends_without_the_ladder(runtime,
+                                                                            monkeypatch):
+    # the ladder retries slower first steps: a plan without steps has none (it raised an
+    # IndexError in the tick before)
+    log = _count_heavy(runtime, monkeypatch, spoil_first=1)
+    standing_inputs(runtime, 14.0)
+    runtime.tick(14.0)
+    ticks = _per_tick(runtime, log, 14.001, (0.035, 0.0), (0.0, 0.0), 3)
+    assert ticks[0][:2] == ('decision', ('replan',))
+    assert not runtime.plan.footsteps and ticks[1][:2] == ('first window', ('window',))
+    assert 'planner_decision' in ticks[1][2] and log.count('replan') == 1

@@ -121,7 +121,7 @@ class TriggerPipeline:
             if pending.kind != FIRST:
                 res.events.append(self._retry_event(pending, window))
             self._finish(pending, plan, window, now_r, res)
-        elif pending.kind == FIRST and plan.feasible and \
+        elif pending.kind == FIRST and plan.feasible and plan.footsteps and \
                 not self._running_at(pending.act_s) and \
                 self.params['node.retry_first_step_time_min_s'] > 0.0:
             pending.failed = window.reason
