@@ -34,6 +34,7 @@ footstep_planner:
       nominal_width_m: 0.18
       sole_length_m: 0.22
       sole_width_m: 0.12
+      sole_center_x_m: 0.0          # sole rectangle ahead of the sole frame (0: the paper's)
       thigh_length_m: 0.3
       shank_length_m: 0.3
       leg_reach_ratio: 0.95

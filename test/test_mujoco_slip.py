@@ -40,9 +40,6 @@ def test_in_the_push_run_the_feet_slide_and_leave_the_floor(forward_run):
     assert shadows['trusting'].slip_updates == 0
 
 
-@pytest.mark.xfail(strict=True, reason='since the merge of the swing state, the latency work '
-                   'and the one-replan trigger the run differs: both estimators are 6.0-6.4 '
-                   'cm off (the re-placing one was 2.1 cm, the trusting one 15.3 cm)')
 def test_re_placing_sliding_and_landing_soles_keeps_the_com_within_3_cm(forward_run):
     errors = forward_run[0]['shadow_error_max_m']
     assert errors['trusting'] > 0.1, errors   # soles kept where they were last placed
