@@ -10,6 +10,12 @@ import pytest
 os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 200)))
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '1')
+#: Fast DDS maps a domain to UDP ports: above 232 the ports overflow and the run died silently
+MAX_ROS_DOMAIN_ID = 232
+if not os.environ['ROS_DOMAIN_ID'].isdigit() or \
+        int(os.environ['ROS_DOMAIN_ID']) > MAX_ROS_DOMAIN_ID:
+    raise pytest.UsageError(f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']!r}: the tests need a "
+                            f'domain in 0..{MAX_ROS_DOMAIN_ID} (Fast DDS)')
 
 
 @pytest.fixture(scope='module')
