@@ -83,13 +83,15 @@ def _stop_nodes(procs: dict, out: Path) -> dict:
     return codes
 
 
-def with_nodes(out: Path, env: dict, duration_s: float, body, driver: str = 'mock') -> tuple:
+def with_nodes(out: Path, env: dict, duration_s: float, body, driver: str = 'mock',
+               bridge_args: tuple = ()) -> tuple:
     """
     Start the bridge and the planner, call ``body(procs)``, stop both.
 
     Args:
         duration_s: the bridge's ``push.duration_s`` (s).
         driver: the bridge's ``driver`` parameter (``DRIVERS``), given on its command line.
+        bridge_args: more of the bridge's command line (``-p name:=value`` pairs).
 
     Returns:
         (what ``body`` returned, or None if it raised RuntimeError such as a node exiting
@@ -103,7 +105,7 @@ def with_nodes(out: Path, env: dict, duration_s: float, body, driver: str = 'moc
         procs['bridge'] = start_node('footstep_planner.nodes.bridge_node',
                                      share_path('config', 'bridge.yaml'), out / 'bridge.log',
                                      env, ('-p', f'push.duration_s:={duration_s}',
-                                           '-p', f'driver:={driver}'))
+                                           '-p', f'driver:={driver}', *bridge_args))
         procs['planner'] = start_node('footstep_planner.nodes.planner_node',
                                       share_path('config', 'planner.yaml'),
                                       out / 'planner.log', env)

@@ -5,8 +5,7 @@
 
 The same processes as the standing demo (the bridge with the mock driver, the planner, the
 demo's operator, the recorder) on a private ROS domain; the bridge reports its driver
-status at 10 Hz (``diagnostics_period_s``) so every landing is seen, and steps an executor
-stall in full (``max_step_s``) so the mock keeps the clock's time. The operator streams
+status at 10 Hz (``diagnostics_period_s``) so every landing is seen. The operator streams
 ``cmd_vel`` at 20 Hz from the recording's start, delivers the pushes (``--push``, times
 after the recording starts), keeps walking until the walk has gone on for
 ``--walk-steps-after`` landings after the recovery, sends a zero Twist, and records until
@@ -19,16 +18,11 @@ import math
 from pathlib import Path
 import time
 
-from footstep_planner.demo.processes import start_node, stop
 from footstep_planner.demo.session import (keep_previous, progress, RECORDED_TOPICS,
-                                           ros_env)
-from footstep_planner.resources import share_path
+                                           ros_env, with_nodes)
 
-#: the walking demo's bridge: driver status at 10 Hz, so each landing is seen standing, and
-#: an executor stall stepped in full (up to 0.1 s, in the mock's 1 ms sub-steps): cut to
-#: the default 0.02 s, the mock's time falls behind the clock the plan runs on while the
-#: robot walks (doc/design/walking.md, "demo --walk")
-BRIDGE_ARGS = ('-p', 'diagnostics_period_s:=0.1', '-p', 'max_step_s:=0.1', '-p', 'driver:=mock')
+#: the walking demo's bridge: driver status at 10 Hz, so each landing is seen standing
+BRIDGE_ARGS = ('-p', 'diagnostics_period_s:=0.1')
 #: how long the walk may take to go on for the asked steps after the last push (s)
 RESUME_TIMEOUT_S = 30.0
 #: how long the robot may take to stand after the stop (s), and the rest recorded then
@@ -37,36 +31,6 @@ REST_RECORD_S = 1.5
 STEP_WAIT_SPIN_S = 0.1
 #: a walk still on this long after the push (planner reports at 1 Hz) was not broken off (s)
 UNBROKEN_S = 2.5
-
-
-def with_walk_nodes(out: Path, env: dict, duration_s: float, body) -> tuple:
-    """
-    Start the bridge (mock, 10 Hz driver status) and the planner, call ``body(procs)``.
-
-    Returns:
-        (what ``body`` returned, or None if it raised RuntimeError; {node: exit code}).
-
-    """
-    procs, result = {}, None
-    try:
-        progress(f'starting bridge (mock) and planner on ROS domain {env["ROS_DOMAIN_ID"]}')
-        procs['bridge'] = start_node('footstep_planner.nodes.bridge_node',
-                                     share_path('config', 'bridge.yaml'), out / 'bridge.log',
-                                     env, ('-p', f'push.duration_s:={duration_s}',
-                                           *BRIDGE_ARGS))
-        procs['planner'] = start_node('footstep_planner.nodes.planner_node',
-                                      share_path('config', 'planner.yaml'),
-                                      out / 'planner.log', env)
-        result = body(procs)
-    except RuntimeError as exc:
-        progress(f'run failed: {exc}')
-    finally:
-        codes = {}
-        for name, proc in procs.items():
-            codes[name], _ = stop(proc)
-            if codes[name] != 0:
-                progress(f'{name} exited with {codes[name]}; see {out / (name + ".log")}')
-    return result, codes
 
 
 def _landings_after(op, t_s: float) -> int:
@@ -144,9 +108,9 @@ def run_walk_once(args, out: Path, pushes: list, domain: int) -> dict:
         progress(f'kept the previous recording as {kept}')
     env = ros_env(domain)
     duration = pushes[0].duration_s
-    timing, codes = with_walk_nodes(out, env, duration, lambda procs: operate(
+    timing, codes = with_nodes(out, env, duration, lambda procs: operate(
         env, procs, bag, RECORDED_TOPICS, out, progress, duration,
-        lambda op: _walk_push_stop(op, args, pushes)))
+        lambda op: _walk_push_stop(op, args, pushes)), bridge_args=BRIDGE_ARGS)
     if timing is None:
         return {'recovered': False, 'error': f'the run did not finish; see the logs in {out}',
                 'exit_codes': codes, 'ros_domain': domain}
