@@ -98,8 +98,8 @@ def test_a_zmp_later_than_pair_wait_s_is_not_waited_for(runtime):
 def test_the_echo_of_the_awaited_plan_says_from_when_samples_are_judged(runtime):
     """Judging resumes at the later of the act time and the bridge's echo of the plan."""
     from footstep_planner.types import CommandEcho
-    runtime._awaiting = (80.02, 80.015)          # (plan stamp, act time) on the robot clock
-    runtime.on_input('command_echo', CommandEcho(stamp_s=80.018, trajectory_stamp_s=80.02),
+    runtime._awaiting = 80.015     # the plan's stamp, its act time (s, robot clock)
+    runtime.on_input('command_echo', CommandEcho(stamp_s=80.018, trajectory_stamp_s=80.015),
                      80.019)
     runtime._take_echoes(80.019)
     assert runtime._awaiting is None and runtime._judge_from_s == pytest.approx(80.018)
@@ -107,7 +107,7 @@ def test_the_echo_of_the_awaited_plan_says_from_when_samples_are_judged(runtime)
 
 def test_without_an_echo_judging_resumes_at_the_act_time(runtime):
     before = runtime.echo_missing
-    runtime._awaiting = (90.02, 90.015)
+    runtime._awaiting = 90.015
     runtime._take_echoes(90.015 + runtime.params['node.echo_wait_s'] + 1e-3)
     assert runtime.echo_missing == before + 1
     assert runtime._awaiting is None and runtime._judge_from_s == pytest.approx(90.015)

@@ -46,6 +46,7 @@ import math
 from typing import Any
 
 from footstep_planner.optimizer.plan_builder import last_zmp_change
+from footstep_planner.timing.latency import stamp_key
 
 #: after a replan that was not adopted, the trigger re-arms once the deviation is back within
 #: this share of ``plan_tolerance_m`` (hysteresis: one disturbance, one replan)
@@ -188,7 +189,7 @@ class ReplanTrigger:
         Samples stamped from ``stamp_s`` on (robot clock) are compared with it. An echo of
         another plan's command (sent before the running plan) changes nothing.
         """
-        if self._pending and abs(self._pending[0][0] - t0_s) < 1e-9:
+        if self._pending and stamp_key(self._pending[0][0]) == stamp_key(t0_s):
             self._activate(self._pending.popleft()[:4], stamp_s)
 
     def _activate(self, command: tuple, from_s: float) -> None:

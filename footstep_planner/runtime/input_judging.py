@@ -19,6 +19,8 @@ they and the echoes of the output probes measure the output delay.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from footstep_planner.optimizer.planner import FootPlacementPlanner, PlannerState
 from footstep_planner.runtime.input_buffer import InputBuffer
 from footstep_planner.runtime.sole_estimator import SoleEstimator
@@ -43,8 +45,9 @@ class InputJudging:
     echo_missing: int
     _echoes_seen: bool
     _judge_from_s: float
-    _awaiting: tuple[float, float] | None
+    _awaiting: float | None    # the stamp (s) of a plan sent and not echoed yet
     _soles: tuple | None
+    _sent_plan: RecoveryPlan | None   # ReplanDecision's: the plan the robot follows
     _sole_estimator: SoleEstimator
     #: stamp (s, robot clock) of the first sample of the off-plan run being confirmed
     _off_plan_since_s: float | None = None
@@ -119,13 +122,14 @@ class InputJudging:
                 trigger.arrival_wait_s = self.params['node.echo_wait_s']
             trigger.command_arrived(echo.trajectory_stamp_s, echo.stamp_s)
             if self._awaiting is not None and \
-                    stamp_key(echo.trajectory_stamp_s) == stamp_key(self._awaiting[0]):
-                self._judge_from_s = max(self._awaiting[1], echo.stamp_s)
+                    stamp_key(echo.trajectory_stamp_s) == stamp_key(self._awaiting):
+                self._judge_from_s = max(self._awaiting, echo.stamp_s)
                 self._awaiting = None
+        # a plan's stamp is its act time: judge from it when no echo comes
         if self._awaiting is not None and \
-                now_r > self._awaiting[1] + self.params['node.echo_wait_s']:
+                now_r > self._awaiting + self.params['node.echo_wait_s']:
             self.echo_missing += 1
-            self._judge_from_s = self._awaiting[1]
+            self._judge_from_s = self._awaiting
             self._awaiting = None
 
     def _judge(self, now_s: float, now_r: float):
@@ -163,14 +167,15 @@ class InputJudging:
         Return True when the trigger's firing on the sample stamped ``stamp_s`` (s) stands.
 
         A body shift stands at once; an off-plan deviation once the judged samples have been
-        past the tolerance for ``OFF_PLAN_CONFIRM_S`` without a break (module doc). With
-        ``node.continue_swing`` (a mid-swing replan continues the swing instead of
-        restarting it) and while walking (``walking_mode``) every firing stands.
+        past the tolerance for ``OFF_PLAN_CONFIRM_S`` without a break (module doc). When
+        the replan would continue the running plan's swing (``_continues_swing``: with
+        ``node.continue_swing``, and for a walking plan or a recovery from a walk) every
+        firing stands.
         """
         trigger = self.planner.trigger
         confirming = (fired and trigger.last_reason == 'off plan' and trigger.following
-                      and not self.params['node.continue_swing']
-                      and not getattr(self, 'walking', False))
+                      and not (self._sent_plan is not None
+                               and self._continues_swing(self._sent_plan)))
         if not confirming:
             if self._off_plan_since_s is not None and not fired:
                 self.off_plan_unconfirmed += 1
@@ -218,3 +223,6 @@ class InputJudging:
                             right_sole=(float(right[0]), float(right[1])), time_s=t_s,
                             left_contact=self._contact('lfsensor', paired.get('lfsensor')),
                             right_contact=self._contact('rfsensor', paired.get('rfsensor')))
+
+    if TYPE_CHECKING:  # ReplanDecision's (PlannerRuntime has both mixins)
+        def _continues_swing(self, plan: RecoveryPlan) -> bool: ...

@@ -105,7 +105,8 @@ class PlannerRuntime(InputJudging, ReplanDecision, TriggerPipeline, WindowStream
         self.frame_id = p['node.frame_id']
         self.dt_s = self.planner.lq.dt_s
         first = int(round(self.whole_body.params['whole_body.window_s'] / self.dt_s)) + 1
-        self._builder = ma.TrajectoryBuilder(max_points=max(first, self._stream_frames()),
+        self._stream_n = self._stream_frames()   # frames of a streamed window (fixed)
+        self._builder = ma.TrajectoryBuilder(max_points=max(first, self._stream_n),
                                              n_buffers=3)
         self.inputs = InputBuffer(self.joint_names, p['node.input_timeout_s'])
         # work per tick and start-to-start periods (the executor's and the OS's jitter)
@@ -149,7 +150,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, TriggerPipeline, WindowStream
         self.replan_reasons = {}        # trigger reason -> count
         self._echoes_seen = False
         self._judge_from_s = -math.inf  # samples stamped earlier are not judged (robot clock)
-        self._awaiting = None           # (plan stamp, act time) of a plan not echoed yet
+        self._awaiting = None           # stamp (= act time, s) of a plan not echoed yet
         self._sent_plan = None          # the plan whose trajectory the robot follows
         # {sample stamp (ns): act time (s)} of decisions taken live (a replay of their
         # recording sets it), so a replan from such a sample is dated as it was live
@@ -186,6 +187,7 @@ class PlannerRuntime(InputJudging, ReplanDecision, TriggerPipeline, WindowStream
         self._refine_plan = self._pending_replan = None
         self._least_bad = False
         self._judge_from_s, self._awaiting = -math.inf, None
+        self._off_plan_since_s = None
         self._pending = []
         self._footsteps_due = None
         self._next_window_s = math.inf

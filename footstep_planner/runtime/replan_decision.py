@@ -82,7 +82,7 @@ class ReplanDecision:
     _footsteps_due: Callable[[], tuple] | None
     _echoes_seen: bool
     _judge_from_s: float
-    _awaiting: tuple[float, float] | None
+    _awaiting: float | None
     _sent_plan: RecoveryPlan | None
 
     def act_time_s(self, now_r: float, ticks_ahead: int = 0) -> float:
@@ -243,7 +243,7 @@ class ReplanDecision:
         self.output_delay.sent(plan.t0_s, now_r)
         self._follow(window)
         if self._echoes_seen:  # judge the new command's samples once it is followed
-            self._judge_from_s, self._awaiting = math.inf, (plan.t0_s, plan.t0_s)
+            self._judge_from_s, self._awaiting = math.inf, plan.t0_s
 
     def _within_joint_limits(self, joint_plan) -> bool:
         """

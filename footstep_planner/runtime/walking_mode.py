@@ -155,7 +155,8 @@ class WalkingMode:
             self._send_walking(self.walker.start(self._standing_state(now_s, t_act),
                                                  command, goals), now_r, res)
         if not self.walking:
-            if self._walk_request is None and not self.planner.trigger.running(now_r):
+            if self.recovering_by_steps and self._walk_request is None and \
+                    not self.planner.trigger.running(now_r):
                 self._recovered()
             return False
         w = self.walker

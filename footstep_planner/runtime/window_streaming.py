@@ -40,6 +40,7 @@ class WindowStreaming:
     _builder: ma.TrajectoryBuilder
     _job: WholeBodyJob | None
     _next_window_s: float
+    _stream_n: int
     _pending: list
     _footsteps_due: Callable[[], tuple] | None
 
@@ -121,7 +122,7 @@ class WindowStreaming:
         if first >= source.n_frames - 1:
             self._next_window_s = math.inf  # the end was sent; the bridge holds it
             return
-        stop = min(first + self._stream_frames(), source.n_frames)
+        stop = min(first + self._stream_n, source.n_frames)
         res.outputs.append(('joint_trajectory',
                             self._builder.build(source, first, stop, stamp_s=source.t0_s)))
         self._follow(source)
