@@ -207,12 +207,13 @@ class ReplanTrigger:
     def running(self, time_s: float) -> bool:
         return self.following and time_s <= self._plan_end_s
 
-    def reference_state(self, time_s: float) -> tuple:
+    def _frame(self, time_s: float) -> tuple:
         """
-        Return ``(com (2,) m, com_vel (2,) m/s)`` to compare the state with at ``time_s``.
+        Return ``(com, com_vel, k, f)`` of the reference at ``time_s`` (s).
 
-        The commanded motion's, else the running plan's (a plan must run), interpolated
-        linearly between its frames; before the first and after the last, that frame.
+        The commanded motion's, else the running plan's (a plan must run): its frames ``k``
+        and ``k + 1`` weighed ``1 - f`` and ``f``; before the first and after the last, that
+        frame (``f`` 0).
         """
         assert self._reference is not None, 'no plan is running'
         reference = self._reference
@@ -224,6 +225,17 @@ class ReplanTrigger:
         k = min(int(x + 1e-9), last)
         f = x - k
         if f <= 1e-9 or k == last:
+            f = 0.0
+        return ref_com, ref_vel, k, f
+
+    def reference_state(self, time_s: float) -> tuple:
+        """
+        Return ``(com (2,) m, com_vel (2,) m/s)`` to compare the state with at ``time_s``.
+
+        Interpolated linearly between the reference's frames (``_frame``).
+        """
+        ref_com, ref_vel, k, f = self._frame(time_s)
+        if f == 0.0:
             return ref_com[k], ref_vel[k]
         return ((1.0 - f) * ref_com[k] + f * ref_com[k + 1],
                 (1.0 - f) * ref_vel[k] + f * ref_vel[k + 1])
@@ -232,14 +244,17 @@ class ReplanTrigger:
         """
         Return the distance (m) of the measured DCM from the reference's at ``time_s``.
 
-        The reference is the commanded motion, else the running plan.
+        Per judged sample in the 1 ms tick: the reference DCM is interpolated in scalars,
+        no array is built.
         """
-        ref_com, ref_vel = self.reference_state(time_s)
-        xi_x = com[0] + com_vel[0] / self.omega
-        xi_y = com[1] + com_vel[1] / self.omega
-        px = ref_com[0] + ref_vel[0] / self.omega
-        py = ref_com[1] + ref_vel[1] / self.omega
-        return math.hypot(xi_x - px, xi_y - py)
+        ref_com, ref_vel, k, f = self._frame(time_s)
+        w = 1.0 / self.omega
+        px = float(ref_com[k, 0]) + float(ref_vel[k, 0]) * w
+        py = float(ref_com[k, 1]) + float(ref_vel[k, 1]) * w
+        if f != 0.0:
+            px += f * (float(ref_com[k + 1, 0]) + float(ref_vel[k + 1, 0]) * w - px)
+            py += f * (float(ref_com[k + 1, 1]) + float(ref_vel[k + 1, 1]) * w - py)
+        return math.hypot(com[0] + com_vel[0] * w - px, com[1] + com_vel[1] * w - py)
 
     def shift_m(self, com) -> float:
         """COM distance (m) from the original position (0 before the first observation)."""
