@@ -22,7 +22,7 @@ from pathlib import Path
 import tempfile
 import time
 
-from footstep_planner.sim.plan_tracking import PlanTracking, sample_mujoco
+from footstep_planner.sim.plan_tracking import MujocoSoles, PlanTracking, sample_mujoco
 from footstep_planner.sim.truth_judge import judge, truth_curves, TruthKinematics, TruthSeries
 import yaml
 
@@ -78,6 +78,7 @@ def run_case(runtime, params_path, direction_deg: float, force_n: float, push_at
     a = math.radians(direction_deg)
     force = (force_n * math.cos(a), force_n * math.sin(a), 0.0)
     series, tracking = TruthSeries(), PlanTracking()
+    soles_ids = MujocoSoles(loop.driver.model)  # type: ignore[attr-defined]  # driver: mujoco
     loop.arm(T0_S)
     wall0 = time.perf_counter()
     fell_s, due_s = None, -math.inf
@@ -87,7 +88,7 @@ def run_case(runtime, params_path, direction_deg: float, force_n: float, push_at
         if k == n_push:
             loop.push(force)
         loop.step(t)
-        sample_mujoco(tracking, t, runtime, loop.driver)
+        sample_mujoco(tracking, t, runtime, loop.driver, soles_ids)
         if t >= due_s - 1e-9:
             series.add_driver_truth(loop.driver, t - T0_S)
             due_s = t + period_s

@@ -150,7 +150,28 @@ class PlanTracking:
                 'edge_share': self._on_edge / self._single if self._single else math.nan}
 
 
-def sample_mujoco(tracking: PlanTracking, t_s: float, runtime, driver) -> None:
+class MujocoSoles:
+    """
+    The MuJoCo ids ``sample_mujoco`` reads, looked up once per model.
+
+    Args:
+        model: the driver's compiled ``MjModel``.
+
+    """
+
+    def __init__(self, model):
+        import mujoco
+
+        import hrp3l_description as hrp
+        body, geom = mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_GEOM
+        self.model = model
+        self.ids = [(side, mujoco.mj_name2id(model, body, frame),
+                     mujoco.mj_name2id(model, geom, f'{frame}_box'))
+                    for side, frame in zip(SIDES, hrp.SOLE_FRAMES)]
+        self.half_sizes = {side: model.geom_size[g][:2].copy() for side, _, g in self.ids}
+
+
+def sample_mujoco(tracking: PlanTracking, t_s: float, runtime, driver, soles_ids=None) -> None:
     """
     Add the MuJoCo driver's state now to ``tracking``, beside ``runtime``'s running plan.
 
@@ -159,28 +180,23 @@ def sample_mujoco(tracking: PlanTracking, t_s: float, runtime, driver) -> None:
         t_s: the loop's clock now (s, the plan's clock).
         runtime: the ``PlannerRuntime`` (its ``plan``).
         driver: the ``MujocoDriver`` (its ``model``/``data``, the sensor estimate).
+        soles_ids: the driver model's ``MujocoSoles`` (looked up here if None).
 
     """
-    import mujoco
-
     from footstep_planner.bridge.drivers.mujoco.sensors import contact_wrenches, \
         zmp_of_wrenches
-    import hrp3l_description as hrp
     if runtime.plan is None:
         return
+    ids = soles_ids if soles_ids is not None else MujocoSoles(driver.model)
     model, data = driver.model, driver.data
     wrenches = contact_wrenches(model, data)
     try:
         zmp_true = zmp_of_wrenches(wrenches)
     except ValueError:
         zmp_true = np.full(2, np.nan)
-    soles = {}
-    for side, frame in zip(SIDES, hrp.SOLE_FRAMES):
-        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, frame)
-        geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f'{frame}_box')
-        soles[side] = (data.xpos[body][:2].copy(), data.geom_xpos[geom][:2].copy(),
-                       data.geom_xmat[geom].reshape(3, 3).copy(),
-                       model.geom_size[geom][:2].copy())
+    soles = {side: (data.xpos[body][:2].copy(), data.geom_xpos[geom][:2].copy(),
+                    data.geom_xmat[geom].reshape(3, 3).copy(), ids.half_sizes[side])
+             for side, body, geom in ids.ids}
     normal = {side: float(f[2]) for side, (f, _) in wrenches.items()}
     _, zmp_sample = driver.read_estimate()
     tracking.add(t_s, runtime.plan, np.asarray(zmp_sample.position)[:2], zmp_true, normal,

@@ -35,6 +35,7 @@ from __future__ import annotations
 from footstep_planner.bridge.core import BridgeCore
 from footstep_planner.bridge.drivers import make_driver
 from footstep_planner.bridge.params import driver_kwargs, load_bridge_params
+from footstep_planner.runtime.planner_runtime import TickResult
 from footstep_planner.sim.delay_line import DelayLine
 from footstep_planner.types import CommandEcho
 import hrp3l_description as hrp
@@ -87,7 +88,7 @@ class SimulatedRobotLoop:
         self.echoes_sent = 0      # command echoes of trajectories the bridge sent
         self.probe_echoes_sent = 0   # and of output probes
         self._stalls: list = []   # (start s, end s) in which the planner does not run
-        self._stalled_result = None
+        self._stalled_result = TickResult()   # what a stalled planner's tick produced
 
     def stall(self, start_s: float, duration_s: float) -> None:
         """Stop the planner from ``start_s`` (s, the loop's clock) for ``duration_s`` (s)."""
@@ -121,12 +122,12 @@ class SimulatedRobotLoop:
             sensors.append((topic, msg))
             if role is not None:
                 self._send_input(topic, role, sample, now_s)
-        if any(a <= now_s < b for a, b in self._stalls):
-            for _, (topic, msg) in self._output.pop_due(now_s):   # what was in flight lands
-                self._to_bridge(topic, msg, now_s, sensors)
-            return sensors, self._stalled()
-        self._deliver_inputs(now_s)
-        result = self.runtime.tick(now_s)
+        stalled = any(a <= now_s < b for a, b in self._stalls)
+        if stalled:
+            result = self._stalled_result   # what was in flight still lands
+        else:
+            self._deliver_inputs(now_s)
+            result = self.runtime.tick(now_s)
         for topic, msg in result.outputs:
             if topic in TO_BRIDGE:
                 self._output.put((topic, _copy_message(msg) if self._copy_outputs else msg),
@@ -134,15 +135,9 @@ class SimulatedRobotLoop:
         for _, (topic, msg) in self._output.pop_due(now_s):
             self._to_bridge(topic, msg, now_s, sensors)
         # an echo due now reaches the planner now, before its next tick (as a callback would)
-        self._deliver_inputs(now_s)
+        if not stalled:
+            self._deliver_inputs(now_s)
         return sensors, result
-
-    def _stalled(self):
-        """Return an empty TickResult: what a stalled planner's tick produced."""
-        from footstep_planner.runtime.planner_runtime import TickResult
-        if self._stalled_result is None:
-            self._stalled_result = TickResult()
-        return self._stalled_result
 
     def in_flight(self) -> tuple:
         """Return the messages in flight: ``(to the planner, to the bridge)``."""
