@@ -12,10 +12,10 @@ before the last new command acted is not judged (it shows the old command, which
 already answered: one disturbance, one replan). While a plan is followed, a deviation
 from it replans only once it has lasted ``OFF_PLAN_CONFIRM_S`` (unless the replan would
 continue the swing): a landing or a switch of the command puts the measured DCM past the
-tolerance for a sample or two, and a plan adopted from such a sample mid-step made the
-robot fall (the design note node_exits.md,
-"Live failures hunted"). The command echoes say from when the samples show the new command;
-they and the echoes of the output probes measure the output delay.
+tolerance for a sample or two, and a plan must not be adopted from such a sample mid-step
+(the live failures behind it: doc/design/node_exits.md, "Live failures hunted"). The
+command echoes say from when the samples show the new command; they and the echoes of the
+output probes measure the output delay.
 """
 from __future__ import annotations
 

@@ -276,8 +276,8 @@ class ReplanDecision:
 
         Once its last foot is down, what is left of a plan is standing on its final support,
         which the bridge's hold at the end does as well: such a plan is no reason to keep
-        the robot from a new replan's window, feasible or the least bad (a second push
-        after a recovery fell with every replan kept; see the design note soak.md).
+        the robot from a new replan's window, feasible or the least bad (the design note
+        soak.md).
         """
         steps = self.plan.footsteps if self.plan is not None else ()
         return bool(steps) and steps[-1].t_land_s > t_exec_s

@@ -79,7 +79,7 @@ class PendingReplan:
     t_min_s: float | None = None  # its earliest first landing (s), None: the planner's own
     ticks: int = 0                # ticks since the trigger tick
     failed: str = ''              # why the decision's first window was infeasible
-    queue: list = field(default_factory=list)   # (kind, t_min_s or None, cost) to plan
+    queue: list = field(default_factory=list)   # (kind, t_min_s or None) to plan
     past: list = field(default_factory=list)    # (cost, t_min_s) of rungs past the limits
     tried: list = field(default_factory=list)   # what each rung gave, for the event
 
@@ -126,7 +126,7 @@ class TriggerPipeline:
                 self.params['node.retry_first_step_time_min_s'] > 0.0:
             pending.failed = window.reason
             first_s = plan.footsteps[0].t_land_s - plan.t0_s
-            pending.queue = [(RUNG, t, 0.0) for t in _retry_minima(
+            pending.queue = [(RUNG, t) for t in _retry_minima(
                 self.params['node.retry_first_step_time_min_s'], first_s)]
         elif pending.kind == FIRST or pending.kind == LAST:
             if pending.kind == LAST:
@@ -138,7 +138,7 @@ class TriggerPipeline:
 
     def _plan_stage(self, pending: PendingReplan, now_r: float, res) -> None:
         """Plan the next candidate from the trigger's sample, dated at its own act time."""
-        kind, t_min_s, _ = pending.queue.pop(0)
+        kind, t_min_s = pending.queue.pop(0)
         act_s = pending.act_time_s(now_r)
         predicted = self.predicted_state(pending.state, act_s)
         plan = self.planner.replan(predicted, first_step_time_min_s=t_min_s,
@@ -157,10 +157,9 @@ class TriggerPipeline:
         if pending.queue:
             return
         if pending.kind == RUNG:
-            pending.queue = [(PAST, t, cost) for cost, t in sorted(pending.past,
-                                                                   key=lambda c: c[0])]
+            pending.queue = [(PAST, t) for _, t in sorted(pending.past, key=lambda c: c[0])]
         if not pending.queue and pending.kind != LAST:
-            pending.queue = [(LAST, None, 0.0)]
+            pending.queue = [(LAST, None)]
 
     @staticmethod
     def _retry_event(pending: PendingReplan, window) -> str:

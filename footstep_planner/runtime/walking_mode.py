@@ -28,15 +28,11 @@ and ``stop_walking`` are requests the next tick carries out (the node's ``cmd_ve
   needs the stance sole's yaw frame: the design note);
 * with ``walking.recovery_steps``, a push in a walking double support (after a lift-off:
   the feet a step apart) is recovered by steps: no zero-step plan (a ZMP shift) until the
-  robot stands again. Tried and not kept: only the hand-over's replan stepping (the next
-  replan, 10 ms later, shifted the ZMP again and the same push fell); forbidding it after
-  a push in single support too (the recovery kept stepping after its landings and small
-  backward pushes fell). A push in the start's double support (the feet side by side) is
-  caught as from standing. In a walking double
-  support the support polygon is long (the step length) and a forward push's DCM is still
-  inside it, so DIRECT was never asked: the zero-step plans held the ZMP at the front
-  sole's edge, the multi-link robot did not follow it, and the step came too late (measured
-  on the protocol: a forward 0.5 m/s push at 0.45 of the double support fell without it);
+  robot stands again. A push in the start's double support (the feet side by side) is
+  caught as from standing. In a walking double support the support polygon is long (the
+  step length) and a forward push's DCM is still inside it, so without this DIRECT is never
+  asked and the zero-step plans hold the ZMP at the front sole's edge, which the multi-link
+  robot does not follow (the variants tried, and what fell: doc/design/walking.md);
 * once recovered (the recovery plan has ended and the robot stands), the walk resumes
   toward the same command: a velocity command restarts as it was, a goal list with its
   goals not yet landed when the push came (``walking_resumes``); ``stop_walking`` in the
